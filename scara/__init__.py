@@ -1,0 +1,49 @@
+"""Reference replication of "Trajectory Planning of a SCARA Manipulator using
+PRM for Collision Avoidance": arm model, obstacle maps and scenarios.
+
+Public names (arrays have shape (..., 2); radians, metres in the map frame,
+newton metres):
+
+* :data:`PAPER_ARM`, :class:`Arm`: the arm's parameters (paper section 2).
+* :func:`forward_kinematics`, :func:`inverse_kinematics` (eqs. (1)-(2),
+  corrected), :class:`UnreachableError`.
+* :func:`inverse_dynamics`, :func:`forward_dynamics`, :func:`mass_matrix`
+  (eqs. (3)-(5)) and :func:`paper_printed_torques` (eqs. (6)-(7) as printed).
+* :func:`load_scenario`, :class:`Scenario`, :class:`ScenarioError`.
+"""
+
+from .arm import PAPER_ARM, Arm, UnreachableError, forward_kinematics, inverse_kinematics, is_reachable
+from .dynamics import (
+    coriolis_matrix,
+    forward_dynamics,
+    gravity_torque,
+    inverse_dynamics,
+    mass_matrix,
+    model_coefficients,
+    paper_printed_torques,
+)
+from .obstacles import Circle, Polygon, Rectangle
+from .scenario import Scenario, ScenarioError, bundled_scenarios, load_scenario
+
+__all__ = [
+    "PAPER_ARM",
+    "Arm",
+    "UnreachableError",
+    "forward_kinematics",
+    "inverse_kinematics",
+    "is_reachable",
+    "mass_matrix",
+    "coriolis_matrix",
+    "gravity_torque",
+    "inverse_dynamics",
+    "forward_dynamics",
+    "model_coefficients",
+    "paper_printed_torques",
+    "Circle",
+    "Rectangle",
+    "Polygon",
+    "Scenario",
+    "ScenarioError",
+    "load_scenario",
+    "bundled_scenarios",
+]

@@ -1,0 +1,272 @@
+"""Scenario files: the map, the query and where the arm stands (paper section 3.2).
+
+A scenario is a TOML file (read with :mod:`tomllib`)::
+
+    name = "circles"
+    description = "..."
+    start = [0.4, 0.7]            # [m], map frame
+    goal = [0.4, 0.1]             # [m]
+
+    [bounds]                      # sampling box [m]
+    x = [0.0, 0.8]
+    y = [0.0, 0.8]
+
+    [base]                        # where the arm's first joint stands [m]
+    position = [-0.05, 0.4]
+    reason = "why it stands there"
+
+    [[obstacles]]
+    type = "circle"               # or "rectangle", "polygon"
+    center = [0.3, 0.4]
+    radius = 0.2
+
+Rectangles take ``center``, ``size = [width, height]`` and an optional
+``rotation_deg``; polygons take ``vertices = [[x, y], ...]`` (three or more,
+convex or not). Every error names the file and the field.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import tomllib
+from pathlib import Path
+
+import numpy as np
+
+from .arm import PAPER_ARM, Arm, distance_from_base, is_reachable
+from .obstacles import Circle, Obstacle, Polygon, Rectangle
+from .paths import SCENARIOS
+
+
+class ScenarioError(ValueError):
+    """A scenario file is missing, malformed or describes an impossible query."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Bounds:
+    """Axis-aligned sampling box [m]."""
+
+    xmin: float
+    xmax: float
+    ymin: float
+    ymax: float
+
+    def contains(self, points) -> np.ndarray:
+        """True where a point lies in the closed box."""
+        p = np.asarray(points, dtype=float)
+        return (p[..., 0] >= self.xmin) & (p[..., 0] <= self.xmax) & (p[..., 1] >= self.ymin) & (p[..., 1] <= self.ymax)
+
+    @property
+    def lower(self) -> np.ndarray:
+        return np.array([self.xmin, self.ymin])
+
+    @property
+    def upper(self) -> np.ndarray:
+        return np.array([self.xmax, self.ymax])
+
+
+@dataclasses.dataclass(frozen=True)
+class Scenario:
+    """A planning problem: obstacles, sampling bounds, start, goal and the arm."""
+
+    name: str
+    description: str
+    bounds: Bounds
+    start: tuple[float, float]
+    goal: tuple[float, float]
+    arm: Arm
+    base_reason: str
+    obstacles: tuple[Obstacle, ...]
+    source: Path | None = None
+
+    def in_collision(self, points) -> np.ndarray:
+        """True where a point lies inside any obstacle (touching is free)."""
+        p = np.asarray(points, dtype=float)
+        hit = np.zeros(p.shape[:-1], dtype=bool)
+        for ob in self.obstacles:
+            hit |= ob.contains(p)
+        return hit
+
+    def clearance(self, points) -> np.ndarray:
+        """Smallest signed distance [m] to any obstacle (negative inside)."""
+        p = np.asarray(points, dtype=float)
+        out = np.full(p.shape[:-1], np.inf)
+        for ob in self.obstacles:
+            out = np.minimum(out, ob.signed_distance(p))
+        return out
+
+    def is_free(self, points) -> np.ndarray:
+        """True where a point is in the bounds, in the arm's reach and in no obstacle."""
+        return self.bounds.contains(points) & is_reachable(points, self.arm) & ~self.in_collision(points)
+
+
+def bundled_scenarios() -> list[str]:
+    """Names of the scenarios shipped in ``data/scenarios``."""
+    return sorted(p.stem for p in SCENARIOS.glob("*.toml"))
+
+
+def load_scenario(name_or_path: str | Path, arm: Arm = PAPER_ARM) -> Scenario:
+    """Load a bundled scenario by name (``"circles"``) or a scenario file by path.
+
+    ``arm`` supplies the link lengths and masses; its base is replaced by the
+    file's ``[base] position``. Raises :class:`ScenarioError` on bad input.
+    """
+    path = _resolve(name_or_path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise ScenarioError(f"{path}: cannot read the file: {exc.strerror}") from None
+    try:
+        doc = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ScenarioError(f"{path}: malformed TOML: {exc}") from None
+    return _parse(doc, path, arm)
+
+
+def _resolve(name_or_path: str | Path) -> Path:
+    s = str(name_or_path)
+    looks_like_path = isinstance(name_or_path, Path) or "/" in s or "\\" in s or s.endswith(".toml")
+    if looks_like_path:
+        path = Path(name_or_path)
+        if not path.is_file():
+            raise ScenarioError(f"{path}: no such scenario file")
+        return path
+    path = SCENARIOS / f"{s}.toml"
+    if not path.is_file():
+        raise ScenarioError(f"unknown scenario {s!r}; bundled scenarios: {', '.join(bundled_scenarios())}")
+    return path
+
+
+# ---- parsing --------------------------------------------------------------------------
+
+_TOP_FIELDS = {"name": True, "description": True, "bounds": True, "start": True, "goal": True, "base": True, "obstacles": True}
+_OBSTACLE_FIELDS = {
+    "circle": {"type": True, "center": True, "radius": True},
+    "rectangle": {"type": True, "center": True, "size": True, "rotation_deg": False},
+    "polygon": {"type": True, "vertices": True},
+}
+
+
+class _Ctx:
+    """Names the file and the field in every error."""
+
+    def __init__(self, path: Path):
+        self.path = path
+
+    def fail(self, field: str, msg: str) -> ScenarioError:
+        return ScenarioError(f"{self.path}: {field}: {msg}")
+
+    def fields(self, table, where: str, spec: dict[str, bool]) -> None:
+        if not isinstance(table, dict):
+            raise self.fail(where or "top level", f"must be a table, got {type(table).__name__}")
+        prefix = f"{where}." if where else ""
+        for key in table:
+            if key not in spec:
+                raise self.fail(f"{prefix}{key}", f"unknown field (expected one of: {', '.join(spec)})")
+        for key, required in spec.items():
+            if required and key not in table:
+                raise self.fail(f"{prefix}{key}", "missing required field")
+
+    def string(self, value, field: str) -> str:
+        if not isinstance(value, str):
+            raise self.fail(field, f"must be a string, got {type(value).__name__}")
+        return value
+
+    def number(self, value, field: str) -> float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise self.fail(field, f"must be a number, got {type(value).__name__} {value!r}")
+        if not math.isfinite(value):
+            raise self.fail(field, f"must be finite, got {value!r}")
+        return float(value)
+
+    def positive(self, value, field: str) -> float:
+        x = self.number(value, field)
+        if x <= 0:
+            raise self.fail(field, f"must be positive, got {x!r}")
+        return x
+
+    def pair(self, value, field: str) -> tuple[float, float]:
+        if not isinstance(value, list) or len(value) != 2:
+            raise self.fail(field, f"must be a list of two numbers, got {value!r}")
+        return self.number(value[0], f"{field}[0]"), self.number(value[1], f"{field}[1]")
+
+
+def _parse(doc: dict, path: Path, arm: Arm) -> Scenario:
+    ctx = _Ctx(path)
+    ctx.fields(doc, "", _TOP_FIELDS)
+    name = ctx.string(doc["name"], "name")
+    description = ctx.string(doc["description"], "description")
+
+    ctx.fields(doc["bounds"], "bounds", {"x": True, "y": True})
+    xmin, xmax = ctx.pair(doc["bounds"]["x"], "bounds.x")
+    ymin, ymax = ctx.pair(doc["bounds"]["y"], "bounds.y")
+    if not xmin < xmax:
+        raise ctx.fail("bounds.x", f"lower bound must be below upper bound, got [{xmin}, {xmax}]")
+    if not ymin < ymax:
+        raise ctx.fail("bounds.y", f"lower bound must be below upper bound, got [{ymin}, {ymax}]")
+    bounds = Bounds(xmin, xmax, ymin, ymax)
+
+    ctx.fields(doc["base"], "base", {"position": True, "reason": True})
+    base = ctx.pair(doc["base"]["position"], "base.position")
+    base_reason = ctx.string(doc["base"]["reason"], "base.reason")
+    arm = arm.at(base)
+
+    obstacles_doc = doc["obstacles"]
+    if not isinstance(obstacles_doc, list):
+        raise ctx.fail("obstacles", "must be an array of tables ([[obstacles]])")
+    obstacles = tuple(_parse_obstacle(ctx, ob, f"obstacles[{i}]") for i, ob in enumerate(obstacles_doc))
+
+    start = ctx.pair(doc["start"], "start")
+    goal = ctx.pair(doc["goal"], "goal")
+    scenario = Scenario(name, description, bounds, start, goal, arm, base_reason, obstacles, path)
+    for field, point in (("start", start), ("goal", goal)):
+        _check_query_point(ctx, scenario, field, point)
+    return scenario
+
+
+def _parse_obstacle(ctx: _Ctx, ob, where: str) -> Obstacle:
+    if not isinstance(ob, dict):
+        raise ctx.fail(where, f"must be a table, got {type(ob).__name__}")
+    if "type" not in ob:
+        raise ctx.fail(f"{where}.type", f"missing required field (one of: {', '.join(_OBSTACLE_FIELDS)})")
+    kind = ctx.string(ob["type"], f"{where}.type")
+    if kind not in _OBSTACLE_FIELDS:
+        raise ctx.fail(f"{where}.type", f"unknown obstacle type {kind!r} (expected one of: {', '.join(_OBSTACLE_FIELDS)})")
+    ctx.fields(ob, where, _OBSTACLE_FIELDS[kind])
+    if kind == "circle":
+        return Circle(ctx.pair(ob["center"], f"{where}.center"), ctx.positive(ob["radius"], f"{where}.radius"))
+    if kind == "rectangle":
+        center = ctx.pair(ob["center"], f"{where}.center")
+        w, h = ctx.pair(ob["size"], f"{where}.size")
+        ctx.positive(w, f"{where}.size[0]")
+        ctx.positive(h, f"{where}.size[1]")
+        rot = ctx.number(ob.get("rotation_deg", 0.0), f"{where}.rotation_deg")
+        return Rectangle(center, (w, h), rot)
+    verts = ob["vertices"]
+    if not isinstance(verts, list):
+        raise ctx.fail(f"{where}.vertices", f"must be a list of [x, y] pairs, got {verts!r}")
+    if len(verts) < 3:
+        raise ctx.fail(f"{where}.vertices", f"a polygon needs at least 3 vertices, got {len(verts)}")
+    pts = tuple(ctx.pair(v, f"{where}.vertices[{j}]") for j, v in enumerate(verts))
+    try:
+        return Polygon(pts)
+    except ValueError as exc:
+        raise ctx.fail(f"{where}.vertices", str(exc)) from None
+
+
+def _check_query_point(ctx: _Ctx, sc: Scenario, field: str, point: tuple[float, float]) -> None:
+    p = np.asarray(point)
+    b = sc.bounds
+    if not b.contains(p):
+        raise ctx.fail(field, f"{point} lies outside the bounds x in [{b.xmin}, {b.xmax}], y in [{b.ymin}, {b.ymax}]")
+    for i, ob in enumerate(sc.obstacles):
+        if ob.contains(p):
+            raise ctx.fail(field, f"{point} lies inside obstacles[{i}] ({type(ob).__name__.lower()})")
+    if not is_reachable(p, sc.arm):
+        r = float(distance_from_base(p, sc.arm))
+        raise ctx.fail(
+            field,
+            f"{point} is out of the arm's reach: {r:.6g} m from the base at {sc.arm.base_xy_m}, "
+            f"reachable [{sc.arm.r_min_m:.6g}, {sc.arm.r_max_m:.6g}] m",
+        )

@@ -1,0 +1,182 @@
+"""Scenario files: the paper's two maps, and a clear error for every bad input."""
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import scara
+from scara.paths import SCENARIOS
+
+VALID = """\
+name = "test"
+description = "a small valid map"
+start = [0.4, 0.7]
+goal = [0.4, 0.1]
+
+[bounds]
+x = [0.0, 0.8]
+y = [0.0, 0.8]
+
+[base]
+position = [-0.05, 0.4]
+reason = "test"
+
+[[obstacles]]
+type = "circle"
+center = [0.3, 0.4]
+radius = 0.2
+
+[[obstacles]]
+type = "rectangle"
+center = [0.5, 0.4]
+size = [0.1, 0.2]
+rotation_deg = 30.0
+
+[[obstacles]]
+type = "polygon"
+vertices = [[0.1, 0.6], [0.2, 0.6], [0.2, 0.65]]
+"""
+
+
+def write(tmp_path: Path, text: str) -> Path:
+    path = tmp_path / "map.toml"
+    path.write_text(text)
+    return path
+
+
+def test_the_valid_template_loads(tmp_path):
+    sc = scara.load_scenario(write(tmp_path, VALID))
+    assert [type(o).__name__ for o in sc.obstacles] == ["Circle", "Rectangle", "Polygon"]
+    assert sc.obstacles[1].rotation_deg == 30.0
+
+
+def test_bundled_names():
+    assert scara.bundled_scenarios() == ["circles", "squares"]
+
+
+def test_circles_map_is_the_papers():
+    sc = scara.load_scenario("circles")
+    assert sc.start == (0.4, 0.7) and sc.goal == (0.4, 0.1)
+    assert [(o.center, o.radius) for o in sc.obstacles] == [((0.3, 0.4), 0.2), ((0.5, 0.4), 0.2)]
+    assert sc.source == SCENARIOS / "circles.toml"
+
+
+def test_squares_map_is_the_papers():
+    sc = scara.load_scenario("squares")
+    assert sc.start == (0.2768, 0.7810) and sc.goal == (0.672, 0.112)
+    assert [(o.center, o.size, o.rotation_deg) for o in sc.obstacles] == [
+        ((0.19841, 0.55), (0.3, 0.3), 0.0),
+        ((0.39671, 0.15), (0.3, 0.3), 0.0),
+        ((0.516255, 0.60), (0.3, 0.3), 0.0),
+    ]
+    # REPLICATION_NOTES point 8: the gap between squares 1 and 3.
+    x_right_of_1 = sc.obstacles[0].bbox[1]
+    x_left_of_3 = sc.obstacles[2].bbox[0]
+    assert math.isclose(x_left_of_3 - x_right_of_1, 0.017845, abs_tol=1e-12)
+
+
+@pytest.mark.parametrize("name", ["circles", "squares"])
+def test_paper_query_is_out_of_reach_from_the_origin_but_reachable_from_our_base(name):
+    sc = scara.load_scenario(name)
+    pts = np.array([sc.start, sc.goal])
+    assert not np.all(scara.is_reachable(pts, scara.PAPER_ARM))
+    assert np.all(scara.is_reachable(pts, sc.arm))
+    assert sc.arm.base_xy_m != (0.0, 0.0)
+    assert len(sc.base_reason) > 100
+    # The base stands at least 5 cm clear of every obstacle (the placement rule).
+    assert float(sc.clearance(np.array(sc.arm.base_xy_m))) >= 0.05 - 1e-12
+
+
+# Each case: (text to replace in VALID, replacement, fragment the message must hold).
+BAD = [
+    ('name = "test"', 'name = "test', "malformed TOML"),
+    ('name = "test"\n', "", "name: missing required field"),
+    ('name = "test"', 'name = "test"\ncolour = "red"', "colour: unknown field"),
+    ('name = "test"', "name = 3", "name: must be a string"),
+    ("start = [0.4, 0.7]", 'start = ["a", 0.7]', "start[0]: must be a number"),
+    ("start = [0.4, 0.7]", "start = [0.4]", "start: must be a list of two numbers"),
+    ("start = [0.4, 0.7]", "start = [true, 0.7]", "start[0]: must be a number"),
+    ("start = [0.4, 0.7]", "start = [nan, 0.7]", "start[0]: must be finite"),
+    ("goal = [0.4, 0.1]", "goal = [0.4, inf]", "goal[1]: must be finite"),
+    ("x = [0.0, 0.8]", "x = [0.8, 0.0]", "bounds.x: lower bound must be below upper bound"),
+    ("y = [0.0, 0.8]\n", "", "bounds.y: missing required field"),
+    ('reason = "test"\n', "", "base.reason: missing required field"),
+    ("position = [-0.05, 0.4]", "position = [-0.05, 0.4]\nheight = 1.0", "base.height: unknown field"),
+    ("radius = 0.2", "radius = -0.2", "obstacles[0].radius: must be positive"),
+    ("radius = 0.2", "radius = 0.0", "obstacles[0].radius: must be positive"),
+    ("radius = 0.2", "radius = nan", "obstacles[0].radius: must be finite"),
+    ("radius = 0.2", 'radius = "0.2"', "obstacles[0].radius: must be a number"),
+    ("radius = 0.2\n", "", "obstacles[0].radius: missing required field"),
+    ('type = "circle"', 'type = "ellipse"', "obstacles[0].type: unknown obstacle type 'ellipse'"),
+    ('type = "circle"\n', "", "obstacles[0].type: missing required field"),
+    ("radius = 0.2", "radius = 0.2\nsize = [1, 1]", "obstacles[0].size: unknown field"),
+    ("size = [0.1, 0.2]", "size = [0.1, -0.2]", "obstacles[1].size[1]: must be positive"),
+    ("size = [0.1, 0.2]", "size = [0.0, 0.2]", "obstacles[1].size[0]: must be positive"),
+    ("rotation_deg = 30.0", "rotation_deg = inf", "obstacles[1].rotation_deg: must be finite"),
+    ("vertices = [[0.1, 0.6], [0.2, 0.6], [0.2, 0.65]]", "vertices = [[0.1, 0.6], [0.2, 0.6]]",
+     "obstacles[2].vertices: a polygon needs at least 3 vertices, got 2"),
+    ("vertices = [[0.1, 0.6], [0.2, 0.6], [0.2, 0.65]]", "vertices = [[0.1, 0.6], [0.2, 0.6], [0.2, nan]]",
+     "obstacles[2].vertices[2][1]: must be finite"),
+    ("vertices = [[0.1, 0.6], [0.2, 0.6], [0.2, 0.65]]",
+     "vertices = [[0.1, 0.6], [0.2, 0.65], [0.2, 0.6], [0.1, 0.65]]",
+     "obstacles[2].vertices: the polygon's edges cross each other"),
+    ("vertices = [[0.1, 0.6], [0.2, 0.6], [0.2, 0.65]]", "vertices = [[0.1, 0.6], [0.2, 0.6], [0.3, 0.6]]",
+     "obstacles[2].vertices: the polygon has zero area"),
+    ("start = [0.4, 0.7]", "start = [0.3, 0.4]", "start: (0.3, 0.4) lies inside obstacles[0] (circle)"),
+    ("goal = [0.4, 0.1]", "goal = [0.5, 0.4]", "goal: (0.5, 0.4) lies inside obstacles[1] (rectangle)"),
+    ("goal = [0.4, 0.1]", "goal = [0.15, 0.62]", "goal: (0.15, 0.62) lies inside obstacles[2] (polygon)"),
+    ("start = [0.4, 0.7]", "start = [0.4, 0.9]", "start: (0.4, 0.9) lies outside the bounds"),
+    ("goal = [0.4, 0.1]", "goal = [0.7, 0.75]", "goal: (0.7, 0.75) is out of the arm's reach: 0.827647 m"),
+    ("position = [-0.05, 0.4]", "position = [0.42, 0.1]", "goal: (0.4, 0.1) is out of the arm's reach: 0.02 m"),
+]
+
+
+@pytest.mark.parametrize("old, new, fragment", BAD, ids=[c[2][:40] for c in BAD])
+def test_bad_input_gets_a_clear_error_naming_file_and_field(tmp_path, old, new, fragment):
+    assert old in VALID
+    path = write(tmp_path, VALID.replace(old, new, 1))
+    with pytest.raises(scara.ScenarioError) as info:
+        scara.load_scenario(path)
+    msg = str(info.value)
+    assert isinstance(info.value, ValueError)
+    assert msg.startswith(str(path)), msg
+    assert fragment in msg, msg
+
+
+def test_obstacles_must_be_an_array_of_tables(tmp_path):
+    text = VALID[: VALID.index("[[obstacles]]")].replace('name = "test"', 'name = "test"\nobstacles = 3')
+    with pytest.raises(scara.ScenarioError, match=r"map.toml: obstacles: must be an array of tables"):
+        scara.load_scenario(write(tmp_path, text))
+
+
+def test_an_empty_map_is_allowed(tmp_path):
+    text = VALID[: VALID.index("[[obstacles]]")].replace('name = "test"', 'name = "test"\nobstacles = []')
+    assert scara.load_scenario(write(tmp_path, text)).obstacles == ()
+
+
+def test_unknown_bundled_name_lists_the_bundled_ones():
+    with pytest.raises(scara.ScenarioError, match="unknown scenario 'triangles'; bundled scenarios: circles, squares"):
+        scara.load_scenario("triangles")
+
+
+def test_missing_file_is_named(tmp_path):
+    missing = tmp_path / "nope.toml"
+    with pytest.raises(scara.ScenarioError, match="nope.toml: no such scenario file"):
+        scara.load_scenario(missing)
+    with pytest.raises(scara.ScenarioError, match="no such scenario file"):
+        scara.load_scenario(str(missing))
+
+
+def test_start_on_an_obstacle_boundary_is_allowed(tmp_path):
+    # Obstacles are open sets: touching is not a collision.
+    sc = scara.load_scenario(write(tmp_path, VALID.replace("start = [0.4, 0.7]", "start = [0.3, 0.6]")))
+    assert not sc.in_collision(np.array(sc.start))
+    assert abs(float(sc.clearance(np.array(sc.start)))) < 1e-15
+
+
+def test_is_free_combines_bounds_reach_and_obstacles():
+    sc = scara.load_scenario("circles")
+    pts = np.array([sc.start, [0.3, 0.4], [0.75, 0.75], [-0.04, 0.4], [0.0, 0.0]])
+    np.testing.assert_array_equal(sc.is_free(pts), [True, False, False, False, True])
