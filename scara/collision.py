@@ -30,7 +30,7 @@ from __future__ import annotations
 import numpy as np
 
 from .arm import REACH_TOL_M, Arm
-from .obstacles import CONTACT_TOL_M, Circle, Obstacle, Polygon, Rectangle
+from .obstacles import CONTACT_TOL_M, Circle, Obstacle, Polygon
 
 
 def segments_hit_circle(a: np.ndarray, b: np.ndarray, center, radius: float, tol: float = CONTACT_TOL_M) -> np.ndarray:
@@ -47,19 +47,21 @@ def segments_hit_circle(a: np.ndarray, b: np.ndarray, center, radius: float, tol
     return dist < radius - tol
 
 
-def segments_hit_convex_polygon(a: np.ndarray, b: np.ndarray, vertices: np.ndarray, tol: float = CONTACT_TOL_M) -> np.ndarray:
+def segments_hit_convex_polygon(a: np.ndarray, b: np.ndarray, polygon, tol: float = CONTACT_TOL_M) -> np.ndarray:
     """True where segment ``ab`` enters a convex polygon deeper than ``tol``.
 
-    ``vertices`` are counter-clockwise, shape (V, 2). Liang-Barsky: the points
-    deeper than ``tol`` are ``n_i . p < c_i - tol`` for every edge ``i`` with
-    outward unit normal ``n_i``; along ``p(t) = a + t (b - a)`` each half-plane
-    bounds ``t`` from one side, and the segment hits iff the interval left of
-    ``[0, 1]`` is not empty.
+    ``polygon`` is a :class:`~scara.obstacles.Polygon` or its vertices (V, 2).
+
+    Liang-Barsky: the points deeper than ``tol`` are ``n_i . p < c_i - tol``
+    for every edge ``i`` with outward unit normal ``n_i``
+    (:attr:`Polygon.halfplanes`); along ``p(t) = a + t (b - a)`` each
+    half-plane bounds ``t`` from one side, and the segment hits iff the
+    interval left of ``[0, 1]`` is not empty.
     """
-    v = np.asarray(vertices, dtype=float)
-    e = np.roll(v, -1, axis=0) - v
-    normal = np.stack([e[:, 1], -e[:, 0]], axis=1) / np.hypot(e[:, 0], e[:, 1])[:, None]  # outward for CCW
-    offset = np.einsum("ij,ij->i", normal, v) - tol  # (V,)
+    if not isinstance(polygon, Polygon):
+        polygon = Polygon(tuple(map(tuple, np.asarray(polygon, dtype=float))))
+    normal, offset = polygon.halfplanes
+    offset = offset - tol
     d = b - a
     num = offset[None, :] - a @ normal.T  # (N, V): > 0 means a is deeper than tol w.r.t. edge i
     den = d @ normal.T  # (N, V)
@@ -112,21 +114,13 @@ def segments_hit_polygon(a: np.ndarray, b: np.ndarray, polygon: Polygon, tol: fl
     return np.any(polygon.signed_distance(pts) < -tol, axis=1)
 
 
-def is_convex(polygon: Polygon) -> bool:
-    """True if every turn of the (counter-clockwise) polygon is a left turn or straight."""
-    v = polygon.array
-    e = np.roll(v, -1, axis=0) - v
-    turn = e[:, 0] * np.roll(e[:, 1], -1) - e[:, 1] * np.roll(e[:, 0], -1)
-    return bool(np.all(turn >= 0))
-
-
 def segments_hit_obstacle(a: np.ndarray, b: np.ndarray, obstacle: Obstacle, tol: float = CONTACT_TOL_M) -> np.ndarray:
     """Dispatch on the obstacle type; see the functions above."""
     if isinstance(obstacle, Circle):
         return segments_hit_circle(a, b, obstacle.center, obstacle.radius, tol)
-    poly = obstacle.polygon if isinstance(obstacle, Rectangle) else obstacle
-    if isinstance(obstacle, Rectangle) or is_convex(poly):
-        return segments_hit_convex_polygon(a, b, poly.array, tol)
+    poly = obstacle.as_polygon()
+    if poly.is_convex:
+        return segments_hit_convex_polygon(a, b, poly, tol)
     return segments_hit_polygon(a, b, poly, tol)
 
 

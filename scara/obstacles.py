@@ -105,6 +105,25 @@ class Polygon:
         """This polygon (rectangles convert to polygons the same way)."""
         return self
 
+    @functools.cached_property
+    def is_convex(self) -> bool:
+        """True if every turn is a left turn or straight (vertices are counter-clockwise)."""
+        e = np.roll(self.array, -1, axis=0) - self.array
+        turn = e[:, 0] * np.roll(e[:, 1], -1) - e[:, 1] * np.roll(e[:, 0], -1)
+        return bool(np.all(turn >= 0))
+
+    @functools.cached_property
+    def halfplanes(self) -> tuple[np.ndarray, np.ndarray]:
+        """Outward unit normals ``n`` (V, 2) and offsets ``c`` (V,) [m] of the edge lines.
+
+        For a convex polygon the interior is ``n_i . p < c_i`` for all ``i``, and
+        ``min_i (c_i - n_i . p)`` is the depth of an interior point.
+        """
+        v = self.array
+        e = np.roll(v, -1, axis=0) - v
+        normal = np.stack([e[:, 1], -e[:, 0]], axis=1) / np.hypot(e[:, 0], e[:, 1])[:, None]
+        return normal, np.einsum("ij,ij->i", normal, v)
+
     def signed_distance(self, points) -> np.ndarray:
         """Distance [m] from the boundary, negative inside."""
         p = as_pairs(points, "points")
@@ -125,7 +144,12 @@ class Polygon:
 
     def contains(self, points) -> np.ndarray:
         """True where a point lies in the interior (deeper than the contact tolerance)."""
-        return self.signed_distance(points) < -CONTACT_TOL_M
+        if not self.is_convex:
+            return self.signed_distance(points) < -CONTACT_TOL_M
+        p = as_pairs(points, "points")
+        normal, offset = self.halfplanes
+        depth = np.min(offset - p @ normal.T, axis=-1)  # same as -signed_distance inside
+        return depth > CONTACT_TOL_M
 
     @property
     def bbox(self) -> tuple[float, float, float, float]:

@@ -1,0 +1,7 @@
+"""``python -m scara``: see :mod:`scara.cli`."""
+
+import sys
+
+from .cli import main
+
+sys.exit(main())

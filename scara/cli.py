@@ -1,0 +1,131 @@
+"""Command line: ``python -m scara plan SCENARIO [options]``.
+
+Exit codes: 0 a path was found, 1 no path was found, 2 bad arguments or a
+bad scenario (one line on stderr, never a traceback).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from .metrics import METRICS
+from .prm import DEFAULT_K, plan
+from .sampling import SAMPLERS
+from .scenario import ScenarioError, load_scenario
+from .space import DEFAULT_STEP_M, EDGE_CHECKS
+
+EXIT_FOUND, EXIT_NOT_FOUND, EXIT_USAGE = 0, 1, 2
+
+
+class UsageError(Exception):
+    """Bad command-line input; reported in one line with exit code 2."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # argparse would print the usage block too
+        raise UsageError(message)
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}")
+    return value
+
+
+def _int(text: str) -> int:
+    try:
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be an integer, got {text!r}") from None
+
+
+def _positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a positive number, got {text!r}") from None
+    if not (value > 0 and value != float("inf")):
+        raise argparse.ArgumentTypeError(f"must be a positive number, got {text!r}")
+    return value
+
+
+def _parser() -> _Parser:
+    parser = _Parser(prog="python -m scara", description="SCARA + PRM replication: plan collision-free hand paths.")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    p = sub.add_parser("plan", help="build a PRM on a scenario and find a path from its start to its goal")
+    p.add_argument("scenario", help="a bundled scenario name (circles, squares) or a path to a .toml file")
+    p.add_argument("--n", type=_positive_int, default=100, help="number of roadmap samples (default 100)")
+    p.add_argument("--k", type=_positive_int, default=DEFAULT_K, help=f"neighbours per sample (default {DEFAULT_K})")
+    p.add_argument("--seed", type=_int, default=0, help="random seed (default 0)")
+    p.add_argument("--metric", choices=METRICS, default="euclidean", help="distance, eqs. (8)-(11) (default euclidean)")
+    p.add_argument("--sampler", choices=SAMPLERS, default="uniform", help="sample sequence (default uniform)")
+    p.add_argument("--edge-check", choices=EDGE_CHECKS, default="exact", help="local planner (default exact)")
+    p.add_argument("--step", type=_positive_float, default=DEFAULT_STEP_M,
+                   help=f"step of the discrete edge check [m] (default {DEFAULT_STEP_M})")
+    p.add_argument("--json", action="store_true", help="print one JSON object instead of text")
+    p.add_argument("--plot", metavar="FILE.png", help="also draw the map, roadmap and paths to this file")
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    try:
+        args = _parser().parse_args(argv)
+        scenario = load_scenario(args.scenario)
+        if args.plot is not None and not args.plot.lower().endswith(".png"):
+            raise UsageError(f"--plot: the file name must end in .png, got {args.plot!r}")
+    except (UsageError, ScenarioError) as exc:
+        print(f"python -m scara: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    return _plan(args, scenario)
+
+
+def _plan(args, scenario) -> int:
+    from .reference import shortest_path  # imported here: only `plan` needs it
+
+    result = plan(scenario, args.n, args.k, seed=args.seed, metric=args.metric, sampler=args.sampler,
+                  edge_check=args.edge_check, step_m=args.step)
+    reference = shortest_path(scenario)
+    summary = result.summary()
+    summary["scenario"] = scenario.name
+    summary["optimal_length"] = reference.length_m if reference.found else None
+    summary["ratio_to_optimal"] = (
+        result.length_m / reference.length_m if result.found and reference.found else None
+    )
+    if args.plot:
+        from .plotting import plan_figure
+
+        fig = plan_figure(scenario, result, reference,
+                          title=f"{scenario.name}: n = {args.n}, k = {args.k}, seed {args.seed}, {args.edge_check}")
+        fig.savefig(args.plot, dpi=150)
+        summary["plot"] = args.plot
+    if args.json:
+        print(json.dumps(summary))
+    else:
+        _print_text(summary)
+    return EXIT_FOUND if result.found else EXIT_NOT_FOUND
+
+
+def _print_text(s: dict) -> None:
+    st = s["settings"]
+    print(f"scenario {s['scenario']}: n = {st['n']}, k = {st['k']}, seed {s['seed']}, metric {st['metric']}, "
+          f"sampler {st['sampler']}, edge check {st['edge_check']}")
+    print(f"roadmap: {s['n_nodes']} nodes, {s['n_edges']} edges")
+    if s["optimal_length"] is None:
+        optimum = "no collision-free path exists"
+    else:
+        optimum = f"shortest possible {s['optimal_length']:.6f} m"
+    if s["found"]:
+        ratio = "" if s["ratio_to_optimal"] is None else f" (ratio {s['ratio_to_optimal']:.4f})"
+        print(f"path: {len(s['path'])} points, length {s['length']:.6f} m; {optimum}{ratio}")
+    else:
+        print(f"no path found; {optimum}")
+    phases = ", ".join(f"{k} {1e3 * v:.2f}" for k, v in s["seconds_by_phase"].items())
+    print(f"time: {1e3 * s['seconds']:.2f} ms ({phases} ms)")
+    if "plot" in s:
+        print(f"plot written to {s['plot']}")

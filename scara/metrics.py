@@ -1,0 +1,108 @@
+"""Distance metrics of the PRM (paper eqs. (8)-(11)) and k-nearest neighbours.
+
+The paper plans in the map plane, so a configuration ``q`` here is the hand
+position ``(x, y)`` [m]. The four metrics then mean:
+
+* ``"euclidean"``, eq. (8): ``||q' - q||_2``, the straight-line hand distance
+  [m]. The default; the paper's example in step (4) of section 3.
+* ``"chebyshev"``, eq. (9): ``max_i |q'_i - q_i|`` [m], the one the paper calls
+  "most used".
+* ``"arm-sum"``, eq. (10): ``[sum_{p in A} ||p(q') - p(q)||^2]^(1/2)`` with
+  ``A = {elbow, hand}``, the two points of the arm that carry its mass in the
+  point-mass model of eqs. (4)-(5). ``p(q)`` comes from the inverse kinematics
+  on the chosen elbow branch. This is a Euclidean distance in the 4-D space of
+  (elbow, hand) positions [m].
+* ``"arm-max"``, eq. (11): ``max_{p in A} ||p(q') - p(q)||`` [m], the largest
+  displacement of either point.
+
+For a point robot (A = {hand}) eqs. (10) and (11) both reduce to eq. (8).
+Neighbours come from a KD-tree (:class:`scipy.spatial.cKDTree`): directly for
+eqs. (8)-(10) (Minkowski p = 2, p = inf, and p = 2 on the 4-D embedding); for
+eq. (11), which is not a Minkowski norm, candidates come from the 4-D tree and
+are re-ranked exactly (``d11 <= d10 <= sqrt(2) d11``).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from .arm import Arm, Elbow, elbow_position, inverse_kinematics
+
+METRICS = ("euclidean", "chebyshev", "arm-sum", "arm-max")
+
+
+def check_metric(metric: str) -> None:
+    if metric not in METRICS:
+        raise ValueError(f"unknown metric {metric!r}; choose one of: {', '.join(METRICS)}")
+
+
+class MetricSpace:
+    """Points embedded so that a KD-tree answers neighbour queries under ``metric``."""
+
+    def __init__(self, metric: str, arm: Arm, elbow: Elbow = "down"):
+        check_metric(metric)
+        self.metric = metric
+        self.arm = arm
+        self.elbow = elbow
+
+    def embed(self, points: np.ndarray) -> np.ndarray:
+        """Coordinates [m] in which the KD-tree works: (N, 2), or (N, 4) for eqs. (10)-(11)."""
+        points = np.asarray(points, dtype=float)
+        if self.metric in ("euclidean", "chebyshev"):
+            return points
+        elbow = elbow_position(inverse_kinematics(points, self.arm, self.elbow), self.arm)
+        return np.concatenate([elbow, points], axis=-1)
+
+    @property
+    def _p(self) -> float:
+        return math.inf if self.metric == "chebyshev" else 2.0
+
+    def distance(self, ea: np.ndarray, eb: np.ndarray) -> np.ndarray:
+        """Metric distance [m] between embedded points (broadcasting over leading axes)."""
+        diff = ea - eb
+        if self.metric == "euclidean" or self.metric == "arm-sum":
+            return np.sqrt(np.sum(diff * diff, axis=-1))
+        if self.metric == "chebyshev":
+            return np.max(np.abs(diff), axis=-1)
+        return np.maximum(np.hypot(diff[..., 0], diff[..., 1]), np.hypot(diff[..., 2], diff[..., 3]))
+
+    def tree(self, emb: np.ndarray) -> cKDTree:
+        return cKDTree(emb)
+
+    def knn(self, tree: cKDTree, query: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
+        """The ``k`` nearest tree points to each query row, exactly under the metric.
+
+        Returns ``(dist, idx)`` of shape (M, k), nearest first. Ties are broken
+        by the KD-tree's order, so results are deterministic.
+        """
+        k = min(k, tree.n)
+        if self.metric != "arm-max":
+            dist, idx = tree.query(query, k=k, p=self._p)
+            return dist.reshape(len(query), k), idx.reshape(len(query), k)
+        return self._knn_arm_max(tree, query, k)
+
+    def _knn_arm_max(self, tree: cKDTree, query: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
+        # Any point with d11 <= D has d10 <= sqrt(2) D. Take m >= k candidates by
+        # d10, re-rank by d11; the k-th d11 among them is exact once the m-th
+        # candidate's d10 exceeds sqrt(2) times it. Grow m where it is not.
+        m_count = len(query)
+        out_d = np.empty((m_count, k))
+        out_i = np.empty((m_count, k), dtype=np.intp)
+        todo = np.arange(m_count)
+        m = min(tree.n, 2 * k)
+        while todo.size:
+            d10, idx = tree.query(query[todo], k=m)
+            d10, idx = d10.reshape(len(todo), m), idx.reshape(len(todo), m)
+            d11 = self.distance(tree.data[idx], query[todo][:, None, :])
+            order = np.lexsort((idx, d11), axis=-1)[:, :k]
+            best_d = np.take_along_axis(d11, order, axis=1)
+            best_i = np.take_along_axis(idx, order, axis=1)
+            exact = (d10[:, -1] > math.sqrt(2.0) * best_d[:, -1]) | (m >= tree.n)
+            out_d[todo[exact]] = best_d[exact]
+            out_i[todo[exact]] = best_i[exact]
+            todo = todo[~exact]
+            m = min(tree.n, 2 * m)
+        return out_d, out_i

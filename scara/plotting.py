@@ -1,0 +1,93 @@
+"""Plotting helpers: maps, reach, roadmaps and paths (matplotlib, no state of their own).
+
+Each function draws on a given :class:`matplotlib.axes.Axes` and returns it,
+so notebooks and the command line compose them freely.
+"""
+
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")  # no screen: figures are written to files
+
+import matplotlib.patches as mpatches  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.collections import LineCollection  # noqa: E402
+
+from .arm import Arm  # noqa: E402
+from .obstacles import Circle, Polygon, Rectangle  # noqa: E402
+
+OBSTACLE_STYLE = dict(facecolor="0.55", edgecolor="0.2", linewidth=0.8, zorder=2)
+
+
+def draw_obstacles(ax, obstacles) -> plt.Axes:
+    """Fill every obstacle in grey."""
+    for ob in obstacles:
+        if isinstance(ob, Circle):
+            ax.add_patch(mpatches.Circle(ob.center, ob.radius, **OBSTACLE_STYLE))
+        elif isinstance(ob, (Rectangle, Polygon)):
+            ax.add_patch(mpatches.Polygon(ob.as_polygon().array, closed=True, **OBSTACLE_STYLE))
+        else:  # pragma: no cover - every obstacle type is handled above
+            raise TypeError(f"cannot draw {type(ob).__name__}")
+    return ax
+
+
+def draw_reach(ax, arm: Arm, color="tab:blue", label="reach", linestyle="--") -> plt.Axes:
+    """The arm's base and the two circles bounding its reachable annulus."""
+    for r in (arm.r_min_m, arm.r_max_m):
+        ax.add_patch(mpatches.Circle(arm.base_xy_m, r, fill=False, edgecolor=color, linestyle=linestyle, linewidth=1.0, zorder=1))
+    ax.plot(*arm.base_xy_m, marker="s", color=color, markersize=6, linestyle="none", label=label, zorder=5)
+    return ax
+
+
+def draw_scenario(ax, scenario, reach: bool = True, title: str | None = None) -> plt.Axes:
+    """Obstacles, sampling bounds, start, goal and (optionally) the reach of the arm."""
+    b = scenario.bounds
+    ax.add_patch(mpatches.Rectangle((b.xmin, b.ymin), b.xmax - b.xmin, b.ymax - b.ymin, fill=False, edgecolor="0.6", linewidth=0.8, linestyle=":"))
+    draw_obstacles(ax, scenario.obstacles)
+    if reach:
+        draw_reach(ax, scenario.arm, label=f"base {tuple(round(v, 3) for v in scenario.arm.base_xy_m)}")
+    ax.plot(*scenario.start, "o", color="tab:green", markersize=7, label="start", zorder=6)
+    ax.plot(*scenario.goal, "*", color="tab:red", markersize=11, label="goal", zorder=6)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(title if title is not None else scenario.name)
+    return ax
+
+
+def draw_roadmap(ax, roadmap, edge_color="0.75", node_color="0.45", max_edges: int = 20000) -> plt.Axes:
+    """Roadmap nodes and edges (edges thinned to ``max_edges`` for very large maps)."""
+    pts = roadmap.points
+    edges = np.array(list(roadmap.graph.edges()), dtype=int).reshape(-1, 2)
+    if len(edges) > max_edges:
+        edges = edges[:: int(np.ceil(len(edges) / max_edges))]
+    ax.add_collection(LineCollection(pts[edges], colors=edge_color, linewidths=0.4, zorder=1))
+    ax.plot(pts[:, 0], pts[:, 1], ".", color=node_color, markersize=2 if len(pts) > 500 else 3, zorder=1)
+    return ax
+
+
+def draw_path(ax, path, color="tab:orange", label="path", linewidth=2.0, **kw) -> plt.Axes:
+    """A polyline path [m] (shape (m, 2))."""
+    path = np.asarray(path)
+    ax.plot(path[:, 0], path[:, 1], "-", color=color, linewidth=linewidth, label=label, zorder=4, **kw)
+    return ax
+
+
+def plan_figure(scenario, result, reference=None, title: str | None = None):
+    """One figure of a plan: map, reach, roadmap, PRM path and the exact shortest path."""
+    fig, ax = plt.subplots(figsize=(6.0, 6.0))
+    draw_scenario(ax, scenario, title=title)
+    draw_roadmap(ax, result.roadmap)
+    if result.found:
+        draw_path(ax, result.path, label=f"PRM path {result.length_m:.4f} m")
+    if reference is not None and reference.found:
+        draw_path(ax, reference.points(), color="tab:purple", linewidth=1.2, linestyle="--",
+                  label=f"shortest path {reference.length_m:.4f} m")
+    b = scenario.bounds
+    ax.set_xlim(b.xmin - 0.05, b.xmax + 0.05)
+    ax.set_ylim(b.ymin - 0.05, b.ymax + 0.05)
+    ax.legend(loc="upper right", fontsize=7, framealpha=0.9)
+    fig.tight_layout()
+    return fig
