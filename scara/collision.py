@@ -65,7 +65,7 @@ def segments_hit_convex_polygon(a: np.ndarray, b: np.ndarray, polygon, tol: floa
     d = b - a
     num = offset[None, :] - a @ normal.T  # (N, V): > 0 means a is deeper than tol w.r.t. edge i
     den = d @ normal.T  # (N, V)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         ratio = num / den
     lower = np.max(np.where(den < 0, ratio, -np.inf), axis=1, initial=0.0)
     upper = np.min(np.where(den > 0, ratio, np.inf), axis=1, initial=1.0)

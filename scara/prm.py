@@ -237,7 +237,7 @@ def graph_from_edges(points: np.ndarray, a: np.ndarray, b: np.ndarray, weight: n
     data = [{"weight": w} for w in weight.tolist()]
     src = np.concatenate([a, b])
     dst = np.concatenate([b, a])
-    order = np.argsort(src, kind="stable")
+    order = np.lexsort((dst, src))  # neighbours in ascending order, as add_edges_from leaves them
     eid = np.concatenate([np.arange(len(a)), np.arange(len(a))])[order].tolist()
     dst = dst[order].tolist()
     lo = np.searchsorted(src[order], np.arange(n + 1)).tolist()

@@ -14,8 +14,11 @@ RNG = np.random.default_rng(20261214)
 
 
 def random_star_polygon(rng, n):
-    """A simple, generally non-convex polygon: random radii at sorted angles."""
-    ang = np.sort(rng.uniform(0, 2 * np.pi, n))
+    """A simple, generally non-convex polygon: random radii at jittered, increasing angles.
+
+    Every angular gap is below pi, so the polygon is star-shaped about its centre.
+    """
+    ang = 2 * np.pi * (np.arange(n) + rng.uniform(0, 0.9, n)) / n
     rad = rng.uniform(0.05, 0.3, n)
     return np.c_[0.4 + rad * np.cos(ang), 0.4 + rad * np.sin(ang)]
 

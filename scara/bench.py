@@ -1,0 +1,129 @@
+"""Benchmark of the whole PRM plan against a minimal floor pipeline (``make bench``).
+
+For each map and each sample count, 20 repetitions (seeds 0-19) of the whole
+plan, sampling to path, with the networkx roadmap (:func:`scara.prm.plan`);
+then the same work done by :func:`floor_plan`, a minimal pipeline with no
+networkx (KD-tree neighbours, the same vectorised exact edge check,
+:func:`scipy.sparse.csgraph.dijkstra`), whose time is the floor that the
+planner's overheads are measured against. Peak memory is measured in one
+further, untimed run under :mod:`tracemalloc` (numpy reports its buffers to it).
+
+Usage: ``python -m scara.bench [--n 100 1000 ...] [--reps 20] [--csv FILE]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import platform
+import time
+import tracemalloc
+
+import numpy as np
+import pandas as pd
+from scipy.sparse import csr_array
+from scipy.sparse.csgraph import dijkstra
+from tqdm import tqdm
+
+from .collision import segments_free
+from .prm import DEFAULT_K, _unique_pairs, plan
+from .reference import shortest_path
+from .sampling import sample_free
+from .scenario import load_scenario
+from .space import CartesianSpace
+
+SIZES = (100, 1000, 10_000, 100_000)
+REPS = 20
+
+
+def floor_plan(scenario, n: int, k: int = DEFAULT_K, seed: int = 0) -> tuple[float, dict[str, float]]:
+    """Minimal PRM with the same samples and edges, no networkx: (hand path length [m], seconds by phase).
+
+    Returns ``math.inf`` as the length if no path is found.
+    """
+    from scipy.spatial import cKDTree
+
+    t0 = time.perf_counter()
+    space = CartesianSpace(scenario)
+    pts, _ = sample_free(space, n, np.random.default_rng(seed))
+    t1 = time.perf_counter()
+    tree = cKDTree(pts)
+    _, idx = tree.query(pts, k=min(k + 1, n))
+    a, b = _unique_pairs(idx.reshape(n, -1), n)
+    ends = np.array([scenario.start, scenario.goal])
+    _, end_idx = tree.query(ends, k=min(k, n))
+    end_idx = end_idx.reshape(2, -1)
+    t2 = time.perf_counter()
+    ea = np.concatenate([pts[a], np.repeat(ends, end_idx.shape[1], axis=0)])
+    eb = np.concatenate([pts[b], pts[end_idx.ravel()]])
+    ia = np.concatenate([a, np.repeat([n, n + 1], end_idx.shape[1])])
+    ib = np.concatenate([b, end_idx.ravel()])
+    ok = segments_free(ea, eb, scenario.obstacles, scenario.arm)
+    t3 = time.perf_counter()
+    ia, ib, w = ia[ok], ib[ok], np.hypot(*(ea[ok] - eb[ok]).T)
+    graph = csr_array((np.concatenate([w, w]), (np.concatenate([ia, ib]), np.concatenate([ib, ia]))), shape=(n + 2, n + 2))
+    dist = dijkstra(graph, indices=n, return_predecessors=False)
+    t4 = time.perf_counter()
+    return float(dist[n + 1]), {"sample": t1 - t0, "neighbours": t2 - t1, "edge_check": t3 - t2, "search": t4 - t3,
+                                "total": t4 - t0}
+
+
+def peak_memory_mb(scenario, n: int, k: int = DEFAULT_K) -> float:
+    """Peak traced memory [MB] of one whole plan."""
+    tracemalloc.start()
+    try:
+        plan(scenario, n, k, seed=0)
+        _, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    return peak / 1e6
+
+
+def run(sizes=SIZES, reps: int = REPS, k: int = DEFAULT_K, maps=("circles", "squares")) -> pd.DataFrame:
+    rows = []
+    jobs = [(m, n) for m in maps for n in sizes]
+    for name, n in tqdm(jobs, desc="benchmark", unit="case"):
+        sc = load_scenario(name)
+        optimum = shortest_path(sc).length_m
+        plan(sc, n, k, seed=reps)  # warm-up, not timed
+        floor_plan(sc, n, k, seed=reps)
+        totals, phases, lengths, floors = [], [], [], []
+        for seed in range(reps):
+            r = plan(sc, n, k, seed=seed)
+            totals.append(r.seconds["total"])
+            phases.append(r.seconds)
+            lengths.append(r.length_m)
+            f_len, f_sec = floor_plan(sc, n, k, seed=seed)
+            floors.append(f_sec["total"])
+            if not math.isclose(f_len, r.length_m, rel_tol=1e-12, abs_tol=1e-12) and math.isfinite(r.length_m):
+                raise AssertionError(f"floor and planner disagree on {name} n={n} seed={seed}: {f_len} vs {r.length_m}")
+        ph = pd.DataFrame(phases).median()
+        med, floor = float(np.median(totals)), float(np.median(floors))
+        rows.append({
+            "map": name, "n": n, "median_ms": 1e3 * med,
+            **{f"{p}_ms": 1e3 * ph[p] for p in ("sample", "neighbours", "edge_check", "graph", "query")},
+            "floor_ms": 1e3 * floor, "ratio_to_floor": med / floor,
+            "length_m_median": float(np.median(lengths)), "ratio_to_optimum": float(np.median(lengths)) / optimum,
+            "peak_mb": peak_memory_mb(sc, n, k),
+        })
+    return pd.DataFrame(rows)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m scara.bench", description=__doc__.split("\n\n")[0])
+    parser.add_argument("--n", type=int, nargs="+", default=list(SIZES), help="sample counts")
+    parser.add_argument("--reps", type=int, default=REPS, help="repetitions per case (default 20)")
+    parser.add_argument("--csv", help="also write the table to this CSV file")
+    args = parser.parse_args(argv)
+    table = run(args.n, args.reps)
+    print(f"\n{platform.processor() or platform.machine()}, Python {platform.python_version()}, "
+          f"numpy {np.__version__}; k = {DEFAULT_K}; medians of {args.reps} repetitions")
+    with pd.option_context("display.width", 200, "display.max_columns", 30):
+        print(table.to_string(index=False, float_format=lambda x: f"{x:.3f}"))
+    if args.csv:
+        table.to_csv(args.csv, index=False)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

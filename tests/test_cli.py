@@ -1,0 +1,96 @@
+"""The command line: `python -m scara plan ...`."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from scara.cli import main
+
+
+def run(*args):
+    """Run the real entry point in a subprocess: exit code, stdout, stderr."""
+    p = subprocess.run([sys.executable, "-m", "scara", *args], capture_output=True, text=True)
+    return p.returncode, p.stdout, p.stderr
+
+
+def test_json_output_parses_and_has_the_fields():
+    code, out, err = run("plan", "circles", "--n", "200", "--seed", "3", "--json")
+    assert code == 0, err
+    s = json.loads(out)
+    for key in ("found", "path", "length", "optimal_length", "n_nodes", "n_edges", "seconds"):
+        assert key in s
+    assert s["found"] is True and s["n_nodes"] == 200
+    assert s["path"][0] == [0.4, 0.7] and s["path"][-1] == [0.4, 0.1]
+    assert s["optimal_length"] == pytest.approx(0.8924858515, abs=1e-9)
+    assert s["length"] >= s["optimal_length"]
+
+
+def test_text_output_and_plot(tmp_path):
+    png = tmp_path / "plan.png"
+    code, out, err = run("plan", "squares", "--n", "300", "--k", "8", "--metric", "chebyshev", "--sampler", "halton",
+                         "--plot", str(png))
+    assert code == 0, err
+    assert "roadmap: 300 nodes" in out and "shortest possible 0.819333 m" in out
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_same_seed_same_json_path():
+    a = json.loads(run("plan", "squares", "--n", "150", "--seed", "9", "--json")[1])
+    b = json.loads(run("plan", "squares", "--n", "150", "--seed", "9", "--json")[1])
+    assert a["path"] == b["path"]
+
+
+def test_scenario_file_path_and_no_path_exit_code(tmp_path):
+    walled = tmp_path / "walled.toml"
+    walled.write_text(
+        'name = "walled"\ndescription = "goal enclosed"\nstart = [0.2, 0.5]\ngoal = [0.5, 0.5]\n'
+        '[bounds]\nx = [0.0, 1.0]\ny = [0.0, 1.0]\n[base]\nposition = [0.5, 0.0]\nreason = "test"\n'
+        + "".join(
+            f'[[obstacles]]\ntype = "rectangle"\ncenter = [{cx}, {cy}]\nsize = [{w}, {h}]\n'
+            for cx, cy, w, h in [(0.5, 0.62, 0.26, 0.02), (0.5, 0.38, 0.26, 0.02), (0.38, 0.5, 0.02, 0.26),
+                                 (0.62, 0.5, 0.02, 0.26)]
+        )
+    )
+    code, out, err = run("plan", str(walled), "--n", "300", "--json")
+    assert code == 1, err
+    s = json.loads(out)
+    assert s["found"] is False and s["path"] == [] and s["length"] is None and s["optimal_length"] is None
+
+
+@pytest.mark.parametrize(
+    "args, fragment",
+    [
+        (["plan", "circles", "--n", "0"], "--n: must be a positive integer, got '0'"),
+        (["plan", "circles", "--n", "ten"], "--n: must be a positive integer, got 'ten'"),
+        (["plan", "circles", "--n", "2.5"], "--n: must be a positive integer"),
+        (["plan", "circles", "--k", "-3"], "--k: must be a positive integer, got '-3'"),
+        (["plan", "circles", "--metric", "manhattan"], "--metric: invalid choice: 'manhattan'"),
+        (["plan", "circles", "--sampler", "sobol"], "--sampler: invalid choice"),
+        (["plan", "circles", "--edge-check", "fuzzy"], "--edge-check: invalid choice"),
+        (["plan", "circles", "--step", "-1"], "--step: must be a positive number"),
+        (["plan", "circles", "--seed", "x"], "--seed: must be an integer"),
+        (["plan", "triangles"], "unknown scenario 'triangles'; bundled scenarios: circles, squares"),
+        (["plan", "no/such/file.toml"], "no/such/file.toml: no such scenario file"),
+        (["plan", "circles", "--plot", "out.jpg"], "--plot: the file name must end in .png"),
+        (["plan"], "the following arguments are required: scenario"),
+        (["fly", "circles"], "invalid choice: 'fly'"),
+        ([], "the following arguments are required: command"),
+    ],
+)
+def test_bad_arguments_give_one_line_and_exit_code_2(args, fragment):
+    code, out, err = run(*args)
+    assert code == 2
+    assert out == ""
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert "Traceback" not in err
+    assert lines[0].startswith("python -m scara: error: ")
+    assert fragment in lines[0], lines[0]
+
+
+def test_main_returns_the_exit_code_in_process(capsys):
+    assert main(["plan", "circles", "--n", "0"]) == 2
+    assert main(["plan", "circles", "--n", "100", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["found"] is True

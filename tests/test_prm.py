@@ -1,0 +1,281 @@
+"""The PRM planner: determinism, roadmap structure, neighbours, and collision behaviour."""
+
+import dataclasses
+import json
+import math
+import subprocess
+import sys
+
+import networkx as nx
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import scara
+import scara.reference
+from scara.metrics import METRICS, MetricSpace
+from scara.prm import PRMSettings, build_roadmap, graph_from_edges, plan, query
+from scara.sampling import sample_free
+from scara.scenario import Bounds, Scenario
+from scara.space import CartesianSpace
+
+CIRCLES = scara.load_scenario("circles")
+SQUARES = scara.load_scenario("squares")
+#: Spacing [m] of the point samples with which paths are checked below.
+DENSE_STEP_M = 1e-4
+
+
+def dense(path: np.ndarray, step: float = DENSE_STEP_M) -> np.ndarray:
+    """Points along a polyline at most ``step`` apart, vertices included."""
+    out = [path[:1]]
+    for p, q in zip(path[:-1], path[1:]):
+        m = max(int(math.ceil(np.hypot(*(q - p)) / step)), 1)
+        out.append(p + np.linspace(0, 1, m + 1)[1:, None] * (q - p))
+    return np.vstack(out)
+
+
+def path_collides(scenario, path) -> bool:
+    """Independent of the segment tests: dense points against point containment and reach."""
+    pts = dense(np.asarray(path))
+    return bool(np.any(scenario.in_collision(pts)) or not np.all(scara.is_reachable(pts, scenario.arm)))
+
+
+def test_same_seed_same_path_to_the_bit_in_another_process():
+    r = plan(SQUARES, 300, seed=7)
+    code = (
+        "import scara, sys; from scara.prm import plan; "
+        "r = plan(scara.load_scenario('squares'), 300, seed=7); sys.stdout.write(r.path.tobytes().hex())"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert r.found and out == r.path.tobytes().hex()
+    again = plan(SQUARES, 300, seed=7)
+    assert again.path.tobytes() == r.path.tobytes()
+    assert plan(SQUARES, 300, seed=8).path.tobytes() != r.path.tobytes()
+
+
+def test_generator_and_seed_give_the_same_result():
+    a = plan(CIRCLES, 200, seed=3)
+    b = plan(CIRCLES, 200, seed=np.random.default_rng(3))
+    assert np.array_equal(a.path, b.path) and a.seed == 3 and b.seed is None
+
+
+@pytest.mark.parametrize("sampler", ["uniform", "halton"])
+def test_samples_are_valid_and_exactly_n(sampler):
+    space = CartesianSpace(SQUARES)
+    pts, drawn = sample_free(space, 500, np.random.default_rng(0), sampler)
+    assert pts.shape == (500, 2) and drawn >= 500
+    assert np.all(space.valid_points(pts))
+    again, _ = sample_free(space, 500, np.random.default_rng(0), sampler)
+    assert np.array_equal(pts, again)
+
+
+def test_batched_sampling_equals_one_at_a_time_rejection():
+    """Pseudo-code lines 4-8: the kept points are the valid ones of the stream, in order."""
+    space = CartesianSpace(CIRCLES)
+    pts, drawn = sample_free(space, 50, np.random.default_rng(11))
+    rng = np.random.default_rng(11)
+    # The sampler draws batches from the same stream; replay it draw by draw.
+    stream = space.lower + (space.upper - space.lower) * rng.random((drawn + 10_000, 2))
+    valid = stream[space.valid_points(stream)]
+    np.testing.assert_array_equal(pts, valid[:50])
+
+
+def test_roadmap_graph_structure():
+    r = plan(SQUARES, 400, k=6, seed=1)
+    g = r.roadmap.graph
+    assert isinstance(g, nx.Graph) and g.number_of_nodes() == 400 == r.n_nodes
+    assert r.n_edges == g.number_of_edges() > 0
+    for i, data in g.nodes(data=True):
+        assert data["pos"] == tuple(r.roadmap.points[i])
+    for u, v, w in g.edges(data="weight"):
+        assert w == pytest.approx(math.dist(g.nodes[u]["pos"], g.nodes[v]["pos"]), abs=1e-15)
+
+
+def test_fast_graph_equals_the_public_networkx_construction():
+    rng = np.random.default_rng(5)
+    pts = rng.uniform(size=(60, 2))
+    a = rng.integers(0, 60, 300)
+    b = rng.integers(0, 60, 300)
+    keep = a < b
+    key = np.unique(a[keep] * 60 + b[keep])
+    a, b = key // 60, key % 60
+    w = rng.uniform(size=len(a))
+    fast = graph_from_edges(pts, a, b, w)
+    ref = nx.Graph()
+    ref.add_nodes_from((i, {"pos": tuple(p)}) for i, p in enumerate(pts.tolist()))
+    ref.add_weighted_edges_from(zip(a.tolist(), b.tolist(), w.tolist()))
+    assert nx.utils.graphs_equal(fast, ref)
+    # The same adjacency order, so searches break ties identically.
+    assert [list(fast.adj[u]) for u in fast] == [list(ref.adj[u]) for u in ref]
+    # Both directions of an edge share one attribute dict, as in networkx.
+    u, v = a[0], b[0]
+    assert fast.adj[u][v] is fast.adj[v][u]
+    fast.add_edge(0, 59, weight=1.0)  # still a working graph
+    assert fast.has_edge(59, 0)
+
+
+@pytest.mark.parametrize("metric", METRICS)
+def test_candidate_edges_are_the_k_nearest_by_brute_force(metric):
+    space = CartesianSpace(SQUARES)
+    settings = PRMSettings(150, k=5, metric=metric, edge_check="nodes-only")
+    rm = build_roadmap(space, settings, rng=2)
+    ms = MetricSpace(metric, SQUARES.arm)
+    emb = ms.embed(rm.points)
+    d = ms.distance(emb[:, None, :], emb[None, :, :])
+    np.fill_diagonal(d, np.inf)
+    near = np.argsort(d, axis=1, kind="stable")[:, :5]
+    expected = {tuple(sorted((i, int(j)))) for i in range(150) for j in near[i]}
+    assert {tuple(sorted(e)) for e in rm.graph.edges()} == expected
+    for u, v, w in rm.graph.edges(data="weight"):
+        assert w == pytest.approx(d[u, v], rel=1e-12)
+
+
+def test_arm_metrics_are_what_eqs_10_11_say():
+    ms10, ms11 = MetricSpace("arm-sum", CIRCLES.arm), MetricSpace("arm-max", CIRCLES.arm)
+    p, q = np.array([[0.1, 0.5]]), np.array([[0.3, 0.65]])
+    arm = CIRCLES.arm
+    from scara.arm import elbow_position
+
+    e_p = elbow_position(scara.inverse_kinematics(p, arm), arm)
+    e_q = elbow_position(scara.inverse_kinematics(q, arm), arm)
+    de, dh = np.linalg.norm(e_p - e_q), np.linalg.norm(p - q)
+    assert ms10.distance(ms10.embed(p), ms10.embed(q))[0] == pytest.approx(math.hypot(de, dh), rel=1e-14)
+    assert ms11.distance(ms11.embed(p), ms11.embed(q))[0] == pytest.approx(max(de, dh), rel=1e-14)
+
+
+def test_one_roadmap_serves_many_queries_and_is_left_unchanged():
+    rm = build_roadmap(CartesianSpace(CIRCLES), PRMSettings(500), rng=0)
+    nodes, edges = rm.n_nodes, rm.n_edges
+    a = query(rm, CIRCLES.start, CIRCLES.goal)
+    b = query(rm, CIRCLES.goal, CIRCLES.start)
+    c = query(rm, (0.35, 0.75), (0.45, 0.05))
+    assert a.found and b.found and c.found
+    assert (rm.n_nodes, rm.n_edges) == (nodes, edges)
+    assert b.length_m == pytest.approx(a.length_m, rel=1e-12)  # undirected
+    assert np.array_equal(c.path[0], [0.35, 0.75]) and np.array_equal(c.path[-1], [0.45, 0.05])
+
+
+def test_query_rejects_an_invalid_start():
+    rm = build_roadmap(CartesianSpace(CIRCLES), PRMSettings(50), rng=0)
+    with pytest.raises(ValueError, match="start"):
+        query(rm, (0.3, 0.4), CIRCLES.goal)
+
+
+@pytest.mark.parametrize(
+    "kwargs, fragment",
+    [({"n": 0}, "n must be a positive integer"), ({"n": 2.5}, "n must be"), ({"k": -1}, "k must be"),
+     ({"metric": "manhattan"}, "unknown metric"), ({"sampler": "sobol"}, "unknown sampler"),
+     ({"edge_check": "fuzzy"}, "unknown edge check"), ({"edge_check": "discrete", "step_m": 0.0}, "positive step")],
+)
+def test_bad_settings_raise(kwargs, fragment):
+    args = {"n": 10} | kwargs
+    with pytest.raises(ValueError, match=fragment):
+        PRMSettings(**args)
+
+
+def walled_scenario() -> Scenario:
+    """A map whose goal is enclosed by a wall: no path exists."""
+    arm = dataclasses.replace(scara.PAPER_ARM, l1_m=5.0, l2_m=4.99, base_xy_m=(0.5, -9.0))  # reach irrelevant
+    ring = tuple(scara.Rectangle(c, s) for c, s in [((0.7, 0.5), (0.02, 0.6)), ((0.85, 0.79), (0.3, 0.02)),
+                                                    ((0.85, 0.21), (0.3, 0.02))])
+    return Scenario("walled", "goal boxed in by walls and the bounds", Bounds(0, 1, 0, 1), (0.2, 0.5), (0.9, 0.5),
+                    arm, "far away", ring)
+
+
+def test_no_path_when_the_goal_is_walled_off():
+    sc = walled_scenario()
+    assert np.all(scara.is_reachable(np.array([sc.start, sc.goal]), sc.arm))
+    r = plan(sc, 400, seed=0)
+    assert not r.found and r.length_m == math.inf and r.path.shape == (0, 2) and r.node_path == []
+    assert r.summary()["found"] is False and r.summary()["length"] is None
+
+
+# ---- collisions: exact never, nodes-only and coarse discrete sometimes ---------------------------
+
+SEEDS = range(100)
+
+
+@pytest.fixture(scope="module")
+def collision_counts():
+    """Colliding paths over 100 seeds for each map, n and edge check (checked by dense points)."""
+    counts = {}
+    for sc in (CIRCLES, SQUARES):
+        for n in (100, 1000):
+            for mode, step in (("exact", 0.01), ("nodes-only", 0.01), ("discrete", 0.05)):
+                found = colliding = shorter = 0
+                for seed in SEEDS:
+                    r = plan(sc, n, seed=seed, edge_check=mode, step_m=step)
+                    if r.found:
+                        found += 1
+                        colliding += path_collides(sc, r.path)
+                        shorter += r.length_m < scara.reference.shortest_path(sc).length_m - 1e-12
+                counts[sc.name, n, mode] = (found, colliding, shorter)
+    return counts
+
+
+@pytest.mark.parametrize("name", ["circles", "squares"])
+@pytest.mark.parametrize("n", [100, 1000])
+def test_exact_edges_never_give_a_colliding_path(collision_counts, name, n):
+    found, colliding, shorter = collision_counts[name, n, "exact"]
+    assert found >= 50  # a path most of the time (squares at n = 100: 83 of 100)
+    assert colliding == 0 and shorter == 0
+
+
+@pytest.mark.parametrize("name", ["circles", "squares"])
+@pytest.mark.parametrize("n", [100, 1000])
+@pytest.mark.parametrize("mode", ["nodes-only", "discrete"])
+def test_unchecked_or_coarse_edges_give_colliding_paths_for_some_seeds(collision_counts, name, n, mode):
+    found, colliding, shorter = collision_counts[name, n, mode]
+    assert colliding >= 1, collision_counts
+    assert shorter <= colliding  # shorter than the optimum implies a collision
+
+
+# ---- random maps: exact mode is collision-free by an independent check ----------------------------
+
+@st.composite
+def random_maps(draw):
+    rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
+    obstacles = []
+    for _ in range(draw(st.integers(1, 4))):
+        kind = draw(st.sampled_from(["circle", "rectangle", "polygon"]))
+        c = tuple(rng.uniform(0.2, 0.8, 2))
+        if kind == "circle":
+            obstacles.append(scara.Circle(c, float(rng.uniform(0.03, 0.15))))
+        elif kind == "rectangle":
+            obstacles.append(scara.Rectangle(c, tuple(rng.uniform(0.03, 0.3, 2)), float(rng.uniform(0, 180))))
+        else:
+            m = int(rng.integers(4, 9))  # star-shaped about c: angle gaps below pi keep it simple
+            ang = 2 * np.pi * (np.arange(m) + rng.uniform(0, 0.9, m)) / m
+            rad = rng.uniform(0.03, 0.15, len(ang))
+            obstacles.append(scara.Polygon(tuple(zip(c[0] + rad * np.cos(ang), c[1] + rad * np.sin(ang)))))
+    base = (float(rng.uniform(0.3, 0.7)), float(rng.uniform(0.3, 0.7)))
+    arm = scara.PAPER_ARM.at(base)
+    arm = dataclasses.replace(arm, l1_m=0.45, l2_m=0.38)  # reaches 0.07 m to 0.83 m
+    sc = Scenario("random", "", Bounds(0, 1, 0, 1), (0.0, 0.0), (0.0, 0.0), arm, "", tuple(obstacles))
+    cand = rng.uniform(0, 1, (2000, 2))
+    cand = cand[sc.is_free(cand)]
+    if len(cand) < 2:
+        return sc, None, None
+    return sc, tuple(cand[0]), tuple(cand[-1])
+
+
+@settings(max_examples=60, deadline=None)
+@given(m=random_maps(), n=st.sampled_from([50, 200, 600]), seed=st.integers(0, 1000))
+def test_exact_paths_on_random_maps_are_free_in_reach_and_not_shorter_than_optimal(m, n, seed):
+    sc, start, goal = m
+    if start is None:
+        return
+    r = plan(sc, n, seed=seed, start=start, goal=goal)
+    if not r.found:
+        return
+    assert np.array_equal(r.path[0], start) and np.array_equal(r.path[-1], goal)
+    assert not path_collides(sc, r.path)
+    ref = scara.reference.shortest_path(dataclasses.replace(sc, start=start, goal=goal))
+    assert ref.found and r.length_m >= ref.length_m - 1e-9
+
+
+def test_summary_is_json_ready():
+    s = plan(CIRCLES, 100, seed=0).summary()
+    back = json.loads(json.dumps(s))
+    assert back["found"] and len(back["path"]) >= 2 and back["n_nodes"] == 100
