@@ -9,9 +9,8 @@ and against the arm's reach:
   projection) must not be less than the radius;
 * convex polygon (every rectangle): Liang-Barsky clipping of the segment
   against the polygon's half-planes;
-* any simple polygon: the segment is split wherever it meets the boundary
-  (and where it passes closest to each vertex); each piece is then wholly in
-  or wholly out, decided by its midpoint;
+* any simple polygon: the parts of the segment farther than the tolerance
+  from every edge are wholly in or wholly out, decided by the even-odd rule;
 * reach: the hand must stay in the annulus ``r_min <= |p - base| <= r_max``.
   The outer disc is convex, so an edge stays inside it if both ends do; the
   inner disc is a circular obstacle, which a straight edge can cross even when
@@ -76,42 +75,77 @@ def segments_hit_convex_polygon(a: np.ndarray, b: np.ndarray, polygon, tol: floa
 def segments_hit_polygon(a: np.ndarray, b: np.ndarray, polygon: Polygon, tol: float = CONTACT_TOL_M) -> np.ndarray:
     """True where segment ``ab`` enters a simple polygon (convex or not) deeper than ``tol``.
 
-    The segment is cut at every parameter where it meets an edge (crossing,
-    touching or overlapping) and where it passes closest to a vertex. Between
-    two cuts it does not cross the boundary, so it is wholly inside or wholly
-    outside; the midpoint of each piece decides, by the polygon's signed
-    distance.
+    A point is deeper than ``tol`` iff it is inside and farther than ``tol``
+    from every edge, i.e. outside every edge's capsule (the edge grown by
+    ``tol``). A capsule is convex, so it meets the segment in one parameter
+    interval (:func:`_capsule_intervals`). The gaps that these intervals leave
+    in ``[0, 1]`` never touch the boundary, so each gap is wholly inside or
+    wholly outside, and the even-odd rule at its midpoint decides. The segment
+    hits iff some gap is inside: exact, with no sampling.
+    """
+    lo, hi = _capsule_intervals(a, b, polygon, tol)  # (N, E), empty where lo > hi
+    empty = lo > hi
+    lo = np.where(empty, np.inf, np.clip(lo, 0.0, 1.0))
+    hi = np.where(empty, -np.inf, np.clip(hi, 0.0, 1.0))
+    order = np.argsort(lo, axis=1)
+    lo = np.take_along_axis(lo, order, axis=1)
+    reach = np.maximum.accumulate(np.take_along_axis(hi, order, axis=1), axis=1)
+    n = len(a)
+    # Gap k runs from the end of everything before it to the start of interval k.
+    left = np.maximum(np.concatenate([np.zeros((n, 1)), reach], axis=1), 0.0)
+    right = np.minimum(np.concatenate([lo, np.ones((n, 1))], axis=1), 1.0)
+    gap = right > left
+    mid = 0.5 * (left + right)
+    pts = a[:, None, :] + mid[..., None] * (b - a)[:, None, :]
+    return np.any(gap & polygon.crossing_parity(pts), axis=1)
+
+
+def _capsule_intervals(a: np.ndarray, b: np.ndarray, polygon: Polygon, tol: float) -> tuple[np.ndarray, np.ndarray]:
+    """For each segment and edge, the parameters ``t`` where ``a + t (b - a)`` is within ``tol`` of the edge.
+
+    The capsule is the union of a rectangle (the edge swept ``tol`` along its
+    normal) and two discs of radius ``tol`` at the edge's ends; the three
+    parameter intervals overlap (the capsule is convex), so their hull is
+    the answer. Returns ``(lo, hi)`` of shape (N, E), with ``lo > hi`` where
+    the line misses the capsule. Parameters are not clipped to ``[0, 1]``.
     """
     v = polygon.array
-    w = np.roll(v, -1, axis=0)
-    e = w - v  # (E, 2)
-    d = b - a  # (N, 2)
-    n = len(a)
-    cuts = [np.zeros((n, 1)), np.ones((n, 1))]
+    e = np.roll(v, -1, axis=0) - v
+    length = np.hypot(e[:, 0], e[:, 1])
+    along = e / length[:, None]
+    normal = np.stack([along[:, 1], -along[:, 0]], axis=1)
+    d = b - a
+    rel = a[:, None, :] - v[None, :, :]  # (N, E, 2)
 
-    # Proper and touching intersections with each edge: a + t d = v + u e.
-    ca = v[None, :, :] - a[:, None, :]  # (N, E, 2)
-    denom = d[:, None, 0] * e[None, :, 1] - d[:, None, 1] * e[None, :, 0]  # cross(d, e)
-    cross_ca_e = ca[..., 0] * e[None, :, 1] - ca[..., 1] * e[None, :, 0]
-    cross_ca_d = ca[..., 0] * d[:, None, 1] - ca[..., 1] * d[:, None, 0]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = cross_ca_e / denom
-        u = cross_ca_d / denom
-    slack = 1e-9
-    ok = (denom != 0) & (u >= -slack) & (u <= 1 + slack) & (t >= 0) & (t <= 1)
-    cuts.append(np.where(ok, t, 0.0))
+    def slab(x0, dx, lo_bound, hi_bound):
+        # {t : lo_bound <= x0 + t dx <= hi_bound}
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            t1, t2 = (lo_bound - x0) / dx, (hi_bound - x0) / dx
+        par = dx == 0
+        inside = (x0 >= lo_bound) & (x0 <= hi_bound)
+        tlo = np.where(par, np.where(inside, -np.inf, np.inf), np.minimum(t1, t2))
+        thi = np.where(par, np.where(inside, np.inf, -np.inf), np.maximum(t1, t2))
+        return tlo, thi
 
-    # Projections of every vertex onto the segment: covers collinear overlaps
-    # (their ends are vertices) and pieces that pass close to a vertex.
-    dd = np.einsum("ij,ij->i", d, d)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        tv = np.where(dd[:, None] > 0, np.einsum("nej,nj->ne", ca, d) / dd[:, None], 0.0)
-    cuts.append(np.clip(tv, 0.0, 1.0))
+    s0, ds = np.einsum("nej,ej->ne", rel, along), d @ along.T
+    o0, do = np.einsum("nej,ej->ne", rel, normal), d @ normal.T
+    lo_s, hi_s = slab(s0, ds, 0.0, length[None, :])
+    lo_o, hi_o = slab(o0, do, -tol, tol)
+    lo, hi = np.maximum(lo_s, lo_o), np.minimum(hi_s, hi_o)
 
-    ts = np.sort(np.concatenate(cuts, axis=1), axis=1)  # (N, K)
-    mid = 0.5 * (ts[:, 1:] + ts[:, :-1])  # (N, K - 1)
-    pts = a[:, None, :] + mid[..., None] * d[:, None, :]
-    return np.any(polygon.signed_distance(pts) < -tol, axis=1)
+    dd = np.einsum("ij,ij->i", d, d)[:, None]
+    for corner in (v, v + e):  # discs at both ends of each edge
+        c = a[:, None, :] - corner[None, :, :]  # (N, E, 2)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t_star = np.where(dd > 0, -np.einsum("nej,nj->ne", c, d) / dd, 0.0)
+        closest = c + t_star[..., None] * d[:, None, :]
+        h2 = np.einsum("nej,nej->ne", closest, closest)  # squared distance of the line from the corner
+        with np.errstate(divide="ignore", invalid="ignore"):
+            half = np.where(dd > 0, np.sqrt(np.maximum(tol * tol - h2, 0.0) / dd), np.inf)
+        hit = h2 <= tol * tol
+        lo = np.where(hit, np.minimum(lo, t_star - half), lo)
+        hi = np.where(hit, np.maximum(hi, t_star + half), hi)
+    return lo, hi
 
 
 def segments_hit_obstacle(a: np.ndarray, b: np.ndarray, obstacle: Obstacle, tol: float = CONTACT_TOL_M) -> np.ndarray:

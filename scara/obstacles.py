@@ -133,14 +133,23 @@ class Polygon:
         e = b - a
         t = np.clip(np.sum(rel * e, -1) / np.sum(e * e, -1), 0.0, 1.0)
         d = np.min(np.linalg.norm(rel - t[..., None] * e, axis=-1), axis=-1)
-        # Crossing number (even-odd rule) for the sign.
+        return np.where(self.crossing_parity(p), -d, d)
+
+    def crossing_parity(self, points) -> np.ndarray:
+        """Even-odd rule: True where a ray to +x crosses the boundary an odd number of times.
+
+        Exact away from the boundary; on it, either answer may come out.
+        """
+        p = np.asarray(points, dtype=float)
+        a = self.array
+        b = np.roll(a, -1, axis=0)
+        e = b - a
         py = p[..., None, 1]
         straddle = (a[:, 1] > py) != (b[:, 1] > py)
         with np.errstate(divide="ignore", invalid="ignore"):
             x_cross = a[:, 0] + (py - a[:, 1]) * e[:, 0] / e[:, 1]
         crossings = straddle & (p[..., None, 0] < x_cross)
-        inside = (np.sum(crossings, axis=-1) % 2) == 1
-        return np.where(inside, -d, d)
+        return (np.sum(crossings, axis=-1) % 2) == 1
 
     def contains(self, points) -> np.ndarray:
         """True where a point lies in the interior (deeper than the contact tolerance)."""
