@@ -28,5 +28,8 @@ test: $(STAMP)  ## Run the unit and property tests (and nbval over the notebooks
 reproduce: $(STAMP)  ## Regenerate every figure and table in results/
 	@echo "no notebooks yet: nothing to reproduce"
 
+bench: $(STAMP)  ## Time the PRM (n = 100 ... 100 000, 20 repetitions) against a minimal floor pipeline
+	$(PY) -m scara.bench
+
 clean:  ## Remove the virtual environment and caches
 	rm -rf $(VENV) .pytest_cache .hypothesis

@@ -26,6 +26,7 @@ from scipy.sparse.csgraph import dijkstra
 from tqdm import tqdm
 
 from .collision import segments_free
+from .metrics import PARALLEL_QUERIES
 from .prm import DEFAULT_K, _unique_pairs, plan
 from .reference import shortest_path
 from .sampling import sample_free
@@ -47,8 +48,8 @@ def floor_plan(scenario, n: int, k: int = DEFAULT_K, seed: int = 0) -> tuple[flo
     space = CartesianSpace(scenario)
     pts, _ = sample_free(space, n, np.random.default_rng(seed))
     t1 = time.perf_counter()
-    tree = cKDTree(pts)
-    _, idx = tree.query(pts, k=min(k + 1, n))
+    tree = cKDTree(pts, balanced_tree=False, compact_nodes=False)
+    _, idx = tree.query(pts, k=min(k + 1, n), workers=-1 if n >= PARALLEL_QUERIES else 1)
     a, b = _unique_pairs(idx.reshape(n, -1), n)
     ends = np.array([scenario.start, scenario.goal])
     _, end_idx = tree.query(ends, k=min(k, n))
@@ -66,6 +67,23 @@ def floor_plan(scenario, n: int, k: int = DEFAULT_K, seed: int = 0) -> tuple[flo
     t4 = time.perf_counter()
     return float(dist[n + 1]), {"sample": t1 - t0, "neighbours": t2 - t1, "edge_check": t3 - t2, "search": t4 - t3,
                                 "total": t4 - t0}
+
+
+def machine_info() -> dict[str, str]:
+    """The processor, core count and library versions, for stating beside timings."""
+    import os
+
+    import networkx
+    import scipy
+
+    cpu = platform.processor() or platform.machine()
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8") as f:
+            cpu = next(line.split(":", 1)[1].strip() for line in f if line.startswith("model name"))
+    except (OSError, StopIteration):
+        pass
+    return {"cpu": cpu, "cores": str(os.cpu_count()), "python": platform.python_version(), "numpy": np.__version__,
+            "scipy": scipy.__version__, "networkx": networkx.__version__, "pandas": pd.__version__}
 
 
 def peak_memory_mb(scenario, n: int, k: int = DEFAULT_K) -> float:
@@ -116,8 +134,9 @@ def main(argv=None) -> int:
     parser.add_argument("--csv", help="also write the table to this CSV file")
     args = parser.parse_args(argv)
     table = run(args.n, args.reps)
-    print(f"\n{platform.processor() or platform.machine()}, Python {platform.python_version()}, "
-          f"numpy {np.__version__}; k = {DEFAULT_K}; medians of {args.reps} repetitions")
+    info = machine_info()
+    print(f"\n{info['cpu']} ({info['cores']} cores); Python {info['python']}, numpy {info['numpy']}, "
+          f"scipy {info['scipy']}, networkx {info['networkx']}; k = {DEFAULT_K}; medians of {args.reps} repetitions")
     with pd.option_context("display.width", 200, "display.max_columns", 30):
         print(table.to_string(index=False, float_format=lambda x: f"{x:.3f}"))
     if args.csv:

@@ -7,8 +7,9 @@ and against the arm's reach:
 
 * circle: the distance from the centre to the segment (closest point by
   projection) must not be less than the radius;
-* convex polygon (every rectangle): Liang-Barsky clipping of the segment
-  against the polygon's half-planes;
+* rectangle (rotated or not): the slab method in the rectangle's own axes;
+* convex polygon: Liang-Barsky clipping of the segment against the
+  polygon's half-planes;
 * any simple polygon: the parts of the segment farther than the tolerance
   from every edge are wholly in or wholly out, decided by the even-odd rule;
 * reach: the hand must stay in the annulus ``r_min <= |p - base| <= r_max``.
@@ -29,21 +30,58 @@ from __future__ import annotations
 import numpy as np
 
 from .arm import REACH_TOL_M, Arm
-from .obstacles import CONTACT_TOL_M, Circle, Obstacle, Polygon
+from .obstacles import CONTACT_TOL_M, Circle, Obstacle, Polygon, Rectangle
 
 
 def segments_hit_circle(a: np.ndarray, b: np.ndarray, center, radius: float, tol: float = CONTACT_TOL_M) -> np.ndarray:
-    """True where segment ``ab`` enters the open disc deeper than ``tol``."""
-    c = np.asarray(center, dtype=float)
-    d = b - a
-    ac = c - a
-    dd = np.einsum("ij,ij->i", d, d)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        t = np.where(dd > 0, np.einsum("ij,ij->i", ac, d) / dd, 0.0)
-    t = np.clip(t, 0.0, 1.0)
-    closest = a + t[:, None] * d
-    dist = np.hypot(closest[:, 0] - c[0], closest[:, 1] - c[1])
-    return dist < radius - tol
+    """True where segment ``ab`` enters the open disc deeper than ``tol``.
+
+    The closest point of the segment to the centre is its projection, clamped
+    to the segment; the segment hits iff that point is nearer than
+    ``radius - tol`` (compared squared, to spare the square roots).
+    """
+    cx, cy = float(center[0]), float(center[1])
+    inner = radius - tol
+    if inner <= 0:
+        return np.zeros(len(a), dtype=bool)
+    ax, ay = a[:, 0], a[:, 1]
+    dx, dy = b[:, 0] - ax, b[:, 1] - ay
+    acx, acy = cx - ax, cy - ay
+    dd = dx * dx + dy * dy
+    t = np.divide(acx * dx + acy * dy, dd, out=np.zeros_like(dd), where=dd > 0)
+    np.clip(t, 0.0, 1.0, out=t)
+    ex, ey = acx - t * dx, acy - t * dy  # closest point to centre
+    return ex * ex + ey * ey < inner * inner
+
+
+def segments_hit_rectangle(a: np.ndarray, b: np.ndarray, rect: Rectangle, tol: float = CONTACT_TOL_M) -> np.ndarray:
+    """True where segment ``ab`` enters a (rotated) rectangle deeper than ``tol``.
+
+    Slab method in the rectangle's own axes: a point is deeper than ``tol``
+    iff ``|x| < w/2 - tol`` and ``|y| < h/2 - tol``; along the segment each
+    slab bounds ``t`` to an interval, and the segment hits iff the two
+    intervals and ``[0, 1]`` overlap. Same predicate as
+    :func:`segments_hit_convex_polygon`, with fewer operations.
+    """
+    hw, hh = rect.size[0] / 2.0 - tol, rect.size[1] / 2.0 - tol
+    if hw <= 0 or hh <= 0:
+        return np.zeros(len(a), dtype=bool)
+    (ux, uy), (vx, vy) = rect.axes
+    cx, cy = rect.center
+    rx, ry = a[:, 0] - cx, a[:, 1] - cy
+    dx, dy = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
+    lower = np.zeros(len(a))
+    upper = np.ones(len(a))
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for (ex, ey), half in (((ux, uy), hw), ((vx, vy), hh)):
+            x0 = rx * ex + ry * ey
+            dxe = dx * ex + dy * ey
+            t1 = (-half - x0) / dxe
+            t2 = (half - x0) / dxe
+            # fmin/fmax skip the NaN of 0/0 (a parallel segment on the slab's edge).
+            np.fmax(lower, np.fmin(t1, t2), out=lower)
+            np.fmin(upper, np.fmax(t1, t2), out=upper)
+    return lower < upper
 
 
 def segments_hit_convex_polygon(a: np.ndarray, b: np.ndarray, polygon, tol: float = CONTACT_TOL_M) -> np.ndarray:
@@ -60,15 +98,15 @@ def segments_hit_convex_polygon(a: np.ndarray, b: np.ndarray, polygon, tol: floa
     if not isinstance(polygon, Polygon):
         polygon = Polygon(tuple(map(tuple, np.asarray(polygon, dtype=float))))
     normal, offset = polygon.halfplanes
-    offset = offset - tol
-    d = b - a
-    num = offset[None, :] - a @ normal.T  # (N, V): > 0 means a is deeper than tol w.r.t. edge i
-    den = d @ normal.T  # (N, V)
+    # Edges along axis 0: numpy reduces over a short leading axis much faster
+    # than over a short trailing one.
+    num = (offset - tol)[:, None] - normal @ a.T  # (V, N): > 0 where a is deeper than tol
+    den = normal @ (b - a).T  # (V, N)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         ratio = num / den
-    lower = np.max(np.where(den < 0, ratio, -np.inf), axis=1, initial=0.0)
-    upper = np.min(np.where(den > 0, ratio, np.inf), axis=1, initial=1.0)
-    parallel_outside = np.any((den == 0) & (num <= 0), axis=1)
+    lower = np.max(np.where(den < 0, ratio, -np.inf), axis=0, initial=0.0)
+    upper = np.min(np.where(den > 0, ratio, np.inf), axis=0, initial=1.0)
+    parallel_outside = np.any((den == 0) & (num <= 0), axis=0)
     return (lower < upper) & ~parallel_outside
 
 
@@ -152,6 +190,8 @@ def segments_hit_obstacle(a: np.ndarray, b: np.ndarray, obstacle: Obstacle, tol:
     """Dispatch on the obstacle type; see the functions above."""
     if isinstance(obstacle, Circle):
         return segments_hit_circle(a, b, obstacle.center, obstacle.radius, tol)
+    if isinstance(obstacle, Rectangle):
+        return segments_hit_rectangle(a, b, obstacle, tol)
     poly = obstacle.as_polygon()
     if poly.is_convex:
         return segments_hit_convex_polygon(a, b, poly, tol)
@@ -162,7 +202,9 @@ def segments_in_reach(a: np.ndarray, b: np.ndarray, arm: Arm) -> np.ndarray:
     """True where the whole segment stays in the arm's reachable annulus."""
     base = np.asarray(arm.base_xy_m)
     r_max = arm.r_max_m + REACH_TOL_M
-    ends_in = (np.hypot(*(a - base).T) <= r_max) & (np.hypot(*(b - base).T) <= r_max)
+    ra, rb = a - base, b - base
+    r2 = r_max * r_max
+    ends_in = (np.einsum("ij,ij->i", ra, ra) <= r2) & (np.einsum("ij,ij->i", rb, rb) <= r2)
     return ends_in & ~segments_hit_circle(a, b, base, arm.r_min_m, tol=REACH_TOL_M)
 
 
@@ -177,9 +219,9 @@ def segments_free(a, b, obstacles, arm: Arm | None = None, tol: float = CONTACT_
     if a.shape != b.shape or a.shape[-1] != 2 or a.ndim != 2:
         raise ValueError(f"a and b must both have shape (N, 2), got {a.shape} and {b.shape}")
     free = np.ones(len(a), dtype=bool) if arm is None else segments_in_reach(a, b, arm)
+    # Every segment against every obstacle: PRM edges are short and mostly
+    # free, so skipping those already found colliding would cost more in
+    # copies than it saves.
     for ob in obstacles:
-        idx = np.flatnonzero(free)  # only test what is still free
-        if idx.size == 0:
-            break
-        free[idx] = ~segments_hit_obstacle(a[idx], b[idx], ob, tol)
+        free &= ~segments_hit_obstacle(a, b, ob, tol)
     return free

@@ -33,6 +33,14 @@ from .arm import Arm, Elbow, elbow_position, inverse_kinematics
 
 METRICS = ("euclidean", "chebyshev", "arm-sum", "arm-max")
 
+#: Query counts from which the KD-tree uses every core; below it, starting
+#: threads costs more than it saves. The neighbours found do not depend on it.
+PARALLEL_QUERIES = 20_000
+
+
+def _workers(n_queries: int) -> int:
+    return -1 if n_queries >= PARALLEL_QUERIES else 1
+
 
 def check_metric(metric: str) -> None:
     if metric not in METRICS:
@@ -70,7 +78,9 @@ class MetricSpace:
         return np.maximum(np.hypot(diff[..., 0], diff[..., 1]), np.hypot(diff[..., 2], diff[..., 3]))
 
     def tree(self, emb: np.ndarray) -> cKDTree:
-        return cKDTree(emb)
+        # Unbalanced, uncompacted nodes: about twice as fast to build, and the
+        # queries return the same neighbours.
+        return cKDTree(emb, balanced_tree=False, compact_nodes=False)
 
     def knn(self, tree: cKDTree, query: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
         """The ``k`` nearest tree points to each query row, exactly under the metric.
@@ -80,7 +90,7 @@ class MetricSpace:
         """
         k = min(k, tree.n)
         if self.metric != "arm-max":
-            dist, idx = tree.query(query, k=k, p=self._p)
+            dist, idx = tree.query(query, k=k, p=self._p, workers=_workers(len(query)))
             return dist.reshape(len(query), k), idx.reshape(len(query), k)
         return self._knn_arm_max(tree, query, k)
 
@@ -94,7 +104,7 @@ class MetricSpace:
         todo = np.arange(m_count)
         m = min(tree.n, 2 * k)
         while todo.size:
-            d10, idx = tree.query(query[todo], k=m)
+            d10, idx = tree.query(query[todo], k=m, workers=_workers(len(todo)))
             d10, idx = d10.reshape(len(todo), m), idx.reshape(len(todo), m)
             d11 = self.distance(tree.data[idx], query[todo][:, None, :])
             order = np.lexsort((idx, d11), axis=-1)[:, :k]

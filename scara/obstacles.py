@@ -157,8 +157,9 @@ class Polygon:
             return self.signed_distance(points) < -CONTACT_TOL_M
         p = as_pairs(points, "points")
         normal, offset = self.halfplanes
-        depth = np.min(offset - p @ normal.T, axis=-1)  # same as -signed_distance inside
-        return depth > CONTACT_TOL_M
+        flat = p.reshape(-1, 2)
+        depth = np.min(offset[:, None] - normal @ flat.T, axis=0)  # = -signed_distance inside
+        return (depth > CONTACT_TOL_M).reshape(p.shape[:-1])
 
     @property
     def bbox(self) -> tuple[float, float, float, float]:
@@ -193,13 +194,19 @@ class Rectangle:
         """The rectangle's four corners as a counter-clockwise :class:`Polygon`."""
         w, h = self.size
         corners = np.array([[-w, -h], [w, -h], [w, h], [-w, h]]) / 2.0
-        th = math.radians(self.rotation_deg)
         # Exact for multiples of 90 degrees, so the paper's squares have exact corners.
-        c, s = (round(math.cos(th)), round(math.sin(th))) if self.rotation_deg % 90 == 0 else (math.cos(th), math.sin(th))
-        rot = np.array([[c, -s], [s, c]])
+        rot = np.array(self.axes).T  # columns: the two axes
         return Polygon(tuple(map(tuple, corners @ rot.T + np.asarray(self.center))))
 
+    @functools.cached_property
+    def axes(self) -> tuple[tuple[float, float], tuple[float, float]]:
+        """Unit vectors along the rectangle's width and height (exact at multiples of 90 degrees)."""
+        th = math.radians(self.rotation_deg)
+        c, s = (round(math.cos(th)), round(math.sin(th))) if self.rotation_deg % 90 == 0 else (math.cos(th), math.sin(th))
+        return (float(c), float(s)), (float(-s), float(c))
+
     def as_polygon(self) -> Polygon:
+        """The corners as a :class:`Polygon` (same as :attr:`polygon`)."""
         return self.polygon
 
     def signed_distance(self, points) -> np.ndarray:

@@ -28,7 +28,9 @@ seed gives the same roadmap and path on any machine.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
+import gc
 import math
 import time
 
@@ -179,7 +181,8 @@ def query(roadmap: Roadmap, start, goal) -> PlanResult:
         # Heuristic: metric distance to the goal, for every node at once.
         h = metric.distance(np.vstack([roadmap.embedding, end_emb]), end_emb[1]).tolist()
         try:
-            node_path = nx.astar_path(graph, s_id, g_id, heuristic=lambda u, _g: h[u], weight="weight")
+            with gc_paused():
+                node_path = nx.astar_path(graph, s_id, g_id, heuristic=lambda u, _g: h[u], weight="weight")
             found = True
         except nx.NetworkXNoPath:
             node_path, found = [], False
@@ -215,34 +218,61 @@ def plan(scenario, n: int, k: int = DEFAULT_K, *, seed: int | np.random.Generato
 
 
 def _unique_pairs(idx: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
-    """Undirected edges ``(a < b)`` of the k-nearest relation, each once, sorted."""
+    """Undirected edges ``(a < b)`` of the k-nearest relation, each once, sorted by ``(a, b)``."""
     i = np.repeat(np.arange(n, dtype=np.int64), idx.shape[1])
     j = idx.ravel().astype(np.int64)
-    keep = (j != i) & (j < n)  # drop self matches (and "missing" neighbours, index n)
-    i, j = i[keep], j[keep]
-    key = np.unique(np.minimum(i, j) * n + np.maximum(i, j))
-    return key // n, key % n
+    lo, hi = np.minimum(i, j), np.maximum(i, j)
+    key = ((lo << 32) | hi)[(lo != hi) & (hi < n)]  # no self matches, no "missing" index n
+    key.sort()
+    key = key[np.concatenate(([True], key[1:] != key[:-1]))]
+    return key >> 32, key & 0xFFFFFFFF
 
 
 def graph_from_edges(points: np.ndarray, a: np.ndarray, b: np.ndarray, weight: np.ndarray) -> nx.Graph:
     """The roadmap as a :class:`networkx.Graph`, built fast.
 
     Equal to ``G.add_nodes_from((i, {"pos": p}) ...)`` followed by
-    ``G.add_weighted_edges_from(zip(a, b, weight))`` (a test checks it), but
-    about twice as fast: it fills networkx's documented dict-of-dict-of-dict
-    adjacency structure per node in one pass instead of edge by edge, with
-    one attribute dict shared by both directions of an edge, as networkx does.
+    ``G.add_weighted_edges_from(zip(a, b, weight))`` for edges sorted by
+    ``(a, b)``, neighbour order included (a test checks it), but about twice
+    as fast: it fills networkx's dict-of-dict-of-dict adjacency one node at a
+    time, with one attribute dict shared by both directions of an edge, as
+    networkx does. Node ids and attribute dicts are gathered through numpy
+    object arrays, so no Python int is made per adjacency entry, and the
+    cyclic garbage collector is paused meanwhile: it would otherwise scan the
+    growing graph again and again, for nothing, since nothing is freed.
     """
-    n = len(points)
-    data = [{"weight": w} for w in weight.tolist()]
-    src = np.concatenate([a, b])
-    dst = np.concatenate([b, a])
-    order = np.lexsort((dst, src))  # neighbours in ascending order, as add_edges_from leaves them
-    eid = np.concatenate([np.arange(len(a)), np.arange(len(a))])[order].tolist()
-    dst = dst[order].tolist()
-    lo = np.searchsorted(src[order], np.arange(n + 1)).tolist()
-    ed = [data[e] for e in eid]
-    graph = nx.Graph()
-    graph._node.update((i, {"pos": p}) for i, p in enumerate(map(tuple, points.tolist())))
-    graph._adj.update((u, dict(zip(dst[lo[u] : lo[u + 1]], ed[lo[u] : lo[u + 1]]))) for u in range(n))
+    n, m = len(points), len(a)
+    # Edges sorted by (a, b): grouping the entries (b -> a) then (a -> b) by
+    # their source, stably, leaves each node's neighbours in ascending order.
+    src = np.concatenate([b, a])
+    order = np.argsort(src, kind="stable")
+    lo = np.concatenate([[0], np.cumsum(np.bincount(src, minlength=n))]).tolist()
+    edge_of_entry = np.concatenate([np.arange(m), np.arange(m)])[order]
+    with gc_paused():
+        ids = np.arange(n).astype(object)
+        data = np.empty(m, dtype=object)
+        data[:] = [{"weight": w} for w in weight.tolist()]
+        nbr = ids[np.concatenate([a, b])[order]].tolist()
+        ed = data[edge_of_entry].tolist()
+        graph = nx.Graph()
+        graph._node.update(zip(ids.tolist(), [{"pos": p} for p in map(tuple, points.tolist())]))
+        graph._adj.update((u, dict(zip(nbr[lo[u] : lo[u + 1]], ed[lo[u] : lo[u + 1]]))) for u in range(n))
     return graph
+
+
+@contextlib.contextmanager
+def gc_paused():
+    """Pause Python's cyclic garbage collector in a block that frees nothing.
+
+    Building a large roadmap, and searching it, allocate hundreds of thousands
+    of containers that stay alive; each collection triggered meanwhile would
+    walk the whole graph again (at n = 100 000 this tripled the search time).
+    Reference counting still frees everything as usual.
+    """
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was_enabled:
+            gc.enable()

@@ -262,6 +262,22 @@ def test_convex_and_general_polygon_routines_agree(seed):
     _count("convex: Liang-Barsky vs general", keep.sum())
 
 
+@pytest.mark.parametrize("rotation", [0.0, 90.0, 33.3, -150.0])
+def test_rectangle_slab_and_liang_barsky_agree_everywhere(rotation):
+    """The slab routine for rectangles and Liang-Barsky on the rectangle's polygon
+    are two implementations of one predicate: they must agree on every segment,
+    including ones on grid points through corners and along edges."""
+    rng = np.random.default_rng(int(rotation * 10) % 2**32)
+    rect = Rectangle((0.4, 0.3), (0.3, 0.1), rotation)
+    a, b = mixed_segments(rng, 4000, rect.polygon.array)
+    grid = np.array([(x, y) for x in np.linspace(0.1, 0.7, 7) for y in np.linspace(0.1, 0.5, 5)])
+    ga, gb = np.repeat(grid, len(grid), axis=0), np.tile(grid, (len(grid), 1))
+    a, b = np.vstack([a, ga, rect.polygon.array]), np.vstack([b, gb, np.roll(rect.polygon.array, -1, axis=0)])
+    np.testing.assert_array_equal(
+        segments_hit_obstacle(a, b, rect), segments_hit_convex_polygon(a, b, rect.polygon)
+    )
+
+
 # --------------------------------------------------------------------------
 # Random comparisons: circles and reach
 # --------------------------------------------------------------------------
