@@ -10,6 +10,9 @@ newton metres):
 * :func:`inverse_dynamics`, :func:`forward_dynamics`, :func:`mass_matrix`
   (eqs. (3)-(5)) and :func:`paper_printed_torques` (eqs. (6)-(7) as printed).
 * :func:`load_scenario`, :class:`Scenario`, :class:`ScenarioError`.
+* :func:`plan` (build a PRM roadmap and query it, paper section 3),
+  :func:`build_roadmap`, :func:`query`, and :func:`shortest_path`, the exact
+  shortest collision-free path that PRM results are measured against.
 """
 
 from .arm import PAPER_ARM, Arm, UnreachableError, forward_kinematics, inverse_kinematics, is_reachable
@@ -23,7 +26,10 @@ from .dynamics import (
     paper_printed_torques,
 )
 from .obstacles import Circle, Polygon, Rectangle
+from .prm import PlanResult, PRMSettings, Roadmap, build_roadmap, plan, query
+from .reference import ReferencePath, shortest_path
 from .scenario import Scenario, ScenarioError, bundled_scenarios, load_scenario
+from .space import CartesianSpace
 
 __all__ = [
     "PAPER_ARM",
@@ -46,4 +52,13 @@ __all__ = [
     "ScenarioError",
     "load_scenario",
     "bundled_scenarios",
+    "CartesianSpace",
+    "PRMSettings",
+    "Roadmap",
+    "PlanResult",
+    "build_roadmap",
+    "query",
+    "plan",
+    "ReferencePath",
+    "shortest_path",
 ]

@@ -8,7 +8,9 @@ networkx (KD-tree neighbours, the same vectorised exact edge check,
 planner's overheads are measured against. Peak memory is measured in one
 further, untimed run under :mod:`tracemalloc` (numpy reports its buffers to it).
 
-Usage: ``python -m scara.bench [--n 100 1000 ...] [--reps 20] [--csv FILE]``.
+The path length is the median over the repetitions that found a path
+(``found`` says how many did). Usage:
+``python -m scara.bench [--n 100 1000 ...] [--reps 20] [--csv FILE]``.
 """
 
 from __future__ import annotations
@@ -117,11 +119,13 @@ def run(sizes=SIZES, reps: int = REPS, k: int = DEFAULT_K, maps=("circles", "squ
                 raise AssertionError(f"floor and planner disagree on {name} n={n} seed={seed}: {f_len} vs {r.length_m}")
         ph = pd.DataFrame(phases).median()
         med, floor = float(np.median(totals)), float(np.median(floors))
+        found = [x for x in lengths if math.isfinite(x)]
+        length = float(np.median(found)) if found else math.inf
         rows.append({
             "map": name, "n": n, "median_ms": 1e3 * med,
             **{f"{p}_ms": 1e3 * ph[p] for p in ("sample", "neighbours", "edge_check", "graph", "query")},
             "floor_ms": 1e3 * floor, "ratio_to_floor": med / floor,
-            "length_m_median": float(np.median(lengths)), "ratio_to_optimum": float(np.median(lengths)) / optimum,
+            "found": f"{len(found)}/{reps}", "length_m_median": length, "ratio_to_optimum": length / optimum,
             "peak_mb": peak_memory_mb(sc, n, k),
         })
     return pd.DataFrame(rows)
