@@ -1,4 +1,4 @@
-"""Command line: ``python -m scara plan SCENARIO [options]``.
+"""Command line: ``python -m scara plan|trajectory SCENARIO [options]``.
 
 Exit codes: 0 a path was found, 1 no path was found, 2 bad arguments or a
 bad scenario (one line on stderr, never a traceback).
@@ -10,11 +10,13 @@ import argparse
 import json
 import sys
 
+from .dynamics import GRAVITY_CHOICES
 from .metrics import METRICS
 from .prm import DEFAULT_K, plan
 from .sampling import SAMPLERS
 from .scenario import ScenarioError, load_scenario
 from .space import DEFAULT_STEP_M, EDGE_CHECKS
+from .trajectory import SAMPLE_RATE_HZ
 
 EXIT_FOUND, EXIT_NOT_FOUND, EXIT_USAGE = 0, 1, 2
 
@@ -55,10 +57,7 @@ def _positive_float(text: str) -> float:
     return value
 
 
-def _parser() -> _Parser:
-    parser = _Parser(prog="python -m scara", description="SCARA + PRM replication: plan collision-free hand paths.")
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    p = sub.add_parser("plan", help="build a PRM on a scenario and find a path from its start to its goal")
+def _add_plan_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("scenario", help="a bundled scenario name (circles, squares) or a path to a .toml file")
     p.add_argument("--n", type=_positive_int, default=100, help="number of roadmap samples (default 100)")
     p.add_argument("--k", type=_positive_int, default=DEFAULT_K, help=f"neighbours per sample (default {DEFAULT_K})")
@@ -69,7 +68,25 @@ def _parser() -> _Parser:
     p.add_argument("--step", type=_positive_float, default=DEFAULT_STEP_M,
                    help=f"step of the discrete edge check [m] (default {DEFAULT_STEP_M})")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of text")
-    p.add_argument("--plot", metavar="FILE.png", help="also draw the map, roadmap and paths to this file")
+    p.add_argument("--plot", metavar="FILE.png", help="also draw a figure to this file")
+
+
+def _parser() -> _Parser:
+    parser = _Parser(prog="python -m scara", description="SCARA + PRM replication: plan collision-free hand paths.")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    p = sub.add_parser("plan", help="build a PRM on a scenario and find a path from its start to its goal")
+    _add_plan_options(p)
+    t = sub.add_parser("trajectory", help="plan, then time the path and compute joint motion and torques")
+    _add_plan_options(t)
+    t.add_argument("--duration", type=_positive_float, default=None,
+                   help="total duration [s] (default: from the hand limits 0.25 m/s and 1 m/s^2)")
+    t.add_argument("--gravity", choices=GRAVITY_CHOICES, default="vertical",
+                   help="vertical: as published (default); horizontal: a real SCARA")
+    t.add_argument("--elbow", choices=("down", "up"), default="down", help="elbow branch (default down: q2 >= 0)")
+    t.add_argument("--shortcut", action="store_true", help="shortcut the path (exactly checked) before timing")
+    t.add_argument("--rate", type=_positive_float, default=SAMPLE_RATE_HZ,
+                   help=f"sampling rate of the table [Hz] (default {SAMPLE_RATE_HZ:g})")
+    t.add_argument("--csv", metavar="FILE", help="write the table (t, x, y, q, q', q'', tau) to this CSV file")
     return parser
 
 
@@ -82,7 +99,7 @@ def main(argv: list[str] | None = None) -> int:
     except (UsageError, ScenarioError) as exc:
         print(f"python -m scara: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
-    return _plan(args, scenario)
+    return _plan(args, scenario) if args.command == "plan" else _trajectory(args, scenario)
 
 
 def _plan(args, scenario) -> int:
@@ -109,6 +126,50 @@ def _plan(args, scenario) -> int:
     else:
         _print_text(summary)
     return EXIT_FOUND if result.found else EXIT_NOT_FOUND
+
+
+def _trajectory(args, scenario) -> int:
+    from .trajectory import report, shortcut, time_path
+
+    result = plan(scenario, args.n, args.k, seed=args.seed, metric=args.metric, sampler=args.sampler,
+                  edge_check=args.edge_check, step_m=args.step, elbow=args.elbow)
+    if not result.found:
+        msg = {"found": False, "scenario": scenario.name, "n_nodes": result.n_nodes, "n_edges": result.n_edges}
+        print(json.dumps(msg) if args.json else f"scenario {scenario.name}: no path found")
+        return EXIT_NOT_FOUND
+    path = shortcut(result.path, scenario) if args.shortcut else result.path
+    try:
+        traj = time_path(path, scenario.arm, elbow=args.elbow, gravity=args.gravity, duration_s=args.duration)
+    except ValueError as exc:  # e.g. a nodes-only path that crosses the unreachable disc
+        print(f"python -m scara: error: cannot time the path: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    table = traj.table(args.rate)
+    summary = {"found": True, "scenario": scenario.name, "planned_length": result.length_m,
+               "shortcut": args.shortcut, "gravity": args.gravity, "elbow": args.elbow,
+               **report(traj, table, scenario).as_dict()}
+    if args.csv:
+        table.to_csv(args.csv, index=False)
+        summary["csv"] = args.csv
+    if args.plot:
+        from .plotting import trajectory_figure
+
+        fig = trajectory_figure(table, title=f"{scenario.name}: n = {args.n}, seed {args.seed}, gravity {args.gravity}")
+        fig.savefig(args.plot, dpi=150)
+        summary["plot"] = args.plot
+    if args.json:
+        print(json.dumps({**summary, "columns": {c: table[c].tolist() for c in table.columns}}))
+    else:
+        print(f"scenario {scenario.name}: path {summary['path_length_m']:.4f} m "
+              f"({'shortcut from ' + format(result.length_m, '.4f') + ' m' if args.shortcut else 'as planned'}), "
+              f"{summary['duration_s']:.3f} s, {len(table)} samples at {args.rate:g} Hz, gravity {args.gravity}")
+        print(f"hand off the path by at most {summary['max_path_deviation_m']:.2e} m; clearance "
+              f"{summary['min_obstacle_clearance_m']:.4f} m to obstacles, {summary['min_reach_margin_m']:.4f} m to the reach limits")
+        for key, unit in (("peak_qd_radps", "rad/s"), ("peak_qdd_radps2", "rad/s^2"), ("peak_tau_nm", "N m")):
+            print(f"{key}: joint 1 {summary[key][0]:.4g}, joint 2 {summary[key][1]:.4g} {unit}")
+        for key in ("csv", "plot"):
+            if key in summary:
+                print(f"{key} written to {summary[key]}")
+    return EXIT_FOUND
 
 
 def _print_text(s: dict) -> None:

@@ -91,3 +91,25 @@ def plan_figure(scenario, result, reference=None, title: str | None = None):
     ax.legend(loc="upper right", fontsize=7, framealpha=0.9)
     fig.tight_layout()
     return fig
+
+
+def trajectory_figure(table, title: str | None = None):
+    """Joint angles, speeds, accelerations and torques against time (Figs. 8-11 / 12-15).
+
+    ``table`` has the columns of :data:`scara.trajectory.COLUMNS`.
+    """
+    fig, axes = plt.subplots(4, 1, figsize=(7.0, 9.0), sharex=True)
+    rows = [(("q1", "q2"), "q [rad]"), (("q1d", "q2d"), "q' [rad/s]"), (("q1dd", "q2dd"), "q'' [rad/s$^2$]"),
+            (("tau1", "tau2"), r"$\tau$ [N m]")]
+    t = table["t"].to_numpy()
+    for ax, (cols, label) in zip(axes, rows):
+        for col, color, joint in zip(cols, ("tab:blue", "tab:orange"), ("joint 1", "joint 2")):
+            ax.plot(t, table[col].to_numpy(), color=color, linewidth=1.2, label=joint)
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    axes[0].legend(loc="best", fontsize=8)
+    axes[-1].set_xlabel("t [s]")
+    if title:
+        axes[0].set_title(title)
+    fig.tight_layout()
+    return fig
