@@ -144,9 +144,12 @@ def _trajectory(args, scenario) -> int:
         print(f"python -m scara: error: cannot time the path: {exc}", file=sys.stderr)
         return EXIT_USAGE
     table = traj.table(args.rate)
-    summary = {"found": True, "scenario": scenario.name, "planned_length": result.length_m,
-               "shortcut": args.shortcut, "gravity": args.gravity, "elbow": args.elbow,
-               **report(traj, table, scenario).as_dict()}
+    summary = {"found": True, "scenario": scenario.name, "shortcut": args.shortcut, "gravity": args.gravity,
+               "elbow": args.elbow, "planned_length_m": result.length_m, "planned_points": len(result.path),
+               **report(traj, table, scenario).as_dict(), "points": len(path)}
+    if args.shortcut:  # what the shortcut saved: time the planned path the same way
+        summary["planned_duration_s"] = time_path(result.path, scenario.arm, elbow=args.elbow, gravity=args.gravity,
+                                                  duration_s=args.duration).duration_s
     if args.csv:
         table.to_csv(args.csv, index=False)
         summary["csv"] = args.csv
@@ -159,9 +162,11 @@ def _trajectory(args, scenario) -> int:
     if args.json:
         print(json.dumps({**summary, "columns": {c: table[c].tolist() for c in table.columns}}))
     else:
-        print(f"scenario {scenario.name}: path {summary['path_length_m']:.4f} m "
-              f"({'shortcut from ' + format(result.length_m, '.4f') + ' m' if args.shortcut else 'as planned'}), "
+        print(f"scenario {scenario.name}: path {summary['path_length_m']:.4f} m, {len(path)} points, "
               f"{summary['duration_s']:.3f} s, {len(table)} samples at {args.rate:g} Hz, gravity {args.gravity}")
+        if args.shortcut:
+            print(f"shortcut from {result.length_m:.4f} m, {len(result.path)} points, "
+                  f"{summary['planned_duration_s']:.3f} s as planned")
         print(f"hand off the path by at most {summary['max_path_deviation_m']:.2e} m; clearance "
               f"{summary['min_obstacle_clearance_m']:.4f} m to obstacles, {summary['min_reach_margin_m']:.4f} m to the reach limits")
         for key, unit in (("peak_qd_radps", "rad/s"), ("peak_qdd_radps2", "rad/s^2"), ("peak_tau_nm", "N m")):

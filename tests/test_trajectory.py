@@ -259,6 +259,8 @@ def test_cli_trajectory_json_and_csv(tmp_path):
     s = json.loads(p.stdout)
     assert s["duration_s"] == 4.0 and s["gravity"] == "horizontal" and s["max_path_deviation_m"] < 1e-9
     assert set(COLUMNS) <= set(s["columns"]) and len(s["columns"]["t"]) == 4001
+    assert s["planned_duration_s"] == 4.0 and s["points"] <= s["planned_points"]
+    assert s["path_length_m"] <= s["planned_length_m"] + 1e-12
     assert csv.read_text().splitlines()[0] == ",".join(COLUMNS)
 
 
