@@ -22,11 +22,21 @@ $(STAMP): requirements.txt pyproject.toml
 
 venv: $(STAMP)  ## Create .venv and install requirements.txt and the package
 
-test: $(STAMP)  ## Run the unit and property tests (and nbval over the notebooks)
-	$(PY) -m pytest
+NOTEBOOKS := $(sort $(wildcard notebooks/[0-9][0-9]_*.py))
+NBVAL     := --nbval --nbval-sanitize-with notebooks/sanitize.cfg --nbval-current-env
 
-reproduce: $(STAMP)  ## Regenerate every figure and table in results/
-	@echo "no notebooks yet: nothing to reproduce"
+test: $(STAMP)  ## Run the unit and property tests, and strict nbval over the notebooks
+	SCARA_RESULTS_DIR=$$(mktemp -d) $(PY) -m pytest tests $(if $(NOTEBOOKS),$(NBVAL) $(NOTEBOOKS:.py=.ipynb))
+
+reproduce: $(STAMP)  ## Run every notebook in order, regenerating results/ and the executed notebooks
+	@i=0; n=$(words $(NOTEBOOKS)); for nb in $(NOTEBOOKS); do \
+	  i=$$((i+1)); echo "[$$i/$$n] $$nb"; \
+	  $(VENV)/bin/jupytext --quiet --to ipynb --update $$nb || exit 1; \
+	  $(VENV)/bin/jupyter nbconvert --to notebook --execute --inplace \
+	    --ExecutePreprocessor.timeout=600 $${nb%.py}.ipynb || exit 1; \
+	done
+	$(PY) -m scara.results_index
+	@echo "results/ regenerated: see results/README.md"
 
 bench: $(STAMP)  ## Time the PRM (n = 100 ... 100 000, 20 repetitions) against a minimal floor pipeline
 	$(PY) -m scara.bench

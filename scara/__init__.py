@@ -15,6 +15,7 @@ newton metres):
   shortest collision-free path that PRM results are measured against.
 """
 
+from . import collision, trajectory
 from .arm import PAPER_ARM, Arm, UnreachableError, forward_kinematics, inverse_kinematics, is_reachable
 from .dynamics import (
     coriolis_matrix,

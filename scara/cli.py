@@ -115,6 +115,7 @@ def _plan(args, scenario) -> int:
         result.length_m / reference.length_m if result.found and reference.found else None
     )
     if args.plot:
+        _headless()
         from .plotting import plan_figure
 
         fig = plan_figure(scenario, result, reference,
@@ -154,6 +155,7 @@ def _trajectory(args, scenario) -> int:
         table.to_csv(args.csv, index=False)
         summary["csv"] = args.csv
     if args.plot:
+        _headless()
         from .plotting import trajectory_figure
 
         fig = trajectory_figure(table, title=f"{scenario.name}: n = {args.n}, seed {args.seed}, gravity {args.gravity}")
@@ -175,6 +177,12 @@ def _trajectory(args, scenario) -> int:
             if key in summary:
                 print(f"{key} written to {summary[key]}")
     return EXIT_FOUND
+
+
+def _headless() -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")  # the command line only writes files
 
 
 def _print_text(s: dict) -> None:

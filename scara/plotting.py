@@ -6,17 +6,13 @@ so notebooks and the command line compose them freely.
 
 from __future__ import annotations
 
-import matplotlib
+import matplotlib.patches as mpatches
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.collections import LineCollection
 
-matplotlib.use("Agg")  # no screen: figures are written to files
-
-import matplotlib.patches as mpatches  # noqa: E402
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.collections import LineCollection  # noqa: E402
-
-from .arm import Arm  # noqa: E402
-from .obstacles import Circle, Polygon, Rectangle  # noqa: E402
+from .arm import Arm
+from .obstacles import Circle, Polygon, Rectangle
 
 OBSTACLE_STYLE = dict(facecolor="0.55", edgecolor="0.2", linewidth=0.8, zorder=2)
 
