@@ -147,3 +147,33 @@ def save_table(table: pd.DataFrame, stem: str, floatfmt: str = ".6g") -> str:
     table.to_csv(out / f"{stem}.csv", index=False)
     (out / f"{stem}.md").write_text(table.to_markdown(index=False, floatfmt=floatfmt) + "\n", encoding="utf-8")
     return stem
+
+
+def figure_motion(scenario, n: int = 100, seed: int = FIGURE_SEED, **timing):
+    """The motion behind Figs. 8-11 (circles) and 12-15 (squares).
+
+    The collision-free ``n``-point path of the figure run (exact edges), timed
+    by :func:`scara.trajectory.time_path` with its defaults (or ``timing``),
+    sampled at 1 kHz under both gravity choices. Returns the plan result, the
+    trajectory (vertical gravity) and a dict of tables keyed by gravity.
+    """
+    from .trajectory import time_path
+
+    r = plan(scenario, n, seed=seed)
+    if not r.found:
+        raise RuntimeError(f"{scenario.name}: the figure run (n = {n}, seed {seed}) found no path")
+    tables = {}
+    for gravity in ("vertical", "horizontal"):
+        traj = time_path(r.path, scenario.arm, gravity=gravity, **timing)
+        tables[gravity] = traj.table()
+    return r, time_path(r.path, scenario.arm, gravity="vertical", **timing), tables
+
+
+def torque_summary(tables: dict) -> pd.DataFrame:
+    """Peak and RMS torque per joint [N m], one column per table (e.g. per gravity choice)."""
+    return pd.DataFrame({
+        name: {"peak |tau1| [N m]": t["tau1"].abs().max(), "peak |tau2| [N m]": t["tau2"].abs().max(),
+               "rms tau1 [N m]": float(np.sqrt((t["tau1"] ** 2).mean())),
+               "rms tau2 [N m]": float(np.sqrt((t["tau2"] ** 2).mean()))}
+        for name, t in tables.items()
+    })

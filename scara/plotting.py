@@ -109,3 +109,60 @@ def trajectory_figure(table, title: str | None = None):
         axes[0].set_title(title)
     fig.tight_layout()
     return fig
+
+
+#: The four joint-space figures of the paper, per map: quantity, columns, axis label.
+JOINT_QUANTITIES = {
+    "angles": (("q1", "q2"), "q [rad]"),
+    "speeds": (("q1d", "q2d"), "q' [rad/s]"),
+    "accelerations": (("q1dd", "q2dd"), "q'' [rad/s$^2$]"),
+    "torques": (("tau1", "tau2"), r"$\tau$ [N m]"),
+}
+
+
+def joint_figure(tables: dict, quantity: str, title: str | None = None):
+    """One of Figs. 8-15: a joint quantity against time, one panel per joint.
+
+    ``tables`` maps a label (for example the gravity choice) to a trajectory
+    table (:data:`scara.trajectory.COLUMNS`); each is drawn in both panels.
+    """
+    cols, label = JOINT_QUANTITIES[quantity]
+    fig, axes = plt.subplots(2, 1, figsize=(7.0, 5.0), sharex=True)
+    styles = ("-", "--", ":", "-.")
+    for ax, col, joint in zip(axes, cols, ("joint 1", "joint 2")):
+        for (name, table), style in zip(tables.items(), styles):
+            ax.plot(table["t"].to_numpy(), table[col].to_numpy(), style, linewidth=1.2, label=name)
+        ax.set_ylabel(f"{joint}: {label}")
+        ax.grid(alpha=0.3)
+    if len(tables) > 1:
+        axes[0].legend(loc="best", fontsize=8)
+    axes[-1].set_xlabel("t [s]")
+    if title:
+        axes[0].set_title(title)
+    fig.tight_layout()
+    return fig
+
+
+def paths_figure(scenario, results: dict, reference=None, title: str | None = None, show_roadmap: bool = True):
+    """Several plans on one map, side by side: ``results`` maps a panel title to a PlanResult.
+
+    Colliding stretches are not computed here; pass the verdict in the title.
+    """
+    fig, axes = plt.subplots(1, len(results), figsize=(4.6 * len(results), 4.8), squeeze=False)
+    b = scenario.bounds
+    for ax, (name, r) in zip(axes[0], results.items()):
+        draw_scenario(ax, scenario, reach=True, title=name)
+        if show_roadmap:
+            draw_roadmap(ax, r.roadmap)
+        if reference is not None and reference.found:
+            draw_path(ax, reference.points(), color="tab:purple", linewidth=1.0, linestyle="--",
+                      label=f"shortest {reference.length_m:.4f} m")
+        if r.found:
+            draw_path(ax, r.path, label=f"PRM {r.length_m:.4f} m")
+        ax.set_xlim(b.xmin - 0.05, b.xmax + 0.05)
+        ax.set_ylim(b.ymin - 0.05, b.ymax + 0.05)
+        ax.legend(loc="upper right", fontsize=6, framealpha=0.9)
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    return fig

@@ -1,0 +1,136 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python 3 (ipykernel)
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # 2. PRM paths in Cartesian space (paper Figs. 4-7)
+#
+# The paper's runs: 100 and 1000 samples on both maps. Ours use the same
+# sample counts, k = 10 nearest neighbours, the Euclidean metric of eq. (8),
+# uniform sampling in the bounds, one fixed seed
+# (`scara.experiments.FIGURE_SEED`, chosen before any run), and the
+# **exact** edge check: every straight edge is tested in closed form against
+# every obstacle and the arm's reach. Each figure also shows the exact
+# shortest collision-free path (dashed purple), the yardstick: a PRM path can
+# only be longer, unless it collides.
+
+# %%
+import matplotlib.pyplot as plt
+import pandas as pd
+
+import scara
+from scara.experiments import (COARSE_STEP_M, FIGURE_SEED, PAPER_TABLES, RATE_SEEDS, collision_rates, collides,
+                               path_penetration_m, save_figure, save_table)
+from scara.plotting import paths_figure, plan_figure
+
+maps = {name: scara.load_scenario(name) for name in ("circles", "squares")}
+optimum = {name: scara.shortest_path(sc) for name, sc in maps.items()}
+for name, ref in optimum.items():
+    print(f"{name}: exact shortest collision-free path {ref.length_m:.6f} m through {len(ref.waypoints())} waypoints")
+
+# %% [markdown]
+# ## Figures 4-7: exact edge checks
+
+# %%
+runs = {}
+figures = {("circles", 100): "fig04", ("circles", 1000): "fig05", ("squares", 100): "fig06", ("squares", 1000): "fig07"}
+for (name, n), fig_no in figures.items():
+    sc = maps[name]
+    r = scara.plan(sc, n, seed=FIGURE_SEED)
+    runs[name, n] = r
+    fig = plan_figure(sc, r, optimum[name], title=f"{fig_no.replace('fig0', 'Fig. ')}: {name}, n = {n}, exact edges")
+    print("wrote", save_figure(fig, f"{fig_no}_prm_{name}_n{n}.png"))
+    plt.show()
+
+# %%
+rows = []
+for (name, n), r in runs.items():
+    paper = PAPER_TABLES[(PAPER_TABLES["map"] == name) & (PAPER_TABLES["n"] == n)].iloc[0]
+    rows.append({"map": name, "n": n, "found": r.found, "nodes": r.n_nodes, "edges": r.n_edges,
+                 "our length [m]": round(r.length_m, 5), "optimum [m]": round(optimum[name].length_m, 5),
+                 "ratio": round(r.length_m / optimum[name].length_m, 4),
+                 "collides": collides(maps[name], r.path),
+                 "paper length [m]": paper["paper_length_m"], "paper: collides": paper["paper_says_collides"]})
+figure_runs = pd.DataFrame(rows)
+save_table(figure_runs, "figs04-07_runs")
+figure_runs
+
+# %%
+assert figure_runs["found"].all()
+assert not figure_runs["collides"].any()  # exact edges: no collision, at 100 or 1000 samples
+assert (figure_runs["ratio"] >= 1.0).all()  # never shorter than the optimum
+
+# %% [markdown]
+# Our paths are longer than the paper's, and ours never collide. The paper's
+# 100-point circle path (0.88845 m) is *shorter* than the exact optimum
+# (0.892486 m), so it cannot be collision-free, although the paper presents it
+# as such (see notebook 6). The 1000-point paths come closer to the optimum,
+# as a PRM's should.
+#
+# ## The same runs with unchecked and coarsely checked edges
+#
+# Same seed, hence the same samples; only the local planner differs:
+# `nodes-only` accepts every edge between two free samples, `discrete`
+# checks points every 5 cm along each edge (a quarter of a circle's radius).
+
+# %%
+for name in maps:
+    sc = maps[name]
+    for n in (100, 1000):
+        variants = {
+            "exact": runs[name, n],
+            f"discrete {COARSE_STEP_M * 100:g} cm": scara.plan(sc, n, seed=FIGURE_SEED, edge_check="discrete",
+                                                               step_m=COARSE_STEP_M),
+            "nodes-only": scara.plan(sc, n, seed=FIGURE_SEED, edge_check="nodes-only"),
+        }
+        titles = {f"{k}: {'COLLIDES' if collides(sc, r.path) else 'free'}, "
+                  f"{1e3 * path_penetration_m(sc, r.path):.1f} mm deep": r for k, r in variants.items()}
+        fig = paths_figure(sc, titles, optimum[name], title=f"{name}, n = {n}, seed {FIGURE_SEED}", show_roadmap=False)
+        print("wrote", save_figure(fig, f"edge_checks_{name}_n{n}.png"))
+        plt.show()
+
+# %% [markdown]
+# ## How often each edge check returns a colliding path
+#
+# Over 100 seeds per map, sample count and edge check. A path "collides" if
+# any point of it, checked every 0.1 mm, lies more than 1e-9 m inside an
+# obstacle or outside the arm's reach (a check independent of the exact
+# segment tests).
+
+# %%
+rates = collision_rates(list(maps.values()), n_values=(100, 1000), seeds=RATE_SEEDS)
+save_table(rates, "collision_rates", floatfmt=".3g")
+rates
+
+# %%
+exact = rates[rates["edge_check"] == "exact"]
+assert (exact["colliding"] == 0).all() and (exact["shorter_than_optimum"] == 0).all()
+unchecked = rates[rates["edge_check"] == "nodes-only"]
+assert (unchecked["colliding"] > 0).all()  # at both sample counts, on both maps
+print(f"over {len(RATE_SEEDS)} seeds: exact edges never collide; nodes-only edges collide in "
+      f"{unchecked['colliding_%'].min():.0f}% to {unchecked['colliding_%'].max():.0f}% of the runs")
+
+# %% [markdown]
+# At n = 1000 most roadmap edges are shorter than 5 cm (samples lie about
+# 2 cm apart), so the 5 cm check sees only their end points and behaves like
+# `nodes-only`; at n = 100 it still catches most long edges through the
+# circles.
+#
+# The paper explains its 1000-point collisions by "points too close to the
+# obstacles". With exact edge checks the number of samples does not matter:
+# no path collides, at 100 or 1000 points. What produces colliding paths is
+# the local planner: unchecked edges collide often at both sample counts,
+# and a 5 cm step misses thin corners and the 17.8 mm gap between squares 1
+# and 3. How deep they cut is in `median_depth_mm`. That the paper's 1000-point
+# paths collide while its 100-point ones mostly did not (except the circle
+# path, see notebook 6) suggests edges checked at a coarse resolution, the
+# likely cause, not the density of samples.

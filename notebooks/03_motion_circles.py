@@ -1,0 +1,93 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python 3 (ipykernel)
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # 3. Joint motion and torques, circles map (paper Figs. 8-11)
+#
+# From the collision-free 100-point path of Fig. 4 (the figure run of
+# notebook 2: exact edges, seed `FIGURE_SEED`), as in the paper. The paper
+# does not say how it times the path; our choice (`scara.trajectory`):
+#
+# * the hand follows the planned polyline exactly, by inverse kinematics at
+#   every instant (elbow branch "down", `q2 >= 0`, the arccos branch of
+#   eq. (2)), never by joint-space interpolation, which would bend the hand
+#   off the edges that were checked;
+# * it comes to rest at every corner of the polyline (a kink passed at speed
+#   needs an infinite acceleration);
+# * each edge is a minimum-jerk (quintic) rest-to-rest motion, as short as the
+#   hand limits of 0.25 m/s and 1 m/s^2 allow.
+#
+# Joint speeds and accelerations are then finite and continuous, and zero at
+# every corner, which is why they oscillate: one bump per edge. Torques come
+# from the point-mass model of eqs. (4)-(5) (m1 at the elbow, m2 at the hand)
+# under the published vertical gravity and, beside it, a real SCARA's
+# horizontal plane.
+
+# %%
+import matplotlib.pyplot as plt
+import pandas as pd
+
+import scara
+from scara.experiments import FIGURE_SEED, figure_motion, save_figure, save_table, torque_summary
+from scara.plotting import joint_figure
+from scara.trajectory import HAND_ACCEL_MAX_MPS2, HAND_SPEED_MAX_MPS, report
+
+sc = scara.load_scenario("circles")
+result, traj, tables = figure_motion(sc, n=100, seed=FIGURE_SEED)
+print(f"path: {len(result.path)} waypoints, {result.length_m:.5f} m; timed for {traj.duration_s:.4f} s "
+      f"with the hand limited to {HAND_SPEED_MAX_MPS} m/s and {HAND_ACCEL_MAX_MPS2} m/s^2")
+
+# %% [markdown]
+# ## Checks the trajectory reports about itself
+
+# %%
+rep = report(traj, tables["vertical"], sc)
+summary = pd.Series({k: (tuple(round(x, 4) for x in v) if isinstance(v, tuple) else float(f"{v:.4g}"))
+                     for k, v in rep.as_dict().items()})
+summary
+
+# %%
+assert rep.max_path_deviation_m < 1e-9  # the hand stays on the checked path
+assert rep.min_obstacle_clearance_m >= 0 and rep.min_reach_margin_m >= 0
+for gravity, table in tables.items():
+    ends = table[["q1d", "q2d", "q1dd", "q2dd"]].iloc[[0, -1]].abs().to_numpy()
+    assert ends.max() < 1e-9, gravity  # at rest at both ends
+    assert table.notna().all().all()
+
+# %% [markdown]
+# ## Figures 8-11
+
+# %%
+names = {"angles": "joint_angles", "speeds": "joint_speeds", "accelerations": "joint_accelerations",
+         "torques": "torques"}
+for (quantity, stem), fig_no in zip(names.items(), ("08", "09", "10", "11")):
+    shown = tables if quantity == "torques" else {"vertical": tables["vertical"]}
+    labels = {f"gravity {g}" + (" (published model)" if g == "vertical" else " (real SCARA)"): t
+              for g, t in shown.items()}
+    fig = joint_figure(labels, quantity, title=f"Fig. {int('08') + list(names).index(quantity)}: "
+                                               f"{quantity}, {sc.name} map")
+    print("wrote", save_figure(fig, f"fig{fig_no}_{stem}_{sc.name}.png"))
+    plt.show()
+
+# %% [markdown]
+# ## Peaks, under both gravity choices
+
+# %%
+peaks = torque_summary(tables).round(4)
+save_table(peaks.reset_index(names="quantity"), "torque_peaks_circles")
+peaks
+
+# %%
+assert (peaks.loc["peak |tau1| [N m]", "vertical"] > peaks.loc["peak |tau1| [N m]", "horizontal"])
+print(f"gravity accounts for {100 * (1 - peaks.loc['rms tau1 [N m]', 'horizontal'] / peaks.loc['rms tau1 [N m]', 'vertical']):.1f}% "
+      f"of the RMS torque at joint 1 in the published model")
