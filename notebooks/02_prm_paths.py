@@ -107,7 +107,7 @@ for name in maps:
 # segment tests).
 
 # %%
-rates = collision_rates(list(maps.values()), n_values=(100, 1000), seeds=RATE_SEEDS)
+rates = collision_rates(list(maps.values()), n_values=(100, 1000), seeds=RATE_SEEDS, progress=False)
 save_table(rates, "collision_rates", floatfmt=".3g")
 rates
 

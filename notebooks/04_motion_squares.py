@@ -67,6 +67,19 @@ for gravity, table in tables.items():
 # %% [markdown]
 # ## Figures 12-15
 
+# %% [markdown]
+# This figure run's path passes 2.7 mm outside the inner reach circle, where
+# the arm is almost fully folded (q2 near 3.09 rad): the hand moves slowly,
+# but joint 1 must turn fast to follow it, hence the spike near t = 4.2 s in
+# the speeds (6 rad/s), accelerations (54 rad/s^2) and torques. Nothing in
+# the PRM keeps paths away from the reach limits; the exact check only keeps
+# them inside.
+
+# %%
+print(f"closest approach to a reach limit: {1e3 * rep.min_reach_margin_m:.2f} mm; "
+      f"peak joint 1 speed {rep.peak_qd_radps[0]:.2f} rad/s")
+assert 0 < rep.min_reach_margin_m < 0.003 and rep.peak_qd_radps[0] > 5.0
+
 # %%
 names = {"angles": "joint_angles", "speeds": "joint_speeds", "accelerations": "joint_accelerations",
          "torques": "torques"}

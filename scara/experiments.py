@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 import pandas as pd
-from tqdm.auto import tqdm
+from tqdm import tqdm
 
 from .paths import results_dir
 from .prm import DEFAULT_K, plan
@@ -73,11 +73,16 @@ def collides(scenario, path, step_m: float = CHECK_STEP_M) -> bool:
 
 
 def collision_rates(scenarios, n_values=(100, 1000), seeds=RATE_SEEDS, k: int = DEFAULT_K,
-                    checks=(("exact", None), ("discrete", COARSE_STEP_M), ("nodes-only", None))) -> pd.DataFrame:
-    """For each map, n and edge check: how often the returned path collides, over ``seeds``."""
+                    checks=(("exact", None), ("discrete", COARSE_STEP_M), ("nodes-only", None)),
+                    progress: bool = True) -> pd.DataFrame:
+    """For each map, n and edge check: how often the returned path collides, over ``seeds``.
+
+    ``progress`` shows a progress bar on stderr (notebooks turn it off: their
+    outputs are compared, and ``make reproduce`` reports progress per notebook).
+    """
     rows = []
     jobs = [(sc, n, mode, step) for sc in scenarios for n in n_values for mode, step in checks]
-    for sc, n, mode, step in tqdm(jobs, desc="collision rates", unit="case"):
+    for sc, n, mode, step in tqdm(jobs, desc="collision rates", unit="case", disable=not progress):
         optimum = shortest_path(sc).length_m
         found = hit = shorter = 0
         depths = []

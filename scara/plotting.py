@@ -67,7 +67,8 @@ def draw_roadmap(ax, roadmap, edge_color="0.75", node_color="0.45", max_edges: i
 def draw_path(ax, path, color="tab:orange", label="path", linewidth=2.0, **kw) -> plt.Axes:
     """A polyline path [m] (shape (m, 2))."""
     path = np.asarray(path)
-    ax.plot(path[:, 0], path[:, 1], "-", color=color, linewidth=linewidth, label=label, zorder=4, **kw)
+    kw.setdefault("linestyle", "-")
+    ax.plot(path[:, 0], path[:, 1], color=color, linewidth=linewidth, label=label, zorder=4, **kw)
     return ax
 
 
