@@ -33,7 +33,9 @@ reproduce: $(STAMP)  ## Run every notebook in order, regenerating results/ and t
 	  i=$$((i+1)); echo "[$$i/$$n] $$nb"; \
 	  $(VENV)/bin/jupytext --quiet --to ipynb --update $$nb || exit 1; \
 	  $(VENV)/bin/jupyter nbconvert --to notebook --execute --inplace \
-	    --ExecutePreprocessor.timeout=600 --ExecutePreprocessor.record_timing=False $${nb%.py}.ipynb || exit 1; \
+	    --ExecutePreprocessor.timeout=600 --ExecutePreprocessor.record_timing=False \
+	    --NotebookExporter.preprocessors='["nbconvert.preprocessors.CoalesceStreamsPreprocessor"]' \
+	    $${nb%.py}.ipynb || exit 1; \
 	done
 	$(PY) -m scara.results_index
 	@echo "results/ regenerated: see results/README.md"

@@ -39,7 +39,7 @@ import pandas as pd
 
 import scara
 from scara.experiments import FIGURE_SEED, figure_motion, save_figure, save_table, torque_summary
-from scara.plotting import joint_figure
+from scara.plotting import motion_figures
 from scara.trajectory import HAND_ACCEL_MAX_MPS2, HAND_SPEED_MAX_MPS, report
 
 sc = scara.load_scenario("circles")
@@ -68,15 +68,8 @@ for gravity, table in tables.items():
 # ## Figures 8-11
 
 # %%
-names = {"angles": "joint_angles", "speeds": "joint_speeds", "accelerations": "joint_accelerations",
-         "torques": "torques"}
-for (quantity, stem), fig_no in zip(names.items(), ("08", "09", "10", "11")):
-    shown = tables if quantity == "torques" else {"vertical": tables["vertical"]}
-    labels = {f"gravity {g}" + (" (published model)" if g == "vertical" else " (real SCARA)"): t
-              for g, t in shown.items()}
-    fig = joint_figure(labels, quantity, title=f"Fig. {int('08') + list(names).index(quantity)}: "
-                                               f"{quantity}, {sc.name} map")
-    print("wrote", save_figure(fig, f"fig{fig_no}_{stem}_{sc.name}.png"))
+for name, fig in motion_figures(sc.name, tables, first_figure=8).items():
+    print("wrote", save_figure(fig, name))
     plt.show()
 
 # %% [markdown]

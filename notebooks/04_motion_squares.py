@@ -39,7 +39,7 @@ import pandas as pd
 
 import scara
 from scara.experiments import FIGURE_SEED, figure_motion, save_figure, save_table, torque_summary
-from scara.plotting import joint_figure
+from scara.plotting import motion_figures
 from scara.trajectory import HAND_ACCEL_MAX_MPS2, HAND_SPEED_MAX_MPS, report
 
 sc = scara.load_scenario("squares")
@@ -81,15 +81,8 @@ print(f"closest approach to a reach limit: {1e3 * rep.min_reach_margin_m:.2f} mm
 assert 0 < rep.min_reach_margin_m < 0.003 and rep.peak_qd_radps[0] > 5.0
 
 # %%
-names = {"angles": "joint_angles", "speeds": "joint_speeds", "accelerations": "joint_accelerations",
-         "torques": "torques"}
-for (quantity, stem), fig_no in zip(names.items(), ("12", "13", "14", "15")):
-    shown = tables if quantity == "torques" else {"vertical": tables["vertical"]}
-    labels = {f"gravity {g}" + (" (published model)" if g == "vertical" else " (real SCARA)"): t
-              for g, t in shown.items()}
-    fig = joint_figure(labels, quantity, title=f"Fig. {int('12') + list(names).index(quantity)}: "
-                                               f"{quantity}, {sc.name} map")
-    print("wrote", save_figure(fig, f"fig{fig_no}_{stem}_{sc.name}.png"))
+for name, fig in motion_figures(sc.name, tables, first_figure=12).items():
+    print("wrote", save_figure(fig, name))
     plt.show()
 
 # %% [markdown]

@@ -82,24 +82,36 @@ def plan_figure(scenario, result, reference=None, title: str | None = None):
     if reference is not None and reference.found:
         draw_path(ax, reference.points(), color="tab:purple", linewidth=1.2, linestyle="--",
                   label=f"shortest path {reference.length_m:.4f} m")
-    b = scenario.bounds
-    ax.set_xlim(b.xmin - 0.05, b.xmax + 0.05)
-    ax.set_ylim(b.ymin - 0.05, b.ymax + 0.05)
-    ax.legend(loc="upper right", fontsize=7, framealpha=0.9)
+    _frame(ax, scenario, fontsize=7)
     fig.tight_layout()
     return fig
 
 
+def _frame(ax, scenario, fontsize: float) -> None:
+    """Limits 5 cm around the sampling bounds, and the legend."""
+    b = scenario.bounds
+    ax.set_xlim(b.xmin - 0.05, b.xmax + 0.05)
+    ax.set_ylim(b.ymin - 0.05, b.ymax + 0.05)
+    ax.legend(loc="upper right", fontsize=fontsize, framealpha=0.9)
+
+
+#: The four joint-space figures of the paper, per map: quantity, columns, axis label.
+JOINT_QUANTITIES = {
+    "angles": (("q1", "q2"), "q [rad]"),
+    "speeds": (("q1d", "q2d"), "q' [rad/s]"),
+    "accelerations": (("q1dd", "q2dd"), "q'' [rad/s$^2$]"),
+    "torques": (("tau1", "tau2"), r"$\tau$ [N m]"),
+}
+
+
 def trajectory_figure(table, title: str | None = None):
-    """Joint angles, speeds, accelerations and torques against time (Figs. 8-11 / 12-15).
+    """Joint angles, speeds, accelerations and torques against time, in one figure.
 
     ``table`` has the columns of :data:`scara.trajectory.COLUMNS`.
     """
     fig, axes = plt.subplots(4, 1, figsize=(7.0, 9.0), sharex=True)
-    rows = [(("q1", "q2"), "q [rad]"), (("q1d", "q2d"), "q' [rad/s]"), (("q1dd", "q2dd"), "q'' [rad/s$^2$]"),
-            (("tau1", "tau2"), r"$\tau$ [N m]")]
     t = table["t"].to_numpy()
-    for ax, (cols, label) in zip(axes, rows):
+    for ax, (cols, label) in zip(axes, JOINT_QUANTITIES.values()):
         for col, color, joint in zip(cols, ("tab:blue", "tab:orange"), ("joint 1", "joint 2")):
             ax.plot(t, table[col].to_numpy(), color=color, linewidth=1.2, label=joint)
         ax.set_ylabel(label)
@@ -110,15 +122,6 @@ def trajectory_figure(table, title: str | None = None):
         axes[0].set_title(title)
     fig.tight_layout()
     return fig
-
-
-#: The four joint-space figures of the paper, per map: quantity, columns, axis label.
-JOINT_QUANTITIES = {
-    "angles": (("q1", "q2"), "q [rad]"),
-    "speeds": (("q1d", "q2d"), "q' [rad/s]"),
-    "accelerations": (("q1dd", "q2dd"), "q'' [rad/s$^2$]"),
-    "torques": (("tau1", "tau2"), r"$\tau$ [N m]"),
-}
 
 
 def joint_figure(tables: dict, quantity: str, title: str | None = None):
@@ -150,7 +153,6 @@ def paths_figure(scenario, results: dict, reference=None, title: str | None = No
     Colliding stretches are not computed here; pass the verdict in the title.
     """
     fig, axes = plt.subplots(1, len(results), figsize=(4.6 * len(results), 4.8), squeeze=False)
-    b = scenario.bounds
     for ax, (name, r) in zip(axes[0], results.items()):
         draw_scenario(ax, scenario, reach=True, title=name)
         if show_roadmap:
@@ -160,10 +162,31 @@ def paths_figure(scenario, results: dict, reference=None, title: str | None = No
                       label=f"shortest {reference.length_m:.4f} m")
         if r.found:
             draw_path(ax, r.path, label=f"PRM {r.length_m:.4f} m")
-        ax.set_xlim(b.xmin - 0.05, b.xmax + 0.05)
-        ax.set_ylim(b.ymin - 0.05, b.ymax + 0.05)
-        ax.legend(loc="upper right", fontsize=6, framealpha=0.9)
+        _frame(ax, scenario, fontsize=6)
     if title:
         fig.suptitle(title)
     fig.tight_layout()
     return fig
+
+
+#: File stems of the four joint-space figures, in the paper's order.
+MOTION_FIGURES = {"angles": "joint_angles", "speeds": "joint_speeds", "accelerations": "joint_accelerations",
+                  "torques": "torques"}
+GRAVITY_LABELS = {"vertical": "gravity vertical (published model)", "horizontal": "gravity horizontal (real SCARA)"}
+
+
+def motion_figures(map_name: str, tables: dict, first_figure: int) -> dict:
+    """Figs. 8-11 (``first_figure=8``) or 12-15: file name -> figure.
+
+    ``tables`` maps a gravity choice to its trajectory table; the torques show
+    every gravity choice, the kinematic figures the first one (they do not
+    depend on gravity).
+    """
+    out = {}
+    first = next(iter(tables))
+    for number, (quantity, stem) in enumerate(MOTION_FIGURES.items(), start=first_figure):
+        shown = tables if quantity == "torques" else {first: tables[first]}
+        fig = joint_figure({GRAVITY_LABELS.get(g, g): t for g, t in shown.items()}, quantity,
+                           title=f"Fig. {number}: {quantity}, {map_name} map")
+        out[f"fig{number:02d}_{stem}_{map_name}.png"] = fig
+    return out
