@@ -29,7 +29,7 @@ from tqdm import tqdm
 
 from .collision import segments_free
 from .metrics import PARALLEL_QUERIES
-from .prm import DEFAULT_K, _unique_pairs, plan
+from .prm import DEFAULT_K, plan, unique_pairs
 from .reference import shortest_path
 from .sampling import sample_free
 from .scenario import load_scenario
@@ -52,7 +52,7 @@ def floor_plan(scenario, n: int, k: int = DEFAULT_K, seed: int = 0) -> tuple[flo
     t1 = time.perf_counter()
     tree = cKDTree(pts, balanced_tree=False, compact_nodes=False)
     _, idx = tree.query(pts, k=min(k + 1, n), workers=-1 if n >= PARALLEL_QUERIES else 1)
-    a, b = _unique_pairs(idx.reshape(n, -1), n)
+    a, b = unique_pairs(idx.reshape(n, -1), n)
     ends = np.array([scenario.start, scenario.goal])
     _, end_idx = tree.query(ends, k=min(k, n))
     end_idx = end_idx.reshape(2, -1)

@@ -138,7 +138,7 @@ def build_roadmap(space: CartesianSpace, settings: PRMSettings, *, rng: int | np
     emb = metric.embed(points)
     tree = metric.tree(emb)
     _, idx = metric.knn(tree, emb, settings.k + 1)  # +1: each point is its own nearest
-    a, b = _unique_pairs(idx, len(points))
+    a, b = unique_pairs(idx, len(points))
     t2 = time.perf_counter()
     ok = space.valid_edges(points[a], points[b], settings.edge_check, settings.step_m)
     a, b = a[ok], b[ok]
@@ -217,7 +217,7 @@ def plan(scenario, n: int, k: int = DEFAULT_K, *, seed: int | np.random.Generato
     return query(roadmap, scenario.start if start is None else start, scenario.goal if goal is None else goal)
 
 
-def _unique_pairs(idx: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
+def unique_pairs(idx: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
     """Undirected edges ``(a < b)`` of the k-nearest relation, each once, sorted by ``(a, b)``."""
     i = np.repeat(np.arange(n, dtype=np.int64), idx.shape[1])
     j = idx.ravel().astype(np.int64)

@@ -14,6 +14,7 @@ from hypothesis import strategies as st
 
 import scara
 import scara.reference
+from scara.experiments import collides
 from scara.metrics import METRICS, MetricSpace
 from scara.prm import PRMSettings, build_roadmap, graph_from_edges, plan, query
 from scara.sampling import sample_free
@@ -22,23 +23,9 @@ from scara.space import CartesianSpace
 
 CIRCLES = scara.load_scenario("circles")
 SQUARES = scara.load_scenario("squares")
-#: Spacing [m] of the point samples with which paths are checked below.
-DENSE_STEP_M = 1e-4
-
-
-def dense(path: np.ndarray, step: float = DENSE_STEP_M) -> np.ndarray:
-    """Points along a polyline at most ``step`` apart, vertices included."""
-    out = [path[:1]]
-    for p, q in zip(path[:-1], path[1:]):
-        m = max(int(math.ceil(np.hypot(*(q - p)) / step)), 1)
-        out.append(p + np.linspace(0, 1, m + 1)[1:, None] * (q - p))
-    return np.vstack(out)
-
-
 def path_collides(scenario, path) -> bool:
-    """Independent of the segment tests: dense points against point containment and reach."""
-    pts = dense(np.asarray(path))
-    return bool(np.any(scenario.in_collision(pts)) or not np.all(scara.is_reachable(pts, scenario.arm)))
+    """Independent of the segment tests: dense points (0.1 mm) against point containment and reach."""
+    return collides(scenario, path)
 
 
 def test_same_seed_same_path_to_the_bit_in_another_process():
