@@ -33,6 +33,8 @@ from .scenario import Scenario, ScenarioError, bundled_scenarios, load_scenario
 from .space import CartesianSpace
 
 __all__ = [
+    "collision",
+    "trajectory",
     "PAPER_ARM",
     "Arm",
     "UnreachableError",

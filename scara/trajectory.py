@@ -37,7 +37,7 @@ import math
 import numpy as np
 import pandas as pd
 
-from .arm import Arm, Elbow, distance_from_base, forward_kinematics, inverse_kinematics, is_reachable
+from .arm import Arm, Elbow, UnreachableError, distance_from_base, forward_kinematics, inverse_kinematics, is_reachable
 from .collision import segments_free
 from .dynamics import Gravity, inverse_dynamics
 
@@ -295,8 +295,6 @@ def _check_path(path) -> np.ndarray:
 
 def _check_reach(pts: np.ndarray, arm: Arm) -> None:
     """Every point of every edge must be reachable, not only the waypoints."""
-    from .arm import UnreachableError
-
     if not np.all(is_reachable(pts, arm)):
         inverse_kinematics(pts, arm)  # raises with the point, its distance and the interval
     ok = segments_free(pts[:-1], pts[1:], (), arm)

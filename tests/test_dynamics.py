@@ -147,7 +147,7 @@ def test_model_gives_the_printed_coefficients_of_eqs_6_7_except_two_misprints():
             assert ours != printed, key
         else:
             assert ours == printed, (key, model[key], printed)
-    m2, l1, l2 = ARM.m2_kg, ARM.l1_m, ARM.l2_m
+    m2, l2 = ARM.m2_kg, ARM.l2_m
     # Pinned: what the model gives, and what the paper printed instead.
     assert math.isclose(model["tau1_S2_q1d_q2d"], -0.898170, abs_tol=1e-6)  # -2 m2 l1 l2
     assert math.isclose(model["tau1_S2_q2d2"], -0.449085, abs_tol=1e-6)  # -m2 l1 l2

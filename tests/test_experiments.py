@@ -23,7 +23,8 @@ def test_dense_points_keep_vertices_and_spacing():
 
 def test_penetration_of_a_chord_is_known():
     """A horizontal chord at height h through a circle of radius r is r - |h - cy| deep at its middle."""
-    c = CIRCLES.obstacles[0]  # centre (0.3, 0.4), radius 0.2
+    c = CIRCLES.obstacles[0]
+    assert c.center == (0.3, 0.4) and c.radius == 0.2
     path = np.array([[0.05, 0.55], [0.3, 0.55]])  # 0.15 above the centre: 0.05 m deep at x = 0.3
     assert path_penetration_m(CIRCLES, path) == pytest.approx(0.05, abs=1e-9)
     assert collides(CIRCLES, path)
