@@ -35,10 +35,9 @@
 
 # %%
 import matplotlib.pyplot as plt
-import pandas as pd
 
 import scara
-from scara.experiments import FIGURE_SEED, figure_motion, save_figure, save_table, torque_summary
+from scara.experiments import FIGURE_SEED, figure_motion, max_end_rate, save_figure, save_table, torque_summary
 from scara.plotting import motion_figures
 from scara.trajectory import HAND_ACCEL_MAX_MPS2, HAND_SPEED_MAX_MPS, report
 
@@ -52,17 +51,13 @@ print(f"path: {len(result.path)} waypoints, {result.length_m:.5f} m; timed for {
 
 # %%
 rep = report(traj, tables["vertical"], sc)
-summary = pd.Series({k: (tuple(round(x, 4) for x in v) if isinstance(v, tuple) else float(f"{v:.4g}"))
-                     for k, v in rep.as_dict().items()})
-summary
+rep.rounded()
 
 # %%
 assert rep.max_path_deviation_m < 1e-9  # the hand stays on the checked path
 assert rep.min_obstacle_clearance_m >= 0 and rep.min_reach_margin_m >= 0
-for gravity, table in tables.items():
-    ends = table[["q1d", "q2d", "q1dd", "q2dd"]].iloc[[0, -1]].abs().to_numpy()
-    assert ends.max() < 1e-9, gravity  # at rest at both ends
-    assert table.notna().all().all()
+assert max_end_rate(tables) < 1e-9  # at rest at both ends, under both gravity choices
+assert all(t.notna().all().all() for t in tables.values())
 
 # %% [markdown]
 # ## Figures 12-15

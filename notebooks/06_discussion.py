@@ -179,8 +179,8 @@ fig, axes = plt.subplots(1, 2, figsize=(11, 5.5))
 for ax, (name, base) in zip(axes, (("circles", (0.0, 0.0)), ("squares", (0.4, 0.4)))):
     moved = dataclasses.replace(MAPS[name], arm=MAPS[name].arm.at(base))
     draw_scenario(ax, moved, title=f"{name}, base at {base}")
-    ax.plot(*free_paths[name].points().T, "--", color="tab:purple", linewidth=1.2, zorder=4,
-            label=f"optimum without reach limits {free_paths[name].length_m:.4f} m")
+    draw_path(ax, free_paths[name].points(), color="tab:purple", linewidth=1.2, linestyle="--",
+              label=f"optimum without reach limits {free_paths[name].length_m:.4f} m")
     ref = scara.shortest_path(moved)
     if ref.found:
         draw_path(ax, ref.points(), label=f"shortest reachable path {ref.length_m:.4f} m")
@@ -611,8 +611,8 @@ for ax, name in zip(axes, MAPS):
     draw_path(ax, ok["path"], color="tab:green", label=f"exact, seed {ok['seed']}: {ok['length_m']:.4f} m")
     draw_path(ax, hit["path"], color="tab:red", label=f"nodes-only, seed {hit['seed']}: {hit['length_m']:.4f} m "
               f"(collides)")
-    ax.plot(*optimum[name].points().T, "--", color="tab:purple", linewidth=1.2, zorder=4,
-            label=f"exact optimum {optimum[name].length_m:.4f} m")
+    draw_path(ax, optimum[name].points(), color="tab:purple", linewidth=1.2, linestyle="--",
+              label=f"exact optimum {optimum[name].length_m:.4f} m")
     ax.set_xlim(-0.05, 0.85)
     ax.set_ylim(-0.05, 0.85)
     ax.legend(loc="upper right", fontsize=7)

@@ -182,3 +182,8 @@ def torque_summary(tables: dict) -> pd.DataFrame:
                "rms tau2 [N m]": float(np.sqrt((t["tau2"] ** 2).mean()))}
         for name, t in tables.items()
     })
+
+
+def max_end_rate(tables: dict) -> float:
+    """Largest |q'| [rad/s] or |q''| [rad/s^2] at the first and last sample of any table: 0 if all start and end at rest."""
+    return max(float(t[["q1d", "q2d", "q1dd", "q2dd"]].iloc[[0, -1]].abs().to_numpy().max()) for t in tables.values())

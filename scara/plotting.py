@@ -115,13 +115,7 @@ def trajectory_figure(table, title: str | None = None):
         for col, color, joint in zip(cols, ("tab:blue", "tab:orange"), ("joint 1", "joint 2")):
             ax.plot(t, table[col].to_numpy(), color=color, linewidth=1.2, label=joint)
         ax.set_ylabel(label)
-        ax.grid(alpha=0.3)
-    axes[0].legend(loc="best", fontsize=8)
-    axes[-1].set_xlabel("t [s]")
-    if title:
-        axes[0].set_title(title)
-    fig.tight_layout()
-    return fig
+    return _finish_time_axes(fig, axes, title, legend=True)
 
 
 def joint_figure(tables: dict, quantity: str, title: str | None = None):
@@ -137,8 +131,14 @@ def joint_figure(tables: dict, quantity: str, title: str | None = None):
         for (name, table), style in zip(tables.items(), styles):
             ax.plot(table["t"].to_numpy(), table[col].to_numpy(), style, linewidth=1.2, label=name)
         ax.set_ylabel(f"{joint}: {label}")
+    return _finish_time_axes(fig, axes, title, legend=len(tables) > 1)
+
+
+def _finish_time_axes(fig, axes, title, legend: bool):
+    """Grid on every panel, time label at the bottom, legend and title on the top panel."""
+    for ax in axes:
         ax.grid(alpha=0.3)
-    if len(tables) > 1:
+    if legend:
         axes[0].legend(loc="best", fontsize=8)
     axes[-1].set_xlabel("t [s]")
     if title:

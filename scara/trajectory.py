@@ -215,6 +215,11 @@ class MotionReport:
     def as_dict(self) -> dict:
         return dataclasses.asdict(self)
 
+    def rounded(self, digits: int = 4) -> pd.Series:
+        """The figures as a Series for display: pairs to ``digits`` decimals, scalars to ``digits`` significant."""
+        return pd.Series({k: tuple(round(x, digits) for x in v) if isinstance(v, tuple) else float(f"{v:.{digits}g}")
+                          for k, v in self.as_dict().items()})
+
 
 def report(traj: Trajectory, table: pd.DataFrame, scenario=None) -> MotionReport:
     """Summary figures of a sampled trajectory: tracking, clearance, peaks."""
