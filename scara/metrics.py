@@ -34,8 +34,9 @@ from .arm import Arm, Elbow, elbow_position, inverse_kinematics
 METRICS = ("euclidean", "chebyshev", "arm-sum", "arm-max")
 
 #: Query counts from which the KD-tree uses every core; below it, starting
-#: threads costs more than it saves. The neighbours found do not depend on it.
-PARALLEL_QUERIES = 20_000
+#: threads costs more than it saves (k = 11 on 2 cores: 1.1x faster at 2000
+#: queries, 1.4x at 5000, 1.9x at 20 000). The neighbours found do not depend on it.
+PARALLEL_QUERIES = 4_000
 
 
 def _workers(n_queries: int) -> int:

@@ -90,7 +90,10 @@ class Roadmap:
 
     @property
     def n_edges(self) -> int:
-        return self.graph.number_of_edges()
+        # Not graph.number_of_edges(): it sums a DegreeView, which networkx
+        # caches on the graph, and the view's reference back to the graph
+        # makes a cycle that only the cyclic garbage collector can free.
+        return sum(map(len, self.graph._adj.values())) // 2  # no self-loops in a roadmap
 
 
 @dataclasses.dataclass
@@ -245,7 +248,7 @@ def graph_from_edges(points: np.ndarray, a: np.ndarray, b: np.ndarray, weight: n
     # Edges sorted by (a, b): grouping the entries (b -> a) then (a -> b) by
     # their source, stably, leaves each node's neighbours in ascending order.
     src = np.concatenate([b, a])
-    order = np.argsort(src, kind="stable")
+    order = stable_argsort_ids(src)
     lo = np.concatenate([[0], np.cumsum(np.bincount(src, minlength=n))]).tolist()
     edge_of_entry = np.concatenate([np.arange(m), np.arange(m)])[order]
     with gc_paused():
@@ -258,6 +261,25 @@ def graph_from_edges(points: np.ndarray, a: np.ndarray, b: np.ndarray, weight: n
         graph._node.update(zip(ids.tolist(), [{"pos": p} for p in map(tuple, points.tolist())]))
         graph._adj.update((u, dict(zip(nbr[lo[u] : lo[u + 1]], ed[lo[u] : lo[u + 1]]))) for u in range(n))
     return graph
+
+
+def stable_argsort_ids(ids: np.ndarray) -> np.ndarray:
+    """``np.argsort(ids, kind="stable")`` for non-negative integers below 2**32, by 16-bit radix passes.
+
+    numpy sorts 16-bit integers stably by radix sort, several times faster
+    than its merge sort of 64-bit ones (0.05 against 0.3 ms for 12 000 node
+    ids); larger ids take a second, stable pass on their high 16 bits.
+    """
+    ids = np.asarray(ids)
+    if ids.size == 0:
+        return np.empty(0, dtype=np.intp)
+    if ids.min() < 0 or ids.max() >= 1 << 32:
+        raise ValueError("ids must lie in [0, 2**32)")
+    order = np.argsort((ids & 0xFFFF).astype(np.uint16), kind="stable")
+    if ids.max() >= 1 << 16:
+        high = (ids[order] >> 16).astype(np.uint16)
+        order = order[np.argsort(high, kind="stable")]
+    return order
 
 
 @contextlib.contextmanager

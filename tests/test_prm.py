@@ -1,10 +1,12 @@
 """The PRM planner: determinism, roadmap structure, neighbours, and collision behaviour."""
 
 import dataclasses
+import gc
 import json
 import math
 import subprocess
 import sys
+import weakref
 
 import networkx as nx
 import numpy as np
@@ -16,7 +18,7 @@ import scara
 import scara.reference
 from scara.experiments import collides
 from scara.metrics import METRICS, MetricSpace
-from scara.prm import PRMSettings, build_roadmap, graph_from_edges, plan, query
+from scara.prm import PRMSettings, build_roadmap, graph_from_edges, plan, query, stable_argsort_ids
 from scara.sampling import sample_free
 from scara.scenario import Bounds, Scenario
 from scara.space import CartesianSpace
@@ -100,6 +102,37 @@ def test_fast_graph_equals_the_public_networkx_construction():
     assert fast.adj[u][v] is fast.adj[v][u]
     fast.add_edge(0, 59, weight=1.0)  # still a working graph
     assert fast.has_edge(59, 0)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.integers(0, 2**32 - 1) | st.integers(0, 70_000) | st.integers(0, 20), max_size=300))
+def test_radix_argsort_equals_numpys_stable_argsort(values):
+    ids = np.array(values, dtype=np.int64)
+    assert np.array_equal(stable_argsort_ids(ids), np.argsort(ids, kind="stable"))
+
+
+def test_radix_argsort_rejects_ids_out_of_range():
+    with pytest.raises(ValueError, match="2\\*\\*32"):
+        stable_argsort_ids(np.array([3, -1]))
+    with pytest.raises(ValueError, match="2\\*\\*32"):
+        stable_argsort_ids(np.array([2**32]))
+
+
+def test_a_plan_leaves_no_reference_cycle_behind():
+    # A cycle through the graph (networkx caches views that point back to it)
+    # would keep each roadmap alive until a full collection, which then walks
+    # every node: the benchmark's repeated plans paid up to 3 ms each for it.
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        r = plan(CIRCLES, 200, seed=1)
+        r.summary()
+        alive = weakref.ref(r.roadmap.graph)
+        del r
+        assert alive() is None
+    finally:
+        if was_enabled:
+            gc.enable()
 
 
 @pytest.mark.parametrize("metric", METRICS)
