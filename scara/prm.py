@@ -14,8 +14,9 @@ queries:
    the undirected edges that the local planner accepts (lines 11-16,
    :meth:`scara.space.CartesianSpace.valid_edges`). The roadmap is a
    :class:`networkx.Graph`: node ``i`` carries ``pos`` (its configuration,
-   here the hand position [m]) and each edge its ``weight``, the length under
-   the metric [m].
+   here the hand position [m], as a read-only row of ``Roadmap.points``, the
+   form networkx's own layouts use) and each edge its ``weight``, the length
+   under the metric [m].
 2. :func:`query`: connect the start and the goal to their ``k`` nearest
    roadmap nodes through the same local planner, then search with A*
    (:func:`networkx.astar_path`), whose heuristic is the metric distance to
@@ -175,8 +176,8 @@ def query(roadmap: Roadmap, start, goal) -> PlanResult:
     ok = space.valid_edges(ends[owner], roadmap.points[nodes], settings.edge_check, settings.step_m)
     weights = metric.distance(end_emb[owner], roadmap.embedding[nodes])
     graph = roadmap.graph
-    graph.add_node(s_id, pos=tuple(ends[0]))
-    graph.add_node(g_id, pos=tuple(ends[1]))
+    graph.add_node(s_id, pos=read_only(ends)[0])
+    graph.add_node(g_id, pos=read_only(ends)[1])
     try:
         graph.add_weighted_edges_from(
             (s_id if o == 0 else g_id, int(v), float(w)) for o, v, w, good in zip(owner, nodes, weights, ok) if good
@@ -234,52 +235,41 @@ def unique_pairs(idx: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
 def graph_from_edges(points: np.ndarray, a: np.ndarray, b: np.ndarray, weight: np.ndarray) -> nx.Graph:
     """The roadmap as a :class:`networkx.Graph`, built fast.
 
-    Equal to ``G.add_nodes_from((i, {"pos": p}) ...)`` followed by
-    ``G.add_weighted_edges_from(zip(a, b, weight))`` for edges sorted by
-    ``(a, b)``, neighbour order included (a test checks it), but about twice
-    as fast: it fills networkx's dict-of-dict-of-dict adjacency one node at a
-    time, with one attribute dict shared by both directions of an edge, as
-    networkx does. Node ids and attribute dicts are gathered through numpy
-    object arrays, so no Python int is made per adjacency entry, and the
-    cyclic garbage collector is paused meanwhile: it would otherwise scan the
-    growing graph again and again, for nothing, since nothing is freed.
+    Equal to ``G.add_nodes_from((i, {"pos": p}) for i, p in enumerate(P))``,
+    ``P`` a read-only view of ``points``, followed by
+    ``G.add_weighted_edges_from(zip(a, b, weight))``, neighbour order included
+    (a test checks it), but about three times as fast: one plain loop over the
+    edges fills networkx's dict-of-dict-of-dict adjacency directly, with one
+    attribute dict shared by both directions of an edge, as networkx does,
+    and none of networkx's per-edge checks and attribute merging. Each node id
+    is one Python int, shared by every entry that names it.
+
+    The cyclic garbage collector is paused meanwhile: it would otherwise scan
+    the growing graph again and again, for nothing, since nothing is freed.
+    Positions are numpy rows rather than tuples because the collector tracks
+    every tuple made at run time, and so every dict holding one, while numpy
+    arrays and dicts of them are not tracked: at n = 10 000 that halves the
+    collector's work on each new roadmap (from 15 to 8 ms). Each node's
+    adjacency dict stays tracked whatever it holds.
     """
-    n, m = len(points), len(a)
-    # Edges sorted by (a, b): grouping the entries (b -> a) then (a -> b) by
-    # their source, stably, leaves each node's neighbours in ascending order.
-    src = np.concatenate([b, a])
-    order = stable_argsort_ids(src)
-    lo = np.concatenate([[0], np.cumsum(np.bincount(src, minlength=n))]).tolist()
-    edge_of_entry = np.concatenate([np.arange(m), np.arange(m)])[order]
+    n = len(points)
     with gc_paused():
-        ids = np.arange(n).astype(object)
-        data = np.empty(m, dtype=object)
-        data[:] = [{"weight": w} for w in weight.tolist()]
-        nbr = ids[np.concatenate([a, b])[order]].tolist()
-        ed = data[edge_of_entry].tolist()
+        id_objects = np.arange(n).astype(object)
+        ids = id_objects.tolist()
+        adj = [{} for _ in range(n)]
+        for u, v, w in zip(a.tolist(), id_objects[b].tolist(), weight.tolist()):
+            adj[u][v] = adj[v][ids[u]] = {"weight": w}
         graph = nx.Graph()
-        graph._node.update(zip(ids.tolist(), [{"pos": p} for p in map(tuple, points.tolist())]))
-        graph._adj.update((u, dict(zip(nbr[lo[u] : lo[u + 1]], ed[lo[u] : lo[u + 1]]))) for u in range(n))
+        graph._node.update(zip(ids, [{"pos": p} for p in read_only(points)]))
+        graph._adj.update(zip(ids, adj))
     return graph
 
 
-def stable_argsort_ids(ids: np.ndarray) -> np.ndarray:
-    """``np.argsort(ids, kind="stable")`` for non-negative integers below 2**32, by 16-bit radix passes.
-
-    numpy sorts 16-bit integers stably by radix sort, several times faster
-    than its merge sort of 64-bit ones (0.05 against 0.3 ms for 12 000 node
-    ids); larger ids take a second, stable pass on their high 16 bits.
-    """
-    ids = np.asarray(ids)
-    if ids.size == 0:
-        return np.empty(0, dtype=np.intp)
-    if ids.min() < 0 or ids.max() >= 1 << 32:
-        raise ValueError("ids must lie in [0, 2**32)")
-    order = np.argsort((ids & 0xFFFF).astype(np.uint16), kind="stable")
-    if ids.max() >= 1 << 16:
-        high = (ids[order] >> 16).astype(np.uint16)
-        order = order[np.argsort(high, kind="stable")]
-    return order
+def read_only(points: np.ndarray) -> np.ndarray:
+    """A read-only view of ``points``, whose rows are the nodes' ``pos``."""
+    view = np.asarray(points, dtype=float).view()
+    view.flags.writeable = False
+    return view
 
 
 @contextlib.contextmanager

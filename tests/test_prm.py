@@ -18,7 +18,7 @@ import scara
 import scara.reference
 from scara.experiments import collides
 from scara.metrics import METRICS, MetricSpace
-from scara.prm import PRMSettings, build_roadmap, graph_from_edges, plan, query, stable_argsort_ids
+from scara.prm import PRMSettings, build_roadmap, graph_from_edges, plan, query
 from scara.sampling import sample_free
 from scara.scenario import Bounds, Scenario
 from scara.space import CartesianSpace
@@ -76,7 +76,9 @@ def test_roadmap_graph_structure():
     assert isinstance(g, nx.Graph) and g.number_of_nodes() == 400 == r.n_nodes
     assert r.n_edges == g.number_of_edges() > 0
     for i, data in g.nodes(data=True):
-        assert data["pos"] == tuple(r.roadmap.points[i])
+        assert np.array_equal(data["pos"], r.roadmap.points[i])
+    with pytest.raises(ValueError, match="read-only"):
+        g.nodes[0]["pos"][0] = 0.5  # a node's position cannot be changed behind the roadmap's back
     for u, v, w in g.edges(data="weight"):
         assert w == pytest.approx(math.dist(g.nodes[u]["pos"], g.nodes[v]["pos"]), abs=1e-15)
 
@@ -89,33 +91,26 @@ def test_fast_graph_equals_the_public_networkx_construction():
     keep = a < b
     key = np.unique(a[keep] * 60 + b[keep])
     a, b = key // 60, key % 60
+    shuffle = rng.permutation(len(a))  # any edge order, not only sorted
+    a, b = a[shuffle], b[shuffle]
     w = rng.uniform(size=len(a))
     fast = graph_from_edges(pts, a, b, w)
     ref = nx.Graph()
-    ref.add_nodes_from((i, {"pos": tuple(p)}) for i, p in enumerate(pts.tolist()))
+    ref.add_nodes_from(range(len(pts)))
     ref.add_weighted_edges_from(zip(a.tolist(), b.tolist(), w.tolist()))
-    assert nx.utils.graphs_equal(fast, ref)
+    assert list(fast) == list(ref)
+    assert {u: dict(nbrs) for u, nbrs in fast.adj.items()} == {u: dict(nbrs) for u, nbrs in ref.adj.items()}
+    assert np.array_equal([p for _, p in fast.nodes(data="pos")], pts)
     # The same adjacency order, so searches break ties identically.
     assert [list(fast.adj[u]) for u in fast] == [list(ref.adj[u]) for u in ref]
     # Both directions of an edge share one attribute dict, as in networkx.
     u, v = a[0], b[0]
     assert fast.adj[u][v] is fast.adj[v][u]
+    # One int object per node id, however many entries name it.
+    keys = {id(k) for k in fast._node} | {id(k) for nbrs in fast._adj.values() for k in nbrs}
+    assert len(keys) == len(pts)
     fast.add_edge(0, 59, weight=1.0)  # still a working graph
     assert fast.has_edge(59, 0)
-
-
-@settings(max_examples=200, deadline=None)
-@given(st.lists(st.integers(0, 2**32 - 1) | st.integers(0, 70_000) | st.integers(0, 20), max_size=300))
-def test_radix_argsort_equals_numpys_stable_argsort(values):
-    ids = np.array(values, dtype=np.int64)
-    assert np.array_equal(stable_argsort_ids(ids), np.argsort(ids, kind="stable"))
-
-
-def test_radix_argsort_rejects_ids_out_of_range():
-    with pytest.raises(ValueError, match="2\\*\\*32"):
-        stable_argsort_ids(np.array([3, -1]))
-    with pytest.raises(ValueError, match="2\\*\\*32"):
-        stable_argsort_ids(np.array([2**32]))
 
 
 def test_a_plan_leaves_no_reference_cycle_behind():
