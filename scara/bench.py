@@ -3,10 +3,17 @@
 For each map and each sample count, 20 repetitions (seeds 0-19) of the whole
 plan, sampling to path, with the networkx roadmap (:func:`scara.prm.plan`);
 then the same work done by :func:`floor_plan`, a minimal pipeline with no
-networkx (KD-tree neighbours, the same vectorised exact edge check,
+networkx (the same samples, renumbered in the same KD-tree leaf order,
+KD-tree neighbours, the same vectorised exact edge check,
 :func:`scipy.sparse.csgraph.dijkstra`), whose time is the floor that the
 planner's overheads are measured against. Peak memory is measured in one
 further, untimed run under :mod:`tracemalloc` (numpy reports its buffers to it).
+
+Each repetition starts with no roadmap alive: the previous result is
+released before the next plan is timed. Otherwise the garbage collector
+scans the old roadmap too, and fresh memory has to be mapped for the new one
+while the old one holds its own: at n = 10 000 that added 10 to 30 ms
+(about a quarter) to a plan.
 
 The path length is the median over the repetitions that found a path
 (``found`` says how many did). Usage:
@@ -50,6 +57,7 @@ def floor_plan(scenario, n: int, k: int = DEFAULT_K, seed: int = 0) -> tuple[flo
     space = CartesianSpace(scenario)
     pts, _ = sample_free(space, n, np.random.default_rng(seed))
     t1 = time.perf_counter()
+    pts = pts[cKDTree(pts, balanced_tree=False, compact_nodes=False).indices]  # leaf order, as the planner
     tree = cKDTree(pts, balanced_tree=False, compact_nodes=False)
     _, idx = tree.query(pts, k=min(k + 1, n), workers=-1 if n >= PARALLEL_QUERIES else 1)
     a, b = unique_pairs(idx.reshape(n, -1), n)
@@ -113,10 +121,11 @@ def run(sizes=SIZES, reps: int = REPS, k: int = DEFAULT_K, maps=("circles", "squ
             totals.append(r.seconds["total"])
             phases.append(r.seconds)
             lengths.append(r.length_m)
+            del r  # every repetition starts with no roadmap alive (see the module docstring)
             f_len, f_sec = floor_plan(sc, n, k, seed=seed)
             floors.append(f_sec["total"])
-            if not math.isclose(f_len, r.length_m, rel_tol=1e-12, abs_tol=1e-12) and math.isfinite(r.length_m):
-                raise AssertionError(f"floor and planner disagree on {name} n={n} seed={seed}: {f_len} vs {r.length_m}")
+            if not math.isclose(f_len, lengths[-1], rel_tol=1e-12, abs_tol=1e-12) and math.isfinite(lengths[-1]):
+                raise AssertionError(f"floor and planner disagree on {name} n={n} seed={seed}: {f_len} vs {lengths[-1]}")
         ph = pd.DataFrame(phases).median()
         med, floor = float(np.median(totals)), float(np.median(floors))
         found = [x for x in lengths if math.isfinite(x)]

@@ -9,7 +9,8 @@ Building the roadmap is separate from querying it, so one roadmap serves many
 queries:
 
 1. :func:`build_roadmap`: sample ``n`` valid configurations (pseudo-code lines
-   4-8, :mod:`scara.sampling`); find each one's ``k`` nearest neighbours with a
+   4-8, :mod:`scara.sampling`), numbered in a KD-tree's leaf order so that
+   nearby nodes have nearby ids (for memory locality only); find each one's ``k`` nearest neighbours with a
    KD-tree under the chosen metric (lines 9-10, :mod:`scara.metrics`); keep
    the undirected edges that the local planner accepts (lines 11-16,
    :meth:`scara.space.CartesianSpace.valid_edges`). The roadmap is a
@@ -140,6 +141,11 @@ def build_roadmap(space: CartesianSpace, settings: PRMSettings, *, rng: int | np
     points, n_drawn = sample_free(space, settings.n, gen, settings.sampler)
     t1 = time.perf_counter()
     emb = metric.embed(points)
+    # Number the nodes in the KD-tree's leaf order, so that neighbours have
+    # nearby ids and the edge checks, the graph build and the search walk
+    # memory in order; then index them afresh. The node set is unchanged.
+    leaf_order = metric.tree(emb).indices
+    points, emb = points[leaf_order], emb[leaf_order]
     tree = metric.tree(emb)
     _, idx = metric.knn(tree, emb, settings.k + 1)  # +1: each point is its own nearest
     a, b = unique_pairs(idx, len(points))
