@@ -70,6 +70,21 @@ def test_batched_sampling_equals_one_at_a_time_rejection():
     np.testing.assert_array_equal(pts, valid[:50])
 
 
+@pytest.mark.parametrize("metric", ["euclidean", "arm-max"])
+def test_nodes_are_the_samples_renumbered_so_that_neighbours_have_nearby_ids(metric):
+    space = CartesianSpace(CIRCLES)
+    rm = build_roadmap(space, PRMSettings(2000, metric=metric), rng=4)
+    drawn, _ = sample_free(space, 2000, np.random.default_rng(4))
+    # The same point set, each point once: a permutation of the draws.
+    draw_index = {p: i for i, p in enumerate(map(tuple, drawn.tolist()))}
+    draw_id = np.array([draw_index[p] for p in map(tuple, rm.points.tolist())])
+    assert np.array_equal(np.sort(draw_id), np.arange(2000))
+    np.testing.assert_array_equal(drawn[draw_id], rm.points)
+    # Leaf order is for locality only: edges join far closer ids than in draw order.
+    a, b = np.array(list(rm.graph.edges())).T
+    assert 10 * np.median(np.abs(a - b)) < np.median(np.abs(draw_id[a] - draw_id[b]))
+
+
 def test_roadmap_graph_structure():
     r = plan(SQUARES, 400, k=6, seed=1)
     g = r.roadmap.graph
