@@ -24,6 +24,7 @@ are re-ranked exactly (``d11 <= d10 <= sqrt(2) d11``).
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -72,11 +73,17 @@ class MetricSpace:
     def distance(self, ea: np.ndarray, eb: np.ndarray) -> np.ndarray:
         """Metric distance [m] between embedded points (broadcasting over leading axes)."""
         diff = ea - eb
+        # Column by column: reductions along a trailing axis of 2 or 4 are
+        # five times slower in numpy, and the sums come out the same, bit for bit.
+        cols = [diff[..., i] for i in range(diff.shape[-1])]
         if self.metric == "euclidean" or self.metric == "arm-sum":
-            return np.sqrt(np.sum(diff * diff, axis=-1))
+            total = cols[0] * cols[0]
+            for c in cols[1:]:
+                total = total + c * c
+            return np.sqrt(total)
         if self.metric == "chebyshev":
-            return np.max(np.abs(diff), axis=-1)
-        return np.maximum(np.hypot(diff[..., 0], diff[..., 1]), np.hypot(diff[..., 2], diff[..., 3]))
+            return functools.reduce(np.maximum, map(np.abs, cols))
+        return np.maximum(np.hypot(cols[0], cols[1]), np.hypot(cols[2], cols[3]))
 
     def tree(self, emb: np.ndarray) -> cKDTree:
         # Unbalanced, uncompacted nodes: about twice as fast to build, and the
