@@ -174,6 +174,23 @@ def test_arm_metrics_are_what_eqs_10_11_say():
     assert ms11.distance(ms11.embed(p), ms11.embed(q))[0] == pytest.approx(max(de, dh), rel=1e-14)
 
 
+@pytest.mark.parametrize("metric", METRICS)
+def test_metric_distances_equal_scipys_on_any_leading_shape(metric):
+    from scipy.spatial.distance import cdist
+
+    rng = np.random.default_rng(8)
+    ms = MetricSpace(metric, CIRCLES.arm)
+    d = 4 if metric.startswith("arm") else 2
+    a, b = rng.uniform(-1, 1, (3, 40, d)), rng.uniform(-1, 1, (3, 40, d))
+    if metric == "arm-max":  # eq. (11): the larger of the elbow's and the hand's displacement
+        ref = np.maximum(np.linalg.norm(a[..., :2] - b[..., :2], axis=-1), np.linalg.norm(a[..., 2:] - b[..., 2:], axis=-1))
+    else:
+        name = "chebyshev" if metric == "chebyshev" else "euclidean"
+        ref = np.array([np.diag(cdist(x, y, name)) for x, y in zip(a, b)])
+    np.testing.assert_allclose(ms.distance(a, b), ref, rtol=1e-15, atol=0)
+    np.testing.assert_allclose(ms.distance(a, b[0, 0]), ms.distance(a, np.broadcast_to(b[0, 0], a.shape)), rtol=0)
+
+
 def test_one_roadmap_serves_many_queries_and_is_left_unchanged():
     rm = build_roadmap(CartesianSpace(CIRCLES), PRMSettings(500), rng=0)
     nodes, edges = rm.n_nodes, rm.n_edges
