@@ -10,10 +10,9 @@ planner's overheads are measured against. Peak memory is measured in one
 further, untimed run under :mod:`tracemalloc` (numpy reports its buffers to it).
 
 Each repetition starts with no roadmap alive: the previous result is
-released before the next plan is timed. Otherwise the garbage collector
-scans the old roadmap too, and fresh memory has to be mapped for the new one
-while the old one holds its own: at n = 10 000 that added 10 to 30 ms
-(about a quarter) to a plan.
+released before the next plan is timed, so that every repetition starts
+from the same state (otherwise the old roadmap is still alive while the new
+one is built, for the garbage collector to scan and to hold its memory).
 
 The path length is the median over the repetitions that found a path
 (``found`` says how many did). Usage:

@@ -202,7 +202,7 @@ def segments_in_reach(a: np.ndarray, b: np.ndarray, arm: Arm) -> np.ndarray:
     """True where the whole segment stays in the arm's reachable annulus."""
     cx, cy = arm.base_xy_m
     r2 = (arm.r_max_m + REACH_TOL_M) ** 2
-    # Plain arithmetic on the columns: 4x faster than einsum over rows of two.
+    # Plain arithmetic on the columns: 2-5x faster than einsum over rows of two.
     ends_in = ((a[:, 0] - cx) ** 2 + (a[:, 1] - cy) ** 2 <= r2) & ((b[:, 0] - cx) ** 2 + (b[:, 1] - cy) ** 2 <= r2)
     return ends_in & ~segments_hit_circle(a, b, arm.base_xy_m, arm.r_min_m, tol=REACH_TOL_M)
 

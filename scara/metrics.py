@@ -35,8 +35,8 @@ from .arm import Arm, Elbow, elbow_position, inverse_kinematics
 METRICS = ("euclidean", "chebyshev", "arm-sum", "arm-max")
 
 #: Query counts from which the KD-tree uses every core; below it, starting
-#: threads costs more than it saves (k = 11 on 2 cores: 1.1x faster at 2000
-#: queries, 1.4x at 5000, 1.9x at 20 000). The neighbours found do not depend on it.
+#: threads costs more than it saves (k = 11 on 2 cores: no gain at 2000
+#: queries, 1.4x faster at 5000, 1.9x at 20 000). The neighbours found do not depend on it.
 PARALLEL_QUERIES = 4_000
 
 
@@ -73,8 +73,9 @@ class MetricSpace:
     def distance(self, ea: np.ndarray, eb: np.ndarray) -> np.ndarray:
         """Metric distance [m] between embedded points (broadcasting over leading axes)."""
         diff = ea - eb
-        # Column by column: reductions along a trailing axis of 2 or 4 are
-        # five times slower in numpy, and the sums come out the same, bit for bit.
+        # Column by column: numpy's reductions along a trailing axis of 2 or 4
+        # are several times slower (3-5x for 2 columns), and the sums come out
+        # the same, bit for bit (a test checks it).
         cols = [diff[..., i] for i in range(diff.shape[-1])]
         if self.metric == "euclidean" or self.metric == "arm-sum":
             total = cols[0] * cols[0]

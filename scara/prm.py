@@ -10,7 +10,10 @@ queries:
 
 1. :func:`build_roadmap`: sample ``n`` valid configurations (pseudo-code lines
    4-8, :mod:`scara.sampling`), numbered in a KD-tree's leaf order so that
-   nearby nodes have nearby ids (for memory locality only); find each one's ``k`` nearest neighbours with a
+   nearby nodes have nearby ids (for memory locality: the nodes, the edges
+   and the shortest cost do not depend on it, but where several roadmap
+   paths tie for the shortest, which is common under eq. (9), the one A*
+   returns does); find each one's ``k`` nearest neighbours with a
    KD-tree under the chosen metric (lines 9-10, :mod:`scara.metrics`); keep
    the undirected edges that the local planner accepts (lines 11-16,
    :meth:`scara.space.CartesianSpace.valid_edges`). The roadmap is a
@@ -143,7 +146,8 @@ def build_roadmap(space: CartesianSpace, settings: PRMSettings, *, rng: int | np
     emb = metric.embed(points)
     # Number the nodes in the KD-tree's leaf order, so that neighbours have
     # nearby ids and the edge checks, the graph build and the search walk
-    # memory in order; then index them afresh. The node set is unchanged.
+    # memory in order (at n = 100 000 the graph build takes half the time);
+    # then index them afresh. The node set is unchanged.
     leaf_order = metric.tree(emb).indices
     points, emb = points[leaf_order], emb[leaf_order]
     tree = metric.tree(emb)
@@ -192,8 +196,10 @@ def query(roadmap: Roadmap, start, goal) -> PlanResult:
         h = metric.distance(np.vstack([roadmap.embedding, end_emb]), end_emb[1]).tolist()
         try:
             with gc_paused():
-                # Every edge has a weight: read it directly, not through the
-                # data.get(name, 1) that weight="weight" stands for (20 % faster).
+                # Every roadmap edge has a weight: read it directly, not through
+                # the data.get(name, 1) that weight="weight" stands for (a few
+                # per cent faster; an edge added without a weight is an error
+                # here, not a length of 1).
                 node_path = nx.astar_path(graph, s_id, g_id, heuristic=lambda u, _g: h[u], weight=_edge_weight)
             found = True
         except nx.NetworkXNoPath:
@@ -236,7 +242,7 @@ def unique_pairs(idx: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
     lo, hi = np.minimum(i, j), np.maximum(i, j)
     key = ((lo << 32) | hi)[(lo != hi) & (hi < n)]  # no self matches, no "missing" index n
     key.sort()
-    key = key[np.concatenate(([True], key[1:] != key[:-1]))]
+    key = key[np.concatenate(([True], key[1:] != key[:-1]))] if key.size else key
     return key >> 32, key & 0xFFFFFFFF
 
 
@@ -250,7 +256,7 @@ def graph_from_edges(points: np.ndarray, a: np.ndarray, b: np.ndarray, weight: n
     Equal to ``G.add_nodes_from((i, {"pos": p}) for i, p in enumerate(P))``,
     ``P`` a read-only view of ``points``, followed by
     ``G.add_weighted_edges_from(zip(a, b, weight))``, neighbour order included
-    (a test checks it), but about three times as fast: one plain loop over the
+    (a test checks it), but two to three times as fast: one plain loop over the
     edges fills networkx's dict-of-dict-of-dict adjacency directly, with one
     attribute dict shared by both directions of an edge, as networkx does,
     and none of networkx's per-edge checks and attribute merging. Each node id
@@ -260,9 +266,10 @@ def graph_from_edges(points: np.ndarray, a: np.ndarray, b: np.ndarray, weight: n
     the growing graph again and again, for nothing, since nothing is freed.
     Positions are numpy rows rather than tuples because the collector tracks
     every tuple made at run time, and so every dict holding one, while numpy
-    arrays and dicts of them are not tracked: at n = 10 000 that halves the
-    collector's work on each new roadmap (from 15 to 8 ms). Each node's
-    adjacency dict stays tracked whatever it holds.
+    arrays and dicts of them are not tracked: that leaves one tracked object
+    per node instead of three (measured at n = 10 000, the collector's time
+    per plan fell from 15 to 8 ms). Each node's adjacency dict stays tracked
+    whatever it holds.
     """
     n = len(points)
     with gc_paused():

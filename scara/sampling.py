@@ -2,9 +2,10 @@
 
 ``while |V| < n: repeat q <- a random configuration until q is collision free``.
 Candidates are drawn in batches from the space's sampling box and filtered by
-``space.valid_points``; the first ``n`` valid ones, in draw order, become the
-nodes. Batching changes nothing but speed: the accepted points are those a
-one-at-a-time loop over the same stream would accept.
+``space.valid_points``; the first ``n`` valid ones, in draw order, are
+returned (:func:`scara.prm.build_roadmap` then numbers them for memory
+locality). Batching changes nothing but speed: the accepted points are those
+a one-at-a-time loop over the same stream would accept.
 
 * ``"uniform"`` (default): i.i.d. uniform points from a seeded
   :class:`numpy.random.Generator`.

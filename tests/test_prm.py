@@ -100,12 +100,13 @@ def test_roadmap_graph_structure():
 
 def test_fast_graph_equals_the_public_networkx_construction():
     rng = np.random.default_rng(5)
-    pts = rng.uniform(size=(60, 2))
-    a = rng.integers(0, 60, 300)
-    b = rng.integers(0, 60, 300)
+    n = 600  # more than the 257 small ints that CPython shares anyway
+    pts = rng.uniform(size=(n, 2))
+    a = rng.integers(0, n, 3000)
+    b = rng.integers(0, n, 3000)
     keep = a < b
-    key = np.unique(a[keep] * 60 + b[keep])
-    a, b = key // 60, key % 60
+    key = np.unique(a[keep] * n + b[keep])
+    a, b = key // n, key % n
     shuffle = rng.permutation(len(a))  # any edge order, not only sorted
     a, b = a[shuffle], b[shuffle]
     w = rng.uniform(size=len(a))
@@ -124,8 +125,8 @@ def test_fast_graph_equals_the_public_networkx_construction():
     # One int object per node id, however many entries name it.
     keys = {id(k) for k in fast._node} | {id(k) for nbrs in fast._adj.values() for k in nbrs}
     assert len(keys) == len(pts)
-    fast.add_edge(0, 59, weight=1.0)  # still a working graph
-    assert fast.has_edge(59, 0)
+    fast.add_edge(0, n - 1, weight=1.0)  # still a working graph
+    assert fast.has_edge(n - 1, 0)
 
 
 def test_a_plan_leaves_no_reference_cycle_behind():
@@ -188,7 +189,16 @@ def test_metric_distances_equal_scipys_on_any_leading_shape(metric):
         name = "chebyshev" if metric == "chebyshev" else "euclidean"
         ref = np.array([np.diag(cdist(x, y, name)) for x, y in zip(a, b)])
     np.testing.assert_allclose(ms.distance(a, b), ref, rtol=1e-15, atol=0)
-    np.testing.assert_allclose(ms.distance(a, b[0, 0]), ms.distance(a, np.broadcast_to(b[0, 0], a.shape)), rtol=0)
+    # The same, to the bit, as numpy's reductions along the last axis.
+    diff = a - b
+    plain = {"euclidean": lambda: np.sqrt(np.sum(diff * diff, axis=-1)), "chebyshev": lambda: np.max(np.abs(diff), axis=-1)}
+    plain["arm-sum"] = plain["euclidean"]
+    if metric in plain:  # eq. (11) is no reduction: two hypots
+        np.testing.assert_array_equal(ms.distance(a, b), plain[metric]())
+    # One point against many: each row as if alone.
+    q = b[0, 0]
+    expected = [[ms.distance(row[None], q[None])[0] for row in block] for block in a]
+    np.testing.assert_array_equal(ms.distance(a, q), expected)
 
 
 def test_one_roadmap_serves_many_queries_and_is_left_unchanged():
@@ -228,6 +238,43 @@ def walled_scenario() -> Scenario:
                                                     ((0.85, 0.21), (0.3, 0.02))])
     return Scenario("walled", "goal boxed in by walls and the bounds", Bounds(0, 1, 0, 1), (0.2, 0.5), (0.9, 0.5),
                     arm, "far away", ring)
+
+
+@pytest.mark.parametrize("n", [1, 2, 3])
+def test_tiny_roadmaps(n):
+    open_map = dataclasses.replace(walled_scenario(), name="open", obstacles=())
+    r = plan(open_map, n, k=10, seed=0)
+    assert r.n_nodes == n and r.n_edges == n * (n - 1) // 2  # k >= n: everything joins everything
+    assert r.found and np.array_equal(r.path[[0, -1]], [open_map.start, open_map.goal])
+    assert 3 <= len(r.path) <= n + 2  # start and goal join the roadmap, never each other
+    assert r.length_m == pytest.approx(np.sum(np.hypot(*np.diff(r.path, axis=0).T)), rel=1e-12)
+    assert r.length_m >= math.dist(open_map.start, open_map.goal)
+
+
+@pytest.mark.parametrize("metric", METRICS)
+@pytest.mark.parametrize("scenario", [CIRCLES, SQUARES], ids=["circles", "squares"])
+def test_a_star_cost_equals_scipy_dijkstra_on_the_same_roadmap(scenario, metric):
+    """Whatever the node numbering and ties, the cost is the roadmap's shortest."""
+    import scipy.sparse.csgraph
+
+    rm = build_roadmap(CartesianSpace(scenario), PRMSettings(700, metric=metric), rng=6)
+    r = query(rm, scenario.start, scenario.goal)
+    # The query's rule, written out again: the k nearest nodes under the metric, exact edge checks.
+    n, ends = len(rm.points), np.array([scenario.start, scenario.goal])
+    ends_emb = rm.metric.embed(ends)
+    _, near = rm.metric.knn(rm.tree, ends_emb, rm.settings.k)
+    rows, cols, weights = [], [], []
+    for u, v, w in rm.graph.edges(data="weight"):
+        rows.append(u), cols.append(v), weights.append(w)
+    for end in range(2):
+        ok = rm.space.valid_edges(np.repeat(ends[end : end + 1], len(near[end]), axis=0), rm.points[near[end]])
+        for v in near[end][ok]:
+            rows.append(n + end), cols.append(v), weights.append(rm.metric.distance(ends_emb[end], rm.embedding[v]))
+    from scipy.sparse import coo_array
+
+    graph = coo_array((weights, (rows, cols)), shape=(n + 2, n + 2))
+    best = scipy.sparse.csgraph.dijkstra(graph, directed=False, indices=n)[n + 1]
+    assert r.found and r.cost == pytest.approx(best, rel=1e-12)
 
 
 def test_no_path_when_the_goal_is_walled_off():
