@@ -34,7 +34,7 @@ from scipy.sparse.csgraph import dijkstra
 from tqdm import tqdm
 
 from .collision import segments_free
-from .metrics import PARALLEL_QUERIES
+from .metrics import MetricSpace
 from .prm import DEFAULT_K, plan, unique_pairs
 from .reference import shortest_path
 from .sampling import sample_free
@@ -50,19 +50,17 @@ def floor_plan(scenario, n: int, k: int = DEFAULT_K, seed: int = 0) -> tuple[flo
 
     Returns ``math.inf`` as the length if no path is found.
     """
-    from scipy.spatial import cKDTree
-
     t0 = time.perf_counter()
     space = CartesianSpace(scenario)
+    metric = MetricSpace("euclidean", scenario.arm)  # the planner's KD-tree settings and thread rule
     pts, _ = sample_free(space, n, np.random.default_rng(seed))
     t1 = time.perf_counter()
-    pts = pts[cKDTree(pts, balanced_tree=False, compact_nodes=False).indices]  # leaf order, as the planner
-    tree = cKDTree(pts, balanced_tree=False, compact_nodes=False)
-    _, idx = tree.query(pts, k=min(k + 1, n), workers=-1 if n >= PARALLEL_QUERIES else 1)
-    a, b = unique_pairs(idx.reshape(n, -1), n)
+    pts = pts[metric.tree(pts).indices]  # leaf order, as the planner
+    tree = metric.tree(pts)
+    _, idx = metric.knn(tree, pts, k + 1)
+    a, b = unique_pairs(idx, n)
     ends = np.array([scenario.start, scenario.goal])
-    _, end_idx = tree.query(ends, k=min(k, n))
-    end_idx = end_idx.reshape(2, -1)
+    _, end_idx = metric.knn(tree, ends, k)
     t2 = time.perf_counter()
     ea = np.concatenate([pts[a], np.repeat(ends, end_idx.shape[1], axis=0)])
     eb = np.concatenate([pts[b], pts[end_idx.ravel()]])

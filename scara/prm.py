@@ -186,8 +186,9 @@ def query(roadmap: Roadmap, start, goal) -> PlanResult:
     ok = space.valid_edges(ends[owner], roadmap.points[nodes], settings.edge_check, settings.step_m)
     weights = metric.distance(end_emb[owner], roadmap.embedding[nodes])
     graph = roadmap.graph
-    graph.add_node(s_id, pos=read_only(ends)[0])
-    graph.add_node(g_id, pos=read_only(ends)[1])
+    end_pos = read_only(ends)
+    graph.add_node(s_id, pos=end_pos[0])
+    graph.add_node(g_id, pos=end_pos[1])
     try:
         graph.add_weighted_edges_from(
             (s_id if o == 0 else g_id, int(v), float(w)) for o, v, w, good in zip(owner, nodes, weights, ok) if good
