@@ -16,7 +16,9 @@ one is built, for the garbage collector to scan and to hold its memory).
 
 The path length is the median over the repetitions that found a path
 (``found`` says how many did). Usage:
-``python -m scara.bench [--n 100 1000 ...] [--reps 20] [--csv FILE]``.
+``python -m scara.bench [--n 100 1000 ...] [--reps 20] [--csv FILE] [--check]``;
+after the table it prints each of :data:`TARGETS` that the sizes run cover,
+measured and met or not (``--check``: exit code 1 if one is missed).
 """
 
 from __future__ import annotations
@@ -43,6 +45,15 @@ from .space import CartesianSpace
 
 SIZES = (100, 1000, 10_000, 100_000)
 REPS = 20
+
+#: The issue's targets on the 2-core machine: (what, n, column, upper limit).
+TARGETS = (
+    ("median plan [ms]", 1000, "median_ms", 6.0),
+    ("plan / floor [-]", 1000, "ratio_to_floor", 2.5),
+    ("plan / floor [-]", 10_000, "ratio_to_floor", 2.5),
+    ("median plan [ms]", 100_000, "median_ms", 2500.0),
+    ("peak memory [MB]", 100_000, "peak_mb", 1000.0),
+)
 
 
 def floor_plan(scenario, n: int, k: int = DEFAULT_K, seed: int = 0) -> tuple[float, dict[str, float]]:
@@ -137,12 +148,30 @@ def run(sizes=SIZES, reps: int = REPS, k: int = DEFAULT_K, maps=("circles", "squ
     return pd.DataFrame(rows)
 
 
+def check_targets(table: pd.DataFrame) -> pd.DataFrame:
+    """Each :data:`TARGETS` entry against every map's row of that ``n`` in ``table``.
+
+    Sizes that ``table`` does not hold are left out. Columns: target, map, n,
+    measured, limit, met.
+    """
+    rows = []
+    for what, n, column, limit in TARGETS:
+        for _, row in table[table["n"] == n].iterrows():
+            value = float(row[column])
+            rows.append({"target": what, "map": row["map"], "n": n, "measured": value, "limit": limit,
+                         "met": bool(value <= limit)})
+    return pd.DataFrame(rows, columns=["target", "map", "n", "measured", "limit", "met"])
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m scara.bench", description=__doc__.split("\n\n")[0])
     parser.add_argument("--n", type=int, nargs="+", default=list(SIZES), help="sample counts")
     parser.add_argument("--reps", type=int, default=REPS, help="repetitions per case (default 20)")
     parser.add_argument("--csv", help="also write the table to this CSV file")
+    parser.add_argument("--check", action="store_true", help="exit with code 1 if a target is missed")
     args = parser.parse_args(argv)
+    if min(args.n) < 1 or args.reps < 1:
+        parser.error("--n and --reps must be positive integers")
     table = run(args.n, args.reps)
     info = machine_info()
     print(f"\n{info['cpu']} ({info['cores']} cores); Python {info['python']}, numpy {info['numpy']}, "
@@ -151,7 +180,12 @@ def main(argv=None) -> int:
         print(table.to_string(index=False, float_format=lambda x: f"{x:.3f}"))
     if args.csv:
         table.to_csv(args.csv, index=False)
-    return 0
+    targets = check_targets(table)
+    if len(targets):
+        print("\ntargets (the plan's median over the repetitions; the floor shows how fast the machine ran):")
+        shown = targets.assign(met=targets["met"].map({True: "yes", False: "NO"}))
+        print(shown.to_string(index=False, float_format=lambda x: f"{x:.3g}"))
+    return 1 if args.check and not targets["met"].all() else 0
 
 
 if __name__ == "__main__":
