@@ -184,7 +184,7 @@ def main(argv=None) -> int:
     if len(targets):
         print("\ntargets (the plan's median over the repetitions; the floor shows how fast the machine ran):")
         shown = targets.assign(met=targets["met"].map({True: "yes", False: "NO"}))
-        print(shown.to_string(index=False, float_format=lambda x: f"{x:.3g}"))
+        print(shown.to_string(index=False, float_format=lambda x: f"{x:.4g}"))
     return 1 if args.check and not targets["met"].all() else 0
 
 
