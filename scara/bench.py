@@ -35,6 +35,7 @@ from scipy.sparse import csr_array
 from scipy.sparse.csgraph import dijkstra
 from tqdm import tqdm
 
+from .cli import _positive_int
 from .collision import segments_free
 from .metrics import MetricSpace
 from .prm import DEFAULT_K, plan, unique_pairs
@@ -117,10 +118,11 @@ def peak_memory_mb(scenario, n: int, k: int = DEFAULT_K) -> float:
 
 def run(sizes=SIZES, reps: int = REPS, k: int = DEFAULT_K, maps=("circles", "squares")) -> pd.DataFrame:
     rows = []
+    scenarios = {name: load_scenario(name) for name in maps}
+    optima = {name: shortest_path(sc).length_m for name, sc in scenarios.items()}
     jobs = [(m, n) for m in maps for n in sizes]
     for name, n in tqdm(jobs, desc="benchmark", unit="case"):
-        sc = load_scenario(name)
-        optimum = shortest_path(sc).length_m
+        sc, optimum = scenarios[name], optima[name]
         plan(sc, n, k, seed=reps)  # warm-up, not timed
         floor_plan(sc, n, k, seed=reps)
         totals, phases, lengths, floors = [], [], [], []
@@ -165,13 +167,11 @@ def check_targets(table: pd.DataFrame) -> pd.DataFrame:
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m scara.bench", description=__doc__.split("\n\n")[0])
-    parser.add_argument("--n", type=int, nargs="+", default=list(SIZES), help="sample counts")
-    parser.add_argument("--reps", type=int, default=REPS, help="repetitions per case (default 20)")
+    parser.add_argument("--n", type=_positive_int, nargs="+", default=list(SIZES), help="sample counts")
+    parser.add_argument("--reps", type=_positive_int, default=REPS, help="repetitions per case (default 20)")
     parser.add_argument("--csv", help="also write the table to this CSV file")
     parser.add_argument("--check", action="store_true", help="exit with code 1 if a target is missed")
     args = parser.parse_args(argv)
-    if min(args.n) < 1 or args.reps < 1:
-        parser.error("--n and --reps must be positive integers")
     table = run(args.n, args.reps)
     info = machine_info()
     print(f"\n{info['cpu']} ({info['cores']} cores); Python {info['python']}, numpy {info['numpy']}, "
