@@ -37,7 +37,7 @@ reproduce: $(STAMP)  ## Run every notebook in order, regenerating results/ and t
 	    --NotebookExporter.preprocessors='["nbconvert.preprocessors.CoalesceStreamsPreprocessor"]' \
 	    $${nb%.py}.ipynb || exit 1; \
 	done
-	$(PY) -m scara.results_index
+	$(PY) -m scara.replication.results_index
 	@echo "results/ regenerated: see results/README.md"
 
 bench: $(STAMP)  ## Time the PRM (n = 100 ... 100 000, 20 repetitions) against a minimal floor pipeline

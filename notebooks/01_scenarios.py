@@ -28,7 +28,7 @@ import numpy as np
 import matplotlib.pyplot as plt
 
 import scara
-from scara.experiments import save_figure
+from scara.replication.experiments import save_figure
 from scara.plotting import draw_reach, draw_scenario
 
 circles = scara.load_scenario("circles")
@@ -44,8 +44,8 @@ squares = scara.load_scenario("squares")
 rows = []
 for sc in (circles, squares):
     for label, p in (("start", sc.start), ("goal", sc.goal)):
-        d0 = float(scara.arm.distance_from_base(p, scara.PAPER_ARM))
-        d1 = float(scara.arm.distance_from_base(p, sc.arm))
+        d0 = float(scara.model.arm.distance_from_base(p, scara.PAPER_ARM))
+        d1 = float(scara.model.arm.distance_from_base(p, sc.arm))
         rows.append((sc.name, label, p, round(d0, 4), bool(scara.is_reachable(p, scara.PAPER_ARM)), round(d1, 4),
                      bool(scara.is_reachable(p, sc.arm))))
 import pandas as pd
@@ -75,7 +75,7 @@ for sc in (circles, squares):
 for sc in (circles, squares):
     ref = scara.shortest_path(sc)
     pts = ref.points(step_m=1e-4)
-    r = scara.arm.distance_from_base(pts, sc.arm)
+    r = scara.model.arm.distance_from_base(pts, sc.arm)
     print(f"{sc.name}: shortest path {ref.length_m:.4f} m, {r.min():.3f} to {r.max():.3f} m from the base "
           f"(margins {r.min() - sc.arm.r_min_m:.3f} m inside, {sc.arm.r_max_m - r.max():.3f} m outside)")
     assert r.min() - sc.arm.r_min_m > 0.09 and sc.arm.r_max_m - r.max() > 0.09

@@ -17,7 +17,7 @@
 # The paper's runs: 100 and 1000 samples on both maps. Ours use the same
 # sample counts, k = 10 nearest neighbours, the Euclidean metric of eq. (8),
 # uniform sampling in the bounds, one fixed seed
-# (`scara.experiments.FIGURE_SEED`, chosen before any run), and the
+# (`scara.replication.experiments.FIGURE_SEED`, chosen before any run), and the
 # **exact** edge check: every straight edge is tested in closed form against
 # every obstacle and the arm's reach. Each figure also shows the exact
 # shortest collision-free path (dashed purple), the yardstick: a PRM path can
@@ -28,7 +28,7 @@ import matplotlib.pyplot as plt
 import pandas as pd
 
 import scara
-from scara.experiments import (COARSE_STEP_M, FIGURE_SEED, PAPER_TABLES, RATE_SEEDS, collision_rates, collides,
+from scara.replication.experiments import (COARSE_STEP_M, FIGURE_SEED, PAPER_TABLES, RATE_SEEDS, collision_rates, collides,
                                path_penetration_m, save_figure, save_table)
 from scara.plotting import paths_figure, plan_figure
 

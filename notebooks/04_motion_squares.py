@@ -37,9 +37,9 @@
 import matplotlib.pyplot as plt
 
 import scara
-from scara.experiments import FIGURE_SEED, figure_motion, max_end_rate, save_figure, save_table, torque_summary
+from scara.replication.experiments import FIGURE_SEED, figure_motion, max_end_rate, save_figure, save_table, torque_summary
 from scara.plotting import motion_figures
-from scara.trajectory import HAND_ACCEL_MAX_MPS2, HAND_SPEED_MAX_MPS, report
+from scara.motion.trajectory import HAND_ACCEL_MAX_MPS2, HAND_SPEED_MAX_MPS, report
 
 sc = scara.load_scenario("squares")
 result, traj, tables = figure_motion(sc, n=100, seed=FIGURE_SEED)

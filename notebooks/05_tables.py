@@ -18,7 +18,7 @@
 # and sample count and reports the mean processing time and a path length
 # (it does not say whether the length is from one run or an average). We time
 # the same work, sampling, roadmap and query (`scara.plan`), once for each of
-# the 20 seeds in `scara.experiments.TABLE_SEEDS`, after one untimed warm-up
+# the 20 seeds in `scara.replication.experiments.TABLE_SEEDS`, after one untimed warm-up
 # run, and report the mean, standard deviation, minimum and maximum time; the
 # mean and standard deviation of the path length over the runs that found a
 # path; the length of the figure run (seed `FIGURE_SEED`, Figs. 4-7); and the
@@ -32,7 +32,7 @@ import pandas as pd
 
 import scara
 from scara.bench import machine_info
-from scara.experiments import PAPER_MACHINE, PAPER_TABLES, TABLE_SEEDS, save_table, summarize_timings, timing_runs
+from scara.replication.experiments import PAPER_MACHINE, PAPER_TABLES, TABLE_SEEDS, save_table, summarize_timings, timing_runs
 
 maps = [scara.load_scenario(name) for name in ("circles", "squares")]
 runs = pd.concat([timing_runs(sc, n_values=(100, 1000), seeds=TABLE_SEEDS) for sc in maps], ignore_index=True)

@@ -34,11 +34,11 @@ import numpy as np
 import pandas as pd
 
 import scara
-from scara import symbolic
-from scara.dynamics import PAPER_PRINTED_COEFFICIENTS, gravity_torque, model_coefficients, paper_printed_torques
-from scara.dynamics import torques_from_coefficients
-from scara.experiments import COARSE_STEP_M, FIGURE_SEED, PAPER_TABLES, TABLE_SEEDS, collides, collision_rates
-from scara.experiments import figure_motion, path_penetration_m, save_figure, save_table
+from scara.model import symbolic
+from scara.model.dynamics import PAPER_PRINTED_COEFFICIENTS, gravity_torque, model_coefficients, paper_printed_torques
+from scara.model.dynamics import torques_from_coefficients
+from scara.replication.experiments import COARSE_STEP_M, FIGURE_SEED, PAPER_TABLES, TABLE_SEEDS, collides, collision_rates
+from scara.replication.experiments import figure_motion, path_penetration_m, save_figure, save_table
 from scara.plotting import draw_path, draw_scenario
 
 rng = np.random.default_rng(6)  # the random configurations of point 2
@@ -68,7 +68,7 @@ for name, sc in MAPS.items():
                      "eq. (2) arccos argument": round(arg, 4),
                      "reachable from origin": bool(scara.is_reachable(p, ARM)),
                      "eq. (2) as complex [rad]": "{0.real:.4f} {0.imag:+.4f}j".format(np.arccos(complex(arg))),
-                     "r from our base [m]": round(float(scara.arm.distance_from_base(p, sc.arm)), 4)})
+                     "r from our base [m]": round(float(scara.model.arm.distance_from_base(p, sc.arm)), 4)})
 reach = pd.DataFrame(rows)
 print(f"reachable annulus: {ARM.r_min_m:.3g} m <= r <= {ARM.r_max_m:.3g} m")
 print("wrote", save_table(reach, "discussion_reach"))
@@ -128,11 +128,11 @@ for name, sc in MAPS.items():
         moved = dataclasses.replace(sc, arm=sc.arm.at(base))
         ends_ok = bool(np.all(scara.is_reachable(np.array([sc.start, sc.goal]), moved.arm)))
         ref = scara.shortest_path(moved)
-        ranges = [scara.arm.distance_from_base(v, moved.arm) for v in variants]
+        ranges = [scara.model.arm.distance_from_base(v, moved.arm) for v in variants]
         violation = [max(ARM.r_min_m - r.min(), r.max() - ARM.r_max_m) for r in ranges]
         best = ranges[int(np.argmin(violation))]
         if ref.found:
-            r_ref = scara.arm.distance_from_base(ref.points(step_m=1e-4), moved.arm)
+            r_ref = scara.model.arm.distance_from_base(ref.points(step_m=1e-4), moved.arm)
             margin = round(float(min(r_ref.min() - ARM.r_min_m, ARM.r_max_m - r_ref.max())), 4) + 0.0  # no -0.0
         else:
             margin = np.nan
@@ -196,14 +196,14 @@ plt.show()
 #
 # Printed: `t1 = arctan[(Py k1 - Px k2) / (Px k1 - Py k2)]`; correct:
 # `t1 = atan2(Py k1 - Px k2, Px k1 + Py k2)`, with `k1 = L1 + L2 cos t2` and
-# `k2 = L2 sin t2` (`scara.arm.paper_eq1_q1` keeps the printed form). First
+# `k2 = L2 sin t2` (`scara.model.arm.paper_eq1_q1` keeps the printed form). First
 # the example of the notes, then many random configurations (elbow-down
 # branch, `q2` in `[0, pi]`, base at the origin).
 
 # %%
 q_example = np.array([0.7, 0.9])
 xy_example = scara.forward_kinematics(q_example, ARM)
-printed_q1 = float(scara.arm.paper_eq1_q1(xy_example, q_example[1], ARM))
+printed_q1 = float(scara.model.arm.paper_eq1_q1(xy_example, q_example[1], ARM))
 ours_q1 = float(scara.inverse_kinematics(xy_example, ARM, elbow="down")[0])
 print(f"t = {tuple(q_example.tolist())} rad -> hand {np.round(xy_example, 5)} m -> printed eq. (1): {printed_q1:.2f} rad, "
       f"ours: {ours_q1:.2f} rad")
@@ -213,7 +213,7 @@ assert round(printed_q1, 2) == 1.50 and round(ours_q1, 2) == 0.70
 N_CONFIGS = 100_000
 q_rand = np.column_stack([rng.uniform(-np.pi, np.pi, N_CONFIGS), rng.uniform(0.0, np.pi, N_CONFIGS)])
 xy_rand = scara.forward_kinematics(q_rand, ARM)
-q1_printed = scara.arm.paper_eq1_q1(xy_rand, q_rand[:, 1], ARM)
+q1_printed = scara.model.arm.paper_eq1_q1(xy_rand, q_rand[:, 1], ARM)
 err_printed = np.abs(np.angle(np.exp(1j * (q1_printed - q_rand[:, 0]))))  # wrapped to [0, pi]
 k1 = ARM.l1_m + ARM.l2_m * np.cos(q_rand[:, 1])
 k2 = ARM.l2_m * np.sin(q_rand[:, 1])
@@ -246,7 +246,7 @@ assert eq1_stats.loc[2, "max error [rad]"] < 1e-9
 g1, g2 = np.meshgrid(np.linspace(-np.pi, np.pi, 361), np.linspace(0.0, np.pi, 181))
 grid_q = np.stack([g1, g2], -1)
 grid_xy = scara.forward_kinematics(grid_q, ARM)
-grid_err = np.abs(np.angle(np.exp(1j * (scara.arm.paper_eq1_q1(grid_xy, g2, ARM) - g1))))
+grid_err = np.abs(np.angle(np.exp(1j * (scara.model.arm.paper_eq1_q1(grid_xy, g2, ARM) - g1))))
 fig, ax = plt.subplots(figsize=(7, 3.8))
 im = ax.pcolormesh(g1, g2, grid_err, shading="auto", cmap="viridis")
 fig.colorbar(im, ax=ax, label="|printed eq. (1) - q1| [rad]")
@@ -309,7 +309,7 @@ print(f"truncated, not rounded: {', '.join(not_rounded['term'])} ({not_rounded['
 # %% [markdown]
 # ### What the misprints cost along the paper's figure trajectories
 #
-# The figure runs of notebooks 03-04 (`scara.experiments.figure_motion`:
+# The figure runs of notebooks 03-04 (`scara.replication.experiments.figure_motion`:
 # n = 100, `FIGURE_SEED`, timed by `scara.trajectory.time_path` with its
 # defaults, sampled at 1 kHz) on both maps. The torque
 # of eqs. (6)-(7) as printed is compared with the model's, split into the
@@ -481,7 +481,7 @@ print(f"the 100-point circle path (paper: collision-free) is "
 # %% [markdown]
 # ## 7. Where collisions come from: the edge check, not the number of points
 #
-# `scara.experiments.collision_rates` over 30 seeds (0 to 29) per case,
+# `scara.replication.experiments.collision_rates` over 30 seeds (0 to 29) per case,
 # k = 10, for n = 100 and 1000 and three local planners: `exact` (closed-form
 # segment tests), `discrete 5 cm` (points 5 cm apart along each edge) and
 # `nodes-only` (only the nodes are checked). A returned path counts as
@@ -694,18 +694,18 @@ choices = pd.DataFrame([
     ("base position", f"circles {circles.arm.base_xy_m}, squares {squares.arm.base_xy_m} m",
      "data/scenarios/*.toml [base] position and reason"),
     ("elbow branch", f"{prm_defaults['elbow']!r}: q2 >= 0, the arccos branch of eq. (2)",
-     "scara.arm.inverse_kinematics, PRMSettings.elbow, time_path(elbow=)"),
+     "scara.model.arm.inverse_kinematics, PRMSettings.elbow, time_path(elbow=)"),
     ("joint limits", "none; reported, not enforced", "scara.trajectory.check_limits"),
     ("timing of the path", f"rest at every corner, quintic edges, v <= {timing['v_max_mps'].default} m/s, "
      f"a <= {timing['a_max_mps2'].default} m/s^2 at the hand", "scara.trajectory (module docstring), time_path"),
-    ("masses", "point masses: m1 at the elbow, m2 at the hand, massless links", "scara.arm.Arm, scara.dynamics"),
+    ("masses", "point masses: m1 at the elbow, m2 at the hand, massless links", "scara.model.arm.Arm, scara.dynamics"),
     ("gravity", "'vertical' (as published) by default; 'horizontal' beside it", "scara.dynamics, time_path(gravity=)"),
     ("metric", f"{prm_defaults['metric']!r}: eq. (8); eqs. (9)-(11) available", "scara.metrics, PRMSettings.metric"),
-    ("neighbours k", f"{prm_defaults['k']}", "scara.prm.DEFAULT_K"),
+    ("neighbours k", f"{prm_defaults['k']}", "scara.planning.prm.DEFAULT_K"),
     ("edge check", f"{prm_defaults['edge_check']!r} (closed form)", "scara.space, PRMSettings.edge_check"),
     ("sampler", f"{prm_defaults['sampler']!r}", "scara.sampling, PRMSettings.sampler"),
     ("path length in our tables", f"mean over {len(TABLE_SEEDS)} seeds, and the figure run (seed {FIGURE_SEED})",
-     "scara.experiments.TABLE_SEEDS, FIGURE_SEED, summarize_timings"),
+     "scara.replication.experiments.TABLE_SEEDS, FIGURE_SEED, summarize_timings"),
     ("sampling bounds", f"x {(circles.bounds.xmin, circles.bounds.xmax)}, y {(circles.bounds.ymin, circles.bounds.ymax)} m",
      "data/scenarios/*.toml [bounds]"),
 ], columns=["open choice", "our choice", "where it is set"])

@@ -16,8 +16,8 @@ newton metres):
 """
 
 from . import collision, trajectory
-from .arm import PAPER_ARM, Arm, UnreachableError, forward_kinematics, inverse_kinematics, is_reachable
-from .dynamics import (
+from .model.arm import PAPER_ARM, Arm, UnreachableError, forward_kinematics, inverse_kinematics, is_reachable
+from .model.dynamics import (
     coriolis_matrix,
     forward_dynamics,
     gravity_torque,
@@ -26,11 +26,11 @@ from .dynamics import (
     model_coefficients,
     paper_printed_torques,
 )
-from .obstacles import Circle, Polygon, Rectangle
-from .prm import PlanResult, PRMSettings, Roadmap, build_roadmap, plan, query
-from .reference import ReferencePath, shortest_path
-from .scenario import Scenario, ScenarioError, bundled_scenarios, load_scenario
-from .space import CartesianSpace
+from .geometry.obstacles import Circle, Polygon, Rectangle
+from .planning.prm import PlanResult, PRMSettings, Roadmap, build_roadmap, plan, query
+from .planning.reference import ReferencePath, shortest_path
+from .world.scenario import Scenario, ScenarioError, bundled_scenarios, load_scenario
+from .planning.spaces import CartesianSpace
 
 __all__ = [
     "collision",

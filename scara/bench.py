@@ -36,13 +36,13 @@ from scipy.sparse.csgraph import dijkstra
 from tqdm import tqdm
 
 from .cli import _positive_int
-from .collision import segments_free
-from .metrics import MetricSpace
-from .prm import DEFAULT_K, plan, unique_pairs
-from .reference import shortest_path
-from .sampling import sample_free
-from .scenario import load_scenario
-from .space import CartesianSpace
+from .geometry.segments import segments_free
+from .planning.metrics import MetricSpace
+from .planning.prm import DEFAULT_K, plan, unique_pairs
+from .planning.reference import shortest_path
+from .planning.samplers import sample_free
+from .world.scenario import load_scenario
+from .planning.spaces import CartesianSpace
 
 SIZES = (100, 1000, 10_000, 100_000)
 REPS = 20

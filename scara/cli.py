@@ -10,13 +10,13 @@ import argparse
 import json
 import sys
 
-from .dynamics import GRAVITY_CHOICES
-from .metrics import METRICS
-from .prm import DEFAULT_K, plan
-from .sampling import SAMPLERS
-from .scenario import ScenarioError, load_scenario
-from .space import DEFAULT_STEP_M, EDGE_CHECKS
-from .trajectory import SAMPLE_RATE_HZ
+from .model.dynamics import GRAVITY_CHOICES
+from .planning.metrics import METRICS
+from .planning.prm import DEFAULT_K, plan
+from .planning.samplers import SAMPLERS
+from .world.scenario import ScenarioError, load_scenario
+from .planning.spaces import DEFAULT_STEP_M, EDGE_CHECKS
+from .motion.trajectory import SAMPLE_RATE_HZ
 
 EXIT_FOUND, EXIT_NOT_FOUND, EXIT_USAGE = 0, 1, 2
 
@@ -103,7 +103,7 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _plan(args, scenario) -> int:
-    from .reference import shortest_path  # imported here: only `plan` needs it
+    from .planning.reference import shortest_path  # imported here: only `plan` needs it
 
     result = plan(scenario, args.n, args.k, seed=args.seed, metric=args.metric, sampler=args.sampler,
                   edge_check=args.edge_check, step_m=args.step)
@@ -130,7 +130,7 @@ def _plan(args, scenario) -> int:
 
 
 def _trajectory(args, scenario) -> int:
-    from .trajectory import report, shortcut, time_path
+    from .motion.trajectory import report, shortcut, time_path
 
     result = plan(scenario, args.n, args.k, seed=args.seed, metric=args.metric, sampler=args.sampler,
                   edge_check=args.edge_check, step_m=args.step, elbow=args.elbow)

@@ -11,8 +11,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.collections import LineCollection
 
-from .arm import Arm
-from .obstacles import Circle, Polygon, Rectangle
+from .model.arm import Arm
+from .geometry.obstacles import Circle, Polygon, Rectangle
 
 OBSTACLE_STYLE = dict(facecolor="0.55", edgecolor="0.2", linewidth=0.8, zorder=2)
 

@@ -30,8 +30,8 @@ import numpy as np
 import pytest
 import shapely
 
-from scara.arm import PAPER_ARM, Arm
-from scara.collision import (
+from scara.model.arm import PAPER_ARM, Arm
+from scara.geometry.segments import (
     segments_free,
     segments_hit_circle,
     segments_hit_convex_polygon,
@@ -39,7 +39,7 @@ from scara.collision import (
     segments_hit_polygon,
     segments_in_reach,
 )
-from scara.obstacles import CONTACT_TOL_M, Circle, Polygon, Rectangle
+from scara.geometry.obstacles import CONTACT_TOL_M, Circle, Polygon, Rectangle
 
 #: Half-width [m] of the band around a boundary where random comparisons are
 #: not made (a thousand times the contact tolerance).

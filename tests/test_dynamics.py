@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
 import scara
-from scara.dynamics import (
+from scara.model.dynamics import (
     PAPER_PRINTED_COEFFICIENTS,
     coriolis_torque,
     kinetic_energy,

@@ -7,7 +7,7 @@ import pandas as pd
 import pytest
 
 import scara
-from scara.experiments import (PAPER_TABLES, collides, collision_rates, dense_points, path_penetration_m,
+from scara.replication.experiments import (PAPER_TABLES, collides, collision_rates, dense_points, path_penetration_m,
                                summarize_timings, timing_runs, torque_summary)
 
 CIRCLES = scara.load_scenario("circles")
@@ -60,7 +60,7 @@ def test_torque_summary():
 
 
 def test_results_index_lists_every_paper_figure(tmp_path, monkeypatch):
-    from scara import results_index
+    from scara.replication import results_index
 
     monkeypatch.setenv("SCARA_RESULTS_DIR", str(tmp_path))
     text = results_index.build()

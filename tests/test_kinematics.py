@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import scara
-from scara.arm import elbow_position, paper_eq1_q1
+from scara.model.arm import elbow_position, paper_eq1_q1
 
 ARMS = [scara.PAPER_ARM, scara.PAPER_ARM.at((-0.05, 0.4)), scara.PAPER_ARM.at((0.75, 0.6))]
 

@@ -8,7 +8,7 @@ import shapely
 from shapely.geometry import Polygon as ShPolygon
 
 import scara
-from scara.obstacles import CONTACT_TOL_M
+from scara.geometry.obstacles import CONTACT_TOL_M
 
 RNG = np.random.default_rng(20261214)
 

@@ -15,13 +15,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import scara
-import scara.reference
-from scara.experiments import collides
-from scara.metrics import METRICS, MetricSpace
-from scara.prm import PRMSettings, build_roadmap, graph_from_edges, plan, query
-from scara.sampling import sample_free
-from scara.scenario import Bounds, Scenario
-from scara.space import CartesianSpace
+import scara.planning.reference
+from scara.replication.experiments import collides
+from scara.planning.metrics import METRICS, MetricSpace
+from scara.planning.prm import PRMSettings, build_roadmap, graph_from_edges, plan, query
+from scara.planning.samplers import sample_free
+from scara.world.scenario import Bounds, Scenario
+from scara.planning.spaces import CartesianSpace
 
 CIRCLES = scara.load_scenario("circles")
 SQUARES = scara.load_scenario("squares")
@@ -33,7 +33,7 @@ def path_collides(scenario, path) -> bool:
 def test_same_seed_same_path_to_the_bit_in_another_process():
     r = plan(SQUARES, 300, seed=7)
     code = (
-        "import scara, sys; from scara.prm import plan; "
+        "import scara, sys; from scara.planning.prm import plan; "
         "r = plan(scara.load_scenario('squares'), 300, seed=7); sys.stdout.write(r.path.tobytes().hex())"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
@@ -166,7 +166,7 @@ def test_arm_metrics_are_what_eqs_10_11_say():
     ms10, ms11 = MetricSpace("arm-sum", CIRCLES.arm), MetricSpace("arm-max", CIRCLES.arm)
     p, q = np.array([[0.1, 0.5]]), np.array([[0.3, 0.65]])
     arm = CIRCLES.arm
-    from scara.arm import elbow_position
+    from scara.model.arm import elbow_position
 
     e_p = elbow_position(scara.inverse_kinematics(p, arm), arm)
     e_q = elbow_position(scara.inverse_kinematics(q, arm), arm)
@@ -303,7 +303,7 @@ def collision_counts():
                     if r.found:
                         found += 1
                         colliding += path_collides(sc, r.path)
-                        shorter += r.length_m < scara.reference.shortest_path(sc).length_m - 1e-12
+                        shorter += r.length_m < scara.planning.reference.shortest_path(sc).length_m - 1e-12
                 counts[sc.name, n, mode] = (found, colliding, shorter)
     return counts
 
@@ -365,7 +365,7 @@ def test_exact_paths_on_random_maps_are_free_in_reach_and_not_shorter_than_optim
         return
     assert np.array_equal(r.path[0], start) and np.array_equal(r.path[-1], goal)
     assert not path_collides(sc, r.path)
-    ref = scara.reference.shortest_path(dataclasses.replace(sc, start=start, goal=goal))
+    ref = scara.planning.reference.shortest_path(dataclasses.replace(sc, start=start, goal=goal))
     assert ref.found and r.length_m >= ref.length_m - 1e-9
 
 

@@ -13,10 +13,10 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import scara
-from scara.arm import is_reachable
-from scara.collision import segments_free
-from scara.obstacles import Circle, Polygon, Rectangle
-from scara.reference import (
+from scara.model.arm import is_reachable
+from scara.geometry.segments import segments_free
+from scara.geometry.obstacles import Circle, Polygon, Rectangle
+from scara.planning.reference import (
     Arc,
     ReferencePath,
     Segment,
@@ -27,7 +27,7 @@ from scara.reference import (
     arc_min_distance,
     shortest_path,
 )
-from scara.scenario import Bounds, Scenario
+from scara.world.scenario import Bounds, Scenario
 
 #: Base far away and links long enough that reach never matters in [-1, 1]^2:
 #: the box is 2 to 4.2 m from the base, the arm reaches 0.01 to 9.99 m.

@@ -7,8 +7,8 @@ import pytest
 import sympy as sp
 
 import scara
-from scara import symbolic
-from scara.dynamics import PAPER_PRINTED_COEFFICIENTS, model_coefficients
+from scara.model import symbolic
+from scara.model.dynamics import PAPER_PRINTED_COEFFICIENTS, model_coefficients
 
 GRAVITIES = ["vertical", "horizontal"]
 MISPRINTS = {"tau1_S2_q1d_q2d", "tau1_S2_q2d2"}
@@ -74,8 +74,8 @@ def test_energies_give_the_mass_matrix_and_potential():
     for _ in range(20):
         q, qd = rng.uniform(-3, 3, (2, 2))
         args = (*q, *qd, 0.0, 0.0, arm.l1_m, arm.l2_m, arm.m1_kg, arm.m2_kg, arm.g_mps2)
-        assert f_kin(*args) == pytest.approx(float(scara.dynamics.kinetic_energy(q, qd, arm)), abs=1e-12)
-        assert f_pot(*args) == pytest.approx(float(scara.dynamics.potential_energy(q, arm)), abs=1e-12)
+        assert f_kin(*args) == pytest.approx(float(scara.model.dynamics.kinetic_energy(q, qd, arm)), abs=1e-12)
+        assert f_pot(*args) == pytest.approx(float(scara.model.dynamics.potential_energy(q, arm)), abs=1e-12)
     assert symbolic.energies("horizontal")[1] == 0
 
 

@@ -10,7 +10,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import scara
-from scara.trajectory import (
+from scara.motion.trajectory import (
     COLUMNS,
     check_limits,
     distance_to_polyline,

@@ -17,8 +17,8 @@ import math
 
 import numpy as np
 
-from .collision import segments_free
-from .scenario import Scenario
+from ..geometry.segments import segments_free
+from ..world.scenario import Scenario
 
 EDGE_CHECKS = ("exact", "discrete", "nodes-only")
 #: Default step [m] of the ``discrete`` edge check: 1 cm, a common choice.

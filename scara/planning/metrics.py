@@ -30,7 +30,7 @@ import math
 import numpy as np
 from scipy.spatial import cKDTree
 
-from .arm import Arm, Elbow, elbow_position, inverse_kinematics
+from ..model.arm import Arm, Elbow, elbow_position, inverse_kinematics
 
 METRICS = ("euclidean", "chebyshev", "arm-sum", "arm-max")
 

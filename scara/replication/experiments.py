@@ -17,9 +17,9 @@ import numpy as np
 import pandas as pd
 from tqdm import tqdm
 
-from .paths import results_dir
-from .prm import DEFAULT_K, plan
-from .reference import shortest_path
+from ..paths import results_dir
+from ..planning.prm import DEFAULT_K, plan
+from ..planning.reference import shortest_path
 
 #: Seed of every figure run (Figs. 4-15).
 FIGURE_SEED = 0
@@ -162,7 +162,7 @@ def figure_motion(scenario, n: int = 100, seed: int = FIGURE_SEED, **timing):
     sampled at 1 kHz under both gravity choices. Returns the plan result, the
     trajectory (vertical gravity) and a dict of tables keyed by gravity.
     """
-    from .trajectory import time_path
+    from ..motion.trajectory import time_path
 
     r = plan(scenario, n, seed=seed)
     if not r.found:

@@ -43,8 +43,8 @@ import networkx as nx
 import numpy as np
 
 from .metrics import MetricSpace, check_metric
-from .sampling import check_sampler, sample_free
-from .space import DEFAULT_STEP_M, CartesianSpace, check_edge_check
+from .samplers import check_sampler, sample_free
+from .spaces import DEFAULT_STEP_M, CartesianSpace, check_edge_check
 
 #: Default neighbour count k [-]; the benchmark and the notebooks use it too.
 DEFAULT_K = 10

@@ -71,10 +71,10 @@ from collections.abc import Sequence
 import networkx as nx
 import numpy as np
 
-from .arm import REACH_TOL_M, is_reachable
-from .collision import segments_free
-from .obstacles import CONTACT_TOL_M, Circle, Polygon
-from .scenario import Bounds, Scenario
+from ..model.arm import REACH_TOL_M, is_reachable
+from ..geometry.segments import segments_free
+from ..geometry.obstacles import CONTACT_TOL_M, Circle, Polygon
+from ..world.scenario import Bounds, Scenario
 
 TWO_PI = 2.0 * math.pi
 

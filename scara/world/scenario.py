@@ -34,9 +34,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .arm import PAPER_ARM, Arm, distance_from_base, is_reachable
-from .obstacles import Circle, Obstacle, Polygon, Rectangle
-from .paths import SCENARIOS
+from ..model.arm import PAPER_ARM, Arm, distance_from_base, is_reachable
+from ..geometry.obstacles import Circle, Obstacle, Polygon, Rectangle
+from ..paths import SCENARIOS
 
 
 class ScenarioError(ValueError):

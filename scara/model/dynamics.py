@@ -27,7 +27,7 @@ from typing import Literal
 
 import numpy as np
 
-from ._arrays import as_pairs
+from .._arrays import as_pairs
 from .arm import PAPER_ARM, Arm
 
 Gravity = Literal["vertical", "horizontal"]

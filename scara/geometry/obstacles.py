@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from ._arrays import as_pairs
+from .._arrays import as_pairs
 
 #: Penetration depth [m] below which a point on an obstacle boundary is
 #: touching, not colliding.

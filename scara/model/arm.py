@@ -25,7 +25,7 @@ from typing import Literal
 
 import numpy as np
 
-from ._arrays import as_pairs
+from .._arrays import as_pairs
 
 Elbow = Literal["up", "down"]
 
@@ -156,6 +156,27 @@ def inverse_kinematics(xy, arm: Arm = PAPER_ARM, elbow: Elbow = "down") -> np.nd
     # Eq. (1), with the sign of the denominator corrected and the quadrant kept.
     q1 = np.arctan2(py * k1 - px * k2, px * k1 + py * k2)
     return np.stack([q1, q2], axis=-1)
+
+
+def jacobian(q, arm: Arm) -> np.ndarray:
+    """Hand Jacobian ``dx/dq`` [m/rad], shape (..., 2, 2); ``det J = l1 l2 sin q2``."""
+    q = np.asarray(q, dtype=float)
+    s1, c1 = np.sin(q[..., 0]), np.cos(q[..., 0])
+    s12, c12 = np.sin(q[..., 0] + q[..., 1]), np.cos(q[..., 0] + q[..., 1])
+    l1, l2 = arm.l1_m, arm.l2_m
+    row_x = np.stack([-l1 * s1 - l2 * s12, -l2 * s12], -1)
+    row_y = np.stack([l1 * c1 + l2 * c12, l2 * c12], -1)
+    return np.stack([row_x, row_y], -2)
+
+
+def jacobian_dot_qd(q, qd, arm: Arm) -> np.ndarray:
+    """``J'(q, q') q'`` [m/s^2], the hand acceleration at zero joint acceleration."""
+    q, qd = np.asarray(q, dtype=float), np.asarray(qd, dtype=float)
+    w1, w12 = qd[..., 0], qd[..., 0] + qd[..., 1]
+    c1, s1 = np.cos(q[..., 0]), np.sin(q[..., 0])
+    c12, s12 = np.cos(q[..., 0] + q[..., 1]), np.sin(q[..., 0] + q[..., 1])
+    l1, l2 = arm.l1_m, arm.l2_m
+    return np.stack([-l1 * c1 * w1**2 - l2 * c12 * w12**2, -l1 * s1 * w1**2 - l2 * s12 * w12**2], -1)
 
 
 def paper_eq1_q1(xy, q2, arm: Arm = PAPER_ARM) -> np.ndarray:

@@ -1,0 +1,1 @@
+"""Plane geometry: obstacles, exact segment tests, polylines and arcs (no planning)."""

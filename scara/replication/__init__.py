@@ -1,0 +1,1 @@
+"""The paper's experiments, figures and the results index, as functions the notebooks call."""

@@ -1,0 +1,1 @@
+"""Scenario files: the map, the query and where the arm stands (no planning)."""
