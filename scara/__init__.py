@@ -15,7 +15,7 @@ newton metres):
   shortest collision-free path that PRM results are measured against.
 """
 
-from . import collision, trajectory
+from . import collision
 from .model.arm import PAPER_ARM, Arm, UnreachableError, forward_kinematics, inverse_kinematics, is_reachable
 from .model.dynamics import (
     coriolis_matrix,
@@ -27,9 +27,10 @@ from .model.dynamics import (
     paper_printed_torques,
 )
 from .geometry.obstacles import Circle, Polygon, Rectangle
-from .planning.prm import PlanResult, PRMSettings, Roadmap, build_roadmap, plan, query
+from .planning.prm import PlanResult, PRMSettings, Roadmap, SettingsError, build_roadmap, plan, query
 from .planning.reference import ReferencePath, shortest_path
 from .world.scenario import Scenario, ScenarioError, bundled_scenarios, load_scenario
+from .planning.samplers import NoFreeSpaceError
 from .planning.spaces import CartesianSpace
 
 __all__ = [
@@ -64,4 +65,15 @@ __all__ = [
     "plan",
     "ReferencePath",
     "shortest_path",
+    "SettingsError",
+    "NoFreeSpaceError",
 ]
+
+
+def __getattr__(name: str):
+    # scara.trajectory (the motion API) loads on first use: `import scara` stays light.
+    if name == "trajectory":
+        import importlib
+
+        return importlib.import_module(".trajectory", __name__)
+    raise AttributeError(f"module 'scara' has no attribute {name!r}")

@@ -38,7 +38,8 @@ from tqdm import tqdm
 from .cli import _positive_int
 from .geometry.segments import segments_free
 from .planning.metrics import MetricSpace
-from .planning.prm import DEFAULT_K, plan, unique_pairs
+from .planning.neighbours import unique_pairs
+from .planning.prm import DEFAULT_K, plan
 from .planning.reference import shortest_path
 from .planning.samplers import sample_free
 from .world.scenario import load_scenario
@@ -74,10 +75,11 @@ def floor_plan(scenario, n: int, k: int = DEFAULT_K, seed: int = 0) -> tuple[flo
     ends = np.array([scenario.start, scenario.goal])
     _, end_idx = metric.knn(tree, ends, k)
     t2 = time.perf_counter()
-    ea = np.concatenate([pts[a], np.repeat(ends, end_idx.shape[1], axis=0)])
-    eb = np.concatenate([pts[b], pts[end_idx.ravel()]])
-    ia = np.concatenate([a, np.repeat([n, n + 1], end_idx.shape[1])])
-    ib = np.concatenate([b, end_idx.ravel()])
+    # Roadmap edges, the ends' links, and the direct edge from start to goal (which the planner tries first).
+    ea = np.concatenate([pts[a], np.repeat(ends, end_idx.shape[1], axis=0), ends[:1]])
+    eb = np.concatenate([pts[b], pts[end_idx.ravel()], ends[1:]])
+    ia = np.concatenate([a, np.repeat([n, n + 1], end_idx.shape[1]), [n]])
+    ib = np.concatenate([b, end_idx.ravel(), [n + 1]])
     ok = segments_free(ea, eb, scenario.obstacles, scenario.arm)
     t3 = time.perf_counter()
     ia, ib, w = ia[ok], ib[ok], np.hypot(*(ea[ok] - eb[ok]).T)

@@ -15,7 +15,7 @@ from .planning.metrics import METRICS
 from .planning.prm import DEFAULT_K, plan
 from .planning.samplers import SAMPLERS
 from .world.scenario import ScenarioError, load_scenario
-from .planning.spaces import DEFAULT_STEP_M, EDGE_CHECKS
+from .planning.edges import EDGE_CHECKS, DiscreteEdges
 from .motion.trajectory import SAMPLE_RATE_HZ
 
 EXIT_FOUND, EXIT_NOT_FOUND, EXIT_USAGE = 0, 1, 2
@@ -65,8 +65,8 @@ def _add_plan_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--metric", choices=METRICS, default="euclidean", help="distance, eqs. (8)-(11) (default euclidean)")
     p.add_argument("--sampler", choices=SAMPLERS, default="uniform", help="sample sequence (default uniform)")
     p.add_argument("--edge-check", choices=EDGE_CHECKS, default="exact", help="local planner (default exact)")
-    p.add_argument("--step", type=_positive_float, default=DEFAULT_STEP_M,
-                   help=f"step of the discrete edge check [m] (default {DEFAULT_STEP_M})")
+    p.add_argument("--step", type=_positive_float, default=DiscreteEdges.DEFAULT_STEP,
+                   help=f"step of the discrete edge check [m] (default {DiscreteEdges.DEFAULT_STEP})")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of text")
     p.add_argument("--plot", metavar="FILE.png", help="also draw a figure to this file")
 

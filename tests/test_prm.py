@@ -18,7 +18,8 @@ import scara
 import scara.planning.reference
 from scara.replication.experiments import collides
 from scara.planning.metrics import METRICS, MetricSpace
-from scara.planning.prm import PRMSettings, build_roadmap, graph_from_edges, plan, query
+from scara.planning.prm import PRMSettings, build_roadmap, plan, query
+from scara.planning.roadmap import graph_from_edges
 from scara.planning.samplers import sample_free
 from scara.world.scenario import Bounds, Scenario
 from scara.planning.spaces import CartesianSpace
@@ -243,12 +244,16 @@ def walled_scenario() -> Scenario:
 @pytest.mark.parametrize("n", [1, 2, 3])
 def test_tiny_roadmaps(n):
     open_map = dataclasses.replace(walled_scenario(), name="open", obstacles=())
-    r = plan(open_map, n, k=10, seed=0)
+    r = plan(open_map, n, k=10, seed=0, try_direct=False)
     assert r.n_nodes == n and r.n_edges == n * (n - 1) // 2  # k >= n: everything joins everything
     assert r.found and np.array_equal(r.path[[0, -1]], [open_map.start, open_map.goal])
-    assert 3 <= len(r.path) <= n + 2  # start and goal join the roadmap, never each other
+    assert 3 <= len(r.path) <= n + 2  # without the direct edge, start and goal join the roadmap, never each other
     assert r.length_m == pytest.approx(np.sum(np.hypot(*np.diff(r.path, axis=0).T)), rel=1e-12)
     assert r.length_m >= math.dist(open_map.start, open_map.goal)
+    # With it (the default), the straight line on a map without obstacles.
+    d = plan(open_map, n, k=10, seed=0)
+    assert d.found and d.direct and d.node_path == [] and np.array_equal(d.path, [open_map.start, open_map.goal])
+    assert d.length_m == math.dist(open_map.start, open_map.goal) == d.cost
 
 
 @pytest.mark.parametrize("metric", METRICS)
@@ -299,7 +304,7 @@ def collision_counts():
             for mode, step in (("exact", 0.01), ("nodes-only", 0.01), ("discrete", 0.05)):
                 found = colliding = shorter = 0
                 for seed in SEEDS:
-                    r = plan(sc, n, seed=seed, edge_check=mode, step_m=step)
+                    r = plan(sc, n, seed=seed, edge_check=mode, step_m=step, try_direct=False)  # the paper's setting
                     if r.found:
                         found += 1
                         colliding += path_collides(sc, r.path)

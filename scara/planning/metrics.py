@@ -50,11 +50,12 @@ def check_metric(metric: str) -> None:
 
 
 class MetricSpace:
-    """Points embedded so that a KD-tree answers neighbour queries under ``metric``."""
+    """Hand positions embedded so that a KD-tree answers neighbour queries under ``metric``
+    (a :class:`~scara.planning.interfaces.Metric`)."""
 
     def __init__(self, metric: str, arm: Arm, elbow: Elbow = "down"):
         check_metric(metric)
-        self.metric = metric
+        self.name = self.metric = metric
         self.arm = arm
         self.elbow = elbow
 

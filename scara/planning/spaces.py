@@ -1,83 +1,82 @@
-"""The space the PRM plans in: sampling, point validity and the local planner.
+"""State spaces: where the planner's configurations live (:class:`~scara.planning.interfaces.StateSpace`).
 
 The paper (section 3.2) plans for the hand, a point in the map plane.
-:class:`CartesianSpace` is that space; the planner in :mod:`scara.prm` only
-uses the small interface below, so that a joint-space version can take its
-place later without changes to the planner:
-
-* ``lower``, ``upper``: the sampling box;
-* ``valid_points(P)``: which points may become roadmap nodes;
-* ``valid_edges(A, B, edge_check, step_m)``: the local planner ``Delta``;
-* ``hand_path(P)``: the hand's positions [m] along a path of configurations.
+:class:`CartesianSpace` is that space: a configuration is the hand position
+``(x, y)`` [m], sampled in the scenario's bounds, valid where
+:class:`~scara.planning.validity.HandValidity` says so, joined by straight
+hand edges. The planner knows it only through the protocol, so a joint
+space can take its place.
 """
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
-from ..geometry.segments import segments_free
+from .._arrays import as_pairs
 from ..world.scenario import Scenario
-
-EDGE_CHECKS = ("exact", "discrete", "nodes-only")
-#: Default step [m] of the ``discrete`` edge check: 1 cm, a common choice.
-DEFAULT_STEP_M = 0.01
-
-
-def check_edge_check(edge_check: str, step_m: float) -> None:
-    if edge_check not in EDGE_CHECKS:
-        raise ValueError(f"unknown edge check {edge_check!r}; choose one of: {', '.join(EDGE_CHECKS)}")
-    if edge_check == "discrete" and not (isinstance(step_m, (int, float)) and math.isfinite(step_m) and step_m > 0):
-        raise ValueError(f"the discrete edge check needs a positive step in metres, got {step_m!r}")
+from .edges import DiscreteEdges, ExactHandEdges, NodesOnly, check_edge_kind
+from .metrics import METRICS, MetricSpace
+from .validity import HandValidity
 
 
 class CartesianSpace:
-    """The hand's position in the map plane, free where a scenario says so.
+    """The hand's position in the map plane [m]; the sampling box is the scenario's bounds."""
 
-    A point is valid if it lies in the scenario's bounds, in the arm's reach
-    and in no obstacle (:meth:`scara.scenario.Scenario.is_free`).
-    """
+    name = "hand"
+    dim = 2
+    metrics = METRICS
 
     def __init__(self, scenario: Scenario):
         self.scenario = scenario
         self.arm = scenario.arm
         self.lower = scenario.bounds.lower
         self.upper = scenario.bounds.upper
+        self._validity = HandValidity(scenario)
+
+    # ---- the protocol --------------------------------------------------------------------
+
+    def sample_uniform(self, rng: np.random.Generator, count: int) -> np.ndarray:
+        return self.from_unit(rng.random((count, self.dim)))
+
+    def from_unit(self, u: np.ndarray) -> np.ndarray:
+        return self.lower + (self.upper - self.lower) * u
+
+    def as_states(self, value, name: str) -> np.ndarray:
+        """Hand positions (N, 2) [m]; a ``ValueError`` naming ``name`` for any other shape or a non-finite value."""
+        return as_pairs(value, name).reshape(-1, 2)
+
+    def metric(self, name: str, elbow: str = "down") -> MetricSpace:
+        """Eqs. (8)-(11) on hand positions (:mod:`scara.planning.metrics`); eqs. (10)-(11) use ``elbow``'s branch."""
+        return MetricSpace(name, self.scenario.arm, elbow)
+
+    def edge_length(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        return np.hypot(*(b - a).T)
+
+    def interpolate(self, a: np.ndarray, b: np.ndarray, t: np.ndarray) -> np.ndarray:
+        return a + t[:, None] * (b - a)
+
+    def hand_path(self, states: np.ndarray) -> np.ndarray:
+        """In this space a configuration is the hand position [m] itself."""
+        return np.asarray(states, dtype=float)
+
+    def validity(self) -> HandValidity:
+        return self._validity
+
+    def edge_checker(self, kind: str = "exact", step: float | None = None):
+        """The local planner (:mod:`scara.planning.edges`): ``"exact"``, ``"discrete"`` (``step`` [m]) or ``"nodes-only"``."""
+        check_edge_kind(kind)
+        if kind == "exact":
+            return ExactHandEdges(self.scenario)
+        if kind == "discrete":
+            return DiscreteEdges(self, self._validity, step)
+        return NodesOnly()
+
+    # ---- conveniences (the planner does not use them) ------------------------------------
 
     def valid_points(self, points: np.ndarray) -> np.ndarray:
-        return self.scenario.is_free(points)
+        """Which points may become roadmap nodes (the validity checker's ``valid``)."""
+        return self._validity.valid(points)
 
-    def valid_edges(self, a: np.ndarray, b: np.ndarray, edge_check: str = "exact", step_m: float = DEFAULT_STEP_M) -> np.ndarray:
-        """Which straight edges ``a[i] -> b[i]`` the local planner accepts.
-
-        * ``"exact"``: closed-form test against every obstacle and the reach
-          (:func:`scara.collision.segments_free`); never accepts a colliding edge.
-        * ``"discrete"``: points spaced at most ``step_m`` apart along the
-          edge, ends included, must all be valid; an edge can slip past an
-          obstacle between two checked points.
-        * ``"nodes-only"``: only the end points are checked (they are
-          roadmap nodes, so already valid): every edge is accepted.
-        """
-        check_edge_check(edge_check, step_m)
-        a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-        if edge_check == "exact":
-            return segments_free(a, b, self.scenario.obstacles, self.arm)
-        if edge_check == "nodes-only":
-            return np.ones(len(a), dtype=bool)
-        length = np.hypot(*(b - a).T)
-        pieces = np.maximum(np.ceil(length / step_m).astype(np.int64), 1)
-        counts = pieces + 1
-        edge_of = np.repeat(np.arange(len(a)), counts)
-        starts = np.cumsum(counts) - counts
-        j = np.arange(edge_of.size) - np.repeat(starts, counts)
-        t = j / np.repeat(pieces, counts)
-        pts = a[edge_of] + t[:, None] * (b - a)[edge_of]
-        bad = ~self.valid_points(pts)
-        ok = np.ones(len(a), dtype=bool)
-        ok[edge_of[bad]] = False
-        return ok
-
-    def hand_path(self, points: np.ndarray) -> np.ndarray:
-        """In this space a configuration is the hand position [m] itself."""
-        return np.asarray(points, dtype=float)
+    def valid_edges(self, a: np.ndarray, b: np.ndarray, edge_check: str = "exact", step_m: float | None = None) -> np.ndarray:
+        """Which straight edges ``a[i] -> b[i]`` the named local planner accepts."""
+        return self.edge_checker(edge_check, step_m).check(a, b).ok

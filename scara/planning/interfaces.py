@@ -1,0 +1,157 @@
+"""The planner's small interfaces: what a PRM needs to know of the problem, and nothing more.
+
+OMPL's separation is the model (Sucan, Moll and Kavraki, "The Open Motion
+Planning Library", IEEE Robotics & Automation Magazine 19(4), 2012,
+doi:10.1109/MRA.2012.2205651): a state space, a state validity checker, a
+motion validator and a planner are separate objects, and the planner knows
+the others only through these interfaces. They are :class:`typing.Protocol`
+classes, so any object with the right methods fits; nothing here is a base
+class to inherit from.
+
+* :class:`StateSpace`: where configurations live. It samples, embeds them
+  for the KD-tree under a named :class:`Metric`, measures straight-edge
+  lengths and interpolates, and maps a path to the hand's positions. The
+  hand space (:class:`scara.planning.spaces.CartesianSpace`, the paper's
+  point robot) is one; a joint space fits the same protocol.
+* :class:`ValidityChecker`: which states are valid (the paper's pseudo-code
+  line 6), and what makes the others invalid.
+* :class:`EdgeChecker`: the local planner ``Delta(q, q')`` (pseudo-code line
+  12), chosen once per roadmap: exact, discrete at a step, or nodes only. It
+  returns an :class:`EdgeVerdict` for many edges at once, with which obstacle
+  blocks each rejected edge.
+* :class:`NeighbourRule`: how many neighbours each node tries (pseudo-code
+  lines 9-10): a fixed k today; PRM*'s k(n) fits too.
+* :class:`Sampler`: draws ``n`` valid states (pseudo-code lines 4-8);
+  :data:`scara.planning.samplers.SAMPLERS` is the registry of named ones.
+
+Arrays of states have shape (N, d); ``d`` is the space's dimension.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+#: ``EdgeVerdict.blocked_by`` (and ``ValidityChecker.blocked_by``) of a free edge or state.
+FREE = -1
+#: ... of an edge or state that leaves the space's own limits (the sampling box, the arm's reach).
+OUTSIDE = -2
+
+
+@dataclasses.dataclass(frozen=True)
+class EdgeVerdict:
+    """What an edge checker says of N edges.
+
+    ``ok`` (N,) bool: accepted. ``blocked_by`` (N,) int16: :data:`FREE` for an
+    accepted edge; for a rejected one, :data:`OUTSIDE` if it leaves the
+    space's limits, else the index (in ``scenario.obstacles``) of the
+    lowest-numbered obstacle that it enters. A checker that does not look at
+    an edge's interior accepts it with ``FREE``.
+    """
+
+    ok: np.ndarray
+    blocked_by: np.ndarray
+
+
+@runtime_checkable
+class Metric(Protocol):
+    """A distance on states, with the embedding in which a KD-tree answers its neighbour queries."""
+
+    name: str
+
+    def embed(self, states: np.ndarray) -> np.ndarray:
+        """Coordinates (N, d') for the KD-tree."""
+
+    def distance(self, ea: np.ndarray, eb: np.ndarray) -> np.ndarray:
+        """Distances between embedded states, broadcasting over leading axes."""
+
+    def tree(self, emb: np.ndarray):
+        """A :class:`scipy.spatial.cKDTree` over embedded states."""
+
+    def knn(self, tree, query: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
+        """The ``k`` nearest tree points to each query row, exactly under the metric: (dist, idx), (M, k)."""
+
+
+@runtime_checkable
+class ValidityChecker(Protocol):
+    """Which states may become roadmap nodes."""
+
+    def valid(self, states: np.ndarray) -> np.ndarray:
+        """(N,) bool."""
+
+    def blocked_by(self, states: np.ndarray) -> np.ndarray:
+        """(N,) int16: :data:`FREE`, :data:`OUTSIDE`, or the index of the lowest-numbered obstacle hit."""
+
+    def why_invalid(self, state) -> str | None:
+        """A short reason why one state is invalid (None if it is valid), for error messages."""
+
+
+@runtime_checkable
+class EdgeChecker(Protocol):
+    """The local planner, chosen once: its kind, its label for tables, and the check itself."""
+
+    kind: str  # "exact", "discrete" or "nodes-only"
+    label: str  # for tables and figures, e.g. "discrete 5 cm"
+
+    def check(self, a: np.ndarray, b: np.ndarray) -> EdgeVerdict:
+        """Verdicts on the straight edges ``a[i] -> b[i]`` (both (N, d), both ends valid)."""
+
+
+@runtime_checkable
+class StateSpace(Protocol):
+    """Where the planner's configurations live."""
+
+    name: str  # "hand" or "joint"
+    dim: int
+    lower: np.ndarray  # (d,) the sampling box
+    upper: np.ndarray  # (d,)
+    metrics: tuple[str, ...]  # the names :meth:`metric` accepts
+
+    def sample_uniform(self, rng: np.random.Generator, count: int) -> np.ndarray:
+        """``count`` states drawn uniformly from the sampling box (not checked for validity)."""
+
+    def from_unit(self, u: np.ndarray) -> np.ndarray:
+        """States from points of the unit cube (N, d), for quasi-random sequences."""
+
+    def as_states(self, value, name: str) -> np.ndarray:
+        """``value`` as an array of states (N, d), or a ``ValueError`` that names ``name``."""
+
+    def metric(self, name: str, elbow: str = "down") -> Metric:
+        """The named metric on this space (``elbow``: the branch for arm metrics, where one is needed)."""
+
+    def edge_length(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """Length of the straight edges ``a[i] -> b[i]`` in the space's own units (for discrete steps)."""
+
+    def interpolate(self, a: np.ndarray, b: np.ndarray, t: np.ndarray) -> np.ndarray:
+        """States at fractions ``t`` (N,) along the straight edges ``a[i] -> b[i]``."""
+
+    def hand_path(self, states: np.ndarray) -> np.ndarray:
+        """The hand's positions [m] (N, 2) at the given states."""
+
+    def validity(self) -> ValidityChecker:
+        """The space's state validity checker."""
+
+    def edge_checker(self, kind: str, step: float | None = None) -> EdgeChecker:
+        """The local planner of the given kind (``step``: the discrete check's spacing, or None for its default)."""
+
+
+@runtime_checkable
+class NeighbourRule(Protocol):
+    """How many nearest neighbours each node tries to connect to."""
+
+    name: str
+
+    def k_for(self, n_nodes: int) -> int:
+        """The neighbour count for a roadmap of ``n_nodes`` nodes."""
+
+
+@runtime_checkable
+class Sampler(Protocol):
+    """Draws valid states."""
+
+    name: str
+
+    def sample(self, n: int) -> tuple[np.ndarray, int]:
+        """``n`` valid states (n, d), and the number of candidates drawn up to the n-th valid one."""

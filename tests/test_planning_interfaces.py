@@ -1,0 +1,314 @@
+"""The planner's interfaces: protocols, staged roadmap building, edge checkers, queries that touch nothing."""
+
+import dataclasses
+import gc
+import math
+import subprocess
+import sys
+import threading
+
+import numpy as np
+import pytest
+import shapely
+
+import scara
+from scara.geometry.segments import segments_free
+from scara.planning import interfaces
+from scara.planning.edges import DiscreteEdges, ExactHandEdges, NodesOnly
+from scara.planning.interfaces import FREE, OUTSIDE
+from scara.planning.neighbours import FixedK, unique_pairs
+from scara.planning.prm import MAX_NEIGHBOUR_PAIRS, MAX_NODES, PRMSettings, SettingsError, plan, query
+from scara.planning.roadmap import build_roadmap
+from scara.planning.samplers import SAMPLERS, NoFreeSpaceError, RejectionSampler, register_sampler, sample_free
+from scara.planning.spaces import CartesianSpace
+from scara.planning.validity import HandValidity
+from scara.world.scenario import Bounds, Scenario
+
+CIRCLES = scara.load_scenario("circles")
+SQUARES = scara.load_scenario("squares")
+
+
+def open_map(**changes) -> Scenario:
+    """The circles map without its obstacles (or with those given)."""
+    return dataclasses.replace(CIRCLES, **({"name": "open", "obstacles": ()} | changes))
+
+
+def test_the_hand_space_and_its_parts_fit_the_protocols():
+    space = CartesianSpace(SQUARES)
+    assert isinstance(space, interfaces.StateSpace)
+    assert isinstance(space.validity(), interfaces.ValidityChecker)
+    for kind in ("exact", "discrete", "nodes-only"):
+        checker = space.edge_checker(kind)
+        assert isinstance(checker, interfaces.EdgeChecker) and checker.kind == kind
+    for name in space.metrics:
+        assert isinstance(space.metric(name), interfaces.Metric)
+    assert isinstance(FixedK(10), interfaces.NeighbourRule)
+    for name in SAMPLERS:
+        assert isinstance(SAMPLERS[name](space, space.validity(), np.random.default_rng(0)), interfaces.Sampler)
+
+
+def test_edge_checkers_own_their_labels_and_default_step():
+    space = CartesianSpace(CIRCLES)
+    assert space.edge_checker("exact").label == "exact"
+    assert space.edge_checker("nodes-only").label == "nodes-only"
+    assert space.edge_checker("discrete").step == DiscreteEdges.DEFAULT_STEP == 0.01
+    assert space.edge_checker("discrete", 0.05).label == "discrete 5 cm"
+    assert space.edge_checker("discrete", 0.0025).label == "discrete 0.25 cm"
+    r = plan(CIRCLES, 100, edge_check="discrete", step_m=0.05)
+    assert r.roadmap.edges.label == "discrete 5 cm" and r.summary()["settings"]["edge_label"] == "discrete 5 cm"
+
+
+def test_the_planner_reads_no_arm_from_the_space():
+    """The planner knows the space through the protocol only: a space without an ``arm`` works."""
+
+    class NoArm(CartesianSpace):
+        def __getattribute__(self, name):
+            if name == "arm":
+                raise AttributeError("the planner must not reach past the protocol")
+            return super().__getattribute__(name)
+
+    for metric in ("euclidean", "arm-max"):
+        settings = PRMSettings(300, metric=metric)
+        a = query(build_roadmap(NoArm(SQUARES), settings, rng=3), SQUARES.start, SQUARES.goal)
+        b = query(build_roadmap(CartesianSpace(SQUARES), settings, rng=3), SQUARES.start, SQUARES.goal)
+        assert a.found and np.array_equal(a.path, b.path)
+
+
+# ---- staged building: every candidate kept, with its verdict and blocker -----------------------
+
+@pytest.mark.parametrize("scenario", [CIRCLES, SQUARES], ids=["circles", "squares"])
+def test_candidates_are_every_k_nearest_pair_with_an_exact_verdict(scenario):
+    rm = build_roadmap(CartesianSpace(scenario), PRMSettings(400, k=12), rng=1)
+    c = rm.candidates
+    # Every k-nearest pair, by brute force, is a candidate, once.
+    d = np.linalg.norm(rm.points[:, None] - rm.points[None], axis=-1)
+    np.fill_diagonal(d, np.inf)
+    near = np.argsort(d, axis=1, kind="stable")[:, :12]
+    a, b = unique_pairs(near, len(rm.points))
+    assert np.array_equal(c.a, a) and np.array_equal(c.b, b)
+    # The verdict is the exact segment test; the graph holds exactly the accepted ones.
+    assert np.array_equal(c.ok, segments_free(rm.points[a], rm.points[b], scenario.obstacles, scenario.arm))
+    assert {tuple(e) for e in zip(a[c.ok].tolist(), b[c.ok].tolist())} == {tuple(sorted(e)) for e in rm.graph.edges()}
+    assert rm.n_edges == rm.graph.number_of_edges() == c.n_accepted
+    assert c.n_accepted < len(c)  # some are rejected on these maps, and kept
+
+
+@pytest.mark.parametrize("scenario", [CIRCLES, SQUARES], ids=["circles", "squares"])
+def test_each_rejected_edge_names_the_lowest_obstacle_it_enters(scenario):
+    """Against GEOS: the named obstacle's interior meets the segment, no lower-numbered one's does."""
+    rng = np.random.default_rng(2)
+    cand = rng.uniform(0, 0.8, (6000, 2))
+    free = cand[scenario.is_free(cand)][:2000]
+    a, b = free[:1000], free[1000:]
+    verdict = ExactHandEdges(scenario).check(a, b)
+    assert np.array_equal(verdict.ok, segments_free(a, b, scenario.obstacles, scenario.arm))
+    assert np.all(verdict.blocked_by[verdict.ok] == FREE) and np.all(verdict.blocked_by[~verdict.ok] != FREE)
+    shapes = [shapely.Point(ob.center).buffer(ob.radius, 256) if isinstance(ob, scara.Circle)
+              else shapely.Polygon(ob.as_polygon().array) for ob in scenario.obstacles]
+    shrunk = [s.buffer(-1e-6) for s in shapes]  # well inside: no question of touching
+    grown = [s.buffer(1e-6) for s in shapes]
+    by_obstacle = 0
+    for i in np.flatnonzero(~verdict.ok):
+        seg = shapely.LineString([a[i], b[i]])
+        code = int(verdict.blocked_by[i])
+        if code == OUTSIDE:
+            assert not segments_free(a[i], b[i], (), scenario.arm)[0]
+            continue
+        assert segments_free(a[i], b[i], (), scenario.arm)[0]  # reach is named first
+        assert seg.intersects(grown[code])
+        assert not any(seg.intersects(s) for s in shrunk[:code])
+        by_obstacle += 1
+    assert by_obstacle > 100 and by_obstacle < len(a)
+    assert len(set(verdict.blocked_by[~verdict.ok].tolist()) - {OUTSIDE}) == len(scenario.obstacles)
+
+
+def test_discrete_blockers_are_those_of_the_first_invalid_state():
+    space = CartesianSpace(CIRCLES)
+    checker = space.edge_checker("discrete", 0.02)
+    rng = np.random.default_rng(5)
+    a, b = rng.uniform(0, 0.8, (400, 2)), rng.uniform(0, 0.8, (400, 2))
+    verdict = checker.check(a, b)
+    validity = space.validity()
+    for i in range(len(a)):
+        m = max(math.ceil(math.dist(a[i], b[i]) / 0.02), 1)
+        states = a[i] + np.arange(m + 1)[:, None] / m * (b[i] - a[i])
+        bad = np.flatnonzero(~validity.valid(states))
+        assert verdict.ok[i] == (bad.size == 0)
+        expected = FREE if bad.size == 0 else validity.blocked_by(states[bad[:1]])[0]
+        assert verdict.blocked_by[i] == expected
+
+
+def test_the_discrete_check_in_small_chunks_gives_the_same_verdicts():
+    space = CartesianSpace(SQUARES)
+    rng = np.random.default_rng(9)
+    a, b = rng.uniform(0, 0.8, (300, 2)), rng.uniform(0, 0.8, (300, 2))
+    whole = DiscreteEdges(space, space.validity(), 0.005)
+    chunked = DiscreteEdges(space, space.validity(), 0.005)
+    chunked.CHUNK_STATES = 97  # fewer than one long edge holds: one edge per chunk then
+    v1, v2 = whole.check(a, b), chunked.check(a, b)
+    assert np.array_equal(v1.ok, v2.ok) and np.array_equal(v1.blocked_by, v2.blocked_by)
+
+
+def test_validity_blockers_and_reasons():
+    v = HandValidity(SQUARES)
+    pts = np.array([[0.2, 0.55], [0.52, 0.6], [0.7, 0.2], [0.9, 0.1], SQUARES.arm.base_xy_m])
+    assert v.blocked_by(pts).tolist() == [0, 2, FREE, OUTSIDE, OUTSIDE]
+    assert v.why_invalid(pts[2]) is None
+    assert "inside obstacles[0]" in v.why_invalid(pts[0])
+    assert "outside the bounds" in v.why_invalid(pts[3])
+    assert "out of the arm's reach" in v.why_invalid((0.74, 0.6))
+
+
+# ---- queries ----------------------------------------------------------------------------------------
+
+def _snapshot(graph):
+    return (list(graph.nodes), [(u, list(nbrs.items())) for u, nbrs in graph.adj.items()],
+            [(u, d["pos"].tobytes()) for u, d in graph.nodes(data=True)], graph.graph.copy())
+
+
+def test_a_query_leaves_the_roadmap_as_it_found_it_even_when_it_fails():
+    rm = build_roadmap(CartesianSpace(CIRCLES), PRMSettings(400), rng=0)
+    before = _snapshot(rm.graph)
+    query(rm, CIRCLES.start, CIRCLES.goal)
+    with pytest.raises(ValueError, match="goal"):
+        query(rm, CIRCLES.start, (0.3, 0.4))  # inside a circle
+    assert _snapshot(rm.graph) == before
+
+
+def test_interleaved_queries_return_what_sequential_ones_return():
+    rm = build_roadmap(CartesianSpace(SQUARES), PRMSettings(3000), rng=4)
+    rng = np.random.default_rng(1)
+    cand = rng.uniform(0, 0.8, (400, 2))
+    ends = cand[SQUARES.is_free(cand)][:40].reshape(20, 2, 2)
+    sequential = [query(rm, s, g) for s, g in ends]
+    results = [None] * len(ends)
+
+    def run(i):
+        results[i] = query(rm, *ends[i])
+
+    threads = [threading.Thread(target=run, args=(i,)) for i in range(len(ends))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for a, b in zip(sequential, results):
+        assert a.found == b.found and np.array_equal(a.path, b.path) and a.cost == b.cost
+
+
+def test_the_direct_edge_is_tried_first_when_allowed():
+    """A map without obstacles: the straight line, not a detour through samples (it was 0.622 m for 0.600 m)."""
+    sc = open_map()
+    r = plan(sc, 100, seed=0)
+    assert r.found and r.direct and r.length_m == math.dist(sc.start, sc.goal) == pytest.approx(0.6, abs=1e-15)
+    off = plan(sc, 100, seed=0, try_direct=False)
+    assert not off.direct and off.length_m > r.length_m
+    # On the paper's maps the direct edge is blocked, so the setting changes nothing there.
+    for m in (CIRCLES, SQUARES):
+        on, off = plan(m, 300, seed=1), plan(m, 300, seed=1, try_direct=False)
+        assert not on.direct and np.array_equal(on.path, off.path)
+
+
+def test_start_equal_to_goal_is_a_path_of_length_zero():
+    for try_direct in (True, False):
+        r = plan(CIRCLES, 100, start=CIRCLES.start, goal=CIRCLES.start, try_direct=try_direct)
+        assert r.found and r.length_m == 0.0 == r.cost and r.path.shape == (2, 2) and r.node_path == []
+
+
+@pytest.mark.parametrize("bad, fragment", [((0.4, 0.7, 0.0), "start must have shape"), ([[0.4, 0.7], [0.4, 0.6]], "start must be one"),
+                                           ((math.nan, 0.7), "start contains non-finite"), ("here", "start")])
+def test_malformed_ends_are_named(bad, fragment):
+    with pytest.raises(ValueError, match=fragment):
+        plan(CIRCLES, 50, start=bad)
+
+
+def test_an_invalid_end_says_why_before_any_work():
+    with pytest.raises(ValueError, match=r"goal .* inside obstacles\[1\]"):
+        plan(CIRCLES, 10**6, goal=(0.5, 0.4))  # a million samples would take seconds: refused at once
+
+
+# ---- settings, seeds, samplers ------------------------------------------------------------------
+
+@pytest.mark.parametrize("kwargs, field, fragment", [
+    ({"n": MAX_NODES + 1}, "n", "at most"), ({"n": 10**12}, "n", "about 5 GB"),
+    ({"n": 100_000, "k": MAX_NEIGHBOUR_PAIRS}, "k", "n k must be at most"),
+    ({"edge_check": "discrete", "step_m": 1e-9}, "step_m", "at least 1e-06 m"),
+    ({"edge_check": "discrete", "step_m": True}, "step_m", "positive step"),
+    ({"try_direct": 1}, "try_direct", "True or False"), ({"n": True}, "n", "positive integer"),
+])
+def test_settings_beyond_the_machine_are_refused_up_front(kwargs, field, fragment):
+    with pytest.raises(SettingsError, match=fragment) as exc:
+        PRMSettings(**({"n": 100} | kwargs))
+    assert exc.value.field == field
+
+
+def test_a_negative_seed_is_named():
+    with pytest.raises(ValueError, match="seed must be a non-negative integer"):
+        plan(CIRCLES, 50, seed=-1)
+
+
+def test_a_map_with_no_free_point_raises_no_free_space():
+    full = open_map(obstacles=(scara.Rectangle((0.4, 0.4), (2.0, 2.0)),), start=(0.4, 0.7), goal=(0.4, 0.1))
+    space = CartesianSpace(full)
+    with pytest.raises(NoFreeSpaceError, match="no valid configuration in 1"):
+        build_roadmap(space, PRMSettings(10), rng=0)
+
+
+def test_batches_are_bounded_and_change_nothing(monkeypatch):
+    import scara.planning.samplers as samplers
+
+    space = CartesianSpace(CIRCLES)
+    whole, drawn = sample_free(space, 3000, np.random.default_rng(2))
+    monkeypatch.setattr(samplers, "MAX_BATCH", 37)
+    small, drawn_small = sample_free(space, 3000, np.random.default_rng(2))
+    assert np.array_equal(whole, small) and drawn == drawn_small
+
+
+def test_halton_states_are_scipys_scaled_sequence():
+    from scipy.stats import qmc
+
+    space = CartesianSpace(open_map())
+    pts, drawn = sample_free(space, 200, np.random.default_rng(3), "halton")
+    ref = qmc.scale(qmc.Halton(d=2, scramble=True, seed=np.random.default_rng(3)).random(drawn), space.lower,
+                    space.upper)
+    assert np.array_equal(pts, ref[open_map().is_free(ref)][:200])
+
+
+def test_a_registered_sampler_is_usable_by_name():
+    @register_sampler("grid-test")
+    class Grid(RejectionSampler):
+        def draw(self, count):
+            u = (np.arange(count)[:, None] * np.array([0.618034, 0.4142136])) % 1.0
+            return self.space.from_unit(u)
+
+    try:
+        r = plan(SQUARES, 200, sampler="grid-test")
+        assert r.roadmap.settings.sampler == "grid-test" and r.n_nodes == 200
+        assert np.all(SQUARES.is_free(r.roadmap.points))
+    finally:
+        del SAMPLERS["grid-test"]
+
+
+# ---- no process-wide side effects -------------------------------------------------------------------
+
+def test_planning_leaves_the_garbage_collector_alone(monkeypatch):
+    def refuse(*_args):
+        raise AssertionError("a library call switched the garbage collector")
+
+    for name in ("disable", "enable", "freeze", "set_threshold"):
+        monkeypatch.setattr(gc, name, refuse)
+    r = plan(SQUARES, 2000, seed=0)
+    assert r.found and gc.isenabled()
+
+
+def test_import_scara_loads_no_pandas_matplotlib_or_scipy_stats():
+    code = ("import sys, scara; bad = [m for m in ('pandas', 'matplotlib', 'scipy.stats', 'sympy', 'tqdm') "
+            "if m in sys.modules]; print(bad)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]"
+
+
+def test_a_plan_is_the_same_on_another_bounds_object():
+    """The space reads the box from the scenario only: equal bounds, equal plans."""
+    a = plan(CIRCLES, 300, seed=2)
+    b = plan(dataclasses.replace(CIRCLES, bounds=Bounds(0.0, 0.8, 0.0, 0.8)), 300, seed=2)
+    assert np.array_equal(a.path, b.path)
