@@ -1,1 +1,23 @@
-"""From a planned path to a timed motion: path geometry, time scaling, joint quantities and torques."""
+"""From a planned path to a timed motion: path geometry, time scaling, joint quantities and torques.
+
+* :mod:`scara.motion.path`: where (``PathGeometry``; ``HandPath``, the hand on
+  a polyline by arc length; ``JointPath``, straight in joint space).
+* :mod:`scara.motion.scaling`: when (``TimeScaling``; ``QuinticScaling``,
+  rest-to-rest minimum jerk per piece).
+* :mod:`scara.motion.rates`: hand rates to joint rates and back, the singular arm.
+* :mod:`scara.motion.trajectory`: ``Trajectory`` = path + scaling on an arm;
+  ``time_path``, the table at a rate.
+* :mod:`scara.motion.limits`, :mod:`scara.motion.report`,
+  :mod:`scara.motion.shortcut`: joint limits, summary figures, shortcutting.
+"""
+
+from .limits import Limits, LimitViolation, check_limits
+from .path import HandPath, JointPath, PathGeometry
+from .report import MotionReport, report
+from .scaling import HAND_ACCEL_MAX_MPS2, HAND_SPEED_MAX_MPS, QuinticScaling, TimeScaling
+from .shortcut import shortcut
+from .trajectory import COLUMNS, MIN_SAMPLES_PER_EDGE, SAMPLE_RATE_HZ, Trajectory, joint_geometry, time_path
+
+__all__ = ["Limits", "LimitViolation", "check_limits", "HandPath", "JointPath", "PathGeometry", "MotionReport", "report",
+           "HAND_ACCEL_MAX_MPS2", "HAND_SPEED_MAX_MPS", "QuinticScaling", "TimeScaling", "shortcut", "COLUMNS",
+           "MIN_SAMPLES_PER_EDGE", "SAMPLE_RATE_HZ", "Trajectory", "joint_geometry", "time_path"]

@@ -16,7 +16,7 @@ and torques but does not say how the path is timed. The choice here, and why:
 * **Each edge is a minimum-jerk (quintic) rest-to-rest motion:**
   ``s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5``, so the hand's speed and
   acceleration are zero at both ends of every edge, and the joint speeds and
-  accelerations are continuous everywhere.
+  accelerations are continuous everywhere (away from the singular arm, below).
 * **Durations:** an edge of length ``L`` takes
   ``T = max(1.875 L / v_max, sqrt(5.7735 L / a_max))``, the shortest time that
   keeps the hand's peak speed at most ``v_max`` and its peak acceleration at
@@ -25,8 +25,14 @@ and torques but does not say how the path is timed. The choice here, and why:
   given, all edge times are scaled by one factor to make it so.
 
 Joint rates come from the Jacobian: ``q' = J^-1 x'`` and
-``q'' = J^-1 (x'' - J' q')``. Torques come from :func:`scara.inverse_dynamics`
-under either gravity choice.
+``q'' = J^-1 (x'' - J' q')`` (:mod:`scara.motion.rates`). Torques come from
+:func:`scara.inverse_dynamics` (eqs. (3)-(5)) under either gravity choice.
+
+The pieces: a :class:`Trajectory` is a path geometry (:mod:`scara.motion.path`,
+where the hand goes, by arc length) and a time scaling
+(:mod:`scara.motion.scaling`, when it is where) on an arm. A start or goal on
+a reach circle (the arm stretched or folded, ``det J = 0``) is allowed; there
+``q''`` is unbounded near the instant of rest (see :mod:`scara.motion.rates`).
 """
 
 from __future__ import annotations
@@ -35,95 +41,153 @@ import dataclasses
 import math
 
 import numpy as np
-import pandas as pd
 
-from ..model.arm import (Arm, Elbow, UnreachableError, distance_from_base, forward_kinematics, inverse_kinematics,
-                         is_reachable, jacobian, jacobian_dot_qd)
-from ..geometry.segments import segments_free
-from ..model.dynamics import Gravity, inverse_dynamics
+from ..geometry.polyline import distance_to_polyline  # noqa: F401  (kept importable from here)
+from ..model.arm import Arm, Elbow, forward_kinematics, jacobian, jacobian_dot_qd  # noqa: F401
+from ..model.dynamics import GRAVITY_CHOICES, Gravity, inverse_dynamics
+from ._checks import points, positive_number
+from .limits import Limits, LimitViolation, check_limits  # noqa: F401
+from .path import HandPath, JointPath, PathGeometry, check_in_reach, knots  # noqa: F401
+from .rates import SINGULAR_SIN_Q2, hand_from_joints, joints_from_hand  # noqa: F401
+from .report import MotionReport, report  # noqa: F401
+from .scaling import (HAND_ACCEL_MAX_MPS2, HAND_SPEED_MAX_MPS, TIMINGS, QuinticScaling, Timing,  # noqa: F401
+                      TimeScaling, quintic, quintic_durations)
+from .shortcut import shortcut  # noqa: F401
 
-#: Default limit on the hand's speed along the path [m/s].
-HAND_SPEED_MAX_MPS = 0.25
-#: Default limit on the hand's acceleration along the path [m/s^2].
-HAND_ACCEL_MAX_MPS2 = 1.0
 #: Default sampling rate of the trajectory table [Hz].
 SAMPLE_RATE_HZ = 1000.0
 
-#: Peak of ds/dtau and of |d2s/dtau2| for the quintic s(tau) [-].
-_S1_PEAK = 1.875
-_S2_PEAK = 10.0 / math.sqrt(3.0)
+#: Fewest samples a table must put on its shortest edge (piece), so that its
+#: peaks mean something: with samples at most T/4 apart every instant of an
+#: edge of duration T is within T/8 of a sample, so on a quintic edge the
+#: sampled peak speed is at least 88 % of the true one (``s'(3/8) / s'(1/2)``);
+#: below one sample per edge a table sees only the resting ends, peaks of 0.
+MIN_SAMPLES_PER_EDGE = 4
+
+#: Most rows a table may have: 10 million rows of 11 columns is 0.9 GB, and
+#: the Jacobians and intermediate arrays take several times that.
+MAX_TABLE_SAMPLES = 10_000_000
 
 COLUMNS = ["t", "x", "y", "q1", "q2", "q1d", "q2d", "q1dd", "q2dd", "tau1", "tau2"]
 
 
-def quintic(tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Minimum-jerk time scaling ``s``, ``ds/dtau``, ``d2s/dtau2`` on ``tau in [0, 1]``."""
-    t2 = tau * tau
-    s = t2 * tau * (10.0 - 15.0 * tau + 6.0 * t2)
-    s1 = 30.0 * t2 * (1.0 - tau) ** 2
-    s2 = 60.0 * tau * (1.0 - tau) * (1.0 - 2.0 * tau)
-    return s, s1, s2
-
-
 @dataclasses.dataclass(frozen=True)
 class Trajectory:
-    """A timed hand path and the joint motion that realises it.
+    """A timed path and the joint motion that realises it: ``path`` + ``scaling`` on ``arm``.
 
-    ``waypoints`` (m, 2) [m] and ``times_s`` (m,) [s]: the hand is at rest at
-    ``waypoints[i]`` at time ``times_s[i]`` and moves straight to the next.
+    ``path`` (:class:`~scara.motion.path.PathGeometry`) says where, ``scaling``
+    (:class:`~scara.motion.scaling.TimeScaling`) when: the motion is at
+    vertex ``j`` of the path at time ``scaling.knot_times_s[j]``. ``elbow``
+    chooses the inverse-kinematics branch for a hand path (unused for a
+    joint-space path); ``gravity`` the torque model.
     """
 
-    waypoints: np.ndarray
-    times_s: np.ndarray
+    path: PathGeometry
+    scaling: TimeScaling
     arm: Arm
-    elbow: Elbow
-    gravity: Gravity
+    elbow: Elbow = "down"
+    gravity: Gravity = "vertical"
+
+    def __post_init__(self) -> None:
+        _check_model(self.arm, self.elbow, self.gravity)
+        if self.path.space not in ("hand", "joints"):
+            raise ValueError(f"path.space must be 'hand' or 'joints', got {self.path.space!r}")
+        if len(self.scaling.knot_times_s) != len(self.path.vertices):
+            raise ValueError(f"the scaling has {len(self.scaling.knot_times_s)} knot times for a path of "
+                             f"{len(self.path.vertices)} vertices")
 
     @property
     def duration_s(self) -> float:
-        return float(self.times_s[-1])
+        return self.scaling.duration_s
+
+    @property
+    def times_s(self) -> np.ndarray:
+        """When the motion is at each vertex (at rest at every one, for the quintic scaling) [s]."""
+        return self.scaling.knot_times_s
+
+    @property
+    def waypoints(self) -> np.ndarray:
+        """The hand at each vertex [m], (m, 2): the polyline's vertices for a hand path."""
+        if self.path.space == "hand":
+            return self.path.vertices
+        return forward_kinematics(self.path.vertices, self.arm)
+
+    def arc_length(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Path coordinate ``s(t)``, ``s'`` and ``s''`` at times ``t`` [s] (in m, m/s, m/s^2 for a hand path)."""
+        i, u, ud, udd = self.scaling.at(_times(t))
+        if len(self.path.lengths) == 0:
+            return u, ud, udd
+        length = self.path.lengths[i]
+        return knots(self.path)[i] + u * length, length * ud, length * udd
+
+    def _path_motion(self, t):
+        """The path's own coordinates (hand [m] or joints [rad]) and their first two time derivatives."""
+        i, u, ud, udd = self.scaling.at(_times(t))
+        p, p_u, p_uu = self.path.piece(i, u)
+        pd = p_u * ud[..., None]
+        pdd = p_u * udd[..., None]
+        if np.any(p_uu):  # curved pieces; every piece of a polyline is straight
+            pdd = pdd + p_uu * (ud * ud)[..., None]
+        return p, pd, pdd
 
     def hand(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Hand position [m], velocity [m/s] and acceleration [m/s^2] at times ``t`` [s]."""
-        t = np.clip(np.asarray(t, dtype=float), 0.0, self.duration_s)
-        i = np.clip(np.searchsorted(self.times_s, t, side="right") - 1, 0, len(self.times_s) - 2)
-        t0, dt = self.times_s[i], np.diff(self.times_s)[i]
-        s, s1, s2 = quintic((t - t0) / dt)
-        p0 = self.waypoints[i]
-        delta = self.waypoints[i + 1] - p0
-        x = p0 + s[..., None] * delta
-        xd = (s1 / dt)[..., None] * delta
-        xdd = (s2 / dt**2)[..., None] * delta
-        return x, xd, xdd
+        if self.path.space == "hand":
+            return self._path_motion(t)
+        return hand_from_joints(*self._path_motion(t), self.arm)
 
     def joints(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Joint angles [rad], rates [rad/s] and accelerations [rad/s^2] at times ``t`` [s].
 
-        ``q1`` is unwrapped along ``t`` (when ``t`` is increasing), so it has
-        no jumps of 2 pi.
+        For a hand path: inverse kinematics (eqs. (1)-(2)), ``q' = J^-1 x'``,
+        ``q'' = J^-1 (x'' - J' q')``, least squares where the arm is singular
+        (:mod:`scara.motion.rates`); ``q1`` is unwrapped along ``t`` (when
+        ``t`` is increasing), so it has no jumps of 2 pi.
         """
-        x, xd, xdd = self.hand(t)
-        q = inverse_kinematics(x, self.arm, self.elbow)
-        if q.ndim == 2:
-            q[:, 0] = np.unwrap(q[:, 0])
-        jac = jacobian(q, self.arm)
-        qd = np.linalg.solve(jac, xd[..., None])[..., 0]
-        qdd = np.linalg.solve(jac, (xdd - jacobian_dot_qd(q, qd, self.arm))[..., None])[..., 0]
-        return q, qd, qdd
+        if self.path.space == "hand":
+            return joints_from_hand(*self._path_motion(t), self.arm, self.elbow)
+        return self._path_motion(t)
 
     def torques(self, t) -> np.ndarray:
         """Joint torques [N m] at times ``t`` [s] (eqs. (3)-(5))."""
         q, qd, qdd = self.joints(t)
         return inverse_dynamics(q, qd, qdd, self.arm, self.gravity)
 
-    def table(self, rate_hz: float = SAMPLE_RATE_HZ) -> pd.DataFrame:
-        """Samples at a fixed rate, end included: the columns of :data:`COLUMNS`."""
-        if not (rate_hz > 0 and math.isfinite(rate_hz)):
-            raise ValueError(f"rate_hz must be a positive number, got {rate_hz!r}")
-        n = int(math.floor(self.duration_s * rate_hz + 1e-9)) + 1
+    def sample_times(self, rate_hz: float = SAMPLE_RATE_HZ) -> np.ndarray:
+        """``0, 1/rate_hz, 2/rate_hz, ...`` up to the duration, the end included [s].
+
+        Raises ``ValueError`` naming ``rate_hz`` if it is not a positive
+        number, if it puts fewer than :data:`MIN_SAMPLES_PER_EDGE` samples on
+        the shortest edge (the message gives that edge's duration and the
+        smallest acceptable rate), or if the table would have more than
+        :data:`MAX_TABLE_SAMPLES` rows.
+        """
+        rate_hz = positive_number("rate_hz", rate_hz, "a positive number of samples per second")
+        edge_s = np.diff(self.times_s)
+        if len(edge_s):
+            shortest = float(np.min(edge_s))
+            if shortest * rate_hz < MIN_SAMPLES_PER_EDGE:
+                need = _round_up(MIN_SAMPLES_PER_EDGE / shortest)
+                raise ValueError(f"rate_hz={rate_hz:g} Hz puts {shortest * rate_hz:.3g} samples on the shortest edge, "
+                                 f"which lasts {shortest:.6g} s; at least {MIN_SAMPLES_PER_EDGE} are needed for "
+                                 f"meaningful peaks, so rate_hz must be at least {need:g} Hz")
+        n_float = self.duration_s * rate_hz
+        if n_float + 2 > MAX_TABLE_SAMPLES:
+            raise ValueError(f"rate_hz={rate_hz:g} Hz gives {n_float:.3g} samples over {self.duration_s:.6g} s, "
+                             f"more than {MAX_TABLE_SAMPLES}: rate_hz must be at most "
+                             f"{(MAX_TABLE_SAMPLES - 2) / self.duration_s:.6g} Hz")
+        n = int(math.floor(n_float + 1e-9)) + 1
         t = np.arange(n) / rate_hz
         if t[-1] < self.duration_s:
             t = np.append(t, self.duration_s)
+        return t
+
+    def table(self, rate_hz: float = SAMPLE_RATE_HZ):
+        """Samples at a fixed rate, end included (:meth:`sample_times`): a pandas DataFrame with the columns of
+        :data:`COLUMNS` (t [s], hand x, y [m], q [rad], q' [rad/s], q'' [rad/s^2], tau [N m])."""
+        import pandas as pd  # here, not at the top: ``import scara`` should not pay for pandas
+
+        t = self.sample_times(rate_hz)
         x, _, _ = self.hand(t)
         q, qd, qdd = self.joints(t)
         tau = inverse_dynamics(q, qd, qdd, self.arm, self.gravity)
@@ -131,161 +195,76 @@ class Trajectory:
         return pd.DataFrame(cols, columns=COLUMNS)
 
 
+def joint_geometry(path: PathGeometry, arm: Arm, elbow: Elbow, i, u) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The path in joint space on pieces ``i`` at fractions ``u``: ``q``, ``dq/du`` and ``d2q/du2`` [rad].
+
+    What a time-optimal scaling needs (``q' = (dq/du) u'``,
+    ``q'' = (dq/du) u'' + (d2q/du2) u'^2``). For a hand path these are the
+    joint rates of the motion with ``u' = 1``, ``u'' = 0``; at the singular
+    arm ``dq/du`` is unbounded (``q2`` goes like the square root of the
+    distance from the reach circle).
+    """
+    p, p_u, p_uu = path.piece(i, u)
+    if path.space == "joints":
+        return p, p_u, p_uu
+    return joints_from_hand(p, p_u, p_uu, arm, elbow)
+
+
 def time_path(path, arm: Arm, *, elbow: Elbow = "down", gravity: Gravity = "vertical",
               duration_s: float | None = None, v_max_mps: float = HAND_SPEED_MAX_MPS,
-              a_max_mps2: float = HAND_ACCEL_MAX_MPS2) -> Trajectory:
+              a_max_mps2: float = HAND_ACCEL_MAX_MPS2, timing: Timing = "quintic") -> Trajectory:
     """Time a polyline path (the module docstring says how) and return the :class:`Trajectory`.
 
-    Raises ``ValueError`` for fewer than two points, non-finite points, a
-    non-positive duration or limit, and :class:`scara.UnreachableError` if
-    any point of the path (not only a waypoint) is out of the arm's reach.
+    ``path`` (m, 2) [m], m >= 2, in the map frame; repeated consecutive
+    points are dropped. A path whose points all coincide (start equals goal)
+    gives a trajectory of zero duration, at rest at that point (then
+    ``duration_s`` must be left unset). ``timing`` is ``"quintic"``, the
+    only one so far (:mod:`scara.motion.scaling`).
+
+    Raises ``ValueError`` naming the argument for fewer than two points,
+    non-finite points or a wrong shape, a non-positive, non-finite or boolean
+    duration or limit, an unknown ``elbow``, ``gravity`` or ``timing``, and
+    :class:`scara.UnreachableError` if any point of the path (not only a
+    waypoint) is out of the arm's reach.
     """
-    pts = _check_path(path)
-    for name, value in (("v_max_mps", v_max_mps), ("a_max_mps2", a_max_mps2)):
-        if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-            raise ValueError(f"{name} must be a positive number, got {value!r}")
-    if duration_s is not None and not (isinstance(duration_s, (int, float)) and math.isfinite(duration_s)
-                                       and duration_s > 0):
-        raise ValueError(f"duration_s must be a positive number of seconds, got {duration_s!r}")
-    _check_reach(pts, arm)
-    lengths = np.hypot(*np.diff(pts, axis=0).T)
-    keep = np.concatenate([[True], lengths > 0])  # drop repeated points: nothing to time
-    pts, lengths = pts[keep], lengths[lengths > 0]
-    if len(pts) < 2:
-        raise ValueError("the path has no length: all its points coincide")
-    seg_t = np.maximum(_S1_PEAK * lengths / v_max_mps, np.sqrt(_S2_PEAK * lengths / a_max_mps2))
+    pts = points("path", path)
+    _check_model(arm, elbow, gravity)
+    if timing not in TIMINGS:
+        raise ValueError(f"timing must be one of {TIMINGS} (a time-optimal timing is planned, not implemented), "
+                         f"got {timing!r}")
+    v_max_mps = positive_number("v_max_mps", v_max_mps)
+    a_max_mps2 = positive_number("a_max_mps2", a_max_mps2)
     if duration_s is not None:
-        seg_t *= duration_s / seg_t.sum()
-    times = np.concatenate([[0.0], np.cumsum(seg_t)])
-    if duration_s is not None:
-        times[-1] = duration_s
-    return Trajectory(pts, times, arm, elbow, gravity)
+        duration_s = positive_number("duration_s", duration_s, "a positive number of seconds")
+    check_in_reach(pts, arm)
+    hand_path = HandPath.through(pts)
+    if len(hand_path.lengths) == 0 and duration_s is not None:
+        raise ValueError(f"duration_s={duration_s!r} cannot be met: the path has no length (all its points coincide), "
+                         f"so its trajectory has zero duration; leave duration_s unset")
+    times = quintic_durations(hand_path.lengths, v_max_mps, a_max_mps2, duration_s)
+    if not (np.all(np.isfinite(times)) and np.all(np.diff(times) > 0)):
+        raise ValueError(f"the timing gives an edge of zero or non-finite duration (duration_s={duration_s!r}, "
+                         f"v_max_mps={v_max_mps!r}, a_max_mps2={a_max_mps2!r}): choose a longer duration_s")
+    return Trajectory(hand_path, QuinticScaling(times), arm, elbow, gravity)
 
 
-def shortcut(path, scenario) -> np.ndarray:
-    """Greedy shortcutting: from each kept point, jump to the farthest later point
-    that a straight edge reaches exactly free (:func:`scara.collision.segments_free`,
-    obstacles and reach). Deterministic; never longer than the input; start and
-    goal kept."""
-    pts = _check_path(path)
-    out = [0]
-    i = 0
-    while i < len(pts) - 1:
-        later = np.arange(i + 1, len(pts))
-        ok = segments_free(np.repeat(pts[i : i + 1], len(later), axis=0), pts[later], scenario.obstacles, scenario.arm)
-        ok[0] = True  # the original edge was checked by the planner
-        i = int(later[np.flatnonzero(ok)[-1]])
-        out.append(i)
-    return pts[out]
+def _check_model(arm, elbow, gravity) -> None:
+    if not isinstance(arm, Arm):
+        raise ValueError(f"arm must be a scara.Arm, got {type(arm).__name__}")
+    if elbow not in ("up", "down"):
+        raise ValueError(f"elbow must be 'up' or 'down', got {elbow!r}")
+    if gravity not in GRAVITY_CHOICES:
+        raise ValueError(f"gravity must be one of {GRAVITY_CHOICES}, got {gravity!r}")
 
 
-@dataclasses.dataclass(frozen=True)
-class MotionReport:
-    """Checks the trajectory can report about itself (all from dense samples)."""
-
-    max_path_deviation_m: float  # largest distance of FK(q(t)) from the planned polyline
-    min_obstacle_clearance_m: float  # smallest distance to any obstacle (inf with none)
-    min_reach_margin_m: float  # smallest distance to either reach circle
-    peak_qd_radps: tuple[float, float]
-    peak_qdd_radps2: tuple[float, float]
-    peak_tau_nm: tuple[float, float]
-    duration_s: float
-    path_length_m: float
-
-    def as_dict(self) -> dict:
-        return dataclasses.asdict(self)
-
-    def rounded(self, digits: int = 4) -> pd.Series:
-        """The figures as a Series for display: pairs to ``digits`` decimals, scalars to ``digits`` significant."""
-        return pd.Series({k: tuple(round(x, digits) for x in v) if isinstance(v, tuple) else float(f"{v:.{digits}g}")
-                          for k, v in self.as_dict().items()})
+def _times(t) -> np.ndarray:
+    t = np.asarray(t, dtype=float)
+    if not np.all(np.isfinite(t)):
+        raise ValueError("t must hold finite times [s]")
+    return t
 
 
-def report(traj: Trajectory, table: pd.DataFrame, scenario=None) -> MotionReport:
-    """Summary figures of a sampled trajectory: tracking, clearance, peaks."""
-    q = table[["q1", "q2"]].to_numpy()
-    hand = forward_kinematics(q, traj.arm)
-    r = distance_from_base(hand, traj.arm)
-    clearance = float(np.min(scenario.clearance(hand))) if scenario is not None and scenario.obstacles else math.inf
-    peak = lambda cols: tuple(float(v) for v in table[cols].abs().max().to_numpy())  # noqa: E731
-    return MotionReport(
-        max_path_deviation_m=float(np.max(distance_to_polyline(hand, traj.waypoints))),
-        min_obstacle_clearance_m=clearance,
-        min_reach_margin_m=float(np.min(np.minimum(r - traj.arm.r_min_m, traj.arm.r_max_m - r))),
-        peak_qd_radps=peak(["q1d", "q2d"]),
-        peak_qdd_radps2=peak(["q1dd", "q2dd"]),
-        peak_tau_nm=peak(["tau1", "tau2"]),
-        duration_s=traj.duration_s,
-        path_length_m=float(np.sum(np.hypot(*np.diff(traj.waypoints, axis=0).T))),
-    )
-
-
-@dataclasses.dataclass(frozen=True)
-class LimitViolation:
-    quantity: str  # "qd", "qdd" or "tau"
-    joint: int  # 1 or 2
-    limit: float
-    peak: float
-    first_t_s: float
-    last_t_s: float
-    fraction_of_samples: float
-
-
-def check_limits(table: pd.DataFrame, qd_max=None, qdd_max=None, tau_max=None) -> list[LimitViolation]:
-    """Which joint limits the sampled trajectory exceeds, and where.
-
-    Each limit is ``None`` (unchecked), one number for both joints, or a pair
-    (joint 1, joint 2), in rad/s, rad/s^2 and N m. Returns one
-    :class:`LimitViolation` per exceeded limit; an empty list means all hold.
-    """
-    out = []
-    t = table["t"].to_numpy()
-    for quantity, limit, cols in (("qd", qd_max, ("q1d", "q2d")), ("qdd", qdd_max, ("q1dd", "q2dd")),
-                                  ("tau", tau_max, ("tau1", "tau2"))):
-        if limit is None:
-            continue
-        limits = np.broadcast_to(np.asarray(limit, dtype=float), (2,))
-        if not np.all(limits > 0):
-            raise ValueError(f"{quantity} limits must be positive, got {limit!r}")
-        for j, (col, lim) in enumerate(zip(cols, limits), start=1):
-            over = np.abs(table[col].to_numpy()) > lim
-            if np.any(over):
-                idx = np.flatnonzero(over)
-                out.append(LimitViolation(quantity, j, float(lim), float(np.max(np.abs(table[col]))),
-                                          float(t[idx[0]]), float(t[idx[-1]]), float(over.mean())))
-    return out
-
-
-def distance_to_polyline(points, polyline) -> np.ndarray:
-    """Distance [m] of each point (N, 2) from a polyline (m, 2)."""
-    p = np.asarray(points, dtype=float)
-    a, b = polyline[:-1], polyline[1:]
-    d = b - a
-    dd = np.einsum("ij,ij->i", d, d)
-    rel = p[:, None, :] - a[None, :, :]
-    t = np.clip(np.einsum("nij,ij->ni", rel, d) / dd, 0.0, 1.0)
-    return np.min(np.linalg.norm(rel - t[..., None] * d, axis=-1), axis=1)
-
-
-def _check_path(path) -> np.ndarray:
-    pts = np.asarray(path, dtype=float)
-    if pts.ndim != 2 or pts.shape[1] != 2:
-        raise ValueError(f"a path must have shape (m, 2), got shape {pts.shape}")
-    if len(pts) < 2:
-        raise ValueError(f"a path needs at least two points (start and goal), got {len(pts)}")
-    if not np.all(np.isfinite(pts)):
-        raise ValueError("the path contains non-finite points")
-    return pts
-
-
-def _check_reach(pts: np.ndarray, arm: Arm) -> None:
-    """Every point of every edge must be reachable, not only the waypoints."""
-    if not np.all(is_reachable(pts, arm)):
-        inverse_kinematics(pts, arm)  # raises with the point, its distance and the interval
-    ok = segments_free(pts[:-1], pts[1:], (), arm)
-    if not np.all(ok):
-        i = int(np.flatnonzero(~ok)[0])
-        raise UnreachableError(
-            f"the edge from {tuple(pts[i])} to {tuple(pts[i + 1])} m passes within {arm.r_min_m:.6g} m of the "
-            f"base at {arm.base_xy_m}: the arm cannot reach that part of it"
-        )
+def _round_up(x: float, digits: int = 4) -> float:
+    """``x`` rounded up to ``digits`` significant digits (so that the rounded value still qualifies)."""
+    scale = 10.0 ** (math.floor(math.log10(x)) - digits + 1)
+    return math.ceil(x / scale) * scale

@@ -1,0 +1,102 @@
+"""Joint limits: which ones a sampled trajectory exceeds, and where.
+
+The paper states no joint limits, and the timing here does not enforce any
+(it limits the hand); :func:`check_limits` reports what a table would ask of
+the joints. :class:`Limits` is the same set of limits as one value, for the
+time-optimal scaling planned in :mod:`scara.motion.scaling`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from ._checks import is_real, table_columns
+
+
+def limit_pair(name: str, value) -> tuple[float, float] | None:
+    """``None``, or ``value`` (one number for both joints or a pair (joint 1, joint 2)) as two positive finite floats."""
+    if value is None:
+        return None
+    expected = f"{name} must be None, one number or a pair (joint 1, joint 2) of positive finite numbers"
+    if isinstance(value, np.ndarray) and value.ndim == 0:
+        value = value.item()
+    if is_real(value):
+        pair = (value, value)
+    elif (isinstance(value, np.ndarray) and value.shape == (2,)) or (isinstance(value, (tuple, list)) and len(value) == 2):
+        pair = tuple(value)
+    else:
+        what = f"{len(value)} values" if isinstance(value, (tuple, list, np.ndarray)) else type(value).__name__
+        raise ValueError(f"{expected}; got {value!r} ({what})")
+    if not all(is_real(v) and math.isfinite(v) and v > 0 for v in pair):
+        raise ValueError(f"{expected}; got {value!r}: limits must be positive and finite")
+    return float(pair[0]), float(pair[1])
+
+
+@dataclasses.dataclass(frozen=True)
+class Limits:
+    """Joint limits, each ``None`` (none), one number for both joints or a pair (joint 1, joint 2).
+
+    Stored as ``None`` or a pair of floats; the constructor rejects anything
+    else with a ``ValueError`` naming the field.
+    """
+
+    #: Joint speed limit |q'| [rad/s].
+    qd_max: tuple[float, float] | None = None
+    #: Joint acceleration limit |q''| [rad/s^2].
+    qdd_max: tuple[float, float] | None = None
+    #: Joint torque limit |tau| [N m].
+    tau_max: tuple[float, float] | None = None
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            object.__setattr__(self, f.name, limit_pair(f.name, getattr(self, f.name)))
+
+    def violations(self, table) -> list["LimitViolation"]:
+        """:func:`check_limits` of ``table`` against these limits."""
+        return check_limits(table, self.qd_max, self.qdd_max, self.tau_max)
+
+
+@dataclasses.dataclass(frozen=True)
+class LimitViolation:
+    """One exceeded limit: how far, and over which part of the table."""
+
+    quantity: str  # "qd", "qdd" or "tau"
+    joint: int  # 1 or 2
+    limit: float  # rad/s, rad/s^2 or N m
+    peak: float  # largest |value| in the table, same unit
+    first_t_s: float  # first and last sample over the limit [s]
+    last_t_s: float
+    fraction_of_samples: float  # share of the samples over the limit
+
+
+_COLUMNS = {"qd": ("q1d", "q2d"), "qdd": ("q1dd", "q2dd"), "tau": ("tau1", "tau2")}
+
+
+def check_limits(table, qd_max=None, qdd_max=None, tau_max=None) -> list[LimitViolation]:
+    """Which joint limits the sampled trajectory ``table`` (:meth:`Trajectory.table`) exceeds, and where.
+
+    Each limit is ``None`` (unchecked), one number for both joints, or a pair
+    (joint 1, joint 2), in rad/s, rad/s^2 and N m (:class:`Limits`). Returns
+    one :class:`LimitViolation` per exceeded limit; an empty list means all
+    hold. A bad limit or table raises ``ValueError`` naming it.
+    """
+    limits = Limits(qd_max, qdd_max, tau_max)
+    wanted = [c for q, cols in _COLUMNS.items() if getattr(limits, f"{q}_max") is not None for c in cols]
+    data = table_columns(table, ["t", *wanted])
+    out = []
+    t = data["t"]
+    for quantity, cols in _COLUMNS.items():
+        pair = getattr(limits, f"{quantity}_max")
+        if pair is None:
+            continue
+        for j, (col, lim) in enumerate(zip(cols, pair), start=1):
+            v = np.abs(data[col])
+            over = v > lim
+            if np.any(over):
+                idx = np.flatnonzero(over)
+                out.append(LimitViolation(quantity, j, float(lim), float(np.max(v)), float(t[idx[0]]), float(t[idx[-1]]),
+                                          float(over.mean())))
+    return out

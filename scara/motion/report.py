@@ -1,0 +1,71 @@
+"""What a sampled trajectory can report about itself: tracking, clearances, peaks."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ..geometry.polyline import distance_to_polyline, polyline_length
+from ..model.arm import distance_from_base, forward_kinematics
+from ._checks import table_columns
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas as pd
+
+    from .trajectory import Trajectory
+
+
+@dataclasses.dataclass(frozen=True)
+class MotionReport:
+    """Checks the trajectory can report about itself (all from dense samples)."""
+
+    max_path_deviation_m: float  # largest distance of FK(q(t)) from the polyline through the waypoints
+    min_obstacle_clearance_m: float  # smallest distance to any obstacle (inf with none)
+    min_reach_margin_m: float  # smallest distance to either reach circle
+    peak_qd_radps: tuple[float, float]
+    peak_qdd_radps2: tuple[float, float]
+    peak_tau_nm: tuple[float, float]
+    duration_s: float
+    path_length_m: float  # length of the polyline through the waypoints
+
+    def as_dict(self) -> dict:
+        return dataclasses.asdict(self)
+
+    def rounded(self, digits: int = 4) -> "pd.Series":
+        """The figures as a Series for display: pairs to ``digits`` decimals, scalars to ``digits`` significant."""
+        import pandas as pd
+
+        return pd.Series({k: tuple(round(x, digits) for x in v) if isinstance(v, tuple) else float(f"{v:.{digits}g}")
+                          for k, v in self.as_dict().items()})
+
+
+def report(traj: "Trajectory", table, scenario=None) -> MotionReport:
+    """Summary figures of a sampled trajectory ``table`` (:meth:`Trajectory.table` of ``traj``).
+
+    The hand is recomputed from the table's joint angles by forward
+    kinematics, so ``max_path_deviation_m`` measures how far the joints put
+    the hand from the straight edges between ``traj.waypoints`` (zero up to
+    rounding for a hand path; the chords' sag for a joint-space path).
+    Raises ``ValueError`` naming ``table`` if it is not a non-empty table
+    with the trajectory's columns.
+    """
+    cols = table_columns(table, ["q1", "q2", "q1d", "q2d", "q1dd", "q2dd", "tau1", "tau2"])
+    q = np.column_stack([cols["q1"], cols["q2"]])
+    hand = forward_kinematics(q, traj.arm)
+    r = distance_from_base(hand, traj.arm)
+    clearance = float(np.min(scenario.clearance(hand))) if scenario is not None and scenario.obstacles else math.inf
+    peak = lambda names: tuple(float(np.max(np.abs(cols[c]))) for c in names)  # noqa: E731
+    waypoints = traj.waypoints
+    return MotionReport(
+        max_path_deviation_m=float(np.max(distance_to_polyline(hand, waypoints))),
+        min_obstacle_clearance_m=clearance,
+        min_reach_margin_m=float(np.min(np.minimum(r - traj.arm.r_min_m, traj.arm.r_max_m - r))),
+        peak_qd_radps=peak(["q1d", "q2d"]),
+        peak_qdd_radps2=peak(["q1dd", "q2dd"]),
+        peak_tau_nm=peak(["tau1", "tau2"]),
+        duration_s=traj.duration_s,
+        path_length_m=polyline_length(waypoints),
+    )

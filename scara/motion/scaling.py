@@ -1,0 +1,124 @@
+"""Time scaling: when the motion is where, along a path of pieces (:mod:`scara.motion.path`).
+
+A time scaling maps a time ``t`` [s] to the piece ``i`` the path is on, the
+fraction ``u in [0, 1]`` of that piece, and the rates ``u'`` [1/s] and
+``u''`` [1/s^2]. With the piece's length ``L_i`` the arc length is
+``s = s_i + u L_i``, so ``s' = L_i u'`` and ``s'' = L_i u''``.
+:class:`TimeScaling` is the protocol; :class:`QuinticScaling` is the one
+implemented, the paper replication's choice.
+
+A time-optimal scaling (TOPP-RA under joint torque limits,
+:class:`scara.motion.limits.Limits`) fits the same protocol: on a polyline
+the hand must rest at every corner, so it is one rest-to-rest problem per
+piece (``u' = 0`` at both ends), solved over the piece's joint-space geometry
+``q(u), dq/du, d2q/du2`` (:func:`scara.motion.trajectory.joint_geometry`);
+its ``knot_times_s`` are the sums of the piece durations and ``at(t)``
+evaluates the piece's solution. It is not implemented here.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Literal, Protocol
+
+import numpy as np
+
+#: Default limit on the hand's speed along the path [m/s].
+HAND_SPEED_MAX_MPS = 0.25
+#: Default limit on the hand's acceleration along the path [m/s^2].
+HAND_ACCEL_MAX_MPS2 = 1.0
+
+#: The timings :func:`scara.motion.trajectory.time_path` offers; a time-optimal
+#: one (TOPP-RA) is planned, not implemented.
+Timing = Literal["quintic"]
+TIMINGS = ("quintic",)
+
+#: Peak of ds/dtau and of |d2s/dtau2| for the quintic s(tau) [-].
+_S1_PEAK = 1.875
+_S2_PEAK = 10.0 / math.sqrt(3.0)
+
+
+class TimeScaling(Protocol):
+    """When a path of pieces is where.
+
+    ``knot_times_s`` (m,) [s]: the times at which the motion is at each
+    vertex of the path, increasing, from 0 to the duration (a single 0 for a
+    path of zero length).
+    """
+
+    @property
+    def knot_times_s(self) -> np.ndarray: ...
+
+    @property
+    def duration_s(self) -> float: ...
+
+    def at(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Piece index ``i`` (int), fraction ``u``, ``u'`` [1/s] and ``u''`` [1/s^2] at times ``t`` [s] (clipped to the motion)."""
+        ...
+
+
+def quintic(tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Minimum-jerk time scaling ``s``, ``ds/dtau``, ``d2s/dtau2`` on ``tau in [0, 1]``."""
+    t2 = tau * tau
+    s = t2 * tau * (10.0 - 15.0 * tau + 6.0 * t2)
+    s1 = 30.0 * t2 * (1.0 - tau) ** 2
+    s2 = 60.0 * tau * (1.0 - tau) * (1.0 - 2.0 * tau)
+    return s, s1, s2
+
+
+def quintic_durations(lengths, speed_max: float, accel_max: float, duration_s: float | None = None) -> np.ndarray:
+    """Knot times [s] for rest-to-rest quintic pieces of the given lengths.
+
+    A piece of length ``L`` takes ``T = max(1.875 L / speed_max, sqrt(5.7735 L / accel_max))``,
+    the shortest time that keeps the peak of ``|s'|`` at most ``speed_max``
+    and that of ``|s''|`` at most ``accel_max`` (units of the path per s and
+    per s^2). With ``duration_s``, all piece times are scaled by one factor
+    so that they add up to it (the last knot is set to it exactly).
+    """
+    lengths = np.asarray(lengths, dtype=float)
+    seg_t = np.maximum(_S1_PEAK * lengths / speed_max, np.sqrt(_S2_PEAK * lengths / accel_max))
+    if duration_s is not None:
+        seg_t *= duration_s / seg_t.sum()
+    times = np.concatenate([[0.0], np.cumsum(seg_t)])
+    if duration_s is not None:
+        times[-1] = duration_s
+    return times
+
+
+@dataclasses.dataclass(frozen=True)
+class QuinticScaling:
+    """Each piece a minimum-jerk (quintic) rest-to-rest motion between its knot times.
+
+    ``u(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5`` with ``tau = (t - t_i) / T_i``:
+    ``u'`` and ``u''`` are zero at both ends of every piece, so the motion is
+    at rest at every vertex, and ``u''`` is continuous.
+    """
+
+    knot_times_s: np.ndarray
+
+    def __post_init__(self) -> None:
+        t = np.asarray(self.knot_times_s, dtype=float)
+        if t.ndim != 1 or len(t) < 1 or t[0] != 0.0 or not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
+            raise ValueError(f"knot_times_s must be finite, start at 0 and increase strictly, got {t!r}")
+        object.__setattr__(self, "knot_times_s", t)
+
+    @classmethod
+    def for_path(cls, path, speed_max: float, accel_max: float, duration_s: float | None = None) -> "QuinticScaling":
+        """The quickest quintic timing of ``path`` under the limits (:func:`quintic_durations`)."""
+        return cls(quintic_durations(path.lengths, speed_max, accel_max, duration_s))
+
+    @property
+    def duration_s(self) -> float:
+        return float(self.knot_times_s[-1])
+
+    def at(self, t):
+        times = self.knot_times_s
+        t = np.clip(np.asarray(t, dtype=float), 0.0, self.duration_s)
+        if len(times) < 2:  # a path of zero length: at rest at its one point
+            z = np.zeros(t.shape)
+            return np.zeros(t.shape, dtype=int), z, z.copy(), z.copy()
+        i = np.clip(np.searchsorted(times, t, side="right") - 1, 0, len(times) - 2)
+        t0, dt = times[i], np.diff(times)[i]
+        s, s1, s2 = quintic((t - t0) / dt)
+        return i, s, s1 / dt, s2 / dt**2
