@@ -28,7 +28,7 @@ arc-length form ``x(s), dx/ds, d2x/ds2`` for everything else.
 from __future__ import annotations
 
 import dataclasses
-from typing import Literal, Protocol
+from typing import Literal, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -43,6 +43,7 @@ Space = Literal["hand", "joints"]
 Topology = Literal["box", "torus"]
 
 
+@runtime_checkable
 class PathGeometry(Protocol):
     """A path made of pieces that meet at corners (see the module docstring).
 

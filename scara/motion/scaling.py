@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Literal, Protocol
+from typing import Literal, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -39,6 +39,7 @@ _S1_PEAK = 1.875
 _S2_PEAK = 10.0 / math.sqrt(3.0)
 
 
+@runtime_checkable
 class TimeScaling(Protocol):
     """When a path of pieces is where.
 
