@@ -133,3 +133,19 @@ def test_singular_solve_is_the_least_norm_least_squares_solution():
     rhs = rng.normal(size=(2, 2))
     assert not np.any(singular(q))
     assert np.array_equal(solve_jacobian(jac, rhs, singular(q)), np.linalg.solve(jac, rhs[..., None])[..., 0])
+
+
+def test_an_edge_touching_the_inner_circle_makes_the_joint_rates_jump():
+    """Not a crash but a limit of the fixed elbow branch (documented in scara.motion.rates): passing the
+    folded arm at speed, q2 reflects at pi and q' jumps; the table stays finite and on the path."""
+    a, b = BASE + np.array([-0.3, ARM.r_min_m]), BASE + np.array([0.3, ARM.r_min_m])  # tangent at the middle
+    traj = time_path([a, b], ARM, gravity="horizontal")
+    tab = traj.table()
+    assert np.all(np.isfinite(tab.to_numpy()))
+    hand = scara.forward_kinematics(tab[["q1", "q2"]].to_numpy(), ARM)
+    assert np.max(distance_to_polyline(hand, [a, b])) < 1e-9
+    mid = traj.duration_s / 2  # the hand passes the tangent point at the middle of the edge, at full speed
+    _, before, _ = traj.joints(np.array([mid - 1e-6]))
+    _, after, _ = traj.joints(np.array([mid + 1e-6]))
+    assert before[0, 1] > 0.7 and after[0, 1] < -0.7  # q2' changes sign: q2 = pi - k |t - mid|
+    assert abs(after[0, 0] - before[0, 0]) > 9.0  # and q1' jumps by more than 9 rad/s
