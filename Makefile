@@ -5,6 +5,9 @@ PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
+# One stamp per notebook run, outside git: a fresh clone has none, so its first
+# `make reproduce` runs every notebook; later ones rerun only what changed.
+MADE   := .make
 
 .DEFAULT_GOAL := help
 
@@ -23,25 +26,44 @@ $(STAMP): requirements.txt pyproject.toml
 venv: $(STAMP)  ## Create .venv and install requirements.txt and the package
 
 NOTEBOOKS := $(sort $(wildcard notebooks/[0-9][0-9]_*.py))
+RUNS      := $(patsubst notebooks/%.py,$(MADE)/%.done,$(NOTEBOOKS))
+PACKAGE   := $(shell find scara -name '*.py' -not -path '*/__pycache__/*')
+DATA      := $(wildcard data/scenarios/*.toml)
 NBVAL     := --nbval --nbval-sanitize-with notebooks/sanitize.cfg --nbval-current-env
 
 test: $(STAMP)  ## Run the unit and property tests, and strict nbval over the notebooks
-	SCARA_RESULTS_DIR=$$(mktemp -d) $(PY) -m pytest tests $(if $(NOTEBOOKS),$(NBVAL) $(NOTEBOOKS:.py=.ipynb))
+	@tmp=$$(mktemp -d); trap 'rm -rf "$$tmp"' EXIT; \
+	SCARA_RESULTS_DIR=$$tmp $(PY) -m pytest tests $(if $(NOTEBOOKS),$(NBVAL) $(NOTEBOOKS:.py=.ipynb))
 
-reproduce: $(STAMP)  ## Run every notebook in order, regenerating results/ and the executed notebooks
-	@i=0; n=$(words $(NOTEBOOKS)); for nb in $(NOTEBOOKS); do \
-	  i=$$((i+1)); echo "[$$i/$$n] $$nb"; \
-	  $(VENV)/bin/jupytext --quiet --to ipynb --update $$nb || exit 1; \
-	  $(VENV)/bin/jupyter nbconvert --to notebook --execute --inplace \
-	    --ExecutePreprocessor.timeout=600 --ExecutePreprocessor.record_timing=False \
-	    --NotebookExporter.preprocessors='["nbconvert.preprocessors.CoalesceStreamsPreprocessor"]' \
-	    $${nb%.py}.ipynb || exit 1; \
-	done
-	$(PY) -m scara.replication.results_index
+reproduce: $(MADE)/results-index.done  ## Run the notebooks whose sources changed (all, the first time), regenerating results/
 	@echo "results/ regenerated: see results/README.md"
+
+# Which package modules each notebook imports (parsed, not run): a changed module reruns those notebooks only.
+$(MADE)/deps.mk: $(NOTEBOOKS) $(PACKAGE) scara/replication/notebook_deps.py | $(MADE)
+	$(PYTHON) scara/replication/notebook_deps.py $(MADE) $(NOTEBOOKS) > $@
+
+ifneq ($(filter reproduce $(MADE)/%,$(MAKECMDGOALS)),)
+include $(MADE)/deps.mk
+endif
+
+$(MADE):
+	mkdir -p $@
+
+$(MADE)/%.done: notebooks/%.py $(DATA) $(STAMP) | $(MADE)
+	@echo "running $<"
+	$(VENV)/bin/jupytext --quiet --to ipynb --update $<
+	$(VENV)/bin/jupyter nbconvert --to notebook --execute --inplace --log-level=WARN \
+	  --ExecutePreprocessor.timeout=900 --ExecutePreprocessor.record_timing=False \
+	  --NotebookExporter.preprocessors='["nbconvert.preprocessors.CoalesceStreamsPreprocessor"]' \
+	  notebooks/$*.ipynb
+	touch $@
+
+$(MADE)/results-index.done: $(RUNS) scara/replication/results_index.py scara/paths.py
+	$(PY) -m scara.replication.results_index
+	touch $@
 
 bench: $(STAMP)  ## Time the PRM (n = 100 ... 100 000, 20 repetitions) against a minimal floor pipeline
 	$(PY) -m scara.bench
 
-clean:  ## Remove the virtual environment and caches
-	rm -rf $(VENV) .pytest_cache .hypothesis
+clean:  ## Remove the virtual environment, the notebook-run stamps and caches
+	rm -rf $(VENV) $(MADE) .pytest_cache .hypothesis

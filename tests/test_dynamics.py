@@ -137,7 +137,7 @@ def _truncate3(x):
 
 
 def test_model_gives_the_printed_coefficients_of_eqs_6_7_except_two_misprints():
-    """REPLICATION_NOTES point 3. The paper truncates to 3 decimals (0.38493 -> 0.384)."""
+    """README, discrepancy 3. The paper truncates to 3 decimals (0.38493 -> 0.384)."""
     model = scara.model_coefficients(ARM)
     misprinted = {"tau1_S2_q1d_q2d", "tau1_S2_q2d2"}
     assert set(model) == set(PAPER_PRINTED_COEFFICIENTS)

@@ -128,7 +128,7 @@ def test_unknown_elbow_raises():
 
 
 def test_printed_eq1_loses_the_angle():
-    """REPLICATION_NOTES point 2: t = (0.7, 0.9) rad; printed eq. (1) gives 1.50 rad."""
+    """README, discrepancy 2: t = (0.7, 0.9) rad; printed eq. (1) gives 1.50 rad."""
     q = np.array([0.7, 0.9])
     p = scara.forward_kinematics(q)
     assert math.isclose(float(paper_eq1_q1(p, q[1])), 1.50096, abs_tol=1e-5)

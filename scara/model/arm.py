@@ -6,7 +6,7 @@ measured counter-clockwise from the map's +x axis at the base, q2 measured
 from link 1. Positions are in metres in the map frame. Arrays of points or
 configurations have shape ``(..., 2)``.
 
-Corrections to the paper (see ``REPLICATION_NOTES.md``, points 1-2):
+Corrections to the paper (README, discrepancies 1-2):
 
 * Eq. (1) as printed has ``- Py L2 sin(q2)`` in the denominator and a
   one-argument arctangent. The correct relation, used here, is
@@ -182,7 +182,7 @@ def jacobian_dot_qd(q, qd, arm: Arm) -> np.ndarray:
 def paper_eq1_q1(xy, q2, arm: Arm = PAPER_ARM) -> np.ndarray:
     """Eq. (1) exactly as printed: one-argument arctan, ``- Py k2`` below.
 
-    Kept only to show the misprint (``REPLICATION_NOTES.md`` point 2); never
+    Kept only to show the misprint (README, discrepancy 2); never
     used for planning. ``xy`` is relative to the base.
     """
     p = as_pairs(xy, "xy")

@@ -8,7 +8,7 @@ links. With ``c2 = cos q2``, ``s2 = sin q2``, ``h = m2 l1 l2 s2``:
 * ``M12 = M21 = m2 l2^2 + m2 l1 l2 c2``, ``M22 = m2 l2^2``
 * ``C q' = (-h (2 q1' q2' + q2'^2), h q1'^2)``, with the Christoffel form
   ``C = [[-h q2', -h (q1' + q2')], [h q1', 0]]`` (so ``M' - 2C`` is skew).
-* Gravity, a choice (``REPLICATION_NOTES.md`` point 4):
+* Gravity, a choice (README, discrepancy 4):
 
   - ``"vertical"``, as published: the arm moves in a vertical plane with
     gravity along the map's -y axis,
@@ -145,8 +145,8 @@ def model_coefficients(arm: Arm = PAPER_ARM) -> dict[str, float]:
 
 
 #: Eqs. (6)-(7) exactly as printed in the paper, same keys as
-#: :func:`model_coefficients`. Two are misprinted (``REPLICATION_NOTES.md``
-#: point 3): ``tau1_S2_q1d_q2d`` (-0.769, must be -0.898) and ``tau1_S2_q2d2``
+#: :func:`model_coefficients`. Two are misprinted (README, discrepancy
+#: 3): ``tau1_S2_q1d_q2d`` (-0.769, must be -0.898) and ``tau1_S2_q2d2``
 #: (-0.384, must be -0.449). Both printed values equal what the formulas give
 #: with ``l2`` in place of ``l1`` (``2 m2 l2^2`` and ``m2 l2^2``).
 PAPER_PRINTED_COEFFICIENTS: dict[str, float] = {

@@ -142,8 +142,8 @@ def numeric_coefficients(arm: Arm = PAPER_ARM, gravity: str = "vertical") -> dic
 def swapped_l1_l2_coefficients(arm: Arm = PAPER_ARM, gravity: str = "vertical") -> dict[str, float]:
     """The coefficients of eqs. (6)-(7) with ``l2`` written in place of ``l1``.
 
-    A hypothesis about the misprints of eq. (6) (``REPLICATION_NOTES.md``
-    point 3): ``2 m2 l2^2`` and ``m2 l2^2`` (truncated: 0.769 and 0.384) are
+    A hypothesis about the misprints of eq. (6) (README,
+    discrepancy 3): ``2 m2 l2^2`` and ``m2 l2^2`` (truncated: 0.769 and 0.384) are
     what the paper prints for ``2 m2 l1 l2`` and ``m2 l1 l2``.
     """
     values = {l1: arm.l2_m, l2: arm.l2_m, m1: arm.m1_kg, m2: arm.m2_kg, g: arm.g_mps2}
