@@ -40,18 +40,16 @@ def test_run_reports_every_column():
 
 def test_check_targets_compares_each_covered_target_with_its_limit():
     table = pd.DataFrame([
-        {"map": "circles", "n": 1000, "median_ms": 5.9, "ratio_to_floor": 2.6, "peak_mb": 3.0},
+        {"map": "circles", "n": 1000, "median_ms": 5.9, "ratio_to_floor": 2.01, "peak_mb": 3.0},
         {"map": "squares", "n": 1000, "median_ms": 6.1, "ratio_to_floor": 1.5, "peak_mb": 3.0},
-        {"map": "circles", "n": 100_000, "median_ms": 2400.0, "ratio_to_floor": 2.0, "peak_mb": 1000.5},
+        {"map": "circles", "n": 100_000, "median_ms": 2400.0, "ratio_to_floor": 2.5, "peak_mb": 1000.5},
     ])
     got = check_targets(table)
     met = {(r.target, r.map, r.n): r.met for r in got.itertuples()}
     assert met == {
-        ("median plan [ms]", "circles", 1000): True,
-        ("median plan [ms]", "squares", 1000): False,
         ("plan / floor [-]", "circles", 1000): False,
         ("plan / floor [-]", "squares", 1000): True,
-        ("median plan [ms]", "circles", 100_000): True,
+        ("plan / floor [-]", "circles", 100_000): True,  # at the limit is met
         ("peak memory [MB]", "circles", 100_000): False,
     }  # no n = 10 000 row in the table, so no n = 10 000 target
     assert check_targets(table[table["n"] == 100]).empty
@@ -60,7 +58,7 @@ def test_check_targets_compares_each_covered_target_with_its_limit():
 def test_bench_check_flag_sets_the_exit_code(monkeypatch, capsys):
     import scara.bench as bench
 
-    fake = pd.DataFrame([{"map": "circles", "n": 1000, "median_ms": 7.0, "ratio_to_floor": 1.7, "peak_mb": 3.0}])
+    fake = pd.DataFrame([{"map": "circles", "n": 1000, "median_ms": 7.0, "ratio_to_floor": 2.1, "peak_mb": 3.0}])
     monkeypatch.setattr(bench, "run", lambda sizes, reps: fake)
     assert bench.main(["--n", "1000"]) == 0
     assert bench.main(["--n", "1000", "--check"]) == 1
