@@ -28,7 +28,6 @@ import functools
 import math
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from ..model.arm import Arm, Elbow, elbow_position, inverse_kinematics
 
@@ -87,12 +86,14 @@ class MetricSpace:
             return functools.reduce(np.maximum, map(np.abs, cols))
         return np.maximum(np.hypot(cols[0], cols[1]), np.hypot(cols[2], cols[3]))
 
-    def tree(self, emb: np.ndarray) -> cKDTree:
+    def tree(self, emb: np.ndarray) -> "cKDTree":
+        from scipy.spatial import cKDTree  # 0.25 s to import: with the first roadmap, not with `import scara`
+
         # Unbalanced, uncompacted nodes: about twice as fast to build, and the
         # queries return the same neighbours.
         return cKDTree(emb, balanced_tree=False, compact_nodes=False)
 
-    def knn(self, tree: cKDTree, query: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
+    def knn(self, tree: "cKDTree", query: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
         """The ``k`` nearest tree points to each query row, exactly under the metric.
 
         Returns ``(dist, idx)`` of shape (M, k), nearest first. Ties are broken
@@ -104,7 +105,7 @@ class MetricSpace:
             return dist.reshape(len(query), k), idx.reshape(len(query), k)
         return self._knn_arm_max(tree, query, k)
 
-    def _knn_arm_max(self, tree: cKDTree, query: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
+    def _knn_arm_max(self, tree: "cKDTree", query: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
         # Any point with d11 <= D has d10 <= sqrt(2) D. Take m >= k candidates by
         # d10, re-rank by d11; the k-th d11 among them is exact once the m-th
         # candidate's d10 exceeds sqrt(2) times it. Grow m where it is not.
