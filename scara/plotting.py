@@ -190,3 +190,129 @@ def motion_figures(map_name: str, tables: dict, first_figure: int) -> dict:
                            title=f"Fig. {number}: {quantity}, {map_name} map")
         out[f"fig{number:02d}_{stem}_{map_name}.png"] = fig
     return out
+
+
+# ---- notebook 1 -------------------------------------------------------------------------------------
+
+
+def scenario_figure(scenario, title: str, other_arm: Arm | None = None, other_label: str = "base at the origin"):
+    """Figs. 2-3: the map, its sampling bounds, start, goal and the reach of its base, beside that of ``other_arm`` (red)."""
+    fig, ax = plt.subplots(figsize=(6, 6))
+    draw_scenario(ax, scenario, title=title)
+    if other_arm is not None:
+        draw_reach(ax, other_arm, color="tab:red", label=other_label)
+    ax.set_xlim(-0.15, 0.95)
+    ax.set_ylim(-0.15, 0.95)
+    ax.legend(loc="upper right", fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+# ---- notebook 6 -------------------------------------------------------------------------------------
+
+
+def placement_failures_figure(panels):
+    """Failed base placements side by side (README, discrepancy 1).
+
+    ``panels``: (scenario with the base moved, title, optimum without reach
+    limits, shortest reachable path) per panel, as from
+    :func:`scara.replication.discussion.placement_failure_panels`.
+    """
+    fig, axes = plt.subplots(1, len(panels), figsize=(11, 5.5))
+    for ax, (moved, title, free, ref) in zip(axes, panels):
+        draw_scenario(ax, moved, title=title)
+        draw_path(ax, free.points(), color="tab:purple", linewidth=1.2, linestyle="--",
+                  label=f"optimum without reach limits {free.length_m:.4f} m")
+        if ref.found:
+            draw_path(ax, ref.points(), label=f"shortest reachable path {ref.length_m:.4f} m")
+        ax.set_xlim(-0.15, 0.95)
+        ax.set_ylim(-0.15, 0.95)
+        ax.legend(loc="upper right", fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def eq1_error_map_figure(q1_rad, q2_rad, error_rad, example_q_rad, example_printed_q1_rad: float):
+    """The error of eq. (1) as printed over the joint space (README, discrepancy 2), with the example configuration."""
+    fig, ax = plt.subplots(figsize=(7, 3.8))
+    im = ax.pcolormesh(q1_rad, q2_rad, error_rad, shading="auto", cmap="viridis")
+    fig.colorbar(im, ax=ax, label="|printed eq. (1) - q1| [rad]")
+    ax.plot(*example_q_rad, "r*", markersize=10,
+            label=f"t = {tuple(np.asarray(example_q_rad).tolist())}: printed {example_printed_q1_rad:.2f} rad")
+    ax.set_xlabel("q1 [rad]")
+    ax.set_ylabel("q2 [rad]")
+    ax.set_title("Error of eq. (1) as printed (base at the origin)")
+    ax.legend(loc="lower left", fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def printed_torques_figure(tables: dict, printed: dict):
+    """Per map (columns): the model's torques under both gravity choices beside the printed eqs. (6)-(7), and their difference.
+
+    ``tables`` maps a map's name to its trajectory tables by gravity choice
+    (``"vertical"``, ``"horizontal"``); ``printed`` to the printed torques
+    (K, 2) [N m] along its vertical table.
+    """
+    fig, axes = plt.subplots(3, 2, figsize=(11, 8), sharex="col")
+    for col, name in enumerate(tables):
+        vert, horiz = tables[name]["vertical"], tables[name]["horizontal"]
+        printed_tau = printed[name]
+        for row, j in enumerate((1, 2)):
+            ax = axes[row, col]
+            ax.plot(vert["t"], vert[f"tau{j}"], label="model, vertical (eqs. (4)-(5))")
+            ax.plot(vert["t"], printed_tau[:, j - 1], "--", label="printed eqs. (6)-(7)")
+            ax.plot(horiz["t"], horiz[f"tau{j}"], ":", label="model, horizontal")
+            ax.set_ylabel(rf"$\tau_{j}$ [N m]")
+            ax.grid(alpha=0.3)
+            ax.set_title(f"{name}, joint {j}")
+        ax = axes[2, col]
+        for j in (1, 2):
+            ax.plot(vert["t"], printed_tau[:, j - 1] - vert[f"tau{j}"], label=f"joint {j}")
+        ax.set_ylabel("printed - model [N m]")
+        ax.set_xlabel("t [s]")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    axes[0, 0].legend(fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def collision_examples_figure(scenarios: dict, examples: dict, optimum: dict, n: int = 1000):
+    """Per map: an exactly checked run beside the nodes-only run of the same seed that collides (README, discrepancy 7).
+
+    ``examples`` maps a map's name to (exact run, nodes-only run), rows with
+    ``seed``, ``length_m`` and ``path``, as from
+    :func:`scara.replication.discussion.collision_examples`.
+    """
+    fig, axes = plt.subplots(1, len(scenarios), figsize=(11, 5.5))
+    for ax, name in zip(axes, scenarios):
+        ok, hit = examples[name]
+        draw_scenario(ax, scenarios[name], title=f"{name}, n = {n}, k = 10: exact against nodes-only")
+        draw_path(ax, ok["path"], color="tab:green", label=f"exact, seed {ok['seed']}: {ok['length_m']:.4f} m")
+        draw_path(ax, hit["path"], color="tab:red", label=f"nodes-only, seed {hit['seed']}: {hit['length_m']:.4f} m "
+                  f"(collides)")
+        draw_path(ax, optimum[name].points(), color="tab:purple", linewidth=1.2, linestyle="--",
+                  label=f"exact optimum {optimum[name].length_m:.4f} m")
+        ax.set_xlim(-0.05, 0.85)
+        ax.set_ylim(-0.05, 0.85)
+        ax.legend(loc="upper right", fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def gap_figure(scenario, paths, waypoints, gap_x_m, gap_y_m, title: str, zoom_title: str):
+    """PRM paths on a map and, zoomed, in the gap ``gap_x_m`` x ``gap_y_m`` [m], with the exact optimum's ``waypoints`` (README, discrepancy 8)."""
+    fig, axes = plt.subplots(1, 2, figsize=(11, 5.5))
+    for ax, panel_title in zip(axes, (title, zoom_title)):
+        draw_scenario(ax, scenario, reach=False, title=panel_title)
+        for p in paths:
+            ax.plot(p[:, 0], p[:, 1], color="tab:orange", alpha=0.35, linewidth=0.8)
+        ax.plot(*np.asarray(waypoints).T, "--", color="tab:purple", linewidth=1.5, zorder=4, label="exact optimum")
+        if ax is axes[0]:
+            ax.legend(loc="upper right", fontsize=7)
+    axes[1].set_xlim(gap_x_m[0] - 0.04, gap_x_m[1] + 0.04)
+    axes[1].set_ylim(gap_y_m[0] - 0.02, gap_y_m[1] + 0.02)
+    axes[1].set_aspect("auto")
+    fig.tight_layout()
+    return fig

@@ -11,6 +11,7 @@ notebook uses the same ones and none of them holds logic:
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -72,10 +73,28 @@ def collides(scenario, path, step_m: float = CHECK_STEP_M) -> bool:
     return path_penetration_m(scenario, path, step_m) > 1e-9
 
 
-def collision_rates(scenarios, n_values=(100, 1000), seeds=RATE_SEEDS, k: int = DEFAULT_K,
-                    checks=(("exact", None), ("discrete", COARSE_STEP_M), ("nodes-only", None)),
+def edge_check_label(mode: str, step_m: float | None) -> str:
+    """How an edge check is named in the tables: ``"exact"``, ``"discrete 5 cm"``, ``"nodes-only"``."""
+    return mode if step_m is None else f"{mode} {step_m * 100:g} cm"
+
+
+#: The three local planners compared: exact closed-form checks, points 5 cm apart, nodes only.
+EDGE_CHECKS = (("exact", None), ("discrete", COARSE_STEP_M), ("nodes-only", None))
+
+
+def collision_rates(scenarios, n_values=(100, 1000), seeds=RATE_SEEDS, k: int = DEFAULT_K, checks=EDGE_CHECKS,
                     progress: bool = True) -> pd.DataFrame:
-    """For each map, n and edge check: how often the returned path collides, over ``seeds``.
+    """One PRM run per map, n, edge check and seed: did it find a path, how long, does the path collide.
+
+    One row per run, in the order map, n, edge check, seed, with the columns
+    ``map``, ``n``, ``k``, ``edge_check`` (:func:`edge_check_label`), ``seed``,
+    ``found``, ``length_m`` (inf if not found), ``colliding`` (the path
+    enters an obstacle or leaves the reach deeper than 1e-9 m, by
+    :func:`path_penetration_m`: False if no path), ``depth_m`` (that depth;
+    NaN if no path), ``shorter_than_optimum`` (shorter than
+    :func:`scara.shortest_path` by more than 1e-12 m, which proves a
+    collision) and ``path`` (the (m, 2) polyline [m]). The per-case rates
+    are :func:`summarize_collision_runs` of this table.
 
     ``progress`` shows a progress bar on stderr (notebooks turn it off: their
     outputs are compared, and ``make reproduce`` reports progress per notebook).
@@ -84,23 +103,32 @@ def collision_rates(scenarios, n_values=(100, 1000), seeds=RATE_SEEDS, k: int = 
     jobs = [(sc, n, mode, step) for sc in scenarios for n in n_values for mode, step in checks]
     for sc, n, mode, step in tqdm(jobs, desc="collision rates", unit="case", disable=not progress):
         optimum = shortest_path(sc).length_m
-        found = hit = shorter = 0
-        depths = []
         for seed in seeds:
             r = plan(sc, n, k, seed=seed, edge_check=mode, step_m=step if step else 0.01)
-            if not r.found:
-                continue
-            found += 1
-            depth = path_penetration_m(sc, r.path)
-            if depth > 1e-9:
-                hit += 1
-                depths.append(depth)
-            shorter += r.length_m < optimum - 1e-12
-        rows.append({"map": sc.name, "n": n, "edge_check": mode if step is None else f"{mode} {step * 100:g} cm",
-                     "runs": len(seeds), "found": found, "colliding": hit,
-                     "colliding_%": 100.0 * hit / found if found else math.nan,
-                     "shorter_than_optimum": shorter,
-                     "median_depth_mm": 1e3 * float(np.median(depths)) if depths else 0.0})
+            depth = path_penetration_m(sc, r.path) if r.found else math.nan
+            rows.append({"map": sc.name, "n": n, "k": k, "edge_check": edge_check_label(mode, step), "seed": seed,
+                         "found": r.found, "length_m": r.length_m, "colliding": bool(r.found and depth > 1e-9),
+                         "depth_m": depth, "shorter_than_optimum": bool(r.found and r.length_m < optimum - 1e-12),
+                         "path": r.path})
+    return pd.DataFrame(rows)
+
+
+def summarize_collision_runs(runs: pd.DataFrame) -> pd.DataFrame:
+    """How often each map, n and edge check returns a colliding path: the runs of :func:`collision_rates`, grouped.
+
+    Columns: ``map``, ``n``, ``edge_check``, ``runs``, ``found``,
+    ``colliding`` (of the found), ``colliding_%`` (of the found; NaN if none
+    was found), ``shorter_than_optimum`` and ``median_depth_mm`` (median
+    depth of the colliding paths [mm]; 0 if none collides).
+    """
+    rows = []
+    for (name, n, check), g in runs.groupby(["map", "n", "edge_check"], sort=False):
+        found = g[g["found"]]
+        depths = found.loc[found["colliding"], "depth_m"].to_numpy()
+        rows.append({"map": name, "n": n, "edge_check": check, "runs": len(g), "found": len(found),
+                     "colliding": len(depths), "colliding_%": 100.0 * len(depths) / len(found) if len(found) else math.nan,
+                     "shorter_than_optimum": int(found["shorter_than_optimum"].sum()),
+                     "median_depth_mm": 1e3 * float(np.median(depths)) if len(depths) else 0.0})
     return pd.DataFrame(rows)
 
 
@@ -187,3 +215,133 @@ def torque_summary(tables: dict) -> pd.DataFrame:
 def max_end_rate(tables: dict) -> float:
     """Largest |q'| [rad/s] or |q''| [rad/s^2] at the first and last sample of any table: 0 if all start and end at rest."""
     return max(float(t[["q1d", "q2d", "q1dd", "q2dd"]].iloc[[0, -1]].abs().to_numpy().max()) for t in tables.values())
+
+
+# ---- notebook 1: the scenarios (Figs. 2-3) -------------------------------------------------------
+
+
+def scenario_reach_table(scenarios) -> pd.DataFrame:
+    """Distance [m] of each start and goal point from a base at the origin and from the map's base.
+
+    The published points against the reachable interval ``[r_min, r_max]``
+    (README, discrepancy 1): one row per map and point.
+    """
+    from ..model.arm import PAPER_ARM, distance_from_base, is_reachable
+
+    rows = []
+    for sc in scenarios:
+        for label, p in (("start", sc.start), ("goal", sc.goal)):
+            d0 = float(distance_from_base(p, PAPER_ARM))
+            d1 = float(distance_from_base(p, sc.arm))
+            rows.append((sc.name, label, p, round(d0, 4), bool(is_reachable(p, PAPER_ARM)), round(d1, 4),
+                         bool(is_reachable(p, sc.arm))))
+    return pd.DataFrame(rows, columns=["map", "point", "xy [m]", "r from origin [m]", "reachable", "r from our base [m]",
+                                       "reachable from our base"])
+
+
+def shortest_path_reach_table(scenarios) -> pd.DataFrame:
+    """How far the exact shortest path stays from both reach limits of each map's base.
+
+    Distances of the path from the base are exact (segments and arcs, by
+    :func:`scara.planning.base_placement.path_distance_range`), not sampled.
+    """
+    from ..planning.base_placement import path_distance_range
+
+    rows = []
+    for sc in scenarios:
+        ref = shortest_path(sc)
+        lo, hi = path_distance_range(ref, sc.arm.base_xy_m)
+        rows.append({"map": sc.name, "base [m]": sc.arm.base_xy_m, "path length [m]": ref.length_m,
+                     "r min [m]": lo, "r max [m]": hi, "inside the inner limit by [m]": lo - sc.arm.r_min_m,
+                     "inside the outer limit by [m]": sc.arm.r_max_m - hi})
+    return pd.DataFrame(rows)
+
+
+# ---- notebook 2: PRM paths (Figs. 4-7) -----------------------------------------------------------
+
+#: The four PRM figures of the paper: (map, n) -> figure number.
+FIGURE_RUNS = {("circles", 100): 4, ("circles", 1000): 5, ("squares", 100): 6, ("squares", 1000): 7}
+
+
+def figure_plans(maps: dict, seed: int = FIGURE_SEED) -> dict:
+    """The runs of Figs. 4-7: (map, n) -> :class:`scara.PlanResult` (exact edges, ``seed``)."""
+    return {(name, n): plan(maps[name], n, seed=seed) for name, n in FIGURE_RUNS}
+
+
+def figure_runs_table(maps: dict, runs: dict, optimum: dict) -> pd.DataFrame:
+    """Figs. 4-7: each run's length against the exact optimum and the paper's length (Tables 1-2)."""
+    rows = []
+    for (name, n), r in runs.items():
+        paper = PAPER_TABLES[(PAPER_TABLES["map"] == name) & (PAPER_TABLES["n"] == n)].iloc[0]
+        rows.append({"map": name, "n": n, "found": r.found, "nodes": r.n_nodes, "edges": r.n_edges,
+                     "our length [m]": round(r.length_m, 5), "optimum [m]": round(optimum[name].length_m, 5),
+                     "ratio": round(r.length_m / optimum[name].length_m, 4),
+                     "collides": collides(maps[name], r.path),
+                     "paper length [m]": paper["paper_length_m"], "paper: collides": paper["paper_says_collides"]})
+    return pd.DataFrame(rows)
+
+
+def edge_check_panels(scenario, n: int, seed: int = FIGURE_SEED, exact=None) -> dict:
+    """The same run (same seed, same samples) with each edge check of :data:`EDGE_CHECKS`.
+
+    Returns panel title -> :class:`scara.PlanResult`; each title says whether
+    the path collides and how deep [mm]. ``exact``, if given, is the run with
+    exact edges, reused instead of planned again.
+    """
+    panels = {}
+    for mode, step in EDGE_CHECKS:
+        r = exact if mode == "exact" and exact is not None else plan(
+            scenario, n, seed=seed, edge_check=mode, **({"step_m": step} if step else {}))
+        verdict = "COLLIDES" if collides(scenario, r.path) else "free"
+        panels[f"{edge_check_label(mode, step)}: {verdict}, {1e3 * path_penetration_m(scenario, r.path):.1f} mm deep"] = r
+    return panels
+
+
+# ---- notebooks 3-4: joint motion and torques (Figs. 8-15) ----------------------------------------
+
+
+@dataclasses.dataclass(frozen=True)
+class MotionPage:
+    """What notebooks 3 and 4 show for one map: the figure run, its motion, its checks and its peaks.
+
+    ``tables`` maps each gravity choice to the 1 kHz trajectory table;
+    ``report`` is :func:`scara.trajectory.report` of the vertical-gravity
+    table; ``peaks`` is :func:`torque_summary` rounded to 4 decimals, and
+    ``gravity_share_rms_tau1_pct`` the share [%] of joint 1's RMS torque that
+    vertical gravity accounts for (from the rounded peaks).
+    """
+
+    scenario: object
+    result: object
+    trajectory: object
+    tables: dict
+    report: object
+    peaks: pd.DataFrame
+    gravity_share_rms_tau1_pct: float
+
+
+def motion_page(scenario, n: int = 100, seed: int = FIGURE_SEED) -> MotionPage:
+    """The motion of the figure run on ``scenario`` (:func:`figure_motion`), with its report and torque peaks."""
+    from ..motion.trajectory import report
+
+    result, traj, tables = figure_motion(scenario, n=n, seed=seed)
+    peaks = torque_summary(tables).round(4)
+    share = 100 * (1 - peaks.loc["rms tau1 [N m]", "horizontal"] / peaks.loc["rms tau1 [N m]", "vertical"])
+    return MotionPage(scenario, result, traj, tables, report(traj, tables["vertical"], scenario), peaks, float(share))
+
+
+# ---- notebook 5: Tables 1-2 ---------------------------------------------------------------------
+
+
+def paper_table_files(table: pd.DataFrame) -> dict:
+    """The rows of :func:`summarize_timings` split into Table 1 (circles) and Table 2 (squares): file stem -> rows."""
+    return {f"table{number}_{name}": table[table["map"] == name] for number, name in ((1, "circles"), (2, "squares"))}
+
+
+def growth_table(table: pd.DataFrame) -> pd.DataFrame:
+    """Mean time [ms] at n = 100 and 1000 per map, and how much it grows, ours beside the paper's."""
+    growth = table.pivot(index="map", columns="n", values="mean_ms")
+    growth["ours: 1000 / 100"] = growth[1000] / growth[100]
+    paper = PAPER_TABLES.pivot(index="map", columns="n", values="paper_mean_s")
+    growth["paper: 1000 / 100"] = paper[1000] / paper[100]
+    return growth
