@@ -24,12 +24,11 @@
 # for a base at the origin.
 
 # %%
-import numpy as np
 import matplotlib.pyplot as plt
 
 import scara
-from scara.replication.experiments import save_figure
-from scara.plotting import draw_reach, draw_scenario
+from scara.plotting import scenario_figure
+from scara.replication.experiments import save_figure, scenario_reach_table, shortest_path_reach_table
 
 circles = scara.load_scenario("circles")
 squares = scara.load_scenario("squares")
@@ -41,17 +40,7 @@ squares = scara.load_scenario("squares")
 # our base, against the reachable interval [0.05, 0.65] m.
 
 # %%
-rows = []
-for sc in (circles, squares):
-    for label, p in (("start", sc.start), ("goal", sc.goal)):
-        d0 = float(scara.model.arm.distance_from_base(p, scara.PAPER_ARM))
-        d1 = float(scara.model.arm.distance_from_base(p, sc.arm))
-        rows.append((sc.name, label, p, round(d0, 4), bool(scara.is_reachable(p, scara.PAPER_ARM)), round(d1, 4),
-                     bool(scara.is_reachable(p, sc.arm))))
-import pandas as pd
-
-reach = pd.DataFrame(rows, columns=["map", "point", "xy [m]", "r from origin [m]", "reachable", "r from our base [m]",
-                                    "reachable from our base"])
+reach = scenario_reach_table((circles, squares))
 reach
 
 # %%
@@ -71,14 +60,19 @@ print(f"our bases: circles {circles.arm.base_xy_m} m, squares {squares.arm.base_
 for sc in (circles, squares):
     print(f"{sc.name}:\n  {sc.base_reason}\n")
 
+# %% [markdown]
+# How far the exact shortest path stays inside both reach limits of our base
+# (distances from the base computed exactly from the path's segments and
+# arcs). The search over the whole grid that picks these bases is in
+# notebook 6 (`scara.planning.base_placement.place_base`).
+
 # %%
-for sc in (circles, squares):
-    ref = scara.shortest_path(sc)
-    pts = ref.points(step_m=1e-4)
-    r = scara.model.arm.distance_from_base(pts, sc.arm)
-    print(f"{sc.name}: shortest path {ref.length_m:.4f} m, {r.min():.3f} to {r.max():.3f} m from the base "
-          f"(margins {r.min() - sc.arm.r_min_m:.3f} m inside, {sc.arm.r_max_m - r.max():.3f} m outside)")
-    assert r.min() - sc.arm.r_min_m > 0.09 and sc.arm.r_max_m - r.max() > 0.09
+path_reach = shortest_path_reach_table((circles, squares))
+path_reach.round(4)
+
+# %%
+assert (path_reach["inside the inner limit by [m]"] > 0.09).all()
+assert (path_reach["inside the outer limit by [m]"] > 0.09).all()
 
 # %% [markdown]
 # ## Figures 2 and 3
@@ -90,12 +84,6 @@ for sc in (circles, squares):
 
 # %%
 for sc, name in ((circles, "fig02_scenario_circles.png"), (squares, "fig03_scenario_squares.png")):
-    fig, ax = plt.subplots(figsize=(6, 6))
-    draw_scenario(ax, sc, title=f"{sc.name}: {name[:5].replace('fig0', 'Fig. ')}")
-    draw_reach(ax, scara.PAPER_ARM, color="tab:red", label="base at the origin")
-    ax.set_xlim(-0.15, 0.95)
-    ax.set_ylim(-0.15, 0.95)
-    ax.legend(loc="upper right", fontsize=8)
-    fig.tight_layout()
+    fig = scenario_figure(sc, title=f"{sc.name}: {name[:5].replace('fig0', 'Fig. ')}", other_arm=scara.PAPER_ARM)
     print("wrote", save_figure(fig, name))
     plt.show()

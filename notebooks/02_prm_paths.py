@@ -25,12 +25,12 @@
 
 # %%
 import matplotlib.pyplot as plt
-import pandas as pd
 
 import scara
-from scara.replication.experiments import (COARSE_STEP_M, FIGURE_SEED, PAPER_TABLES, RATE_SEEDS, collision_rates, collides,
-                               path_penetration_m, save_figure, save_table)
 from scara.plotting import paths_figure, plan_figure
+from scara.replication.experiments import (FIGURE_RUNS, FIGURE_SEED, RATE_SEEDS, collision_rates, edge_check_panels,
+                                           figure_plans, figure_runs_table, save_figure, save_table,
+                                           summarize_collision_runs)
 
 maps = {name: scara.load_scenario(name) for name in ("circles", "squares")}
 optimum = {name: scara.shortest_path(sc) for name, sc in maps.items()}
@@ -41,26 +41,14 @@ for name, ref in optimum.items():
 # ## Figures 4-7: exact edge checks
 
 # %%
-runs = {}
-figures = {("circles", 100): "fig04", ("circles", 1000): "fig05", ("squares", 100): "fig06", ("squares", 1000): "fig07"}
-for (name, n), fig_no in figures.items():
-    sc = maps[name]
-    r = scara.plan(sc, n, seed=FIGURE_SEED)
-    runs[name, n] = r
-    fig = plan_figure(sc, r, optimum[name], title=f"{fig_no.replace('fig0', 'Fig. ')}: {name}, n = {n}, exact edges")
-    print("wrote", save_figure(fig, f"{fig_no}_prm_{name}_n{n}.png"))
+runs = figure_plans(maps, seed=FIGURE_SEED)
+for (name, n), r in runs.items():
+    fig = plan_figure(maps[name], r, optimum[name], title=f"Fig. {FIGURE_RUNS[name, n]}: {name}, n = {n}, exact edges")
+    print("wrote", save_figure(fig, f"fig{FIGURE_RUNS[name, n]:02d}_prm_{name}_n{n}.png"))
     plt.show()
 
 # %%
-rows = []
-for (name, n), r in runs.items():
-    paper = PAPER_TABLES[(PAPER_TABLES["map"] == name) & (PAPER_TABLES["n"] == n)].iloc[0]
-    rows.append({"map": name, "n": n, "found": r.found, "nodes": r.n_nodes, "edges": r.n_edges,
-                 "our length [m]": round(r.length_m, 5), "optimum [m]": round(optimum[name].length_m, 5),
-                 "ratio": round(r.length_m / optimum[name].length_m, 4),
-                 "collides": collides(maps[name], r.path),
-                 "paper length [m]": paper["paper_length_m"], "paper: collides": paper["paper_says_collides"]})
-figure_runs = pd.DataFrame(rows)
+figure_runs = figure_runs_table(maps, runs, optimum)
 save_table(figure_runs, "figs04-07_runs")
 figure_runs
 
@@ -83,20 +71,11 @@ assert (figure_runs["ratio"] >= 1.0).all()  # never shorter than the optimum
 # checks points every 5 cm along each edge (a quarter of a circle's radius).
 
 # %%
-for name in maps:
-    sc = maps[name]
-    for n in (100, 1000):
-        variants = {
-            "exact": runs[name, n],
-            f"discrete {COARSE_STEP_M * 100:g} cm": scara.plan(sc, n, seed=FIGURE_SEED, edge_check="discrete",
-                                                               step_m=COARSE_STEP_M),
-            "nodes-only": scara.plan(sc, n, seed=FIGURE_SEED, edge_check="nodes-only"),
-        }
-        titles = {f"{k}: {'COLLIDES' if collides(sc, r.path) else 'free'}, "
-                  f"{1e3 * path_penetration_m(sc, r.path):.1f} mm deep": r for k, r in variants.items()}
-        fig = paths_figure(sc, titles, optimum[name], title=f"{name}, n = {n}, seed {FIGURE_SEED}", show_roadmap=False)
-        print("wrote", save_figure(fig, f"edge_checks_{name}_n{n}.png"))
-        plt.show()
+for name, n in FIGURE_RUNS:
+    panels = edge_check_panels(maps[name], n, seed=FIGURE_SEED, exact=runs[name, n])
+    fig = paths_figure(maps[name], panels, optimum[name], title=f"{name}, n = {n}, seed {FIGURE_SEED}", show_roadmap=False)
+    print("wrote", save_figure(fig, f"edge_checks_{name}_n{n}.png"))
+    plt.show()
 
 # %% [markdown]
 # ## How often each edge check returns a colliding path
@@ -107,14 +86,16 @@ for name in maps:
 # segment tests).
 
 # %%
-rates = collision_rates(list(maps.values()), n_values=(100, 1000), seeds=RATE_SEEDS, progress=False)
+rate_runs = collision_rates(list(maps.values()), n_values=(100, 1000), seeds=RATE_SEEDS, progress=False)
+rates = summarize_collision_runs(rate_runs)
 save_table(rates, "collision_rates", floatfmt=".3g")
 rates
 
 # %%
-exact = rates[rates["edge_check"] == "exact"]
+assert len(rate_runs) == 2 * 2 * 3 * len(RATE_SEEDS)  # one row per map, n, edge check and seed
+exact = rates.query("edge_check == 'exact'")
 assert (exact["colliding"] == 0).all() and (exact["shorter_than_optimum"] == 0).all()
-unchecked = rates[rates["edge_check"] == "nodes-only"]
+unchecked = rates.query("edge_check == 'nodes-only'")
 assert (unchecked["colliding"] > 0).all()  # at both sample counts, on both maps
 print(f"over {len(RATE_SEEDS)} seeds: exact edges never collide; nodes-only edges collide in "
       f"{unchecked['colliding_%'].min():.0f}% to {unchecked['colliding_%'].max():.0f}% of the runs")

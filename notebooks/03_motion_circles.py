@@ -37,33 +37,32 @@
 import matplotlib.pyplot as plt
 
 import scara
-from scara.replication.experiments import FIGURE_SEED, figure_motion, max_end_rate, save_figure, save_table, torque_summary
+from scara.motion.trajectory import HAND_ACCEL_MAX_MPS2, HAND_SPEED_MAX_MPS
 from scara.plotting import motion_figures
-from scara.motion.trajectory import HAND_ACCEL_MAX_MPS2, HAND_SPEED_MAX_MPS, report
+from scara.replication.experiments import FIGURE_SEED, max_end_rate, motion_page, save_figure, save_table
 
-sc = scara.load_scenario("circles")
-result, traj, tables = figure_motion(sc, n=100, seed=FIGURE_SEED)
-print(f"path: {len(result.path)} waypoints, {result.length_m:.5f} m; timed for {traj.duration_s:.4f} s "
-      f"with the hand limited to {HAND_SPEED_MAX_MPS} m/s and {HAND_ACCEL_MAX_MPS2} m/s^2")
+page = motion_page(scara.load_scenario("circles"), n=100, seed=FIGURE_SEED)  # figure run, motion, report, peaks
+print(f"path: {len(page.result.path)} waypoints, {page.result.length_m:.5f} m; timed for "
+      f"{page.trajectory.duration_s:.4f} s with the hand limited to {HAND_SPEED_MAX_MPS} m/s and "
+      f"{HAND_ACCEL_MAX_MPS2} m/s^2")
 
 # %% [markdown]
 # ## Checks the trajectory reports about itself
 
 # %%
-rep = report(traj, tables["vertical"], sc)
-rep.rounded()
+page.report.rounded()
 
 # %%
-assert rep.max_path_deviation_m < 1e-9  # the hand stays on the checked path
-assert rep.min_obstacle_clearance_m >= 0 and rep.min_reach_margin_m >= 0
-assert max_end_rate(tables) < 1e-9  # at rest at both ends, under both gravity choices
-assert all(t.notna().all().all() for t in tables.values())
+assert page.report.max_path_deviation_m < 1e-9  # the hand stays on the checked path
+assert page.report.min_obstacle_clearance_m >= 0 and page.report.min_reach_margin_m >= 0
+assert max_end_rate(page.tables) < 1e-9  # at rest at both ends, under both gravity choices
+assert all(t.notna().all().all() for t in page.tables.values())
 
 # %% [markdown]
 # ## Figures 8-11
 
 # %%
-for name, fig in motion_figures(sc.name, tables, first_figure=8).items():
+for name, fig in motion_figures(page.scenario.name, page.tables, first_figure=8).items():
     print("wrote", save_figure(fig, name))
     plt.show()
 
@@ -71,11 +70,10 @@ for name, fig in motion_figures(sc.name, tables, first_figure=8).items():
 # ## Peaks, under both gravity choices
 
 # %%
-peaks = torque_summary(tables).round(4)
-save_table(peaks.reset_index(names="quantity"), "torque_peaks_circles")
-peaks
+save_table(page.peaks.reset_index(names="quantity"), "torque_peaks_circles")
+page.peaks
 
 # %%
-assert (peaks.loc["peak |tau1| [N m]", "vertical"] > peaks.loc["peak |tau1| [N m]", "horizontal"])
-print(f"gravity accounts for {100 * (1 - peaks.loc['rms tau1 [N m]', 'horizontal'] / peaks.loc['rms tau1 [N m]', 'vertical']):.1f}% "
-      f"of the RMS torque at joint 1 in the published model")
+assert (page.peaks.loc["peak |tau1| [N m]", "vertical"] > page.peaks.loc["peak |tau1| [N m]", "horizontal"])
+print(f"gravity accounts for {page.gravity_share_rms_tau1_pct:.1f}% of the RMS torque at joint 1 "
+      f"in the published model")

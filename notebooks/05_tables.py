@@ -32,7 +32,8 @@ import pandas as pd
 
 import scara
 from scara.bench import machine_info
-from scara.replication.experiments import PAPER_MACHINE, PAPER_TABLES, TABLE_SEEDS, save_table, summarize_timings, timing_runs
+from scara.replication.experiments import (PAPER_MACHINE, TABLE_SEEDS, growth_table, paper_table_files, save_table,
+                                           summarize_timings, timing_runs)
 
 maps = [scara.load_scenario(name) for name in ("circles", "squares")]
 runs = pd.concat([timing_runs(sc, n_values=(100, 1000), seeds=TABLE_SEEDS) for sc in maps], ignore_index=True)
@@ -51,10 +52,9 @@ lengths
 assert (table["colliding_runs"] == 0).all()  # exact edges: no run collides
 assert (table["ratio_to_optimum_mean"] >= 1).all()
 assert (table.loc[table["n"] == 1000, "found"] == len(TABLE_SEEDS)).all()
-# More samples, shorter paths, on both maps:
-for name in ("circles", "squares"):
-    t = table[table["map"] == name].set_index("n")
-    assert t.loc[1000, "length_mean_m"] < t.loc[100, "length_mean_m"]
+by_n = table.pivot(index="map", columns="n", values="length_mean_m")
+assert list(by_n.index) == ["circles", "squares"]
+assert (by_n[1000] < by_n[100]).all()  # more samples, shorter paths, on both maps
 
 # %% [markdown]
 # ## Tables 1 and 2, with the paper's numbers beside ours
@@ -66,8 +66,8 @@ print(f"ours: Python {info['python']}, numpy {info['numpy']}, scipy {info['scipy
 print(f"paper: {PAPER_MACHINE}")
 shown = table[["map", "n", "mean_ms", "std_ms", "min_ms", "max_ms", "paper_mean_s", "speed_up", "length_mean_m",
                "length_figure_run_m", "paper_length_m"]]
-for number, name in ((1, "circles"), (2, "squares")):
-    print("wrote", save_table(table[table["map"] == name], f"table{number}_{name}"))
+for stem, rows in paper_table_files(table).items():
+    print("wrote", save_table(rows, stem))
 shown.round(4)
 
 # %% [markdown]
@@ -79,8 +79,4 @@ shown.round(4)
 # to n on both maps.
 
 # %% tags=["nbval-ignore-output"]
-growth = table.pivot(index="map", columns="n", values="mean_ms")
-growth["ours: 1000 / 100"] = growth[1000] / growth[100]
-paper = PAPER_TABLES.pivot(index="map", columns="n", values="paper_mean_s")
-growth["paper: 1000 / 100"] = paper[1000] / paper[100]
-growth.round(2)
+growth_table(table).round(2)

@@ -67,7 +67,7 @@ print("wrote", save_table(reach, "discussion_reach"))
 reach
 
 # %%
-out_of_reach = reach[~reach["reachable from origin"]]
+out_of_reach = reach.query("not `reachable from origin`")
 assert list(zip(out_of_reach["map"], out_of_reach["point"])) == [("circles", "start"), ("squares", "start"),
                                                                   ("squares", "goal")]
 assert (out_of_reach["eq. (2) arccos argument"] > 1).all()
@@ -111,10 +111,10 @@ assert verdict["circles", "origin"] == verdict["squares", "origin"] == "start or
 assert verdict["circles", "centre of the bounds / map"] == "base inside an obstacle"
 assert verdict["squares", "centre of the bounds / map"] == "optimum crosses the inner disc"
 assert verdict["circles", "our base"] == verdict["squares", "our base"] == "ok"
-our_margin = placements[placements["candidate"] == "our base"]["margin [m]"].to_numpy()
-outside = placements[~placements["base in obstacle"]]
+our_margin = placements.query("candidate == 'our base'")["margin [m]"].to_numpy()
+outside = placements.query("not `base in obstacle`")
 assert (outside.groupby("map", sort=False)["margin [m]"].max().to_numpy() == our_margin).all()  # best of these
-print((placements["verdict"] != "ok").sum(), "of", len(placements), "candidate placements fail")
+print(f"{(placements['verdict'] != 'ok').sum()} of {len(placements)} candidate placements fail")
 
 # %% [markdown]
 # ### The rule, carried out over the whole grid
@@ -289,7 +289,7 @@ print(f"squares figure run: nearest approach to a reach limit {sq_run.min_reach_
 # path, made of random nodes, need not stay there.
 
 # %%
-fig = printed_torques_figure({name: f[2] for name, f in figure.items()}, discussion.printed_torques(figure))
+fig = printed_torques_figure(figure, discussion.printed_torques(figure))
 print("wrote", save_figure(fig, "discussion_torques.png"))
 plt.show()
 

@@ -247,16 +247,17 @@ def eq1_error_map_figure(q1_rad, q2_rad, error_rad, example_q_rad, example_print
     return fig
 
 
-def printed_torques_figure(tables: dict, printed: dict):
+def printed_torques_figure(figure: dict, printed: dict):
     """Per map (columns): the model's torques under both gravity choices beside the printed eqs. (6)-(7), and their difference.
 
-    ``tables`` maps a map's name to its trajectory tables by gravity choice
-    (``"vertical"``, ``"horizontal"``); ``printed`` to the printed torques
-    (K, 2) [N m] along its vertical table.
+    ``figure`` maps a map's name to its figure run, as returned by
+    :func:`scara.replication.experiments.figure_motion` (plan result,
+    trajectory, trajectory tables by gravity choice); ``printed`` to the
+    printed torques (K, 2) [N m] along its vertical table.
     """
     fig, axes = plt.subplots(3, 2, figsize=(11, 8), sharex="col")
-    for col, name in enumerate(tables):
-        vert, horiz = tables[name]["vertical"], tables[name]["horizontal"]
+    for col, name in enumerate(figure):
+        vert, horiz = figure[name][2]["vertical"], figure[name][2]["horizontal"]
         printed_tau = printed[name]
         for row, j in enumerate((1, 2)):
             ax = axes[row, col]

@@ -7,8 +7,11 @@ import pandas as pd
 import pytest
 
 import scara
-from scara.replication.experiments import (PAPER_TABLES, collides, collision_rates, dense_points, path_penetration_m,
-                               summarize_timings, timing_runs, torque_summary)
+from scara.replication.experiments import (EDGE_CHECKS, FIGURE_RUNS, PAPER_TABLES, collides, collision_rates,
+                                           dense_points, edge_check_panels, figure_plans, figure_runs_table, growth_table,
+                                           motion_page, paper_table_files, path_penetration_m, scenario_reach_table,
+                                           shortest_path_reach_table, summarize_collision_runs, summarize_timings,
+                                           timing_runs, torque_summary)
 
 CIRCLES = scara.load_scenario("circles")
 
@@ -41,15 +44,100 @@ def test_leaving_the_reach_counts_as_a_collision():
     assert path_penetration_m(CIRCLES, path) == pytest.approx(CIRCLES.arm.r_min_m, abs=1e-4)
 
 
-def test_collision_rates_and_timing_tables_have_their_columns():
+def test_collision_rates_has_one_row_per_run_and_timing_tables_have_their_columns():
     sc = scara.load_scenario("squares")
-    rates = collision_rates([sc], n_values=(100,), seeds=range(5))
+    runs = collision_rates([sc], n_values=(100,), seeds=range(5), progress=False)
+    assert len(runs) == 3 * 5
+    assert list(runs["edge_check"].unique()) == ["exact", "discrete 5 cm", "nodes-only"]
+    assert list(runs["seed"]) == list(range(5)) * 3
+    assert {"map", "n", "k", "edge_check", "seed", "found", "length_m", "colliding", "depth_m", "path"} <= set(runs.columns)
+    assert not runs.loc[runs["edge_check"] == "exact", "colliding"].any()
+    for _, r in runs[runs["found"]].iterrows():  # each row's verdict is the dense check of its own path
+        assert r["colliding"] == collides(sc, r["path"])
+        assert r["depth_m"] == path_penetration_m(sc, r["path"])
+    rates = summarize_collision_runs(runs)
     assert list(rates["edge_check"]) == ["exact", "discrete 5 cm", "nodes-only"]
     assert rates.loc[0, "colliding"] == 0
-    runs = timing_runs(sc, n_values=(100, 1000), seeds=range(3))
-    table = summarize_timings(runs, figure_seed=0)
+    runs_t = timing_runs(sc, n_values=(100, 1000), seeds=range(3))
+    table = summarize_timings(runs_t, figure_seed=0)
     assert len(table) == 2 and set(PAPER_TABLES.columns[2:4]) <= set(table.columns)
     assert (table["colliding_runs"] == 0).all() and (table["speed_up"] > 0).all()
+
+
+def test_rates_grouped_from_the_runs_equal_a_loop_over_fresh_plans():
+    """Second derivation: plan each case again and count by hand, as the per-case loop did before runs were kept."""
+    sc = scara.load_scenario("circles")
+    seeds = range(6)
+    rates = summarize_collision_runs(collision_rates([sc], n_values=(100,), seeds=seeds, progress=False))
+    optimum = scara.shortest_path(sc).length_m
+    for (_, row), (mode, step) in zip(rates.iterrows(), EDGE_CHECKS):
+        found = hit = shorter = 0
+        depths = []
+        for seed in seeds:
+            r = scara.plan(sc, 100, seed=seed, edge_check=mode, step_m=step if step else 0.01)
+            if r.found:
+                found += 1
+                d = path_penetration_m(sc, r.path)
+                if d > 1e-9:
+                    hit += 1
+                    depths.append(d)
+                shorter += r.length_m < optimum - 1e-12
+        assert (row["runs"], row["found"], row["colliding"], row["shorter_than_optimum"]) == (len(seeds), found, hit,
+                                                                                           shorter)
+        assert row["colliding_%"] == (100.0 * hit / found if found else math.nan)
+        assert row["median_depth_mm"] == (1e3 * float(np.median(depths)) if depths else 0.0)
+
+
+def test_figure_runs_and_edge_check_panels():
+    maps = {name: scara.load_scenario(name) for name in ("circles", "squares")}
+    optimum = {name: scara.shortest_path(sc) for name, sc in maps.items()}
+    runs = figure_plans(maps)
+    assert list(runs) == list(FIGURE_RUNS)
+    table = figure_runs_table(maps, runs, optimum)
+    assert table["found"].all() and not table["collides"].any() and (table["ratio"] >= 1).all()
+    assert list(table["paper length [m]"]) == list(PAPER_TABLES["paper_length_m"])
+    panels = edge_check_panels(maps["squares"], 100, exact=runs["squares", 100])
+    titles = list(panels)
+    assert [t.split(":")[0] for t in titles] == ["exact", "discrete 5 cm", "nodes-only"]
+    assert panels[titles[0]] is runs["squares", 100] and titles[0].startswith("exact: free, 0.0 mm")
+    nodes_only = panels[titles[2]]
+    assert ("COLLIDES" in titles[2]) == collides(maps["squares"], nodes_only.path)
+    again = scara.plan(maps["squares"], 100, seed=0, edge_check="nodes-only")
+    assert np.array_equal(again.path, nodes_only.path)
+
+
+def test_motion_page_matches_its_parts():
+    sc = scara.load_scenario("circles")
+    page = motion_page(sc)
+    assert page.result.found and page.result.seed == 0
+    assert set(page.tables) == {"vertical", "horizontal"}
+    peaks = page.peaks
+    assert peaks.equals(torque_summary(page.tables).round(4))
+    share = 100 * (1 - peaks.loc["rms tau1 [N m]", "horizontal"] / peaks.loc["rms tau1 [N m]", "vertical"])
+    assert page.gravity_share_rms_tau1_pct == pytest.approx(share)
+    assert page.report.max_path_deviation_m < 1e-9
+
+
+def test_scenario_tables_of_notebook_1():
+    maps = [scara.load_scenario(name) for name in ("circles", "squares")]
+    reach = scenario_reach_table(maps)
+    assert list(reach["r from origin [m]"]) == [round(math.hypot(*p), 4) for sc in maps for p in (sc.start, sc.goal)]
+    assert reach["reachable from our base"].all() and not reach["reachable"].all()
+    paths = shortest_path_reach_table(maps)
+    for sc, row in zip(maps, paths.itertuples(index=False)):
+        r = np.hypot(*(scara.shortest_path(sc).points(step_m=1e-5) - sc.arm.base_xy_m).T)
+        assert row[3] == pytest.approx(r.min(), abs=1e-8) and row[4] == pytest.approx(r.max(), abs=1e-8)
+
+
+def test_paper_table_files_and_growth():
+    table = pd.DataFrame({"map": ["circles", "circles", "squares", "squares"], "n": [100, 1000, 100, 1000],
+                          "mean_ms": [1.0, 5.0, 2.0, 4.0]})
+    files = paper_table_files(table)
+    assert list(files) == ["table1_circles", "table2_squares"]
+    assert list(files["table2_squares"]["mean_ms"]) == [2.0, 4.0]
+    growth = growth_table(table)
+    assert list(growth["ours: 1000 / 100"]) == [5.0, 2.0]
+    assert growth.loc["squares", "paper: 1000 / 100"] == pytest.approx(7.871912 / 1.062079)
 
 
 def test_torque_summary():

@@ -34,6 +34,16 @@ made exact:
   :func:`~scara.planning.reference.arc_max_distance`), not from sampled
   points, so that mirror-image candidates tie to rounding. A candidate with
   no collision-free reachable path has no margin and is never chosen.
+* **Equally short paths.** Where two different paths are equally short (to
+  rounding) and both stay in reach, "the" shortest path is whichever
+  :func:`scara.shortest_path` returns: a deterministic but arbitrary choice,
+  and the margin is that path's. On the circles map, symmetric about
+  x = 0.4 m, this happens for some bases from which the arm reaches both the
+  path around the left circle and the one around the right; their mirror
+  images then need not tie. It touches no candidate near the top: at the
+  winner, the runner-up and every base with a margin above half the
+  winner's, the reach limits leave only one shortest path
+  (``tests/test_base_placement.py``).
 * **Ties.** Margins within ``TIE_TOL_M = 1e-9`` m of the largest tie; among
   them the smallest x wins, then the smallest y. (The circles map is
   symmetric about x = 0.4 m: (-0.05, 0.4) and (0.85, 0.4) tie, and the
