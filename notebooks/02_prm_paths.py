@@ -73,7 +73,8 @@ assert (figure_runs["ratio"] >= 1.0).all()  # never shorter than the optimum
 # %%
 for name, n in FIGURE_RUNS:
     panels = edge_check_panels(maps[name], n, seed=FIGURE_SEED, exact=runs[name, n])
-    fig = paths_figure(maps[name], panels, optimum[name], title=f"{name}, n = {n}, seed {FIGURE_SEED}", show_roadmap=False)
+    fig = paths_figure(maps[name], panels, optimum[name], title=f"{name}, n = {n}, seed {FIGURE_SEED}",
+                       show_roadmap=False)
     print("wrote", save_figure(fig, f"edge_checks_{name}_n{n}.png"))
     plt.show()
 

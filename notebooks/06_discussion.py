@@ -253,8 +253,9 @@ torque_error
 printed_err = torque_error.query("torque == 'printed eqs. (6)-(7)' and timing == 'as timed'")
 assert (printed_err["max error [% of peak]"] < 1).all()  # small at these speeds ...
 ratio = discussion.misprint_speed_ratios(torque_error)
-assert ratio.shape == (2,) and ((ratio > 12) & (ratio < 20)).all()  # ... and it grows with the square of the speed (16x)
-assert (torque_error.query("torque == 'two misprints only' and joint == 2")["max error [N m]"] == 0).all()  # eq. (6) only
+assert ratio.shape == (2,) and ((ratio > 12) & (ratio < 20)).all()  # ... and grows with the speed squared (16x)
+only_tau2 = torque_error.query("torque == 'two misprints only' and joint == 2")
+assert (only_tau2["max error [N m]"] == 0).all()  # the misprints are in eq. (6) only
 print("joint-1 misprint error grows by", ratio.round(2), "(circles, squares) when the speed is 4x")
 
 # %% [markdown]

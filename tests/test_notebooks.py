@@ -15,8 +15,10 @@ sources, parsed with :mod:`ast`. A cell may hold only
 and nowhere ``def``, ``class``, ``lambda``, ``while``, ``try``, ``if``
 (statement or conditional expression), ``match``, ``global``, ``del``,
 augmented assignment (``+=``: accumulation), assignment to an item or an
-attribute (mutating a table or a dict), or a comprehension with more than
-one ``for`` or with an ``if`` clause. Outside ``assert`` statements and the
+attribute (mutating a table or a dict), a call of a method that fills or
+empties a container (``append``, ``extend``, ``insert``, ``update``, ``add``,
+``setdefault``, ``pop``, ``remove``, ``clear``: collecting rows by hand), or
+a comprehension with more than one ``for`` or with an ``if`` clause. Outside ``assert`` statements and the
 replacement fields of f-strings (formatting a number for display),
 arithmetic, comparison and boolean operators are logic too (a negative
 literal such as ``-0.15`` is a constant, not arithmetic), and so is a
@@ -47,6 +49,7 @@ if hasattr(ast, "TryStar"):  # Python 3.11+
 OPERATORS = (ast.BinOp, ast.UnaryOp, ast.BoolOp, ast.Compare)
 COMPREHENSIONS = (ast.ListComp, ast.SetComp, ast.GeneratorExp, ast.DictComp)
 LOOPS = (ast.For, ast.While, ast.AsyncFor) + COMPREHENSIONS
+MUTATORS = {"append", "extend", "insert", "update", "add", "setdefault", "pop", "remove", "clear"}
 
 
 def _is_plain_target(node: ast.AST) -> bool:
@@ -103,6 +106,8 @@ def _walk(node: ast.AST, problems: list[str], in_assert: bool, in_fstring: bool,
                 problems.append(f"line {line}: comprehension computes more than a call")
     if isinstance(node, (ast.For, ast.With)):
         problems.extend(_loop_body_problems(node))
+    if isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute) and node.func.attr in MUTATORS:
+        problems.append(f"line {line}: .{node.func.attr}() fills a container by hand")
     if isinstance(node, (ast.Assign, ast.AnnAssign)):
         targets = node.targets if isinstance(node, ast.Assign) else [node.target]
         if not all(map(_is_plain_target, targets)):
@@ -194,6 +199,7 @@ LOGIC = {
     "comparison": "exact = rates[rates['edge_check'] == 'exact']\n",
     "boolean": "ok = a and b\n",
     "for else": "for x in xs:\n    f(x)\nelse:\n    g()\n",
+    "rows by hand": "rows = []\nrows.append(f(x))\n",
 }
 NOT_LOGIC = {
     "import": "import numpy as np\nfrom scara import plan\n",

@@ -18,7 +18,10 @@ import numpy as np
 import pandas as pd
 from tqdm import tqdm
 
+from ..model.arm import PAPER_ARM, distance_from_base, is_reachable
+from ..motion.trajectory import report, time_path
 from ..paths import results_dir
+from ..planning.base_placement import path_distance_range
 from ..planning.prm import DEFAULT_K, plan
 from ..planning.reference import shortest_path
 
@@ -190,8 +193,6 @@ def figure_motion(scenario, n: int = 100, seed: int = FIGURE_SEED, **timing):
     sampled at 1 kHz under both gravity choices. Returns the plan result, the
     trajectory (vertical gravity) and a dict of tables keyed by gravity.
     """
-    from ..motion.trajectory import time_path
-
     r = plan(scenario, n, seed=seed)
     if not r.found:
         raise RuntimeError(f"{scenario.name}: the figure run (n = {n}, seed {seed}) found no path")
@@ -226,8 +227,6 @@ def scenario_reach_table(scenarios) -> pd.DataFrame:
     The published points against the reachable interval ``[r_min, r_max]``
     (README, discrepancy 1): one row per map and point.
     """
-    from ..model.arm import PAPER_ARM, distance_from_base, is_reachable
-
     rows = []
     for sc in scenarios:
         for label, p in (("start", sc.start), ("goal", sc.goal)):
@@ -245,8 +244,6 @@ def shortest_path_reach_table(scenarios) -> pd.DataFrame:
     Distances of the path from the base are exact (segments and arcs, by
     :func:`scara.planning.base_placement.path_distance_range`), not sampled.
     """
-    from ..planning.base_placement import path_distance_range
-
     rows = []
     for sc in scenarios:
         ref = shortest_path(sc)
@@ -322,8 +319,6 @@ class MotionPage:
 
 def motion_page(scenario, n: int = 100, seed: int = FIGURE_SEED) -> MotionPage:
     """The motion of the figure run on ``scenario`` (:func:`figure_motion`), with its report and torque peaks."""
-    from ..motion.trajectory import report
-
     result, traj, tables = figure_motion(scenario, n=n, seed=seed)
     peaks = torque_summary(tables).round(4)
     share = 100 * (1 - peaks.loc["rms tau1 [N m]", "horizontal"] / peaks.loc["rms tau1 [N m]", "vertical"])
