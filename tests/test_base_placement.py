@@ -84,7 +84,7 @@ def test_mirror_images_tie_on_the_symmetric_circles_map(bundled):
         there = dataclasses.replace(sc, arm=sc.arm.at(mirror))
         assert reach_margin_m(_mirrored(scara.shortest_path(there)), here.arm) == pytest.approx(other["margin_m"], abs=1e-12)
         assert max(row["margin_m"], other["margin_m"]) < winner_margin / 2
-    assert agree > 100 and ambiguous < agree / 4
+    assert agree > 100 and ambiguous == 14  # 7 mirror pairs: the module docstring's count
 
 
 def test_exact_distance_range_brackets_dense_sampling(bundled):

@@ -225,7 +225,7 @@ def test_rule_lets_calls_asserts_and_displays_through(name):
     assert logic_in(NOT_LOGIC[name]) == [], f"{name!r} should not count as logic"
 
 
-#: Three code cells of notebook 6 before its logic moved into scara/ (verbatim, from commit 417ae77).
+#: Three code cells of notebook 6 before its logic moved into scara/ (abridged, from commit 417ae77).
 OLD_DISCUSSION_CELLS = [
     """rows = []
 for name, sc in MAPS.items():

@@ -10,8 +10,9 @@ made exact:
 
 * **Grid.** Candidate bases are ``(i / 20, j / 20)`` [m] for integers ``i``,
   ``j`` (``GRID_PER_M = 20``: integer multiples of 0.05 m, written as a
-  quotient so that -0.05 and 0.4 are the floats of those literals, which
-  ``i * 0.05`` would miss by an ulp). The grid is not limited to the sampling
+  quotient so that each is the float of its decimal literal, -0.05, 0.4,
+  0.15 and so on; ``i * 0.05`` is not always: ``3 * 0.05`` is
+  0.15000000000000002). The grid is not limited to the sampling
   box: a base may stand beside the map (the circles' does, at x = -0.05 m).
 * **Region searched.** Every grid point from which both the start and the
   goal are reachable, i.e. ``r_min <= |p - base| <= r_max`` for both (the
@@ -39,11 +40,10 @@ made exact:
   :func:`scara.shortest_path` returns: a deterministic but arbitrary choice,
   and the margin is that path's. On the circles map, symmetric about
   x = 0.4 m, this happens for some bases from which the arm reaches both the
-  path around the left circle and the one around the right; their mirror
-  images then need not tie. It touches no candidate near the top: at the
-  winner, the runner-up and every base with a margin above half the
-  winner's, the reach limits leave only one shortest path
-  (``tests/test_base_placement.py``).
+  path around the left circle and the one around the right; such a base and
+  its mirror image then need not tie (7 pairs of 122 clear candidates). All
+  of them have margins below half the winner's, so the choice changes
+  neither the winner nor the runners-up (``tests/test_base_placement.py``).
 * **Ties.** Margins within ``TIE_TOL_M = 1e-9`` m of the largest tie; among
   them the smallest x wins, then the smallest y. (The circles map is
   symmetric about x = 0.4 m: (-0.05, 0.4) and (0.85, 0.4) tie, and the
