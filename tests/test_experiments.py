@@ -74,7 +74,7 @@ def test_rates_grouped_from_the_runs_equal_a_loop_over_fresh_plans():
         found = hit = shorter = 0
         depths = []
         for seed in seeds:
-            r = scara.plan(sc, 100, seed=seed, edge_check=mode, step_m=step if step else 0.01)
+            r = scara.plan(sc, 100, seed=seed, edge_check=mode, step_m=step, try_direct=mode == "exact")
             if r.found:
                 found += 1
                 d = path_penetration_m(sc, r.path)
@@ -102,7 +102,7 @@ def test_figure_runs_and_edge_check_panels():
     assert panels[titles[0]] is runs["squares", 100] and titles[0].startswith("exact: free, 0.0 mm")
     nodes_only = panels[titles[2]]
     assert ("COLLIDES" in titles[2]) == collides(maps["squares"], nodes_only.path)
-    again = scara.plan(maps["squares"], 100, seed=0, edge_check="nodes-only")
+    again = scara.plan(maps["squares"], 100, seed=0, edge_check="nodes-only", try_direct=False)  # the replication's setting
     assert np.array_equal(again.path, nodes_only.path)
 
 

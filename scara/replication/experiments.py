@@ -76,9 +76,19 @@ def collides(scenario, path, step_m: float = CHECK_STEP_M) -> bool:
     return path_penetration_m(scenario, path, step_m) > 1e-9
 
 
-def edge_check_label(mode: str, step_m: float | None) -> str:
-    """How an edge check is named in the tables: ``"exact"``, ``"discrete 5 cm"``, ``"nodes-only"``."""
-    return mode if step_m is None else f"{mode} {step_m * 100:g} cm"
+def replication_plan(scenario, n: int, k: int = DEFAULT_K, *, seed: int = FIGURE_SEED, edge_check: str = "exact",
+                     step_m: float | None = None):
+    """:func:`scara.plan` as the replication runs it.
+
+    The planner tries the straight start-goal edge first by default. The
+    replication keeps that default with exact checks, where it changes
+    nothing on the paper's maps (the obstacles block the straight line), and
+    turns it off (``try_direct=False``) with unchecked or coarsely checked
+    edges: the paper's pseudo-code has no such step, and a nodes-only check
+    would accept the straight line through the obstacles, which is not the
+    collision the paper reports.
+    """
+    return plan(scenario, n, k, seed=seed, edge_check=edge_check, step_m=step_m, try_direct=edge_check == "exact")
 
 
 #: The three local planners compared: exact closed-form checks, points 5 cm apart, nodes only.
@@ -90,7 +100,7 @@ def collision_rates(scenarios, n_values=(100, 1000), seeds=RATE_SEEDS, k: int = 
     """One PRM run per map, n, edge check and seed: did it find a path, how long, does the path collide.
 
     One row per run, in the order map, n, edge check, seed, with the columns
-    ``map``, ``n``, ``k``, ``edge_check`` (:func:`edge_check_label`), ``seed``,
+    ``map``, ``n``, ``k``, ``edge_check`` (the edge checker's label), ``seed``,
     ``found``, ``length_m`` (inf if not found), ``colliding`` (the path
     enters an obstacle or leaves the reach deeper than 1e-9 m, by
     :func:`path_penetration_m`: False if no path), ``depth_m`` (that depth;
@@ -107,9 +117,9 @@ def collision_rates(scenarios, n_values=(100, 1000), seeds=RATE_SEEDS, k: int = 
     for sc, n, mode, step in tqdm(jobs, desc="collision rates", unit="case", disable=not progress):
         optimum = shortest_path(sc).length_m
         for seed in seeds:
-            r = plan(sc, n, k, seed=seed, edge_check=mode, step_m=step if step else 0.01)
+            r = replication_plan(sc, n, k, seed=seed, edge_check=mode, step_m=step)
             depth = path_penetration_m(sc, r.path) if r.found else math.nan
-            rows.append({"map": sc.name, "n": n, "k": k, "edge_check": edge_check_label(mode, step), "seed": seed,
+            rows.append({"map": sc.name, "n": n, "k": k, "edge_check": r.roadmap.edges.label, "seed": seed,
                          "found": r.found, "length_m": r.length_m, "colliding": bool(r.found and depth > 1e-9),
                          "depth_m": depth, "shorter_than_optimum": bool(r.found and r.length_m < optimum - 1e-12),
                          "path": r.path})
@@ -287,10 +297,10 @@ def edge_check_panels(scenario, n: int, seed: int = FIGURE_SEED, exact=None) -> 
     """
     panels = {}
     for mode, step in EDGE_CHECKS:
-        r = exact if mode == "exact" and exact is not None else plan(
-            scenario, n, seed=seed, edge_check=mode, **({"step_m": step} if step else {}))
+        r = exact if mode == "exact" and exact is not None else replication_plan(
+            scenario, n, seed=seed, edge_check=mode, step_m=step)
         verdict = "COLLIDES" if collides(scenario, r.path) else "free"
-        panels[f"{edge_check_label(mode, step)}: {verdict}, {1e3 * path_penetration_m(scenario, r.path):.1f} mm deep"] = r
+        panels[f"{r.roadmap.edges.label}: {verdict}, {1e3 * path_penetration_m(scenario, r.path):.1f} mm deep"] = r
     return panels
 
 
