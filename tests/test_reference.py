@@ -1,25 +1,35 @@
 """The exact shortest-path reference (scara.reference): closed-form answers on
 simple maps, the paper's two maps, freeness of every returned path, exact arc
-tests against dense sampling, and a brute-force grid comparison on random maps."""
+tests against dense sampling, a brute-force grid comparison on random maps, and
+the tangent-segment graph against the old all-pairs graph (a test-only oracle
+below): the same length on random maps, the same path to the bit on the
+bundled maps; and 200 small circles in bounded memory, with a path that an
+independent check finds free."""
 
 import dataclasses
 import math
+import tracemalloc
 
+import networkx as nx
 import numpy as np
 import pytest
 import scipy.sparse
 import scipy.sparse.csgraph
+import shapely
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import scara
-from scara.model.arm import is_reachable
+from scara.geometry.arcs import ArcBatch, arcs_enter_polygon, arcs_extent, arcs_max_distance, arcs_min_distance
+from scara.model.arm import REACH_TOL_M, is_reachable
 from scara.geometry.segments import segments_free
-from scara.geometry.obstacles import Circle, Polygon, Rectangle
+from scara.geometry.obstacles import CONTACT_TOL_M, Circle, Polygon, Rectangle
 from scara.planning.reference import (
     Arc,
     ReferencePath,
     Segment,
+    _nodes_free,
+    _segments_free,
     arc_enters_polygon,
     arc_extent,
     arc_is_free,
@@ -589,3 +599,466 @@ def test_random_maps_against_a_grid(sc):
         assert_valid_path(sc, ref)
     else:
         assert ref.length_m == math.inf and not math.isfinite(grid)
+
+
+# ---- the all-pairs construction, kept as a brute-force oracle ------------------------
+#
+# The reference as it was before the tangent-segment edge set: every node pair
+# is a candidate straight edge, arcs join consecutive free nodes, and every arc
+# is tested with scalar code, one obstacle at a time, in a Python loop. It needs
+# memory quadratic in the number of nodes (quartic in the number of circles), so
+# it only runs on small maps. Its arc tests are the old scalar ones, not the
+# vectorised tests of scara.geometry.arcs that the package now uses.
+
+
+def oracle_arc_min_distance(arc: Arc, point) -> float:
+    q = np.asarray(point, dtype=float)
+    rel = q - np.asarray(arc.center)
+    d = math.hypot(rel[0], rel[1])
+    if d == 0.0:
+        return arc.radius
+    if arc.contains_angle(math.atan2(rel[1], rel[0])):
+        return abs(d - arc.radius)
+    return float(min(np.linalg.norm(arc.start - q), np.linalg.norm(arc.end - q)))
+
+
+def oracle_arc_max_distance(arc: Arc, point) -> float:
+    q = np.asarray(point, dtype=float)
+    rel = q - np.asarray(arc.center)
+    d = math.hypot(rel[0], rel[1])
+    if d == 0.0:
+        return arc.radius
+    if arc.contains_angle(math.atan2(rel[1], rel[0]) + math.pi):
+        return d + arc.radius
+    return float(max(np.linalg.norm(arc.start - q), np.linalg.norm(arc.end - q)))
+
+
+def oracle_arc_extent(arc: Arc):
+    ends = np.array([arc.start, arc.end])
+    (cx, cy), r = arc.center, arc.radius
+    xmax = cx + r if arc.contains_angle(0.0) else ends[:, 0].max()
+    ymax = cy + r if arc.contains_angle(0.5 * math.pi) else ends[:, 1].max()
+    xmin = cx - r if arc.contains_angle(math.pi) else ends[:, 0].min()
+    ymin = cy - r if arc.contains_angle(1.5 * math.pi) else ends[:, 1].min()
+    return float(xmin), float(xmax), float(ymin), float(ymax)
+
+
+def oracle_arc_enters_polygon(arc: Arc, polygon: Polygon, tol: float = CONTACT_TOL_M) -> bool:
+    lo, span = arc.ccw_range
+    v = polygon.array
+    e = np.roll(v, -1, axis=0) - v
+    f = v - np.asarray(arc.center)
+    a = np.einsum("ij,ij->i", e, e)
+    b = 2.0 * np.einsum("ij,ij->i", e, f)
+    c = np.einsum("ij,ij->i", f, f) - arc.radius**2
+    disc = b * b - 4.0 * a * c
+    real = disc >= 0
+    root = np.sqrt(np.where(real, disc, 0.0))
+    u = np.concatenate([(-b - root) / (2 * a), (-b + root) / (2 * a)])
+    on_edge = np.concatenate([real, real]) & (u >= -1e-12) & (u <= 1 + 1e-12)
+    pts = np.concatenate([v, v])[on_edge] + u[on_edge, None] * np.concatenate([e, e])[on_edge]
+    rel = pts - np.asarray(arc.center)
+    inward = np.stack([-e[:, 1], e[:, 0]], axis=1)
+    angles = np.concatenate(
+        [np.arctan2(rel[:, 1], rel[:, 0]), np.arctan2(f[:, 1], f[:, 0]), np.arctan2(inward[:, 1], inward[:, 0])]
+    )
+    offsets = np.mod(angles - lo, 2 * math.pi)
+    cuts = np.sort(np.concatenate([[0.0, span], offsets[offsets <= span]]))
+    test = np.concatenate([cuts, 0.5 * (cuts[1:] + cuts[:-1])])
+    return bool(np.any(polygon.signed_distance(arc.point_at(lo + test)) < -tol))
+
+
+def oracle_arc_is_free(arc: Arc, sc: Scenario, own_obstacle=None, on_inner_disc=False) -> bool:
+    for i, ob in enumerate(sc.obstacles):
+        if i == own_obstacle:
+            continue
+        if isinstance(ob, Circle):
+            if oracle_arc_min_distance(arc, ob.center) < ob.radius - CONTACT_TOL_M:
+                return False
+        elif oracle_arc_enters_polygon(arc, ob.as_polygon()):
+            return False
+    arm = sc.arm
+    if not on_inner_disc and arm.r_min_m > 0 and oracle_arc_min_distance(arc, arm.base_xy_m) < arm.r_min_m - REACH_TOL_M:
+        return False
+    if oracle_arc_max_distance(arc, arm.base_xy_m) > arm.r_max_m + REACH_TOL_M:
+        return False
+    xmin, xmax, ymin, ymax = oracle_arc_extent(arc)
+    b, tol = sc.bounds, 1e-12
+    return xmin >= b.xmin - tol and xmax <= b.xmax + tol and ymin >= b.ymin - tol and ymax <= b.ymax + tol
+
+
+def _oracle_tangents(p, center, radius):
+    dx, dy = p[0] - center[0], p[1] - center[1]
+    d = math.hypot(dx, dy)
+    if d <= radius + 1e-9:
+        return []
+    phi, alpha = math.atan2(dy, dx), math.acos(radius / d)
+    return [phi - alpha, phi + alpha]
+
+
+def _oracle_bitangents(c1, r1, c2, r2):
+    dx, dy = c2[0] - c1[0], c2[1] - c1[1]
+    dist, beta = math.hypot(dx, dy), math.atan2(dy, dx)
+    out = []
+    if dist > abs(r1 - r2):
+        a = math.acos((r1 - r2) / dist)
+        out += [(beta + a, beta + a), (beta - a, beta - a)]
+    if dist >= r1 + r2:
+        a = math.acos(min(1.0, (r1 + r2) / dist))
+        out += [(beta + a, beta + a + math.pi), (beta - a, beta - a + math.pi)]
+    return out
+
+
+def oracle_shortest_path(sc: Scenario) -> ReferencePath:
+    """The old reference: all node pairs as candidate segments, networkx Dijkstra."""
+    start, goal = tuple(map(float, sc.start)), tuple(map(float, sc.goal))
+    if not np.all(sc.is_free(np.array([start, goal]))):
+        return ReferencePath(False, math.inf, ())
+    discs = [(ob.center, ob.radius, i) for i, ob in enumerate(sc.obstacles) if isinstance(ob, Circle)]
+    if sc.arm.r_min_m > 0:
+        discs.append((sc.arm.base_xy_m, sc.arm.r_min_m, None))
+    xy, on_disc = [], [[] for _ in discs]
+
+    def add_on_disc(k, theta):
+        (cx, cy), r, _ = discs[k]
+        xy.append((cx + r * math.cos(theta), cy + r * math.sin(theta)))
+        on_disc[k].append((len(xy) - 1, theta))
+
+    base_points = [start, goal]
+    for ob in sc.obstacles:
+        if not isinstance(ob, Circle):
+            verts = ob.as_polygon().array
+            base_points += [tuple(map(float, v)) for v in verts[sc.is_free(verts)]]
+    xy += base_points
+    for node, p in enumerate(base_points):
+        for k, (c, r, _) in enumerate(discs):
+            dx, dy = p[0] - c[0], p[1] - c[1]
+            if abs(math.hypot(dx, dy) - r) <= 1e-9:
+                on_disc[k].append((node, math.atan2(dy, dx)))
+            for theta in _oracle_tangents(p, c, r):
+                add_on_disc(k, theta)
+    for i in range(len(discs)):
+        for j in range(i + 1, len(discs)):
+            for th_i, th_j in _oracle_bitangents(discs[i][0], discs[i][1], discs[j][0], discs[j][1]):
+                add_on_disc(i, th_i)
+                add_on_disc(j, th_j)
+    xy_all = np.array(xy)
+    keep = sc.is_free(xy_all)
+    keep[:2] = True
+    new_index = np.cumsum(keep) - 1
+    pts = xy_all[keep]
+
+    graph = nx.Graph()
+    graph.add_nodes_from(range(len(pts)))
+
+    def add_edge(u, v, piece):
+        if graph.has_edge(u, v) and graph[u][v]["weight"] <= piece.length_m:
+            return
+        graph.add_edge(u, v, weight=piece.length_m, piece=piece, tail=u)
+
+    i, j = np.triu_indices(len(pts), 1)
+    free = segments_free(pts[i], pts[j], sc.obstacles, sc.arm)
+    for u, v in zip(i[free].tolist(), j[free].tolist()):
+        add_edge(u, v, Segment(pts[u], pts[v]))
+    for k, (c, r, own) in enumerate(discs):
+        members = sorted((float(np.mod(th, 2 * math.pi)), int(new_index[n])) for n, th in on_disc[k] if keep[n])
+        if len(members) < 2:
+            continue
+        for (th_a, a), (th_b, b) in zip(members, members[1:] + members[:1]):
+            arc = Arc(c, r, th_a, np.mod(th_b - th_a, 2 * math.pi))
+            if a != b and oracle_arc_is_free(arc, sc, own_obstacle=own, on_inner_disc=own is None):
+                add_edge(a, b, arc)
+    try:
+        _, route = nx.single_source_dijkstra(graph, 0, 1, weight="weight")
+    except nx.NetworkXNoPath:
+        return ReferencePath(False, math.inf, ())
+    pieces = []
+    for u, v in zip(route[:-1], route[1:]):
+        data = graph[u][v]
+        pieces.append(data["piece"] if data["tail"] == u else data["piece"].reversed())
+    kept = [p for p in pieces if p.length_m > 1e-12] or pieces[:1]
+    out = []
+    for piece in kept:
+        prev = out[-1] if out else None
+        if isinstance(piece, Arc) and isinstance(prev, Arc) and (prev.center, prev.radius) == (piece.center, piece.radius) \
+                and (prev.sweep_rad > 0) == (piece.sweep_rad > 0):
+            out[-1] = Arc(prev.center, prev.radius, prev.theta0_rad, prev.sweep_rad + piece.sweep_rad)
+        else:
+            out.append(piece)
+    return ReferencePath(True, float(math.fsum(p.length_m for p in out)), tuple(out))
+
+
+# ---- the tangent-segment graph against the all-pairs oracle -------------------------
+
+HUGE_ARM = scara.Arm(l1_m=100.0, l2_m=99.0, base_xy_m=(-10.0, -10.0))  # reaches 1 m to 199 m: the whole map
+MOVED_BASES = [(0.0, 0.0), (0.4, 0.4), (0.4, 0.0), (0.0, 0.4), (0.8, 0.4), (0.4, 0.8), (0.85, 0.4), (0.4744, 0.4465)]
+
+
+def bundled_variants() -> dict[str, Scenario]:
+    """The bundled maps as the notebooks and tests use them: our base, the
+    bases of notebook 06 and the mirror base, the huge arm, and the circles
+    shrunk to 0.1 m and 0.1001 m (notebook 06)."""
+    out = {}
+    for name in ("circles", "squares"):
+        sc = scara.load_scenario(name)
+        out[name] = sc
+        for base in MOVED_BASES:
+            out[f"{name} base {base}"] = dataclasses.replace(sc, arm=sc.arm.at(base))
+        out[f"{name} huge arm"] = dataclasses.replace(sc, arm=HUGE_ARM)
+    circles = out["circles"]
+    for radius in (0.1, 0.1001):
+        thin = dataclasses.replace(circles, obstacles=tuple(Circle(c.center, radius) for c in circles.obstacles))
+        out[f"circles r {radius}"] = thin
+        out[f"circles r {radius} huge arm"] = dataclasses.replace(thin, arm=HUGE_ARM)
+    return out
+
+
+BUNDLED = bundled_variants()
+
+
+@pytest.mark.parametrize("key", list(BUNDLED))
+def test_bundled_maps_give_the_all_pairs_path_to_the_bit(key):
+    """The committed results depend on these numbers: the same length and the
+    same pieces (every float of every piece) as the all-pairs graph. The
+    circles map is symmetric, so its two optima differ only by rounding; with
+    the base at (0.4, 0.4) the squares' path touches the inner reach disc where
+    the tangents of two corners meet it (one point, two nodes a rounding apart)."""
+    sc = BUNDLED[key]
+    new, old = shortest_path(sc), oracle_shortest_path(sc)
+    assert repr(new) == repr(old)
+    if new.found:
+        assert_valid_path(sc, new)
+
+
+def test_the_bundled_variants_cover_found_and_not_found_and_both_optima():
+    """Control for the test above: it sees paths around either circle, arcs on
+    the inner reach disc, and queries without a path."""
+    refs = {k: shortest_path(sc) for k, sc in BUNDLED.items()}
+    assert sum(not r.found for r in refs.values()) >= 4
+    circle_centres = {p.center for r in refs.values() for p in r.pieces if isinstance(p, Arc)}
+    assert {(0.3, 0.4), (0.5, 0.4), (0.4, 0.4)} <= circle_centres
+
+
+def _star(center, radius, ratio, k, turn):
+    """A star-shaped (non-convex) polygon: 2 k vertices at increasing angles, alternately at ``radius`` and ``ratio * radius``."""
+    angles = turn + np.pi * np.arange(2 * k) / k
+    rho = np.where(np.arange(2 * k) % 2 == 0, radius, ratio * radius)
+    return Polygon(tuple(map(tuple, np.asarray(center) + rho[:, None] * np.stack([np.cos(angles), np.sin(angles)], axis=1))))
+
+
+def _convex(center, radius, k, turn, stretch):
+    """A convex polygon: a regular k-gon, turned and stretched along x."""
+    angles = turn + 2 * np.pi * np.arange(k) / k
+    pts = np.stack([stretch * radius * np.cos(angles), radius * np.sin(angles)], axis=1)
+    return Polygon(tuple(map(tuple, np.asarray(center) + pts)))
+
+
+@st.composite
+def oracle_maps(draw):
+    """1-6 obstacles of every kind (circles, three times as often as each of
+    rectangles, rotated rectangles, convex and non-convex polygons) near the
+    line from start to goal, so that they overlap and force detours; start or goal on a circle in a third of
+    the maps; the base in the map (inner and outer reach matter) in half."""
+    start, goal = np.array([draw(unit), draw(unit)]), np.array([draw(unit), draw(unit)])
+    along = goal - start
+    across = np.array([-along[1], along[0]]) / max(float(np.linalg.norm(along)), 1e-9)
+    obstacles = []
+    for _ in range(draw(st.integers(1, 6))):
+        kind = draw(st.sampled_from(["circle", "circle", "circle", "rectangle", "rotated", "convex", "star"]))
+        center = start + draw(floats(0.15, 0.85)) * along + draw(floats(-0.15, 0.15)) * across
+        center = tuple(np.clip(center, 0.05, 0.95))
+        size = draw(floats(0.03, 0.25))
+        if kind == "circle":
+            obstacles.append(Circle(center, size))
+        elif kind in ("rectangle", "rotated"):
+            rot = draw(floats(0.0, 90.0)) if kind == "rotated" else 0.0
+            obstacles.append(Rectangle(center, (2 * size, draw(floats(0.03, 0.4))), rot))
+        elif kind == "convex":
+            obstacles.append(_convex(center, size, draw(st.integers(3, 7)), draw(floats(0, 2 * math.pi)), draw(floats(0.5, 2.0))))
+        else:
+            obstacles.append(_star(center, size, draw(floats(0.3, 0.8)), draw(st.integers(3, 5)), draw(floats(0, 2 * math.pi))))
+    on_circle = draw(st.sampled_from(["no", "no", "start", "goal"]))
+    circles = [ob for ob in obstacles if isinstance(ob, Circle)]
+    if on_circle != "no" and circles:
+        c = circles[draw(st.integers(0, len(circles) - 1))]
+        t = draw(floats(0, 2 * math.pi))
+        p = np.asarray(c.center) + c.radius * np.array([math.cos(t), math.sin(t)])
+        if on_circle == "start":
+            start = p
+        else:
+            goal = p
+    if draw(st.booleans()):
+        arm = dataclasses.replace(FAR_ARM, base_xy_m=(-3.0, 0.5))
+    else:
+        r_min, r_max = draw(floats(0.03, 0.15)), draw(floats(0.7, 1.3))
+        base = (draw(floats(0.2, 0.8)), draw(floats(0.2, 0.8)))
+        arm = dataclasses.replace(scara.PAPER_ARM, l1_m=(r_max + r_min) / 2, l2_m=(r_max - r_min) / 2, base_xy_m=base)
+    sc = make(obstacles, tuple(start), tuple(goal), bounds=UNIT, arm=arm)
+    assume(bool(np.all(sc.is_free(np.array([start, goal])))))
+    return sc
+
+
+@settings(max_examples=150, deadline=None)
+@given(oracle_maps())
+def test_random_maps_have_the_all_pairs_length(sc):
+    new, old = shortest_path(sc), oracle_shortest_path(sc)
+    assert new.found == old.found
+    if new.found:
+        assert math.isclose(new.length_m, old.length_m, rel_tol=1e-12, abs_tol=1e-15)
+        assert_valid_path(sc, new)
+
+
+def test_the_oracle_maps_reach_what_they_claim():
+    """Control: a start on a circle is a node of that circle (an arc starts
+    right there), and the map kinds make paths through polygon corners and
+    along arcs."""
+    r = 0.2
+    start = (0.5 + r * math.cos(2.0), 0.5 + r * math.sin(2.0))
+    sc = make([Circle((0.5, 0.5), r), _star((0.75, 0.3), 0.1, 0.4, 4, 0.3)], start, (0.75, 0.75), bounds=UNIT,
+              arm=dataclasses.replace(FAR_ARM, base_xy_m=(-3.0, 0.5)))
+    new, old = shortest_path(sc), oracle_shortest_path(sc)
+    assert isinstance(new.pieces[0], Arc) and new.pieces[0].center == (0.5, 0.5)
+    assert math.isclose(new.length_m, old.length_m, rel_tol=1e-12)
+    assert_valid_path(sc, new)
+
+
+def random_circles(n: int, seed: int, radius_m: float, bounds=Bounds(0.0, 0.8, 0.0, 0.8)) -> Scenario:
+    """``n`` circles at uniformly random centres in the box, none covering the
+    circles map's start or goal; the arm of the circles map (reach 0.05 to
+    0.65 m from (-0.05, 0.4))."""
+    sc = scara.load_scenario("circles")
+    rng = np.random.default_rng(seed)
+    ends = np.array([sc.start, sc.goal])
+    centres = []
+    while len(centres) < n:
+        c = rng.uniform([bounds.xmin, bounds.ymin], [bounds.xmax, bounds.ymax])
+        if np.min(np.linalg.norm(ends - c, axis=1)) > radius_m + 1e-3:
+            centres.append(tuple(c))
+    return dataclasses.replace(sc, name=f"{n} circles", obstacles=tuple(Circle(c, radius_m) for c in centres))
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_many_overlapping_circles_have_the_all_pairs_length(seed):
+    """12 circles of 2.5-6 cm around the straight line (they overlap and block
+    it): many discs, inner tangents between near ones, arcs cut by neighbours."""
+    rng = np.random.default_rng(seed)
+    sc = scara.load_scenario("circles")
+    centres = np.stack([rng.uniform(0.25, 0.55, 12), rng.uniform(0.15, 0.65, 12)], axis=1)
+    circles = [Circle(tuple(c), r) for c, r in zip(centres, rng.uniform(0.025, 0.06, 12))]
+    ends = np.array([sc.start, sc.goal])
+    sc = dataclasses.replace(sc, obstacles=tuple(c for c in circles if not np.any(c.contains(ends))))
+    assert len(sc.obstacles) >= 10 and np.all(sc.is_free(ends))
+    new, old = shortest_path(sc), oracle_shortest_path(sc)
+    assert new.found and old.found
+    assert math.isclose(new.length_m, old.length_m, rel_tol=1e-12)
+    assert new.length_m > math.dist(sc.start, sc.goal) + 1e-3  # a real detour
+    assert_valid_path(sc, new)
+
+
+# ---- 200 circles of 8 mm ------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def two_hundred_circles():
+    """The issue's map, solved once under tracemalloc: (scenario, path, peak bytes)."""
+    sc = random_circles(200, seed=0, radius_m=0.008)
+    was_tracing = tracemalloc.is_tracing()
+    if not was_tracing:
+        tracemalloc.start()
+    tracemalloc.reset_peak()
+    try:
+        ref = shortest_path(sc)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        if not was_tracing:
+            tracemalloc.stop()
+    return sc, ref, peak
+
+
+def test_200_circles_stay_under_1_gb(two_hundred_circles):
+    """The all-pairs graph needed 36 GiB here; the tangent segments need far less
+    (no wall-clock bound: this machine's speed swings too much for one)."""
+    sc, ref, peak = two_hundred_circles
+    assert ref.found
+    assert peak < 2**30, f"tracemalloc peak {peak / 2**20:.0f} MiB"
+
+
+def test_200_circle_path_is_free_by_an_independent_check(two_hundred_circles):
+    """Dense points along the path against every obstacle's signed distance,
+    the reach annulus and the box; every straight piece against every circle
+    by shapely's (GEOS) segment-point distance; and optimality against a
+    checked grid path, which can only be longer."""
+    sc, ref, _ = two_hundred_circles
+    assert ref.found and any(isinstance(p, Arc) for p in ref.pieces)
+    pts = ref.points(step_m=1e-4)
+    assert np.min(sc.clearance(pts)) >= -CONTACT_TOL_M
+    r = np.hypot(*(pts - np.asarray(sc.arm.base_xy_m)).T)
+    assert r.min() >= sc.arm.r_min_m - REACH_TOL_M and r.max() <= sc.arm.r_max_m + REACH_TOL_M
+    b = sc.bounds
+    assert np.all((pts >= [b.xmin, b.ymin]) & (pts <= [b.xmax, b.ymax]))
+    centres = shapely.points([ob.center for ob in sc.obstacles])
+    radii = np.array([ob.radius for ob in sc.obstacles])
+    for seg in (p for p in ref.pieces if isinstance(p, Segment)):
+        assert np.all(shapely.distance(shapely.LineString([seg.p, seg.q]), centres) >= radii - CONTACT_TOL_M)
+    grid = grid_shortest(sc, n=81)
+    assert math.isfinite(grid) and math.dist(sc.start, sc.goal) < ref.length_m <= grid + 1e-9
+    assert_valid_path(sc, ref)
+
+
+# ---- the vectorised pieces against their references ---------------------------------
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(arcs, min_size=1, max_size=6), points)
+def test_arc_batches_match_the_scalar_oracle(batch, q):
+    """Each row of a batch gives what the old scalar code gives for that arc alone."""
+    b = ArcBatch.of(batch)
+    lo, hi, ext = arcs_min_distance(b, q), arcs_max_distance(b, q), arcs_extent(b)
+    for k, arc in enumerate(batch):
+        assert abs(lo[k] - oracle_arc_min_distance(arc, q)) <= 1e-12
+        assert abs(hi[k] - oracle_arc_max_distance(arc, q)) <= 1e-12
+        np.testing.assert_allclose(ext[k], oracle_arc_extent(arc), rtol=0, atol=1e-12)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.lists(arcs, min_size=1, max_size=6), st.tuples(floats(-1, 1), floats(-1, 1)), floats(0.05, 1.0),
+       floats(0.3, 0.8), st.integers(3, 6), floats(0, 2 * math.pi))
+def test_arc_batches_enter_a_star_as_sampling_says(batch, center, radius, ratio, k, turn):
+    star = _star(center, radius, ratio, k, turn)
+    hit = arcs_enter_polygon(ArcBatch.of(batch), star)
+    for arc, h in zip(batch, hit):
+        pts, gap = _dense(arc)
+        sd = star.signed_distance(pts)
+        if sd.min() < -1e-6:
+            assert h
+        if sd.min() > gap:
+            assert not h
+
+
+obstacle_lists = st.lists(
+    st.one_of(
+        st.builds(Circle, st.tuples(floats(-1, 1), floats(-1, 1)), floats(0.02, 0.5)),
+        st.builds(Rectangle, st.tuples(floats(-1, 1), floats(-1, 1)), st.tuples(floats(0.02, 0.8), floats(0.02, 0.8)),
+                  floats(0, 90)),
+        st.builds(_star, st.tuples(floats(-1, 1), floats(-1, 1)), floats(0.05, 0.5), floats(0.3, 0.8), st.integers(3, 5),
+                  floats(0, 2 * math.pi)),
+        st.builds(_convex, st.tuples(floats(-1, 1), floats(-1, 1)), floats(0.05, 0.5), st.integers(3, 7),
+                  floats(0, 2 * math.pi), floats(0.5, 2.0)),
+    ),
+    max_size=6,
+)
+
+
+@settings(max_examples=60, deadline=None)
+@given(obstacle_lists, st.integers(0, 2**32 - 1))
+def test_pruned_segment_and_node_tests_equal_the_full_ones(obstacles, seed):
+    """The bounding-box and KD-tree pruning never changes an answer: the same
+    masks as segments_free and Scenario.is_free on random segments and points,
+    among them segments from the obstacles' own vertices and tangent-ish ones."""
+    rng = np.random.default_rng(seed)
+    sc = make(obstacles, (0.0, 0.0), (0.0, 0.0), arm=NEAR_ARM)
+    corners = [v for ob in obstacles if not isinstance(ob, Circle) for v in ob.as_polygon().vertices]
+    pool = np.concatenate([rng.uniform(-1.1, 1.1, (300, 2)), np.array(corners).reshape(-1, 2)])
+    a, b = pool[rng.integers(0, len(pool), 400)], pool[rng.integers(0, len(pool), 400)]
+    np.testing.assert_array_equal(_segments_free(sc, a, b), segments_free(a, b, sc.obstacles, sc.arm))
+    np.testing.assert_array_equal(_nodes_free(sc, pool), sc.is_free(pool))
