@@ -976,8 +976,9 @@ def two_hundred_circles():
 
 
 def test_200_circles_stay_under_1_gb(two_hundred_circles):
-    """The all-pairs graph needed 36 GiB here; the tangent segments need far less
-    (no wall-clock bound: this machine's speed swings too much for one)."""
+    """The all-pairs graph would index 4 x 10^9 node pairs here (65 GiB); the
+    tangent segments need far less (no wall-clock bound: this machine's speed
+    swings too much for one; timing belongs in a benchmark)."""
     sc, ref, peak = two_hundred_circles
     assert ref.found
     assert peak < 2**30, f"tracemalloc peak {peak / 2**20:.0f} MiB"

@@ -65,10 +65,21 @@ tangent points of different lines. Every path of the graph is free, so none
 is shorter than the optimum; the graph still contains a shortest path; so
 Dijkstra returns exactly the length it returned when every pair of nodes was
 joined (``tests/test_reference.py`` checks this against that all-pairs
-graph on random maps). What changes is the size: ``n`` discs have about
-``4 n^2`` tangent points, all pairs of them about ``8 n^4`` segments
-(10^10 for n = 200: 36 GiB of indices alone), while the candidates above
-number at most ``P^2 / 2 + 2 P n + 2 n^2`` (``P`` point nodes).
+graph on random maps). What changes is the size: ``n`` discs have up to
+``4 n^2`` tangent points and all pairs of them up to ``8 n^4`` segments,
+while the candidates above number at most ``P^2 / 2 + 2 P n + 2 n^2``
+(``P`` point nodes). For 200 circles of 8 mm in the paper's box, with the
+paper's arm, that is 0.9 to 1.1 x 10^5 free nodes, 4 to 6 x 10^9 node pairs
+(65 to 93 GiB of pair indices alone), against 81 000 candidate segments, of
+which about 9 000 are free.
+
+Tangent points are floats. Where one point is the tangent point of several
+lines (two point nodes on one tangent line, a tangent through the contact of
+two touching circles) it comes out as several nodes a rounding apart, and
+the all-pairs graph joined each to every other node. So each candidate
+segment is also made from every node within :data:`ON_CIRCLE_TOL_M` of its
+ends (:func:`_coincident_nodes`): a segment tangent at one copy is tangent at
+the others up to rounding, and whichever rounds shortest is in the graph.
 
 Nodes on circles and arcs
 -------------------------
@@ -577,7 +588,7 @@ class _CircleArcs:
     tail: np.ndarray  # (A,) node at the arc's start
     head: np.ndarray  # (A,) node at the arc's end
     disc: np.ndarray  # (A,) index of the circle in the discs list
-    arcs: ArcBatch  # theta0_rad in [0, 2 pi), sweep_rad in [0, 2 pi)
+    arcs: ArcBatch  # theta0_rad and sweep_rad in [0, 2 pi] (np.mod may round up to 2 pi)
 
 
 def _consecutive_arcs(nodes: _Nodes, keep: np.ndarray) -> _CircleArcs:
