@@ -42,6 +42,7 @@ from .planning.neighbours import unique_pairs
 from .planning.prm import DEFAULT_K, plan
 from .planning.reference import shortest_path
 from .planning.samplers import sample_free
+from .world.generators import random_circles
 from .world.scenario import load_scenario
 from .planning.spaces import CartesianSpace
 
@@ -153,6 +154,35 @@ def run(sizes=SIZES, reps: int = REPS, k: int = DEFAULT_K, maps=("circles", "squ
     return pd.DataFrame(rows)
 
 
+#: The exact reference on many obstacles: circle counts, radius [m], seeds, and its limits (seconds, MB at 200).
+REFERENCE_COUNTS = (40, 100, 200)
+REFERENCE_RADIUS_M = 0.008
+REFERENCE_SEEDS = tuple(range(5))
+REFERENCE_LIMITS = {"median_s": 10.0, "peak_mb": 1000.0}
+
+
+def reference_run(counts=REFERENCE_COUNTS, seeds=REFERENCE_SEEDS, radius_m: float = REFERENCE_RADIUS_M) -> pd.DataFrame:
+    """:func:`scara.shortest_path` on maps of many small random circles: median time and peak traced memory."""
+    rows = []
+    for count in tqdm(counts, desc="reference", unit="size"):
+        times, peaks, found = [], [], 0
+        for seed in seeds:
+            sc = random_circles(count, seed, radius_m)
+            t0 = time.perf_counter()
+            found += shortest_path(sc).found
+            times.append(time.perf_counter() - t0)
+            tracemalloc.start()
+            try:
+                shortest_path(sc)
+                peaks.append(tracemalloc.get_traced_memory()[1] / 1e6)
+            finally:
+                tracemalloc.stop()
+        rows.append({"circles": count, "radius_m": radius_m, "maps": len(seeds), "found": found,
+                     "median_s": float(np.median(times)), "max_s": float(np.max(times)),
+                     "peak_mb": float(np.max(peaks))})
+    return pd.DataFrame(rows)
+
+
 def check_targets(table: pd.DataFrame) -> pd.DataFrame:
     """Each :data:`TARGETS` entry against every map's row of that ``n`` in ``table``.
 
@@ -188,7 +218,15 @@ def main(argv=None) -> int:
         print("\ntargets (the plan's median over the repetitions; the floor shows how fast the machine ran):")
         shown = targets.assign(met=targets["met"].map({True: "yes", False: "NO"}))
         print(shown.to_string(index=False, float_format=lambda x: f"{x:.4g}"))
-    return 1 if args.check and not targets["met"].all() else 0
+    reference = reference_run()
+    print(f"\nexact reference on {len(REFERENCE_SEEDS)} maps of random circles of radius {1e3 * REFERENCE_RADIUS_M:g} mm "
+          f"(limits at {max(REFERENCE_COUNTS)} circles: {REFERENCE_LIMITS['median_s']:g} s, "
+          f"{REFERENCE_LIMITS['peak_mb']:g} MB):")
+    print(reference.to_string(index=False, float_format=lambda x: f"{x:.4g}"))
+    big = reference[reference["circles"] == max(REFERENCE_COUNTS)].iloc[0]
+    reference_met = all(big[column] <= limit for column, limit in REFERENCE_LIMITS.items())
+    print(f"reference targets met: {'yes' if reference_met else 'NO'}")
+    return 1 if args.check and not (targets["met"].all() and reference_met) else 0
 
 
 if __name__ == "__main__":

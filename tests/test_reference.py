@@ -20,6 +20,7 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import scara
+from scara.world.generators import random_circles
 from scara.geometry.arcs import ArcBatch, arcs_enter_polygon, arcs_extent, arcs_max_distance, arcs_min_distance
 from scara.model.arm import REACH_TOL_M, is_reachable
 from scara.geometry.segments import segments_free
@@ -920,21 +921,6 @@ def test_the_oracle_maps_reach_what_they_claim():
     assert isinstance(new.pieces[0], Arc) and new.pieces[0].center == (0.5, 0.5)
     assert math.isclose(new.length_m, old.length_m, rel_tol=1e-12)
     assert_valid_path(sc, new)
-
-
-def random_circles(n: int, seed: int, radius_m: float, bounds=Bounds(0.0, 0.8, 0.0, 0.8)) -> Scenario:
-    """``n`` circles at uniformly random centres in the box, none covering the
-    circles map's start or goal; the arm of the circles map (reach 0.05 to
-    0.65 m from (-0.05, 0.4))."""
-    sc = scara.load_scenario("circles")
-    rng = np.random.default_rng(seed)
-    ends = np.array([sc.start, sc.goal])
-    centres = []
-    while len(centres) < n:
-        c = rng.uniform([bounds.xmin, bounds.ymin], [bounds.xmax, bounds.ymax])
-        if np.min(np.linalg.norm(ends - c, axis=1)) > radius_m + 1e-3:
-            centres.append(tuple(c))
-    return dataclasses.replace(sc, name=f"{n} circles", obstacles=tuple(Circle(c, radius_m) for c in centres))
 
 
 @pytest.mark.parametrize("seed", range(4))

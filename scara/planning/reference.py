@@ -132,9 +132,6 @@ import math
 from collections.abc import Iterator, Sequence
 
 import numpy as np
-import scipy.sparse
-import scipy.sparse.csgraph
-import scipy.spatial
 
 from ..geometry.arcs import (
     BOUNDS_TOL_M,
@@ -344,6 +341,7 @@ def _nodes_free(scenario: Scenario, xy: np.ndarray) -> np.ndarray:
     finds in the disc around the obstacle's bounding box (grown by the
     contact tolerance): a point outside it is outside the obstacle.
     """
+    import scipy.spatial  # scipy's submodules load with the first solve, not with `import scara`
     xy = np.asarray(xy, dtype=float).reshape(-1, 2)
     free = scenario.bounds.contains(xy) & is_reachable(xy, scenario.arm)
     if not scenario.obstacles or not len(xy):
@@ -532,6 +530,7 @@ def _coincident_nodes(xy: np.ndarray, keep: np.ndarray) -> dict[int, np.ndarray]
     ends' groups: the graph then holds every such segment the all-pairs graph
     held, whichever of the copies rounds shortest.
     """
+    import scipy.sparse, scipy.sparse.csgraph, scipy.spatial  # scipy's submodules load with the first solve, not with `import scara`
     index = np.flatnonzero(keep)
     pairs = scipy.spatial.cKDTree(xy[index]).query_pairs(ON_CIRCLE_TOL_M, output_type="ndarray")
     if len(pairs) == 0:
@@ -656,6 +655,7 @@ def _route(n_nodes: int, edges: _Edges) -> list[int] | None:
     joined. Each node's distance is the minimum over routes of the lengths
     added in route order, as in any Dijkstra.
     """
+    import scipy.sparse, scipy.sparse.csgraph  # scipy's submodules load with the first solve, not with `import scara`
     graph = scipy.sparse.csr_matrix((edges.weight_m, (edges.lo, edges.hi)), shape=(n_nodes, n_nodes))
     dist, pred = scipy.sparse.csgraph.dijkstra(graph, directed=False, indices=0, return_predecessors=True)
     if not math.isfinite(dist[1]):
