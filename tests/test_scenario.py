@@ -180,3 +180,146 @@ def test_is_free_combines_bounds_reach_and_obstacles():
     sc = scara.load_scenario("circles")
     pts = np.array([sc.start, [0.3, 0.4], [0.75, 0.75], [-0.04, 0.4], [0.0, 0.0]])
     np.testing.assert_array_equal(sc.is_free(pts), [True, False, False, False, True])
+
+
+# ---- issue 10: crashes and misleading messages found by trying it as a new user would -----------------
+
+
+def test_start_equal_to_goal_loads(tmp_path):
+    sc = scara.load_scenario(write(tmp_path, VALID.replace("goal = [0.4, 0.1]", "goal = [0.4, 0.7]")))
+    assert sc.start == sc.goal == (0.4, 0.7)
+
+
+def test_a_directory_is_named_as_such(tmp_path):
+    folder = tmp_path / "maps.toml"
+    folder.mkdir()
+    with pytest.raises(scara.ScenarioError) as info:
+        scara.load_scenario(folder)
+    assert str(info.value) == f"{folder}: is a directory, not a scenario file"
+    with pytest.raises(scara.ScenarioError, match="is a directory, not a scenario file"):
+        scara.load_scenario(str(tmp_path) + "/")
+
+
+def test_a_device_is_not_a_regular_file():
+    with pytest.raises(scara.ScenarioError) as info:
+        scara.load_scenario("/dev/null")
+    assert str(info.value) == "/dev/null: is not a regular file (a scenario is a .toml text file)"
+
+
+@pytest.mark.parametrize("text", ["", "\n  \n", "\ufeff"])
+def test_an_empty_file_is_named_empty(tmp_path, text):
+    path = tmp_path / "empty.toml"
+    path.write_text(text, encoding="utf-8")
+    with pytest.raises(scara.ScenarioError) as info:
+        scara.load_scenario(path)
+    assert str(info.value).startswith(f"{path}: the file is empty")
+
+
+def test_a_parent_that_is_a_file_is_a_missing_file(tmp_path):
+    (tmp_path / "plain").write_text("x")
+    with pytest.raises(scara.ScenarioError, match="plain/map.toml: no such scenario file"):
+        scara.load_scenario(tmp_path / "plain" / "map.toml")
+
+
+@pytest.mark.parametrize("table", ["base", "bounds"])
+@pytest.mark.parametrize("key, value", [("obstacles", "[]"), ("start", "[0.4, 0.7]"), ("name", '"x"')])
+def test_a_top_level_key_after_a_table_header_is_explained(tmp_path, table, key, value):
+    # Remove the key from the top and write it at the end of [table]: TOML puts it in that table.
+    text = VALID[: VALID.index("[[obstacles]]")]
+    if key != "obstacles":
+        text = "\n".join(line for line in text.splitlines() if not line.startswith(f"{key} = ")) + "\n"
+    header = f"[{table}]\n"
+    text = text.replace(header, f"{header}{key} = {value}\n")
+    if key != "obstacles":
+        text = text.replace("[bounds]", "obstacles = []\n[bounds]")
+    with pytest.raises(scara.ScenarioError) as info:
+        scara.load_scenario(write(tmp_path, text))
+    msg = str(info.value)
+    assert f"{table}.{key}: unknown field" in msg, msg
+    assert (f"{key!r} is a top-level field, but in TOML a key written after a [{table}] header belongs to that "
+            f"table: write {key} before the first [table] header") in msg, msg
+
+
+def test_a_top_level_key_after_an_obstacle_header_is_explained(tmp_path):
+    text = VALID.replace('goal = [0.4, 0.1]\n', "") + "goal = [0.4, 0.1]\n"
+    with pytest.raises(scara.ScenarioError) as info:
+        scara.load_scenario(write(tmp_path, text))
+    msg = str(info.value)
+    assert "obstacles[2].goal: unknown field" in msg
+    assert "a key written after a [[obstacles]] header belongs to that table" in msg
+
+
+def test_a_field_unknown_everywhere_gets_no_hint(tmp_path):
+    path = write(tmp_path, VALID.replace("position = [-0.05, 0.4]", "position = [-0.05, 0.4]\nheight = 1.0"))
+    with pytest.raises(scara.ScenarioError) as info:
+        scara.load_scenario(path)
+    assert str(info.value) == f"{path}: base.height: unknown field (expected one of: position, reason)"
+
+
+def test_a_file_that_is_not_utf8_names_the_byte_offset(tmp_path):
+    data = VALID.encode("utf-8").replace(b'"a small valid map"', b'"caf\xe9"')  # Latin-1 e acute
+    offset = data.index(b"\xe9")
+    path = tmp_path / "latin1.toml"
+    path.write_bytes(data)
+    with pytest.raises(scara.ScenarioError) as info:
+        scara.load_scenario(path)
+    assert str(info.value).startswith(f"{path}: not UTF-8 text: byte 0xe9 at byte offset {offset} (line 2)")
+
+
+def test_a_binary_file_is_not_utf8(tmp_path):
+    path = tmp_path / "image.toml"
+    path.write_bytes(b"\x89PNG\r\n\x1a\n\x00\x00")
+    with pytest.raises(scara.ScenarioError, match=r"image.toml: not UTF-8 text: byte 0x89 at byte offset 0 \(line 1\)"):
+        scara.load_scenario(path)
+
+
+def test_the_offset_counts_the_byte_order_mark(tmp_path):
+    path = tmp_path / "bom.toml"
+    path.write_bytes(b"\xef\xbb\xbf" + b'name = "\xff"\n')
+    with pytest.raises(scara.ScenarioError, match="byte 0xff at byte offset 11 "):
+        scara.load_scenario(path)
+
+
+def test_a_utf8_byte_order_mark_is_accepted(tmp_path):
+    path = tmp_path / "bom.toml"
+    path.write_bytes(b"\xef\xbb\xbf" + VALID.replace("a small valid map", "caf\u00e9").encode("utf-8"))
+    sc = scara.load_scenario(path)
+    assert sc.name == "test" and sc.description == "caf\u00e9" and len(sc.obstacles) == 3
+
+
+@pytest.mark.parametrize("bad", [123, None, b"circles", ["circles"]])
+def test_load_scenario_names_a_bad_argument(bad):
+    with pytest.raises(TypeError, match=rf"name_or_path must be a bundled scenario name or a path .*got {type(bad).__name__}"):
+        scara.load_scenario(bad)
+
+
+@pytest.mark.parametrize("bad", ["paper", None, scara.PAPER_ARM.base_xy_m])
+def test_load_scenario_names_a_bad_arm(bad):
+    with pytest.raises(TypeError, match=rf"arm must be a scara.Arm, got {type(bad).__name__}"):
+        scara.load_scenario("circles", arm=bad)
+
+
+def test_a_path_object_is_a_path_even_without_slash_or_suffix(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    Path("circles").write_text(VALID)
+    assert scara.load_scenario(Path("circles")).name == "test"  # the file, not the bundled map
+    assert scara.load_scenario("circles").name == "circles"
+
+
+def test_another_arm_keeps_its_links_and_takes_the_files_base():
+    arm = scara.Arm(l1_m=0.4, l2_m=0.3)
+    sc = scara.load_scenario("circles", arm=arm)
+    assert (sc.arm.l1_m, sc.arm.l2_m, sc.arm.base_xy_m) == (0.4, 0.3, (-0.05, 0.4))
+
+
+def test_base_obstacle_tells_where_the_base_stands(tmp_path):
+    assert scara.load_scenario("circles").base_obstacle is None
+    assert scara.load_scenario("squares").base_obstacle is None
+    # The base inside the rectangle (obstacles[1], centre (0.5, 0.4)): allowed for the hand alone.
+    inside = scara.load_scenario(write(tmp_path, VALID.replace("position = [-0.05, 0.4]", "position = [0.5, 0.4]")
+                                       .replace("goal = [0.4, 0.1]", "goal = [0.75, 0.1]")))
+    assert inside.base_obstacle == 1
+    # On a boundary is not inside (obstacles are open sets).
+    edge = scara.load_scenario(write(tmp_path, VALID.replace("position = [-0.05, 0.4]", "position = [0.3, 0.6]")
+                                     .replace("start = [0.4, 0.7]", "start = [0.7, 0.75]")))
+    assert edge.base_obstacle is None

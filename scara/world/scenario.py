@@ -23,12 +23,20 @@ A scenario is a TOML file (read with :mod:`tomllib`)::
 Rectangles take ``center``, ``size = [width, height]`` and an optional
 ``rotation_deg``; polygons take ``vertices = [[x, y], ...]`` (three or more,
 convex or not). Every error names the file and the field.
+
+The file is UTF-8 text (a byte-order mark is accepted). ``start`` may equal
+``goal`` (the answer is a path of length zero). The base may stand inside an
+obstacle: the paper's point model plans the hand alone, for which that does
+not matter; :attr:`Scenario.base_obstacle` tells, so that a planner for the
+whole arm can refuse it.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
+import os
+import stat
 import tomllib
 from pathlib import Path
 
@@ -100,6 +108,20 @@ class Scenario:
         """True where a point is in the bounds, in the arm's reach and in no obstacle."""
         return self.bounds.contains(points) & is_reachable(points, self.arm) & ~self.in_collision(points)
 
+    @property
+    def base_obstacle(self) -> int | None:
+        """Index of the first obstacle whose interior holds the arm's base, or None.
+
+        Harmless for the hand alone (the paper's point model, which is what
+        :func:`scara.plan` plans), impossible for a real arm: a planner that
+        checks the links must refuse a scenario where this is not None.
+        """
+        base = np.asarray(self.arm.base_xy_m, dtype=float)
+        for i, ob in enumerate(self.obstacles):
+            if bool(ob.contains(base)):
+                return i
+        return None
+
 
 def bundled_scenarios() -> list[str]:
     """Names of the scenarios shipped in ``data/scenarios``."""
@@ -110,13 +132,22 @@ def load_scenario(name_or_path: str | Path, arm: Arm = PAPER_ARM) -> Scenario:
     """Load a bundled scenario by name (``"circles"``) or a scenario file by path.
 
     ``arm`` supplies the link lengths and masses; its base is replaced by the
-    file's ``[base] position``. Raises :class:`ScenarioError` on bad input.
+    file's ``[base] position``. Raises :class:`ScenarioError` on bad input (a
+    missing, unreadable, empty or non-UTF-8 file, malformed TOML, a bad field),
+    and ``TypeError`` naming the argument if ``name_or_path`` is not a string
+    or a path, or ``arm`` is not a :class:`scara.Arm`.
     """
+    if not isinstance(arm, Arm):
+        raise TypeError(f"arm must be a scara.Arm, got {type(arm).__name__} {arm!r}")
     path = _resolve(name_or_path)
     try:
-        text = path.read_text(encoding="utf-8")
+        data = path.read_bytes()
     except OSError as exc:
         raise ScenarioError(f"{path}: cannot read the file: {exc.strerror}") from None
+    text = _decode(data, path)
+    if not text.strip():
+        raise ScenarioError(f"{path}: the file is empty (a scenario needs name, description, start, goal, "
+                            f"[bounds], [base] and obstacles)")
     try:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -124,13 +155,44 @@ def load_scenario(name_or_path: str | Path, arm: Arm = PAPER_ARM) -> Scenario:
     return _parse(doc, path, arm)
 
 
-def _resolve(name_or_path: str | Path) -> Path:
-    s = str(name_or_path)
-    looks_like_path = isinstance(name_or_path, Path) or "/" in s or "\\" in s or s.endswith(".toml")
+_BOM = b"\xef\xbb\xbf"
+
+
+def _decode(data: bytes, path: Path) -> str:
+    """The file's text: UTF-8, with or without a byte-order mark (as ``utf-8-sig`` decodes it)."""
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        # utf-8-sig counts from after the mark; report the offset in the file.
+        offset = exc.start + (len(_BOM) if data.startswith(_BOM) else 0)
+        line = data.count(b"\n", 0, offset) + 1
+        raise ScenarioError(f"{path}: not UTF-8 text: byte 0x{data[offset]:02x} at byte offset {offset} "
+                            f"(line {line}) cannot be decoded ({exc.reason}); save the file as UTF-8") from None
+
+
+def _resolve(name_or_path: str | os.PathLike) -> Path:
+    given_a_path = isinstance(name_or_path, os.PathLike)
+    if given_a_path:
+        name_or_path = os.fspath(name_or_path)
+    if not isinstance(name_or_path, str):
+        raise TypeError(f"name_or_path must be a bundled scenario name or a path to a .toml file (str or "
+                        f"os.PathLike), got {type(name_or_path).__name__} {name_or_path!r}")
+    s = name_or_path
+    looks_like_path = given_a_path or "/" in s or "\\" in s or s.endswith(".toml")
     if looks_like_path:
-        path = Path(name_or_path)
-        if not path.is_file():
-            raise ScenarioError(f"{path}: no such scenario file")
+        path = Path(s)
+        try:
+            mode = path.stat().st_mode
+        except FileNotFoundError:
+            raise ScenarioError(f"{path}: no such scenario file") from None
+        except NotADirectoryError:
+            raise ScenarioError(f"{path}: no such scenario file (a parent of it is not a directory)") from None
+        except OSError as exc:
+            raise ScenarioError(f"{path}: cannot read the file: {exc.strerror}") from None
+        if stat.S_ISDIR(mode):
+            raise ScenarioError(f"{path}: is a directory, not a scenario file")
+        if not stat.S_ISREG(mode):
+            raise ScenarioError(f"{path}: is not a regular file (a scenario is a .toml text file)")
         return path
     path = SCENARIOS / f"{s}.toml"
     if not path.is_file():
@@ -141,6 +203,8 @@ def _resolve(name_or_path: str | Path) -> Path:
 # ---- parsing --------------------------------------------------------------------------
 
 _TOP_FIELDS = {"name": True, "description": True, "bounds": True, "start": True, "goal": True, "base": True, "obstacles": True}
+_BOUNDS_FIELDS = {"x": True, "y": True}
+_BASE_FIELDS = {"position": True, "reason": True}
 _OBSTACLE_FIELDS = {
     "circle": {"type": True, "center": True, "radius": True},
     "rectangle": {"type": True, "center": True, "size": True, "rotation_deg": False},
@@ -163,10 +227,36 @@ class _Ctx:
         prefix = f"{where}." if where else ""
         for key in table:
             if key not in spec:
-                raise self.fail(f"{prefix}{key}", f"unknown field (expected one of: {', '.join(spec)})")
+                raise self.unknown(where, key, spec)
         for key, required in spec.items():
             if required and key not in table:
                 raise self.fail(f"{prefix}{key}", "missing required field")
+
+    def unknown(self, where: str, key: str, spec) -> ScenarioError:
+        hint = ""
+        if where and key in _TOP_FIELDS:
+            header = "[[obstacles]]" if where.startswith("obstacles[") else f"[{where}]"
+            hint = (f"; {key!r} is a top-level field, but in TOML a key written after a {header} header "
+                    f"belongs to that table: write {key} before the first [table] header")
+        prefix = f"{where}." if where else ""
+        return self.fail(f"{prefix}{key}", f"unknown field (expected one of: {', '.join(spec)}){hint}")
+
+    def misplaced(self, doc: dict) -> None:
+        """A top-level field written after a table header lands in that table: say so before anything else
+        (the top level then misses it, and "missing required field" would hide the cause)."""
+        tables = [(name, doc.get(name), spec) for name, spec in (("bounds", _BOUNDS_FIELDS), ("base", _BASE_FIELDS))]
+        obstacles = doc.get("obstacles")
+        if isinstance(obstacles, list):
+            for i, ob in enumerate(obstacles):
+                if isinstance(ob, dict):
+                    kind = ob.get("type")
+                    spec = _OBSTACLE_FIELDS.get(kind, {"type": True}) if isinstance(kind, str) else {"type": True}
+                    tables.append((f"obstacles[{i}]", ob, spec))
+        for where, table, spec in tables:
+            if isinstance(table, dict):
+                for key in table:
+                    if key in _TOP_FIELDS and key not in spec:
+                        raise self.unknown(where, key, spec)
 
     def string(self, value, field: str) -> str:
         if not isinstance(value, str):
@@ -194,11 +284,12 @@ class _Ctx:
 
 def _parse(doc: dict, path: Path, arm: Arm) -> Scenario:
     ctx = _Ctx(path)
+    ctx.misplaced(doc)
     ctx.fields(doc, "", _TOP_FIELDS)
     name = ctx.string(doc["name"], "name")
     description = ctx.string(doc["description"], "description")
 
-    ctx.fields(doc["bounds"], "bounds", {"x": True, "y": True})
+    ctx.fields(doc["bounds"], "bounds", _BOUNDS_FIELDS)
     xmin, xmax = ctx.pair(doc["bounds"]["x"], "bounds.x")
     ymin, ymax = ctx.pair(doc["bounds"]["y"], "bounds.y")
     if not xmin < xmax:
@@ -207,7 +298,7 @@ def _parse(doc: dict, path: Path, arm: Arm) -> Scenario:
         raise ctx.fail("bounds.y", f"lower bound must be below upper bound, got [{ymin}, {ymax}]")
     bounds = Bounds(xmin, xmax, ymin, ymax)
 
-    ctx.fields(doc["base"], "base", {"position": True, "reason": True})
+    ctx.fields(doc["base"], "base", _BASE_FIELDS)
     base = ctx.pair(doc["base"]["position"], "base.position")
     base_reason = ctx.string(doc["base"]["reason"], "base.reason")
     arm = arm.at(base)
