@@ -1,33 +1,77 @@
 """Command line: ``python -m scara plan|trajectory SCENARIO [options]``.
 
-Exit codes: 0 a path was found, 1 no path was found, 2 bad arguments or a
-bad scenario (one line on stderr, never a traceback).
+Exit codes:
+
+* 0: a path was found;
+* 1: no path was found (one line or one JSON object on stdout), or an output
+  (stdout, ``--plot``, ``--csv``) could not be written (one line on stderr);
+* 2: bad arguments or a bad scenario: one line on stderr,
+  ``python -m scara: error: ...`` naming the argument, file or field, nothing
+  on stdout, never a traceback. Everything that can be checked before the
+  work starts is checked then (settings, seed, output paths, scenario);
+  ``--rate`` can only be checked against the timed path.
+
+A closed pipe on stdout (``... | head``) ends the run quietly with exit code
+141 (128 + SIGPIPE, what a shell reports for a command killed by SIGPIPE).
+
+JSON output is strict (RFC 8259): every non-finite number is ``null``.
+``main()`` runs in process and returns the exit code; ``run()`` is the
+``python -m scara`` entry point, which adds the handling of a closed or full
+stdout.
 """
 
 from __future__ import annotations
 
 import argparse
+import errno
 import json
+import math
+import os
 import sys
+from pathlib import Path
 
 from .model.dynamics import GRAVITY_CHOICES
-from .planning.metrics import METRICS
-from .planning.prm import DEFAULT_K, plan
-from .planning.samplers import SAMPLERS
-from .world.scenario import ScenarioError, load_scenario
 from .planning.edges import EDGE_CHECKS, DiscreteEdges
-from .motion.trajectory import SAMPLE_RATE_HZ
+from .planning.metrics import METRICS
+from .planning.prm import DEFAULT_K, PRMSettings, SettingsError, plan
+from .planning.samplers import SAMPLERS, NoFreeSpaceError
+from .world.scenario import ScenarioError, load_scenario
 
+PROG = "python -m scara"
 EXIT_FOUND, EXIT_NOT_FOUND, EXIT_USAGE = 0, 1, 2
+EXIT_WRITE_FAILED = 1  # an output could not be written (full disk, ...): one line on stderr
+EXIT_BROKEN_PIPE = 128 + 13  # 128 + SIGPIPE
+
+#: Default sampling rate of ``trajectory`` tables [Hz]: the value of
+#: ``scara.trajectory.SAMPLE_RATE_HZ`` (tests/test_cli.py checks that they
+#: agree), written here so that building the parser does not import the motion code.
+DEFAULT_RATE_HZ = 1000.0
+
+#: The command-line flag of each :class:`PRMSettings` field (``SettingsError.field``).
+SETTING_FLAGS = {"n": "--n", "k": "--k", "metric": "--metric", "sampler": "--sampler", "edge_check": "--edge-check",
+                 "step_m": "--step", "elbow": "--elbow"}
 
 
 class UsageError(Exception):
     """Bad command-line input; reported in one line with exit code 2."""
 
 
+class _Exit(Exception):
+    """argparse is done (``--help``): leave :func:`main` with this status instead of ``sys.exit``."""
+
+    def __init__(self, status: int):
+        super().__init__(status)
+        self.status = status
+
+
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # argparse would print the usage block too
         raise UsageError(message)
+
+    def exit(self, status=0, message=None):  # after --help: return from main(), do not end the process
+        if message:
+            self._print_message(message, sys.stderr)
+        raise _Exit(status)
 
 
 def _positive_int(text: str) -> int:
@@ -40,11 +84,14 @@ def _positive_int(text: str) -> int:
     return value
 
 
-def _int(text: str) -> int:
+def _seed(text: str) -> int:
     try:
-        return int(text)
+        value = int(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"must be an integer, got {text!r}") from None
+        raise argparse.ArgumentTypeError(f"must be an integer >= 0, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 0, got {text!r}")
+    return value
 
 
 def _positive_float(text: str) -> float:
@@ -61,18 +108,21 @@ def _add_plan_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("scenario", help="a bundled scenario name (circles, squares) or a path to a .toml file")
     p.add_argument("--n", type=_positive_int, default=100, help="number of roadmap samples (default 100)")
     p.add_argument("--k", type=_positive_int, default=DEFAULT_K, help=f"neighbours per sample (default {DEFAULT_K})")
-    p.add_argument("--seed", type=_int, default=0, help="random seed (default 0)")
+    p.add_argument("--seed", type=_seed, default=0, help="random seed, an integer >= 0 (default 0)")
     p.add_argument("--metric", choices=METRICS, default="euclidean", help="distance, eqs. (8)-(11) (default euclidean)")
     p.add_argument("--sampler", choices=SAMPLERS, default="uniform", help="sample sequence (default uniform)")
     p.add_argument("--edge-check", choices=EDGE_CHECKS, default="exact", help="local planner (default exact)")
-    p.add_argument("--step", type=_positive_float, default=DiscreteEdges.DEFAULT_STEP,
+    p.add_argument("--step", type=_positive_float, default=None,
                    help=f"step of the discrete edge check [m] (default {DiscreteEdges.DEFAULT_STEP})")
+    p.add_argument("--no-optimum", action="store_true",
+                   help="skip the exact shortest path (optimal_length and ratio_to_optimal are then null); "
+                        "it is slow on maps with hundreds of obstacles")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of text")
     p.add_argument("--plot", metavar="FILE.png", help="also draw a figure to this file")
 
 
 def _parser() -> _Parser:
-    parser = _Parser(prog="python -m scara", description="SCARA + PRM replication: plan collision-free hand paths.")
+    parser = _Parser(prog=PROG, description="SCARA + PRM replication: plan collision-free hand paths.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     p = sub.add_parser("plan", help="build a PRM on a scenario and find a path from its start to its goal")
     _add_plan_options(p)
@@ -84,122 +134,382 @@ def _parser() -> _Parser:
                    help="vertical: as published (default); horizontal: a real SCARA")
     t.add_argument("--elbow", choices=("down", "up"), default="down", help="elbow branch (default down: q2 >= 0)")
     t.add_argument("--shortcut", action="store_true", help="shortcut the path (exactly checked) before timing")
-    t.add_argument("--rate", type=_positive_float, default=SAMPLE_RATE_HZ,
-                   help=f"sampling rate of the table [Hz] (default {SAMPLE_RATE_HZ:g})")
+    t.add_argument("--rate", type=_positive_float, default=DEFAULT_RATE_HZ,
+                   help=f"sampling rate of the table [Hz] (default {DEFAULT_RATE_HZ:g})")
     t.add_argument("--csv", metavar="FILE", help="write the table (t, x, y, q, q', q'', tau) to this CSV file")
     return parser
 
 
+# ---- the entry points -----------------------------------------------------------------
+
+
 def main(argv: list[str] | None = None) -> int:
+    """Run the command line in process; returns the exit code (see the module docstring)."""
     try:
         args = _parser().parse_args(argv)
+        settings = _settings(args)
+        _check_outputs(args)
         scenario = load_scenario(args.scenario)
-        if args.plot is not None and not args.plot.lower().endswith(".png"):
-            raise UsageError(f"--plot: the file name must end in .png, got {args.plot!r}")
+        _check_against_scenario(args, scenario)
+    except _Exit as done:
+        return done.status
     except (UsageError, ScenarioError) as exc:
-        print(f"python -m scara: error: {exc}", file=sys.stderr)
+        _error(str(exc))
         return EXIT_USAGE
-    return _plan(args, scenario) if args.command == "plan" else _trajectory(args, scenario)
+    if args.step is not None and args.edge_check != "discrete":
+        _warning(f"--step applies to --edge-check discrete only; ignored with --edge-check {args.edge_check}")
+    if scenario.base_obstacle is not None:
+        i = scenario.base_obstacle
+        _warning(f"the base {scenario.arm.base_xy_m} of scenario {scenario.name} stands inside obstacles[{i}] "
+                 f"({type(scenario.obstacles[i]).__name__.lower()}); the hand alone is planned (the paper's point "
+                 f"model), so planning goes on, but a real arm could not stand there")
+    run_command = _plan if args.command == "plan" else _trajectory
+    return run_command(args, scenario, settings)
 
 
-def _plan(args, scenario) -> int:
-    from .planning.reference import shortest_path  # imported here: only `plan` needs it
+def run() -> int:
+    """``python -m scara``: :func:`main`, and a quiet end when stdout is closed or full.
 
-    result = plan(scenario, args.n, args.k, seed=args.seed, metric=args.metric, sampler=args.sampler,
-                  edge_check=args.edge_check, step_m=args.step)
-    reference = shortest_path(scenario)
+    A closed pipe (``BrokenPipeError``) gives exit code 141 and no message; a
+    failed write (``/dev/full``) has been reported by :func:`main` in one line
+    on stderr. In both cases stdout is pointed at ``/dev/null`` so that the
+    interpreter's final flush of what is still buffered cannot fail again
+    ("Exception ignored ..." at shutdown).
+    """
+    try:
+        code = main()
+        sys.stdout.flush()
+    except BrokenPipeError:
+        _drop_stdout()
+        return EXIT_BROKEN_PIPE
+    except OSError:  # stdout failed again while flushing what main() could not write: already reported
+        _drop_stdout()
+        return EXIT_WRITE_FAILED
+    return code
+
+
+def _drop_stdout() -> None:
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(devnull, sys.stdout.fileno())
+    finally:
+        os.close(devnull)
+
+
+def _error(message: str) -> None:
+    print(f"{PROG}: error: {message}", file=sys.stderr)
+
+
+def _warning(message: str) -> None:
+    print(f"{PROG}: warning: {message}", file=sys.stderr)
+
+
+_PIECE = 1 << 15  # characters per write of _emit
+
+
+def _emit(text: str) -> bool:
+    """Write ``text`` to stdout at once; False (and one line on stderr) if it cannot be written.
+
+    A closed pipe raises ``BrokenPipeError`` (:func:`run` ends quietly).
+    """
+    try:
+        # In pieces: with PYTHONUNBUFFERED, a text stdout drops the rest of a write that the pipe took only
+        # in part (its reader gone); the next piece then raises BrokenPipeError instead of "succeeding".
+        for i in range(0, len(text), _PIECE):
+            sys.stdout.write(text[i:i + _PIECE])
+        sys.stdout.flush()
+    except BrokenPipeError:
+        raise
+    except OSError as exc:
+        _error(f"cannot write to standard output: {exc.strerror or exc}")
+        return False
+    return True
+
+
+# ---- checks before any work -------------------------------------------------------------
+
+
+def _settings(args) -> PRMSettings:
+    """The planner's settings, validated (limits of the machine included); a bad one names its flag."""
+    try:
+        return PRMSettings(args.n, args.k, args.metric, args.sampler, args.edge_check, args.step,
+                           getattr(args, "elbow", "down"))
+    except SettingsError as exc:
+        raise UsageError(f"{SETTING_FLAGS.get(exc.field, exc.field)}: {exc}") from None
+
+
+def _check_outputs(args) -> None:
+    """``--plot`` and ``--csv`` must name files that can be written, in directories that exist."""
+    outputs = [("--plot", args.plot, ".png"), ("--csv", getattr(args, "csv", None), None)]
+    given = [(flag, value) for flag, value, _ in outputs if value is not None]
+    for flag, value, suffix in outputs:
+        if value is not None:
+            _check_output(flag, value, suffix)
+    if len(given) == 2 and os.path.realpath(given[0][1]) == os.path.realpath(given[1][1]):
+        raise UsageError(f"{given[1][0]}: names the same file as {given[0][0]}: {given[1][1]!r}")
+
+
+def _check_output(flag: str, value: str, suffix: str | None) -> None:
+    if value == "":
+        raise UsageError(f"{flag}: the file name is empty")
+    path = Path(value)
+    if value.endswith(("/", os.sep)) or path.is_dir():
+        raise UsageError(f"{flag}: {value!r} is a directory; give a file name")
+    if suffix is not None:
+        if not value.lower().endswith(suffix):
+            raise UsageError(f"{flag}: the file name must end in {suffix}, got {value!r}")
+        if path.suffix.lower() != suffix:  # "cases/.png": a name that is all suffix
+            raise UsageError(f"{flag}: the file name has no name before {suffix}, got {value!r}")
+    parent = path.parent
+    if not parent.exists():
+        raise UsageError(f"{flag}: the directory {str(parent)!r} does not exist (for {value!r})")
+    if not parent.is_dir():
+        raise UsageError(f"{flag}: {str(parent)!r} is not a directory (for {value!r})")
+    try:  # really try: permissions alone do not tell (root, read-only file systems, /sys)
+        if path.exists():
+            os.close(os.open(path, os.O_WRONLY | os.O_APPEND | os.O_NONBLOCK))
+        else:
+            os.close(os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
+            os.unlink(path)
+    except FileExistsError:  # appeared meanwhile, or a dangling symbolic link: leave it to the writer
+        pass
+    except OSError as exc:
+        if exc.errno != errno.ENXIO:  # ENXIO: a FIFO with no reader yet, which may have one when we write
+            raise UsageError(f"{flag}: cannot write {value!r}: {exc.strerror}") from None
+
+
+def _check_against_scenario(args, scenario) -> None:
+    if args.command == "trajectory" and args.duration is not None and tuple(scenario.start) == tuple(scenario.goal):
+        raise UsageError(f"--duration: the start equals the goal in scenario {scenario.name}, so the path has no "
+                         f"length and its trajectory lasts zero seconds; leave --duration unset")
+
+
+# ---- the commands -----------------------------------------------------------------------
+
+
+def _plan_kwargs(args, settings: PRMSettings) -> dict:
+    return dict(seed=args.seed, metric=settings.metric, sampler=settings.sampler, edge_check=settings.edge_check,
+                step_m=settings.step_m, elbow=settings.elbow)
+
+
+def _optimum(args, scenario):
+    """The exact shortest path, or None with ``--no-optimum``."""
+    if args.no_optimum:
+        return None
+    from .planning.reference import shortest_path  # imported here: only this branch needs it
+
+    return shortest_path(scenario)
+
+
+def _optimum_fields(reference, length_m: float | None) -> dict:
+    optimal = reference.length_m if reference is not None and reference.found else None
+    ratio = length_m / optimal if length_m is not None and optimal is not None and optimal > 0 else None
+    return {"optimal_length": optimal, "ratio_to_optimal": ratio, "optimum_skipped": reference is None}
+
+
+def _optimum_text(s: dict) -> str:
+    if s["optimum_skipped"]:
+        return "shortest possible: not computed (--no-optimum)"
+    if s["optimal_length"] is None:
+        return "no collision-free path exists"
+    return f"shortest possible {s['optimal_length']:.6f} m"
+
+
+def _plan(args, scenario, settings: PRMSettings) -> int:
+    try:
+        result = plan(scenario, settings.n, settings.k, **_plan_kwargs(args, settings))
+    except NoFreeSpaceError as exc:
+        return _no_free_space(args, scenario, exc, _optimum(args, scenario))
+    reference = _optimum(args, scenario)
     summary = result.summary()
     summary["scenario"] = scenario.name
-    summary["optimal_length"] = reference.length_m if reference.found else None
-    summary["ratio_to_optimal"] = (
-        result.length_m / reference.length_m if result.found and reference.found else None
-    )
+    summary.update(_optimum_fields(reference, result.length_m if result.found else None))
     if args.plot:
-        _headless()
-        from .plotting import plan_figure
-
-        fig = plan_figure(scenario, result, reference,
-                          title=f"{scenario.name}: n = {args.n}, k = {args.k}, seed {args.seed}, {args.edge_check}")
-        fig.savefig(args.plot, dpi=150)
+        title = f"{scenario.name}: n = {args.n}, k = {args.k}, seed {args.seed}, {args.edge_check}"
+        if not _save("--plot", args.plot, lambda: _plan_figure(scenario, result, reference, title)):
+            return EXIT_WRITE_FAILED
         summary["plot"] = args.plot
-    if args.json:
-        print(json.dumps(summary))
-    else:
-        _print_text(summary)
+    if not _emit(_json(summary) if args.json else _plan_text(summary)):
+        return EXIT_WRITE_FAILED
     return EXIT_FOUND if result.found else EXIT_NOT_FOUND
 
 
-def _trajectory(args, scenario) -> int:
-    from .motion.trajectory import report, shortcut, time_path
+def _no_free_space(args, scenario, exc: NoFreeSpaceError, reference) -> int:
+    """Sampling found no valid point: no roadmap, no path (exit 1), in one line or one JSON object."""
+    reason = f"sampling found no free point: {exc}"
+    if args.json:
+        summary = {"found": False, "scenario": scenario.name, "reason": reason, "path": [], "length": None,
+                   "n_nodes": 0, "n_edges": 0, "seed": args.seed}
+        if args.command == "plan":
+            summary.update(_optimum_fields(reference, None))
+        text = _json(summary)
+    else:
+        optimum = "" if args.command != "plan" else f"; {_optimum_text(_optimum_fields(reference, None))}"
+        text = f"scenario {scenario.name}: no path found ({reason}){optimum}\n"
+    return EXIT_NOT_FOUND if _emit(text) else EXIT_WRITE_FAILED
 
-    result = plan(scenario, args.n, args.k, seed=args.seed, metric=args.metric, sampler=args.sampler,
-                  edge_check=args.edge_check, step_m=args.step, elbow=args.elbow)
+
+def _trajectory(args, scenario, settings: PRMSettings) -> int:
+    from .motion.trajectory import report, shortcut, time_path  # imported here: only this command needs it
+
+    try:
+        result = plan(scenario, settings.n, settings.k, **_plan_kwargs(args, settings))
+    except NoFreeSpaceError as exc:
+        return _no_free_space(args, scenario, exc, None)
     if not result.found:
         msg = {"found": False, "scenario": scenario.name, "n_nodes": result.n_nodes, "n_edges": result.n_edges}
-        print(json.dumps(msg) if args.json else f"scenario {scenario.name}: no path found")
-        return EXIT_NOT_FOUND
+        text = _json(msg) if args.json else f"scenario {scenario.name}: no path found\n"
+        return EXIT_NOT_FOUND if _emit(text) else EXIT_WRITE_FAILED
     path = shortcut(result.path, scenario) if args.shortcut else result.path
+    timing = dict(elbow=args.elbow, gravity=args.gravity, duration_s=args.duration)
     try:
-        traj = time_path(path, scenario.arm, elbow=args.elbow, gravity=args.gravity, duration_s=args.duration)
+        traj = time_path(path, scenario.arm, **timing)
     except ValueError as exc:  # e.g. a nodes-only path that crosses the unreachable disc
-        print(f"python -m scara: error: cannot time the path: {exc}", file=sys.stderr)
+        _error(f"cannot time the path: {exc}")
         return EXIT_USAGE
-    table = traj.table(args.rate)
+    try:
+        table = traj.table(args.rate)
+    except ValueError as exc:  # too few samples on the shortest edge, or too many rows
+        _error(f"--rate: {exc}")
+        return EXIT_USAGE
+    reference = _optimum(args, scenario)
+    figures = report(traj, table, scenario).as_dict()
     summary = {"found": True, "scenario": scenario.name, "shortcut": args.shortcut, "gravity": args.gravity,
                "elbow": args.elbow, "planned_length_m": result.length_m, "planned_points": len(result.path),
-               **report(traj, table, scenario).as_dict(), "points": len(path)}
+               **figures, "points": len(path), **_optimum_fields(reference, figures["path_length_m"])}
     if args.shortcut:  # what the shortcut saved: time the planned path the same way
-        summary["planned_duration_s"] = time_path(result.path, scenario.arm, elbow=args.elbow, gravity=args.gravity,
-                                                  duration_s=args.duration).duration_s
+        try:
+            summary["planned_duration_s"] = time_path(result.path, scenario.arm, **timing).duration_s
+        except ValueError:  # the planned path itself cannot be timed (a nodes-only path out of reach)
+            summary["planned_duration_s"] = None
     if args.csv:
-        table.to_csv(args.csv, index=False)
+        if not _save("--csv", args.csv, lambda: table.to_csv(args.csv, index=False)):
+            return EXIT_WRITE_FAILED
         summary["csv"] = args.csv
     if args.plot:
-        _headless()
-        from .plotting import trajectory_figure
-
-        fig = trajectory_figure(table, title=f"{scenario.name}: n = {args.n}, seed {args.seed}, gravity {args.gravity}")
-        fig.savefig(args.plot, dpi=150)
+        title = f"{scenario.name}: n = {args.n}, seed {args.seed}, gravity {args.gravity}"
+        if not _save("--plot", args.plot, lambda: _trajectory_figure(table, title)):
+            return EXIT_WRITE_FAILED
         summary["plot"] = args.plot
     if args.json:
-        print(json.dumps({**summary, "columns": {c: table[c].tolist() for c in table.columns}}))
+        text = _json({**summary, "columns": {c: table[c].to_numpy() for c in table.columns}})
     else:
-        print(f"scenario {scenario.name}: path {summary['path_length_m']:.4f} m, {len(path)} points, "
-              f"{summary['duration_s']:.3f} s, {len(table)} samples at {args.rate:g} Hz, gravity {args.gravity}")
-        if args.shortcut:
-            print(f"shortcut from {result.length_m:.4f} m, {len(result.path)} points, "
-                  f"{summary['planned_duration_s']:.3f} s as planned")
-        print(f"hand off the path by at most {summary['max_path_deviation_m']:.2e} m; clearance "
-              f"{summary['min_obstacle_clearance_m']:.4f} m to obstacles, {summary['min_reach_margin_m']:.4f} m to the reach limits")
-        for key, unit in (("peak_qd_radps", "rad/s"), ("peak_qdd_radps2", "rad/s^2"), ("peak_tau_nm", "N m")):
-            print(f"{key}: joint 1 {summary[key][0]:.4g}, joint 2 {summary[key][1]:.4g} {unit}")
-        for key in ("csv", "plot"):
-            if key in summary:
-                print(f"{key} written to {summary[key]}")
-    return EXIT_FOUND
+        text = _trajectory_text(summary, args, len(table))
+    return EXIT_FOUND if _emit(text) else EXIT_WRITE_FAILED
 
 
-def _headless() -> None:
-    import matplotlib
+def _save(flag: str, path: str, write) -> bool:
+    """Run ``write`` (which writes ``path``); False, with one line on stderr, if the system refuses."""
+    try:
+        figure = write()
+        if figure is not None:
+            figure.savefig(path, dpi=150, format="png")
+    except OSError as exc:  # the checks before the work passed: a full disk, a file system gone read-only, ...
+        _error(f"{flag}: cannot write {path!r}: {exc.strerror or exc}")
+        return False
+    return True
 
-    matplotlib.use("Agg")  # the command line only writes files
+
+# ---- output ------------------------------------------------------------------------------
 
 
-def _print_text(s: dict) -> None:
+def _finite(value):
+    """``value`` with every non-finite float replaced by None (JSON has no Infinity or NaN)."""
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: _finite(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_finite(v) for v in value]
+    if hasattr(value, "dtype") and hasattr(value, "tolist"):  # a numpy array or scalar
+        import numpy as np
+
+        a = np.asarray(value)
+        if a.dtype.kind == "f" and not np.all(np.isfinite(a)):
+            return _finite(a.tolist())
+        return a.tolist()
+    return value
+
+
+def _json(summary: dict) -> str:
+    """One line of strict JSON (``allow_nan=False``: a non-finite number that slipped through fails loudly)."""
+    return json.dumps(_finite(summary), allow_nan=False) + "\n"
+
+
+def _plan_text(s: dict) -> str:
     st = s["settings"]
-    print(f"scenario {s['scenario']}: n = {st['n']}, k = {st['k']}, seed {s['seed']}, metric {st['metric']}, "
-          f"sampler {st['sampler']}, edge check {st['edge_check']}")
-    print(f"roadmap: {s['n_nodes']} nodes, {s['n_edges']} edges")
-    if s["optimal_length"] is None:
-        optimum = "no collision-free path exists"
-    else:
-        optimum = f"shortest possible {s['optimal_length']:.6f} m"
+    lines = [f"scenario {s['scenario']}: n = {st['n']}, k = {st['k']}, seed {s['seed']}, metric {st['metric']}, "
+             f"sampler {st['sampler']}, edge check {st['edge_check']}",
+             f"roadmap: {s['n_nodes']} nodes, {s['n_edges']} edges"]
+    optimum = _optimum_text(s)
     if s["found"]:
         ratio = "" if s["ratio_to_optimal"] is None else f" (ratio {s['ratio_to_optimal']:.4f})"
-        print(f"path: {len(s['path'])} points, length {s['length']:.6f} m; {optimum}{ratio}")
+        direct = " (the direct edge from start to goal)" if s["direct"] else ""
+        lines.append(f"path: {len(s['path'])} points{direct}, length {s['length']:.6f} m; {optimum}{ratio}")
     else:
-        print(f"no path found; {optimum}")
+        lines.append(f"no path found; {optimum}")
     phases = ", ".join(f"{k} {1e3 * v:.2f}" for k, v in s["seconds_by_phase"].items())
-    print(f"time: {1e3 * s['seconds']:.2f} ms ({phases} ms)")
+    lines.append(f"time: {1e3 * s['seconds']:.2f} ms ({phases} ms)")
     if "plot" in s:
-        print(f"plot written to {s['plot']}")
+        lines.append(f"plot written to {s['plot']}")
+    return "\n".join(lines) + "\n"
+
+
+def _trajectory_text(s: dict, args, n_rows: int) -> str:
+    samples = "1 sample" if n_rows == 1 else f"{n_rows} samples"
+    lines = [f"scenario {s['scenario']}: path {s['path_length_m']:.4f} m, {s['points']} points, "
+             f"{s['duration_s']:.3f} s, {samples} at {args.rate:g} Hz, gravity {args.gravity}"]
+    if args.shortcut:
+        planned = "" if s["planned_duration_s"] is None else f", {s['planned_duration_s']:.3f} s"
+        lines.append(f"shortcut from {s['planned_length_m']:.4f} m, {s['planned_points']} points{planned} as planned")
+    ratio = "" if s["ratio_to_optimal"] is None else f" (ratio {s['ratio_to_optimal']:.4f})"
+    lines.append(f"{_optimum_text(s)}{ratio}")
+    clearance = s["min_obstacle_clearance_m"]
+    clearance = "no obstacles" if not math.isfinite(clearance) else f"clearance {clearance:.4f} m to obstacles"
+    lines.append(f"hand off the path by at most {s['max_path_deviation_m']:.2e} m; {clearance}, "
+                 f"{s['min_reach_margin_m']:.4f} m to the reach limits")
+    for key, unit in (("peak_qd_radps", "rad/s"), ("peak_qdd_radps2", "rad/s^2"), ("peak_tau_nm", "N m")):
+        lines.append(f"{key}: joint 1 {s[key][0]:.4g}, joint 2 {s[key][1]:.4g} {unit}")
+    for key in ("csv", "plot"):
+        if key in s:
+            lines.append(f"{key} written to {s[key]}")
+    return "\n".join(lines) + "\n"
+
+
+# ---- figures: matplotlib.figure.Figure needs no backend, so none is chosen for the process ------------
+
+
+def _plan_figure(scenario, result, reference, title: str):
+    """:func:`scara.plotting.plan_figure`, drawn on a backend-free Figure."""
+    from matplotlib.figure import Figure
+
+    from . import plotting
+
+    fig = Figure(figsize=(6.0, 6.0))
+    ax = fig.add_subplot()
+    plotting.draw_scenario(ax, scenario, title=title)
+    plotting.draw_roadmap(ax, result.roadmap)
+    if result.found:
+        plotting.draw_path(ax, result.path, label=f"PRM path {result.length_m:.4f} m")
+    if reference is not None and reference.found:
+        plotting.draw_path(ax, reference.points(), color="tab:purple", linewidth=1.2, linestyle="--",
+                           label=f"shortest path {reference.length_m:.4f} m")
+    plotting._frame(ax, scenario, fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def _trajectory_figure(table, title: str):
+    """:func:`scara.plotting.trajectory_figure`, drawn on a backend-free Figure."""
+    from matplotlib.figure import Figure
+
+    from . import plotting
+
+    fig = Figure(figsize=(7.0, 9.0))
+    axes = fig.subplots(4, 1, sharex=True)
+    t = table["t"].to_numpy()
+    for ax, (cols, label) in zip(axes, plotting.JOINT_QUANTITIES.values()):
+        for col, color, joint in zip(cols, ("tab:blue", "tab:orange"), ("joint 1", "joint 2")):
+            ax.plot(t, table[col].to_numpy(), color=color, linewidth=1.2, label=joint)
+        ax.set_ylabel(label)
+    return plotting._finish_time_axes(fig, axes, title, legend=True)
