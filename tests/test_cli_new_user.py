@@ -88,7 +88,8 @@ center = [0.5, 0.5]
 size = [1.0, 1.0]
 """
 
-EMPTY_MAP = CIRCLES[: CIRCLES.index("[[obstacles]]")].replace('start = [0.4, 0.7]', 'obstacles = []\nstart = [0.4, 0.7]')
+EMPTY_MAP = CIRCLES[: CIRCLES.index("[[obstacles]]")].replace("start = [0.4, 0.7]",
+                                                             "obstacles = []\nstart = [0.4, 0.7]")
 
 
 # ---- 1. --no-optimum -------------------------------------------------------------------
@@ -190,7 +191,8 @@ def no_work(monkeypatch):
     (["trajectory", "circles", "--edge-check", "discrete", "--step", "1e-9"],
      "--step: the discrete edge check's step must be at least 1e-06 m, got 1e-09: finer steps make millions of "
      "states per edge (use the exact check instead)"),
-    (["plan", "circles", "--plot", "/sys/scara-test.png"], "--plot: cannot write '/sys/scara-test.png': Permission denied"),
+    (["plan", "circles", "--plot", "/sys/scara-test.png"],
+     "--plot: cannot write '/sys/scara-test.png': Permission denied"),  # /sys refuses new files even to root
     (["trajectory", "circles", "--csv", "/sys/scara-test.csv"],
      "--csv: cannot write '/sys/scara-test.csv': Permission denied"),
 ])
@@ -268,7 +270,8 @@ def test_too_many_rows_is_exit_2(capsys, tmp_path):
 def test_a_step_without_the_discrete_check_is_ignored_with_a_warning(capsys):
     code, out, err = cli(capsys, "plan", "circles", "--step", "0.01", "--json")
     assert code == 0
-    assert err == "python -m scara: warning: --step applies to --edge-check discrete only; ignored with --edge-check exact\n"
+    assert err == ("python -m scara: warning: --step applies to --edge-check discrete only; ignored with "
+                   "--edge-check exact\n")
     assert strict(out)["settings"]["step_m"] is None
 
 
@@ -332,7 +335,8 @@ def test_no_obstacles_gives_null_clearance_not_infinity(capsys, tmp_path):
 
 
 def test_json_dumps_refuse_non_finite_numbers_if_they_slip_through(monkeypatch):
-    assert scara.cli._json({"a": [float("inf"), 1.0], "b": {"c": float("nan")}}) == '{"a": [null, 1.0], "b": {"c": null}}\n'
+    got = scara.cli._json({"a": [float("inf"), 1.0], "b": {"c": float("nan")}})
+    assert got == '{"a": [null, 1.0], "b": {"c": null}}\n'
     monkeypatch.setattr(scara.cli, "_finite", lambda value: value)  # a regression of the replacement...
     with pytest.raises(ValueError, match="Out of range float values are not JSON compliant"):
         scara.cli._json({"a": float("inf")})  # ...fails loudly
@@ -445,7 +449,7 @@ def test_a_scenario_that_is_not_utf8(capsys, tmp_path, no_work):
     path.write_bytes(data)
     offset = data.index(b"\xe0")
     msg = one_error_line(*cli(capsys, "plan", str(path)))
-    assert msg.startswith(f"{path}: not UTF-8 text: byte 0xe0 at byte offset {offset} (line 6)"), msg  # line 6: "Two circles ..."
+    assert msg.startswith(f"{path}: not UTF-8 text: byte 0xe0 at byte offset {offset} (line 6)"), msg
 
 
 def test_a_scenario_with_a_byte_order_mark(capsys, tmp_path):

@@ -289,7 +289,8 @@ def test_a_utf8_byte_order_mark_is_accepted(tmp_path):
 
 @pytest.mark.parametrize("bad", [123, None, b"circles", ["circles"]])
 def test_load_scenario_names_a_bad_argument(bad):
-    with pytest.raises(TypeError, match=rf"name_or_path must be a bundled scenario name or a path .*got {type(bad).__name__}"):
+    pattern = rf"name_or_path must be a bundled scenario name or a path .*got {type(bad).__name__}"
+    with pytest.raises(TypeError, match=pattern):
         scara.load_scenario(bad)
 
 
