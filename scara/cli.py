@@ -68,6 +68,13 @@ class _Parser(argparse.ArgumentParser):
     def error(self, message):  # argparse would print the usage block too
         raise UsageError(message)
 
+    def _print_message(self, message, file=None):  # --help: argparse would ignore a failed write
+        if message and (file is None or file is sys.stdout):
+            if not _emit(message):
+                raise _Exit(EXIT_WRITE_FAILED)
+        else:
+            super()._print_message(message, file)
+
     def exit(self, status=0, message=None):  # after --help: return from main(), do not end the process
         if message:
             self._print_message(message, sys.stderr)
@@ -178,13 +185,18 @@ def run() -> int:
     """
     try:
         code = main()
-        sys.stdout.flush()
+        try:
+            sys.stdout.flush()
+        except BrokenPipeError:
+            raise
+        except OSError as exc:  # what is still buffered (argparse's --help ignores write errors)
+            _drop_stdout()
+            if code != EXIT_WRITE_FAILED:  # not reported yet
+                _error(f"cannot write to standard output: {exc.strerror or exc}")
+            return EXIT_WRITE_FAILED
     except BrokenPipeError:
         _drop_stdout()
         return EXIT_BROKEN_PIPE
-    except OSError:  # stdout failed again while flushing what main() could not write: already reported
-        _drop_stdout()
-        return EXIT_WRITE_FAILED
     return code
 
 

@@ -381,7 +381,7 @@ def test_head_through_the_shell(unbuffered):
     assert p.stdout[20:] in (" 141\n", " 0\n")
 
 
-@pytest.mark.parametrize("args", [["plan", "circles"], ["trajectory", "circles", "--json"]])
+@pytest.mark.parametrize("args", [["plan", "circles"], ["trajectory", "circles", "--json"], ["plan", "--help"]])
 @pytest.mark.parametrize("unbuffered", [False, True], ids=["buffered", "unbuffered"])
 def test_a_full_disk_is_one_line_and_exit_1(args, unbuffered):
     with open("/dev/full", "w") as full:
