@@ -121,9 +121,11 @@ def _add_plan_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--edge-check", choices=EDGE_CHECKS, default="exact", help="local planner (default exact)")
     p.add_argument("--step", type=_positive_float, default=None,
                    help=f"step of the discrete edge check [m] (default {DiscreteEdges.DEFAULT_STEP})")
+    p.add_argument("--no-direct", action="store_true",
+                   help="do not try the straight start-goal edge first (the paper's setting: start and goal join "
+                        "the roadmap only)")
     p.add_argument("--no-optimum", action="store_true",
-                   help="skip the exact shortest path (optimal_length and ratio_to_optimal are then null); "
-                        "it is slow on maps with hundreds of obstacles")
+                   help="skip the exact shortest path (optimal_length and ratio_to_optimal are then null)")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of text")
     p.add_argument("--plot", metavar="FILE.png", help="also draw a figure to this file")
 
@@ -245,7 +247,7 @@ def _settings(args) -> PRMSettings:
     """The planner's settings, validated (limits of the machine included); a bad one names its flag."""
     try:
         return PRMSettings(args.n, args.k, args.metric, args.sampler, args.edge_check, args.step,
-                           getattr(args, "elbow", "down"))
+                           getattr(args, "elbow", "down"), try_direct=not args.no_direct)
     except SettingsError as exc:
         raise UsageError(f"{SETTING_FLAGS.get(exc.field, exc.field)}: {exc}") from None
 
@@ -301,7 +303,7 @@ def _check_against_scenario(args, scenario) -> None:
 
 def _plan_kwargs(args, settings: PRMSettings) -> dict:
     return dict(seed=args.seed, metric=settings.metric, sampler=settings.sampler, edge_check=settings.edge_check,
-                step_m=settings.step_m, elbow=settings.elbow)
+                step_m=settings.step_m, elbow=settings.elbow, try_direct=settings.try_direct)
 
 
 def _optimum(args, scenario):
@@ -338,7 +340,7 @@ def _plan(args, scenario, settings: PRMSettings) -> int:
     summary.update(_optimum_fields(reference, result.length_m if result.found else None))
     if args.plot:
         title = f"{scenario.name}: n = {args.n}, k = {args.k}, seed {args.seed}, {args.edge_check}"
-        if not _save("--plot", args.plot, lambda: _plan_figure(scenario, result, reference, title)):
+        if not _save("--plot", args.plot, lambda: _figure().plan_figure(scenario, result, reference, title, pyplot=False)):
             return EXIT_WRITE_FAILED
         summary["plot"] = args.plot
     if not _emit(_json(summary) if args.json else _plan_text(summary)):
@@ -400,7 +402,7 @@ def _trajectory(args, scenario, settings: PRMSettings) -> int:
         summary["csv"] = args.csv
     if args.plot:
         title = f"{scenario.name}: n = {args.n}, seed {args.seed}, gravity {args.gravity}"
-        if not _save("--plot", args.plot, lambda: _trajectory_figure(table, title)):
+        if not _save("--plot", args.plot, lambda: _figure().trajectory_figure(table, title, pyplot=False)):
             return EXIT_WRITE_FAILED
         summary["plot"] = args.plot
     if args.json:
@@ -488,40 +490,12 @@ def _trajectory_text(s: dict, args, n_rows: int) -> str:
     return "\n".join(lines) + "\n"
 
 
-# ---- figures: matplotlib.figure.Figure needs no backend, so none is chosen for the process ------------
+def _figure():
+    """:mod:`scara.plotting`, imported only when a figure is asked for (matplotlib takes 0.3 s to load).
 
-
-def _plan_figure(scenario, result, reference, title: str):
-    """:func:`scara.plotting.plan_figure`, drawn on a backend-free Figure."""
-    from matplotlib.figure import Figure
-
+    Its figures are drawn with ``pyplot=False``: a bare Figure needs no
+    backend, so the command line chooses none for the process.
+    """
     from . import plotting
 
-    fig = Figure(figsize=(6.0, 6.0))
-    ax = fig.add_subplot()
-    plotting.draw_scenario(ax, scenario, title=title)
-    plotting.draw_roadmap(ax, result.roadmap)
-    if result.found:
-        plotting.draw_path(ax, result.path, label=f"PRM path {result.length_m:.4f} m")
-    if reference is not None and reference.found:
-        plotting.draw_path(ax, reference.points(), color="tab:purple", linewidth=1.2, linestyle="--",
-                           label=f"shortest path {reference.length_m:.4f} m")
-    plotting._frame(ax, scenario, fontsize=7)
-    fig.tight_layout()
-    return fig
-
-
-def _trajectory_figure(table, title: str):
-    """:func:`scara.plotting.trajectory_figure`, drawn on a backend-free Figure."""
-    from matplotlib.figure import Figure
-
-    from . import plotting
-
-    fig = Figure(figsize=(7.0, 9.0))
-    axes = fig.subplots(4, 1, sharex=True)
-    t = table["t"].to_numpy()
-    for ax, (cols, label) in zip(axes, plotting.JOINT_QUANTITIES.values()):
-        for col, color, joint in zip(cols, ("tab:blue", "tab:orange"), ("joint 1", "joint 2")):
-            ax.plot(t, table[col].to_numpy(), color=color, linewidth=1.2, label=joint)
-        ax.set_ylabel(label)
-    return plotting._finish_time_axes(fig, axes, title, legend=True)
+    return plotting

@@ -72,9 +72,25 @@ def draw_path(ax, path, color="tab:orange", label="path", linewidth=2.0, **kw) -
     return ax
 
 
-def plan_figure(scenario, result, reference=None, title: str | None = None):
-    """One figure of a plan: map, reach, roadmap, PRM path and the exact shortest path."""
-    fig, ax = plt.subplots(figsize=(6.0, 6.0))
+def new_figure(figsize, *grid, pyplot: bool = True, **subplot_kw):
+    """``(figure, axes)`` as :func:`matplotlib.pyplot.subplots` makes them.
+
+    ``pyplot=False`` makes a bare :class:`matplotlib.figure.Figure` instead,
+    which needs no backend and is not registered with pyplot: what a program
+    that only writes files (the command line) wants, since choosing a backend
+    is a process-wide setting.
+    """
+    if pyplot:
+        return plt.subplots(*grid, figsize=figsize, **subplot_kw)
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=figsize)
+    return fig, fig.subplots(*grid, **subplot_kw)
+
+
+def plan_figure(scenario, result, reference=None, title: str | None = None, *, pyplot: bool = True):
+    """One figure of a plan: map, reach, roadmap, PRM path and the exact shortest path (``pyplot``: see :func:`new_figure`)."""
+    fig, ax = new_figure((6.0, 6.0), pyplot=pyplot)
     draw_scenario(ax, scenario, title=title)
     draw_roadmap(ax, result.roadmap)
     if result.found:
@@ -104,12 +120,12 @@ JOINT_QUANTITIES = {
 }
 
 
-def trajectory_figure(table, title: str | None = None):
+def trajectory_figure(table, title: str | None = None, *, pyplot: bool = True):
     """Joint angles, speeds, accelerations and torques against time, in one figure.
 
-    ``table`` has the columns of :data:`scara.trajectory.COLUMNS`.
+    ``table`` has the columns of :data:`scara.trajectory.COLUMNS`; ``pyplot``: see :func:`new_figure`.
     """
-    fig, axes = plt.subplots(4, 1, figsize=(7.0, 9.0), sharex=True)
+    fig, axes = new_figure((7.0, 9.0), 4, 1, pyplot=pyplot, sharex=True)
     t = table["t"].to_numpy()
     for ax, (cols, label) in zip(axes, JOINT_QUANTITIES.values()):
         for col, color, joint in zip(cols, ("tab:blue", "tab:orange"), ("joint 1", "joint 2")):

@@ -501,3 +501,18 @@ def test_plots_choose_no_backend_and_leave_no_pyplot_figure(tmp_path):
     assert got == {"codes": [0, 0], "backend_chosen": False, "figures": []}
     for name in ("p.png", "t.png"):
         assert (tmp_path / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_the_direct_edge_is_tried_unless_no_direct(capsys, tmp_path):
+    """A map without obstacles, n = 100: the 0.6 m straight line (it was a 0.622 m detour), or the paper's roadmap-only path."""
+    open_map = tmp_path / "open.toml"
+    open_map.write_text('name = "open"\ndescription = "no obstacles"\nstart = [0.4, 0.7]\ngoal = [0.4, 0.1]\nobstacles = []\n'
+                        '[bounds]\nx = [0.0, 0.8]\ny = [0.0, 0.8]\n[base]\nposition = [-0.05, 0.4]\nreason = "test"\n')
+    code, out, _ = cli(capsys, "plan", str(open_map), "--n", "100", "--json")
+    s = strict(out)
+    assert code == 0 and s["direct"] is True and s["path"] == [[0.4, 0.7], [0.4, 0.1]]
+    assert s["length"] == s["optimal_length"] == pytest.approx(0.6, abs=1e-15) and s["ratio_to_optimal"] == 1.0
+    code, out, _ = cli(capsys, "plan", str(open_map), "--n", "100", "--json", "--no-direct")
+    s = strict(out)
+    assert code == 0 and s["direct"] is False and len(s["path"]) > 2 and s["length"] > 0.6
+    assert s["settings"]["try_direct"] is False
