@@ -22,6 +22,13 @@
 # every obstacle and the arm's reach. Each figure also shows the exact
 # shortest collision-free path (dashed purple), the yardstick: a PRM path can
 # only be longer, unless it collides.
+#
+# The direct start-goal edge, which the planner tries first by default, stays
+# on for these exact runs: on both maps the obstacles block it, so it changes
+# nothing. The unchecked and coarsely checked runs further down turn it off
+# (`try_direct=False`, the paper's setting, in which start and goal join the
+# roadmap only): a nodes-only check would accept the straight line through
+# the obstacles (`scara.replication.experiments.replication_plan`).
 
 # %%
 import matplotlib.pyplot as plt

@@ -15,7 +15,8 @@
 # # 4. Joint motion and torques, squares map (paper Figs. 12-15)
 #
 # From the collision-free 100-point path of Fig. 6 (the figure run of
-# notebook 2: exact edges, seed `FIGURE_SEED`), as in the paper. The paper
+# notebook 2: exact edges, seed `FIGURE_SEED`, the direct start-goal edge
+# tried first as by default and blocked by the obstacles), as in the paper. The paper
 # does not say how it times the path; our choice (`scara.trajectory`):
 #
 # * the hand follows the planned polyline exactly, by inverse kinematics at

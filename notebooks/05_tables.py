@@ -25,7 +25,8 @@
 # ratio to the exact shortest path. Timings vary from run to run and machine
 # to machine: the cells that show them are excluded from the notebook's
 # output comparison (tag `nbval-ignore-output`); everything else is
-# deterministic.
+# deterministic. Exact edge checks, with the planner's default of trying the
+# direct start-goal edge first (blocked on both maps, so it changes nothing).
 
 # %%
 import pandas as pd

@@ -338,7 +338,10 @@ print(f"the 100-point circle path (paper: collision-free) is "
 # three local planners: `exact` (closed-form segment tests), `discrete 5 cm`
 # (points 5 cm apart along each edge) and `nodes-only` (only the nodes are
 # checked). It returns one row per run, path included; the rates per case
-# are grouped from it (`summarize_collision_runs`). A returned path counts as
+# are grouped from it (`summarize_collision_runs`). Exact runs try the direct
+# start-goal edge first (the planner's default; the obstacles block it), the
+# other two do not (`try_direct=False`, the paper's setting: a nodes-only
+# check would accept the straight line through the circles). A returned path counts as
 # colliding if a point of it, sampled every 0.1 mm, lies deeper than 1e-9 m
 # inside an obstacle or out of reach.
 

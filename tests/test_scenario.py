@@ -71,7 +71,7 @@ def test_squares_map_is_the_papers():
         ((0.39671, 0.15), (0.3, 0.3), 0.0),
         ((0.516255, 0.60), (0.3, 0.3), 0.0),
     ]
-    # REPLICATION_NOTES point 8: the gap between squares 1 and 3.
+    # README, discrepancy 8: the gap between squares 1 and 3.
     x_right_of_1 = sc.obstacles[0].bbox[1]
     x_left_of_3 = sc.obstacles[2].bbox[0]
     assert math.isclose(x_left_of_3 - x_right_of_1, 0.017845, abs_tol=1e-12)

@@ -55,8 +55,12 @@ def _resolve(base: str, level: int, name: str | None, is_package: bool) -> str:
     return f"{prefix}.{name}" if name else prefix
 
 
-def imported_names(source: str, module: str, is_package: bool) -> set[str]:
-    """Absolute names of the modules (and candidate submodules) a source imports."""
+def imported_names(source: str, module: str, is_package: bool, attribute_paths: bool = True) -> set[str]:
+    """Absolute names of the modules (and candidate submodules) a source imports.
+
+    ``attribute_paths``: also every ``scara.X.Y`` written anywhere in the text
+    (a notebook reaches modules that way); off, only the import statements.
+    """
     names: set[str] = set()
     for node in ast.walk(ast.parse(source)):
         if isinstance(node, ast.Import):
@@ -69,7 +73,8 @@ def imported_names(source: str, module: str, is_package: bool) -> set[str]:
               and node.args and isinstance(node.args[0], ast.Constant) and isinstance(node.args[0].value, str)):
             literal = node.args[0].value
             names.add(_resolve(module, len(literal) - len(literal.lstrip(".")), literal.lstrip(".") or None, is_package))
-    names.update(re.findall(r"\bscara(?:\.\w+)+", source))  # attribute paths such as scara.trajectory.time_path
+    if attribute_paths:  # attribute paths such as scara.trajectory.time_path
+        names.update(re.findall(r"\bscara(?:\.\w+)+", source))
     return names
 
 
