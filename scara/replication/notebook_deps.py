@@ -10,7 +10,8 @@ imports, transitively>``. Imports are found by parsing, not by running: every
 ``import`` and ``from ... import`` anywhere in a file (functions included,
 since the package imports some modules lazily), every
 ``importlib.import_module("...")`` with a literal name, and every ``scara.X``
-attribute path written in the notebook. The result may list a module that
+attribute path written in the notebook itself (in a module such paths are
+only names in docstrings). The result may list a module that
 is not used at run time, never the reverse, so make reruns a notebook at
 least whenever something it uses changes.
 """
@@ -84,7 +85,9 @@ def dependencies(source_path: Path) -> list[Path]:
     todo = [(source_path, "__main__", False)]
     while todo:
         path, module, is_package = todo.pop()
-        for name in imported_names(path.read_text(encoding="utf-8"), module, is_package):
+        # A notebook reaches modules through attribute paths too; a module's docstrings only name them.
+        text = path.read_text(encoding="utf-8")
+        for name in imported_names(text, module, is_package, attribute_paths=path == source_path):
             parts = name.split(".")
             for i in range(1, len(parts) + 1):  # importing a.b.c runs a, a.b and a.b.c
                 f = module_file(".".join(parts[:i]))
