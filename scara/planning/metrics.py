@@ -54,6 +54,11 @@ class MetricSpace:
 
     def __init__(self, metric: str, arm: Arm, elbow: Elbow = "down"):
         check_metric(metric)
+        # scipy.spatial takes 0.25 s to import: it loads with the first metric, not with `import scara`,
+        # and before any phase of a plan is timed.
+        from scipy.spatial import cKDTree
+
+        self._kdtree = cKDTree
         self.name = self.metric = metric
         self.arm = arm
         self.elbow = elbow
@@ -87,11 +92,9 @@ class MetricSpace:
         return np.maximum(np.hypot(cols[0], cols[1]), np.hypot(cols[2], cols[3]))
 
     def tree(self, emb: np.ndarray) -> "cKDTree":
-        from scipy.spatial import cKDTree  # 0.25 s to import: with the first roadmap, not with `import scara`
-
         # Unbalanced, uncompacted nodes: about twice as fast to build, and the
         # queries return the same neighbours.
-        return cKDTree(emb, balanced_tree=False, compact_nodes=False)
+        return self._kdtree(emb, balanced_tree=False, compact_nodes=False)
 
     def knn(self, tree: "cKDTree", query: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
         """The ``k`` nearest tree points to each query row, exactly under the metric.
