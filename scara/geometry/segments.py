@@ -207,20 +207,37 @@ def segments_in_reach(a: np.ndarray, b: np.ndarray, arm: Arm) -> np.ndarray:
     return ends_in & ~segments_hit_circle(a, b, arm.base_xy_m, arm.r_min_m, tol=REACH_TOL_M)
 
 
-def segments_free(a, b, obstacles, arm: Arm | None = None, tol: float = CONTACT_TOL_M) -> np.ndarray:
-    """True where segment ``ab`` enters no obstacle and, if ``arm`` is given, stays in reach.
+#: :func:`segments_blocker` of a free segment.
+FREE = -1
+#: :func:`segments_blocker` of a segment that leaves the arm's reach.
+OUT_OF_REACH = -2
 
-    ``a`` and ``b`` have shape (N, 2) or (2,) [m]. This is the exact local
-    planner of the PRM and of the shortest-path reference.
+
+def segments_blocker(a, b, obstacles, arm: Arm | None = None, tol: float = CONTACT_TOL_M) -> np.ndarray:
+    """What blocks each segment ``ab``: (N,) int16.
+
+    :data:`FREE` if it enters no obstacle and, if ``arm`` is given, stays in
+    reach; :data:`OUT_OF_REACH` if it leaves the reach; else the index (in
+    ``obstacles``) of the lowest-numbered obstacle it enters. ``a`` and ``b``
+    have shape (N, 2) or (2,) [m]. This is the exact local planner of the PRM
+    and of the shortest-path reference.
     """
     a = np.atleast_2d(np.asarray(a, dtype=float))
     b = np.atleast_2d(np.asarray(b, dtype=float))
     if a.shape != b.shape or a.shape[-1] != 2 or a.ndim != 2:
         raise ValueError(f"a and b must both have shape (N, 2), got {a.shape} and {b.shape}")
-    free = np.ones(len(a), dtype=bool) if arm is None else segments_in_reach(a, b, arm)
+    blocked = np.full(len(a), FREE, dtype=np.int16)
+    if arm is not None:
+        blocked[~segments_in_reach(a, b, arm)] = OUT_OF_REACH
     # Every segment against every obstacle: PRM edges are short and mostly
     # free, so skipping those already found colliding would cost more in
     # copies than it saves.
-    for ob in obstacles:
-        free &= ~segments_hit_obstacle(a, b, ob, tol)
-    return free
+    for i, ob in enumerate(obstacles):
+        hit = segments_hit_obstacle(a, b, ob, tol)
+        blocked[hit & (blocked == FREE)] = i
+    return blocked
+
+
+def segments_free(a, b, obstacles, arm: Arm | None = None, tol: float = CONTACT_TOL_M) -> np.ndarray:
+    """True where segment ``ab`` enters no obstacle and, if ``arm`` is given, stays in reach (:func:`segments_blocker`)."""
+    return segments_blocker(a, b, obstacles, arm, tol) == FREE

@@ -25,9 +25,9 @@ import math
 import numpy as np
 
 from ..geometry.obstacles import CONTACT_TOL_M
-from ..geometry.segments import segments_hit_obstacle, segments_in_reach
+from ..geometry.segments import segments_blocker
 from ..world.scenario import Scenario
-from .interfaces import FREE, OUTSIDE, EdgeVerdict
+from .interfaces import FREE, EdgeVerdict
 
 EDGE_CHECKS = ("exact", "discrete", "nodes-only")
 
@@ -49,15 +49,7 @@ class ExactHandEdges:
         self.tol_m = tol_m
 
     def check(self, a: np.ndarray, b: np.ndarray) -> EdgeVerdict:
-        a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-        blocked = np.full(len(a), FREE, dtype=np.int16)
-        blocked[~segments_in_reach(a, b, self.scenario.arm)] = OUTSIDE
-        # Every edge against every obstacle: PRM edges are short and mostly
-        # free, so skipping those already found colliding would cost more in
-        # copies than it saves.
-        for i, ob in enumerate(self.scenario.obstacles):
-            hit = segments_hit_obstacle(a, b, ob, self.tol_m)
-            blocked[hit & (blocked == FREE)] = i
+        blocked = segments_blocker(a, b, self.scenario.obstacles, self.scenario.arm, self.tol_m)
         return EdgeVerdict(blocked == FREE, blocked)
 
 

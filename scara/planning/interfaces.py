@@ -34,10 +34,11 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-#: ``EdgeVerdict.blocked_by`` (and ``ValidityChecker.blocked_by``) of a free edge or state.
-FREE = -1
-#: ... of an edge or state that leaves the space's own limits (the sampling box, the arm's reach).
-OUTSIDE = -2
+from ..geometry.segments import FREE, OUT_OF_REACH  # noqa: F401  (FREE: public here too)
+
+#: ``EdgeVerdict.blocked_by`` (and ``ValidityChecker.blocked_by``) of a free edge or state: :data:`FREE` (-1).
+#: Of an edge or state that leaves the space's own limits (the sampling box, the arm's reach): -2.
+OUTSIDE = OUT_OF_REACH
 
 
 @dataclasses.dataclass(frozen=True)

@@ -18,6 +18,7 @@ import numpy as np
 import pandas as pd
 from tqdm import tqdm
 
+from ..geometry.polyline import densify
 from ..model.arm import PAPER_ARM, distance_from_base, is_reachable
 from ..motion.trajectory import report, time_path
 from ..paths import results_dir
@@ -47,13 +48,8 @@ PAPER_MACHINE = "MATLAB M-code, Core i3 7th gen at 3.9 GHz, 8 GB RAM"
 
 
 def dense_points(path, step_m: float = CHECK_STEP_M) -> np.ndarray:
-    """Points along a polyline at most ``step_m`` apart, vertices included."""
-    path = np.asarray(path, dtype=float)
-    out = [path[:1]]
-    for p, q in zip(path[:-1], path[1:]):
-        m = max(int(math.ceil(np.hypot(*(q - p)) / step_m)), 1)
-        out.append(p + np.linspace(0.0, 1.0, m + 1)[1:, None] * (q - p))
-    return np.vstack(out)
+    """Points along a polyline at most ``step_m`` apart, vertices included (:func:`scara.geometry.polyline.densify`)."""
+    return densify(path, step_m)
 
 
 def path_penetration_m(scenario, path, step_m: float = CHECK_STEP_M) -> float:
