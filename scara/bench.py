@@ -183,6 +183,39 @@ def reference_run(counts=REFERENCE_COUNTS, seeds=REFERENCE_SEEDS, radius_m: floa
     return pd.DataFrame(rows)
 
 
+def collector_cost(sizes=(10_000, 100_000), reps: int = 10, maps=("circles", "squares")) -> pd.DataFrame:
+    """What Python's garbage collector costs the plan: medians with it on and, interleaved, off.
+
+    The planner leaves the collector alone (switching it off inside a library
+    call would be a process-wide side effect); this measurement, a program of
+    its own, switches it off around alternate plans to show the difference.
+    """
+    import gc
+
+    rows = []
+    for name in maps:
+        sc = load_scenario(name)
+        for n in sizes:
+            plan(sc, n, seed=reps)  # warm-up
+            runs = {"on": [], "off": []}
+            for i in range(2 * reps):
+                mode = "off" if i % 2 else "on"
+                was_enabled = gc.isenabled()
+                if mode == "off":
+                    gc.disable()
+                try:
+                    r = plan(sc, n, seed=i // 2)
+                finally:
+                    if was_enabled:
+                        gc.enable()
+                runs[mode].append((r.seconds["graph"], r.seconds["query"], r.seconds["total"]))
+                del r
+            on, off = (np.median(np.array(runs[m]), axis=0) * 1e3 for m in ("on", "off"))
+            rows.append({"map": name, "n": n, "graph_on_ms": on[0], "graph_off_ms": off[0], "query_on_ms": on[1],
+                         "query_off_ms": off[1], "plan_on_ms": on[2], "plan_off_ms": off[2]})
+    return pd.DataFrame(rows)
+
+
 def check_targets(table: pd.DataFrame) -> pd.DataFrame:
     """Each :data:`TARGETS` entry against every map's row of that ``n`` in ``table``.
 
@@ -204,7 +237,12 @@ def main(argv=None) -> int:
     parser.add_argument("--reps", type=_positive_int, default=REPS, help="repetitions per case (default 20)")
     parser.add_argument("--csv", help="also write the table to this CSV file")
     parser.add_argument("--check", action="store_true", help="exit with code 1 if a target is missed")
+    parser.add_argument("--collector", action="store_true",
+                        help="only measure what the garbage collector costs (plans with it on and off, interleaved)")
     args = parser.parse_args(argv)
+    if args.collector:
+        print(collector_cost(reps=args.reps if args.reps != REPS else 10).to_string(index=False, float_format=lambda x: f"{x:.1f}"))
+        return 0
     table = run(args.n, args.reps)
     info = machine_info()
     print(f"\n{info['cpu']} ({info['cores']} cores); Python {info['python']}, numpy {info['numpy']}, "
