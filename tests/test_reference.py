@@ -558,6 +558,16 @@ unit = st.integers(0, 10**6).map(lambda k: k / 1e6)  # start and goal on a 1 um 
 
 
 @st.composite
+def random_arms(draw):
+    """An arm far away (reach irrelevant), or one whose reach annulus (0.03-0.15 m to 0.7-1.3 m) cuts the map."""
+    if draw(st.booleans()):
+        return dataclasses.replace(FAR_ARM, base_xy_m=(-3.0, 0.5))
+    r_min, r_max = draw(floats(0.03, 0.15)), draw(floats(0.7, 1.3))
+    base = (draw(floats(0.2, 0.8)), draw(floats(0.2, 0.8)))
+    return dataclasses.replace(scara.PAPER_ARM, l1_m=(r_max + r_min) / 2, l2_m=(r_max - r_min) / 2, base_xy_m=base)
+
+
+@st.composite
 def random_maps(draw):
     """1-4 circles and (rotated) rectangles, overlapping or not, in the unit box;
     their centres lie near the straight line from start to goal, so that most
@@ -576,12 +586,7 @@ def random_maps(draw):
         else:
             size = (draw(floats(0.03, 0.4)), draw(floats(0.03, 0.4)))
             obstacles.append(Rectangle(center, size, draw(floats(0.0, 90.0)) if kind == "rotated" else 0.0))
-    if draw(st.booleans()):
-        arm = dataclasses.replace(FAR_ARM, base_xy_m=(-3.0, 0.5))
-    else:
-        r_min, r_max = draw(floats(0.03, 0.15)), draw(floats(0.7, 1.3))
-        base = (draw(floats(0.2, 0.8)), draw(floats(0.2, 0.8)))
-        arm = dataclasses.replace(scara.PAPER_ARM, l1_m=(r_max + r_min) / 2, l2_m=(r_max - r_min) / 2, base_xy_m=base)
+    arm = draw(random_arms())
     sc = make(obstacles, tuple(start), tuple(goal), bounds=UNIT, arm=arm)
     assume(bool(np.all(sc.is_free(np.array([start, goal])))))
     return sc
@@ -888,12 +893,7 @@ def oracle_maps(draw):
             start = p
         else:
             goal = p
-    if draw(st.booleans()):
-        arm = dataclasses.replace(FAR_ARM, base_xy_m=(-3.0, 0.5))
-    else:
-        r_min, r_max = draw(floats(0.03, 0.15)), draw(floats(0.7, 1.3))
-        base = (draw(floats(0.2, 0.8)), draw(floats(0.2, 0.8)))
-        arm = dataclasses.replace(scara.PAPER_ARM, l1_m=(r_max + r_min) / 2, l2_m=(r_max - r_min) / 2, base_xy_m=base)
+    arm = draw(random_arms())
     sc = make(obstacles, tuple(start), tuple(goal), bounds=UNIT, arm=arm)
     assume(bool(np.all(sc.is_free(np.array([start, goal])))))
     return sc

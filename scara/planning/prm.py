@@ -28,7 +28,7 @@ import numpy as np
 
 from .._arrays import check_positive_int, check_seed
 from ..geometry.polyline import polyline_length
-from .edges import DiscreteEdges, check_discrete_step, check_edge_kind
+from .edges import check_discrete_step, check_edge_kind
 from .metrics import check_metric
 from .roadmap import Candidates, Roadmap, build_roadmap  # noqa: F401  (Roadmap, Candidates: public here too)
 from .samplers import check_sampler
@@ -58,7 +58,8 @@ class PRMSettings:
     """Everything that determines a roadmap and its queries, besides the space.
 
     ``step_m`` is the discrete edge check's spacing (None: its default,
-    :attr:`DiscreteEdges.DEFAULT_STEP`); the other checks ignore it.
+    :attr:`scara.planning.edges.DiscreteEdges.DEFAULT_STEP`; the edge checker
+    built from the settings holds the step in effect); the other checks ignore it.
     ``try_direct``: try the straight edge from start to goal first. The
     replication's runs with unchecked or coarsely checked edges turn it off
     to keep the paper's setting, in which start and goal join the roadmap only.
@@ -75,10 +76,7 @@ class PRMSettings:
 
     def __post_init__(self) -> None:
         for name in ("n", "k"):
-            try:
-                check_positive_int(getattr(self, name), name)
-            except ValueError as exc:
-                raise SettingsError(name, str(exc)) from None
+            _setting(name, check_positive_int, getattr(self, name), name)
         if self.n > MAX_NODES:
             raise SettingsError("n", f"n must be at most {MAX_NODES} (a plan takes about 2.6 kB per node, so "
                                      f"{MAX_NODES} nodes take about 5 GB), got {self.n}")
@@ -86,26 +84,21 @@ class PRMSettings:
             raise SettingsError("k", f"n k must be at most {MAX_NEIGHBOUR_PAIRS} (about 1 GB of candidate edges), "
                                      f"got n = {self.n}, k = {self.k}")
         for name, check in (("metric", check_metric), ("sampler", check_sampler), ("edge_check", check_edge_kind)):
-            try:
-                check(getattr(self, name))
-            except ValueError as exc:
-                raise SettingsError(name, str(exc)) from None
+            _setting(name, check, getattr(self, name))
         if self.edge_check == "discrete" and self.step_m is not None:
-            try:
-                check_discrete_step(self.step_m)
-            except ValueError as exc:
-                raise SettingsError("step_m", str(exc)) from None
+            _setting("step_m", check_discrete_step, self.step_m)
         if self.elbow not in ("up", "down"):
             raise SettingsError("elbow", f"elbow must be 'up' or 'down', got {self.elbow!r}")
         if not isinstance(self.try_direct, bool):
             raise SettingsError("try_direct", f"try_direct must be True or False, got {self.try_direct!r}")
 
-    @property
-    def edge_step_m(self) -> float | None:
-        """The discrete check's spacing in effect [m] (None for the other checks)."""
-        if self.edge_check != "discrete":
-            return None
-        return DiscreteEdges.DEFAULT_STEP if self.step_m is None else float(self.step_m)
+
+def _setting(field: str, check, *args) -> None:
+    """Run a check of one setting; its ``ValueError`` becomes a :class:`SettingsError` naming ``field``."""
+    try:
+        check(*args)
+    except ValueError as exc:
+        raise SettingsError(field, str(exc)) from None
 
 
 @dataclasses.dataclass
@@ -138,7 +131,7 @@ class PlanResult:
             "seed": self.seed,
             "seconds": self.seconds["total"],
             "seconds_by_phase": {k: v for k, v in self.seconds.items() if k != "total"},
-            "settings": dataclasses.asdict(s) | {"step_m": s.edge_step_m, "edge_label": self.roadmap.edges.label},
+            "settings": dataclasses.asdict(s) | {"step_m": self.roadmap.edges.step, "edge_label": self.roadmap.edges.label},
         }
 
 
@@ -151,11 +144,8 @@ def query(roadmap: Roadmap, start, goal) -> PlanResult:
     """
     t0 = time.perf_counter()
     space, metric, settings = roadmap.space, roadmap.metric, roadmap.settings
-    ends = np.vstack([_one_state(space, start, "start"), _one_state(space, goal, "goal")])
-    for i, name in enumerate(("start", "goal")):
-        why = roadmap.validity.why_invalid(ends[i])
-        if why is not None:
-            raise ValueError(f"the {name} {tuple(ends[i].tolist())} is not a valid configuration: {why}")
+    ends = np.vstack([_valid_end(space, roadmap.validity, start, "start"),
+                      _valid_end(space, roadmap.validity, goal, "goal")])
     end_emb = metric.embed(ends)
     node_path: list[int] | None = None
     direct = bool(np.array_equal(ends[0], ends[1]))
@@ -179,6 +169,15 @@ def query(roadmap: Roadmap, start, goal) -> PlanResult:
     seconds["total"] = sum(seconds.values())
     return PlanResult(found, path, length, cost, roadmap.n_nodes, roadmap.n_edges, roadmap.seed, seconds, roadmap,
                       [int(i) for i in node_path], direct)
+
+
+def _valid_end(space, validity, value, name: str) -> np.ndarray:
+    """``value`` as one valid state, or a ``ValueError`` naming ``name`` and saying why not."""
+    state = _one_state(space, value, name)
+    why = validity.why_invalid(state)
+    if why is not None:
+        raise ValueError(f"the {name} {tuple(state.tolist())} is not a valid configuration: {why}")
+    return state
 
 
 def _one_state(space, value, name: str) -> np.ndarray:
@@ -221,11 +220,7 @@ def plan(scenario, n: int, k: int = DEFAULT_K, *, seed: int | np.random.Generato
     space = CartesianSpace(scenario)
     start = scenario.start if start is None else start
     goal = scenario.goal if goal is None else goal
-    validity = space.validity()
     for name, value in (("start", start), ("goal", goal)):  # bad ends are errors before any work
-        why = validity.why_invalid(_one_state(space, value, name))
-        if why is not None:
-            raise ValueError(f"the {name} {tuple(np.asarray(value, dtype=float).tolist())} is not a valid "
-                             f"configuration: {why}")
+        _valid_end(space, space.validity(), value, name)
     roadmap = build_roadmap(space, settings, rng=seed)
     return query(roadmap, start, goal)
