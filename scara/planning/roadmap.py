@@ -108,7 +108,9 @@ def build_roadmap(space: StateSpace, settings, *, rng: int | np.random.Generator
     tree = metric.tree(emb)
     a, b = candidate_pairs(metric, tree, emb, neighbours.k_for(len(points)))
     t2 = time.perf_counter()
-    verdict = edges.check(points[a], points[b])
+    # A checker that works per node (the certified joint check: each node's clearance once) says so.
+    check_indexed = getattr(edges, "check_indexed", None)
+    verdict = check_indexed(points, a, b) if check_indexed else edges.check(points[a], points[b])
     candidates = Candidates(a, b, verdict.ok, verdict.blocked_by)
     t3 = time.perf_counter()
     a, b = a[verdict.ok], b[verdict.ok]

@@ -71,6 +71,10 @@ class CartesianSpace:
             return DiscreteEdges(self, self._validity, step)
         return NodesOnly()
 
+    def end_states(self, value, name: str) -> tuple[np.ndarray, tuple[str, ...]]:
+        """A query end: the hand position itself, (1, 2), on the branch ``"hand"``."""
+        return self.as_states(value, name), ("hand",)
+
     # ---- conveniences (the planner does not use them) ------------------------------------
 
     def valid_points(self, points: np.ndarray) -> np.ndarray:

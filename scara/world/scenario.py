@@ -15,6 +15,14 @@ A scenario is a TOML file (read with :mod:`tomllib`)::
     position = [-0.05, 0.4]
     reason = "why it stands there"
 
+    [base.whole_arm]              # optional: where it stands for whole-arm planning
+    position = [0.9, 0.4]
+    reason = "why"
+
+    [arm]                         # optional, for whole-arm (joint-space) planning
+    limits_deg = [[-170, 170], [-150, 150]]   # [lo, hi] per joint; none: both joints wrap
+    link_radius_m = 0.01          # the links as capsules of this radius (default 0: segments)
+
     [[obstacles]]
     type = "circle"               # or "rectangle", "polygon"
     center = [0.3, 0.4]
@@ -87,6 +95,19 @@ class Scenario:
     base_reason: str
     obstacles: tuple[Obstacle, ...]
     source: Path | None = None
+    #: Joint limits [rad], ``((lo1, hi1), (lo2, hi2))``, or None: both joints turn freely (a torus).
+    joint_limits_rad: tuple[tuple[float, float], tuple[float, float]] | None = None
+    #: The links' radius [m]: capsules around the link segments (0: the segments themselves).
+    link_radius_m: float = 0.0
+    #: Where the base stands for whole-arm planning (``[base.whole_arm]``), and why; None if the file names none.
+    whole_arm_base_xy_m: tuple[float, float] | None = None
+    whole_arm_reason: str = ""
+
+    def for_whole_arm(self) -> "Scenario":
+        """This scenario with the arm at its whole-arm base (``[base.whole_arm]``), or unchanged if it names none."""
+        if self.whole_arm_base_xy_m is None:
+            return self
+        return dataclasses.replace(self, arm=self.arm.at(self.whole_arm_base_xy_m), base_reason=self.whole_arm_reason)
 
     def in_collision(self, points) -> np.ndarray:
         """True where a point lies inside any obstacle (touching is free)."""
@@ -202,9 +223,12 @@ def _resolve(name_or_path: str | os.PathLike) -> Path:
 
 # ---- parsing --------------------------------------------------------------------------
 
-_TOP_FIELDS = {"name": True, "description": True, "bounds": True, "start": True, "goal": True, "base": True, "obstacles": True}
+_TOP_FIELDS = {"name": True, "description": True, "bounds": True, "start": True, "goal": True, "base": True,
+               "arm": False, "obstacles": True}
 _BOUNDS_FIELDS = {"x": True, "y": True}
-_BASE_FIELDS = {"position": True, "reason": True}
+_BASE_FIELDS = {"position": True, "reason": True, "whole_arm": False}
+_WHOLE_ARM_FIELDS = {"position": True, "reason": True}
+_ARM_FIELDS = {"limits_deg": False, "link_radius_m": False}
 _OBSTACLE_FIELDS = {
     "circle": {"type": True, "center": True, "radius": True},
     "rectangle": {"type": True, "center": True, "size": True, "rotation_deg": False},
@@ -244,7 +268,8 @@ class _Ctx:
     def misplaced(self, doc: dict) -> None:
         """A top-level field written after a table header lands in that table: say so before anything else
         (the top level then misses it, and "missing required field" would hide the cause)."""
-        tables = [(name, doc.get(name), spec) for name, spec in (("bounds", _BOUNDS_FIELDS), ("base", _BASE_FIELDS))]
+        tables = [(name, doc.get(name), spec)
+                  for name, spec in (("bounds", _BOUNDS_FIELDS), ("base", _BASE_FIELDS), ("arm", _ARM_FIELDS))]
         obstacles = doc.get("obstacles")
         if isinstance(obstacles, list):
             for i, ob in enumerate(obstacles):
@@ -302,6 +327,12 @@ def _parse(doc: dict, path: Path, arm: Arm) -> Scenario:
     base = ctx.pair(doc["base"]["position"], "base.position")
     base_reason = ctx.string(doc["base"]["reason"], "base.reason")
     arm = arm.at(base)
+    whole_arm_base, whole_arm_reason = None, ""
+    if "whole_arm" in doc["base"]:
+        ctx.fields(doc["base"]["whole_arm"], "base.whole_arm", _WHOLE_ARM_FIELDS)
+        whole_arm_base = ctx.pair(doc["base"]["whole_arm"]["position"], "base.whole_arm.position")
+        whole_arm_reason = ctx.string(doc["base"]["whole_arm"]["reason"], "base.whole_arm.reason")
+    limits, link_radius = _parse_arm(ctx, doc.get("arm", {}))
 
     obstacles_doc = doc["obstacles"]
     if not isinstance(obstacles_doc, list):
@@ -310,10 +341,37 @@ def _parse(doc: dict, path: Path, arm: Arm) -> Scenario:
 
     start = ctx.pair(doc["start"], "start")
     goal = ctx.pair(doc["goal"], "goal")
-    scenario = Scenario(name, description, bounds, start, goal, arm, base_reason, obstacles, path)
+    scenario = Scenario(name, description, bounds, start, goal, arm, base_reason, obstacles, path, limits, link_radius,
+                        whole_arm_base, whole_arm_reason)
     for field, point in (("start", start), ("goal", goal)):
         _check_query_point(ctx, scenario, field, point)
     return scenario
+
+
+def _parse_arm(ctx: _Ctx, table) -> tuple[tuple[tuple[float, float], tuple[float, float]] | None, float]:
+    """``[arm]``: joint limits [deg] -> [rad] (each ``lo < hi`` within [-180, 180]) and the link radius [m] (>= 0)."""
+    ctx.fields(table, "arm", _ARM_FIELDS)
+    limits = None
+    if "limits_deg" in table:
+        value = table["limits_deg"]
+        if not isinstance(value, list) or len(value) != 2:
+            raise ctx.fail("arm.limits_deg", f"must be two [lo, hi] pairs, one per joint, got {value!r}")
+        pairs = []
+        for j, pair in enumerate(value):
+            lo, hi = ctx.pair(pair, f"arm.limits_deg[{j}]")
+            if not lo < hi:
+                raise ctx.fail(f"arm.limits_deg[{j}]", f"lower limit must be below upper limit, got [{lo:g}, {hi:g}]")
+            if lo < -180 or hi > 180:
+                raise ctx.fail(f"arm.limits_deg[{j}]", f"limits must lie in [-180, 180] degrees, got [{lo:g}, {hi:g}] "
+                                                       "(leave limits_deg out for joints that turn freely)")
+            pairs.append((math.radians(lo), math.radians(hi)))
+        limits = (pairs[0], pairs[1])
+    radius = 0.0
+    if "link_radius_m" in table:
+        radius = ctx.number(table["link_radius_m"], "arm.link_radius_m")
+        if radius < 0:
+            raise ctx.fail("arm.link_radius_m", f"must be at least 0, got {radius:g}")
+    return limits, radius
 
 
 def _parse_obstacle(ctx: _Ctx, ob, where: str) -> Obstacle:

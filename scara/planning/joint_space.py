@@ -1,0 +1,195 @@
+"""The joint space of the whole arm: configurations ``q = (q1, q2)`` [rad] (a :class:`~scara.planning.interfaces.StateSpace`).
+
+The paper plans for the hand alone (a point); this space plans for the arm,
+so that neither link enters an obstacle
+(:class:`~scara.planning.joint_validity.ArmValidity`).
+
+* **Topology.** Without joint limits both joints turn freely, and the space
+  is a torus: angles live in ``[-pi, pi)``, and distances and straight edges
+  take the short way round (each joint by at most pi). With limits
+  (``[arm] limits_deg`` in the scenario) it is the box of the limits, and
+  edges are straight in the angles as given.
+* **Metrics.** ``"euclidean"`` (the default): joint-space Euclidean [rad],
+  the short way on the torus; the KD-tree answers it exactly on the torus with
+  scipy's periodic ``boxsize``. ``"chebyshev"``: the largest joint
+  displacement [rad]. ``"arm-sum"`` and ``"arm-max"``: eqs. (10)-(11), the
+  displacements [m] of the elbow and the hand
+  (:class:`~scara.planning.metrics.MetricSpace` on the 4-D embedding of
+  their positions, which forward kinematics gives without any elbow branch).
+* **Edge checks.** ``"certified"`` (the default:
+  :class:`~scara.planning.joint_edges.CertifiedJointEdges`, never accepts a
+  colliding move); ``"discrete"``, configurations at most ``step`` [rad]
+  apart along the edge (OMPL's and MATLAB's way; certifies nothing);
+  ``"nodes-only"``.
+* **Query ends.** A hand position has up to two inverse-kinematics
+  configurations (elbow up and elbow down); :meth:`JointSpace.end_states`
+  gives both, with their branch names, and the query joins every valid one.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .._arrays import as_pairs
+from ..model.arm import inverse_kinematics
+from ..world.scenario import Scenario
+from .edges import DiscreteEdges, NodesOnly
+from .joint_edges import CertifiedJointEdges
+from .joint_validity import ArmValidity, check_base_clear
+from .metrics import METRICS, MetricSpace, _workers
+
+TWO_PI = 2.0 * math.pi
+JOINT_EDGE_CHECKS = ("certified", "discrete", "nodes-only")
+#: Default step of the discrete joint-space check [rad]: 0.01 rad (0.57 deg).
+DEFAULT_STEP_RAD = 0.01
+
+
+def wrap(q: np.ndarray) -> np.ndarray:
+    """Angles [rad] mapped to ``[-pi, pi)``."""
+    return (np.asarray(q, dtype=float) + math.pi) % TWO_PI - math.pi
+
+
+class JointMetric:
+    """A :class:`~scara.planning.interfaces.Metric` on joint angles: Euclidean or Chebyshev [rad], periodic on the torus."""
+
+    def __init__(self, name: str, periodic: bool):
+        from scipy.spatial import cKDTree  # as in scara.planning.metrics: loaded with the first metric
+
+        self._kdtree = cKDTree
+        self.name = self.metric = name
+        self.periodic = periodic
+        self._p = math.inf if name == "chebyshev" else 2.0
+
+    def embed(self, q: np.ndarray) -> np.ndarray:
+        """The angles, shifted to ``[0, 2 pi)`` on the torus (scipy's ``boxsize`` wants that range)."""
+        q = np.asarray(q, dtype=float)
+        return (q + math.pi) % TWO_PI if self.periodic else q.copy()
+
+    def distance(self, ea: np.ndarray, eb: np.ndarray) -> np.ndarray:
+        diff = np.abs(ea - eb)
+        if self.periodic:
+            diff = np.minimum(diff, TWO_PI - diff)
+        d1, d2 = diff[..., 0], diff[..., 1]
+        return np.maximum(d1, d2) if self._p == math.inf else np.sqrt(d1 * d1 + d2 * d2)
+
+    def tree(self, emb: np.ndarray):
+        return self._kdtree(emb, balanced_tree=False, compact_nodes=False, boxsize=TWO_PI if self.periodic else None)
+
+    def knn(self, tree, query: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
+        k = min(k, tree.n)
+        dist, idx = tree.query(query, k=k, p=self._p, workers=_workers(len(query)))
+        return dist.reshape(len(query), k), idx.reshape(len(query), k)
+
+
+class ArmPointsMetric(MetricSpace):
+    """Eqs. (10)-(11) on joint angles: the elbow and hand positions [m] from forward kinematics, (N, 4)."""
+
+    def embed(self, q: np.ndarray) -> np.ndarray:
+        from ..geometry.links import link_points
+
+        _, elbow, hand = link_points(q, self.arm)
+        return np.concatenate([elbow, hand], axis=-1)
+
+
+class DiscreteJointEdges(DiscreteEdges):
+    """:class:`~scara.planning.edges.DiscreteEdges` with its step in radians (joint-space length)."""
+
+    @property
+    def label(self) -> str:
+        return f"discrete {self.step:g} rad"
+
+
+class JointSpace:
+    """Joint angles [rad] of the scenario's arm; a torus without limits, the limits' box with them."""
+
+    name = "joint"
+    dim = 2
+    metrics = METRICS
+    edge_checks = JOINT_EDGE_CHECKS
+
+    def __init__(self, scenario: Scenario):
+        check_base_clear(scenario)  # BaseInObstacleError: no configuration could be valid
+        self.scenario = scenario
+        self.arm = scenario.arm
+        limits = scenario.joint_limits_rad
+        self.periodic = limits is None
+        self.topology = "torus" if self.periodic else "box"
+        lim = np.array([[-math.pi, math.pi]] * 2) if limits is None else np.asarray(limits, dtype=float)
+        self.lower, self.upper = lim[:, 0].copy(), lim[:, 1].copy()
+        self._validity = ArmValidity(scenario)
+
+    # ---- the protocol --------------------------------------------------------------------
+
+    def sample_uniform(self, rng: np.random.Generator, count: int) -> np.ndarray:
+        return self.from_unit(rng.random((count, self.dim)))
+
+    def from_unit(self, u: np.ndarray) -> np.ndarray:
+        return self.lower + (self.upper - self.lower) * u
+
+    def as_states(self, value, name: str) -> np.ndarray:
+        """Configurations (N, 2) [rad] (wrapped to ``[-pi, pi)`` on the torus); a ``ValueError`` naming ``name`` otherwise."""
+        q = as_pairs(value, name).reshape(-1, 2)
+        return wrap(q) if self.periodic else q
+
+    def metric(self, name: str, elbow: str = "down"):
+        """The named metric (module docstring); ``elbow`` is not needed here (forward kinematics is unique)."""
+        if name in ("euclidean", "chebyshev"):
+            return JointMetric(name, self.periodic)
+        metric = ArmPointsMetric(name, self.arm, elbow)
+        return metric
+
+    def displacement(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """``b - a`` [rad], the short way round on the torus (each joint in ``[-pi, pi)``)."""
+        d = np.asarray(b, dtype=float) - np.asarray(a, dtype=float)
+        return wrap(d) if self.periodic else d
+
+    def edge_length(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """Joint-space length [rad] of the straight edges."""
+        return np.hypot(*self.displacement(a, b).T)
+
+    def interpolate(self, a: np.ndarray, b: np.ndarray, t: np.ndarray) -> np.ndarray:
+        q = np.asarray(a, dtype=float) + np.asarray(t, dtype=float)[:, None] * self.displacement(a, b)
+        return wrap(q) if self.periodic else q
+
+    def hand_path(self, states: np.ndarray) -> np.ndarray:
+        """The hand's positions [m] at the configurations (forward kinematics)."""
+        from ..geometry.links import link_points
+
+        return link_points(states, self.arm)[2]
+
+    def validity(self) -> ArmValidity:
+        return self._validity
+
+    def edge_checker(self, kind: str = "certified", step: float | None = None):
+        """``"certified"``, ``"discrete"`` (``step`` [rad], default :data:`DEFAULT_STEP_RAD`) or ``"nodes-only"``."""
+        if kind not in JOINT_EDGE_CHECKS:
+            raise ValueError(f"unknown edge check {kind!r} for the joint space; choose one of: {', '.join(JOINT_EDGE_CHECKS)}")
+        if kind == "certified":
+            return CertifiedJointEdges(self, self._validity)
+        if kind == "discrete":
+            return DiscreteJointEdges(self, self._validity, DEFAULT_STEP_RAD if step is None else step)
+        return NodesOnly()
+
+    # ---- the query's ends ----------------------------------------------------------------
+
+    def end_states(self, value, name: str) -> tuple[np.ndarray, tuple[str, ...]]:
+        """The inverse-kinematics configurations of the hand position ``value`` [m], and their branches.
+
+        Elbow down (``q2 >= 0``) first, then elbow up; one configuration only
+        where the two coincide (``q2 = 0`` or ``pi``: the hand on a reach
+        circle). Raises ``ValueError`` (naming ``name``) for a point that is
+        not one finite pair, and :class:`scara.model.arm.UnreachableError` for
+        one out of reach.
+        """
+        point = as_pairs(value, name).reshape(-1, 2)
+        if point.shape[0] != 1:
+            raise ValueError(f"{name} must be one hand position (two numbers, metres), got {np.shape(value)}")
+        qs, names = [], []
+        for branch in ("down", "up"):
+            q = self.as_states(inverse_kinematics(point, self.arm, branch), name)[0]
+            if not any(np.allclose(q, other, rtol=0, atol=1e-12) for other in qs):
+                qs.append(q)
+                names.append(f"elbow {branch}")
+        return np.array(qs), tuple(names)
