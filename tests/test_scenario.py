@@ -253,7 +253,7 @@ def test_a_field_unknown_everywhere_gets_no_hint(tmp_path):
     path = write(tmp_path, VALID.replace("position = [-0.05, 0.4]", "position = [-0.05, 0.4]\nheight = 1.0"))
     with pytest.raises(scara.ScenarioError) as info:
         scara.load_scenario(path)
-    assert str(info.value) == f"{path}: base.height: unknown field (expected one of: position, reason)"
+    assert str(info.value) == f"{path}: base.height: unknown field (expected one of: position, reason, whole_arm)"
 
 
 def test_a_file_that_is_not_utf8_names_the_byte_offset(tmp_path):
