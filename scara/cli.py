@@ -1,5 +1,9 @@
 """Command line: ``python -m scara plan|trajectory SCENARIO [options]``.
 
+``--space hand`` (the default, the paper's) plans for the hand as a point;
+``--space joint`` plans for the whole arm in joint space, with the
+scenario's whole-arm base (``[base.whole_arm]``) where the file names one.
+
 Exit codes:
 
 * 0: a path was found;
@@ -33,7 +37,7 @@ from pathlib import Path
 from .model.dynamics import GRAVITY_CHOICES
 from .planning.edges import EDGE_CHECKS, DiscreteEdges
 from .planning.metrics import METRICS
-from .planning.prm import DEFAULT_K, PRMSettings, SettingsError, plan
+from .planning.prm import DEFAULT_K, SPACES, PRMSettings, SettingsError, check_ends, make_space, plan
 from .planning.samplers import SAMPLERS, NoFreeSpaceError
 from .world.scenario import ScenarioError, load_scenario
 
@@ -49,7 +53,9 @@ DEFAULT_RATE_HZ = 1000.0
 
 #: The command-line flag of each :class:`PRMSettings` field (``SettingsError.field``).
 SETTING_FLAGS = {"n": "--n", "k": "--k", "metric": "--metric", "sampler": "--sampler", "edge_check": "--edge-check",
-                 "step_m": "--step", "elbow": "--elbow"}
+                 "step_m": "--step", "step_rad": "--step", "elbow": "--elbow", "space": "--space"}
+#: The local planner each space uses unless ``--edge-check`` says otherwise.
+DEFAULT_EDGE_CHECK = {"hand": "exact", "joint": "certified"}
 
 
 class UsageError(Exception):
@@ -118,9 +124,13 @@ def _add_plan_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=_seed, default=0, help="random seed, an integer >= 0 (default 0)")
     p.add_argument("--metric", choices=METRICS, default="euclidean", help="distance, eqs. (8)-(11) (default euclidean)")
     p.add_argument("--sampler", choices=SAMPLERS, default="uniform", help="sample sequence (default uniform)")
-    p.add_argument("--edge-check", choices=EDGE_CHECKS, default="exact", help="local planner (default exact)")
+    p.add_argument("--space", choices=SPACES, default="hand",
+                   help="hand: the hand as a point, as in the paper (default); joint: the whole arm, in joint space")
+    p.add_argument("--edge-check", choices=EDGE_CHECKS + ("certified",), default=None,
+                   help="local planner (default: exact in the hand space, certified in the joint space)")
     p.add_argument("--step", type=_positive_float, default=None,
-                   help=f"step of the discrete edge check [m] (default {DiscreteEdges.DEFAULT_STEP})")
+                   help=f"step of the discrete edge check: [m] in the hand space (default {DiscreteEdges.DEFAULT_STEP}), "
+                        f"[rad] in the joint space (default 0.01)")
     p.add_argument("--no-direct", action="store_true",
                    help="do not try the straight start-goal edge first (the paper's setting: start and goal join "
                         "the roadmap only)")
@@ -159,6 +169,9 @@ def main(argv: list[str] | None = None) -> int:
         settings = _settings(args)
         _check_outputs(args)
         scenario = load_scenario(args.scenario)
+        if args.space == "joint":
+            scenario = scenario.for_whole_arm()
+            _check_joint_scenario(scenario)
         _check_against_scenario(args, scenario)
     except _Exit as done:
         return done.status
@@ -167,7 +180,7 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_USAGE
     if args.step is not None and args.edge_check != "discrete":
         _warning(f"--step applies to --edge-check discrete only; ignored with --edge-check {args.edge_check}")
-    if scenario.base_obstacle is not None:
+    if scenario.base_obstacle is not None and args.space == "hand":
         i = scenario.base_obstacle
         _warning(f"the base {scenario.arm.base_xy_m} of scenario {scenario.name} stands inside obstacles[{i}] "
                  f"({type(scenario.obstacles[i]).__name__.lower()}); the hand alone is planned (the paper's point "
@@ -245,11 +258,27 @@ def _emit(text: str) -> bool:
 
 def _settings(args) -> PRMSettings:
     """The planner's settings, validated (limits of the machine included); a bad one names its flag."""
+    if args.edge_check is None:
+        args.edge_check = DEFAULT_EDGE_CHECK[args.space]
+    wrong = {"hand": "certified", "joint": "exact"}[args.space]
+    if args.edge_check == wrong:
+        right = DEFAULT_EDGE_CHECK[args.space]
+        raise UsageError(f"--edge-check: {wrong} is the {'joint' if wrong == 'certified' else 'hand'} space's check; "
+                         f"with --space {args.space} use {right}, discrete or nodes-only")
+    step_m, step_rad = (args.step, None) if args.space == "hand" else (None, args.step)
     try:
-        return PRMSettings(args.n, args.k, args.metric, args.sampler, args.edge_check, args.step,
-                           getattr(args, "elbow", "down"), try_direct=not args.no_direct)
+        return PRMSettings(args.n, args.k, args.metric, args.sampler, args.edge_check, step_m,
+                           getattr(args, "elbow", "down"), try_direct=not args.no_direct, step_rad=step_rad)
     except SettingsError as exc:
         raise UsageError(f"{SETTING_FLAGS.get(exc.field, exc.field)}: {exc}") from None
+
+
+def _check_joint_scenario(scenario) -> None:
+    """For the whole arm: the base must stand clear, and start and goal need a collision-free configuration."""
+    try:
+        check_ends(make_space(scenario, "joint"), scenario.start, scenario.goal)
+    except ValueError as exc:  # BaseInObstacleError, EndError
+        raise UsageError(f"{scenario.source or scenario.name}: {exc}") from None
 
 
 def _check_outputs(args) -> None:
@@ -303,7 +332,8 @@ def _check_against_scenario(args, scenario) -> None:
 
 def _plan_kwargs(args, settings: PRMSettings) -> dict:
     return dict(seed=args.seed, metric=settings.metric, sampler=settings.sampler, edge_check=settings.edge_check,
-                step_m=settings.step_m, elbow=settings.elbow, try_direct=settings.try_direct)
+                step_m=settings.step_m, elbow=settings.elbow, try_direct=settings.try_direct, space=args.space,
+                step_rad=settings.step_rad)
 
 
 def _optimum(args, scenario):
@@ -337,6 +367,8 @@ def _plan(args, scenario, settings: PRMSettings) -> int:
     reference = _optimum(args, scenario)
     summary = result.summary()
     summary["scenario"] = scenario.name
+    summary["base"] = list(scenario.arm.base_xy_m)
+    summary["configurations"] = _configurations(result, scenario, settings.elbow)
     summary.update(_optimum_fields(reference, result.length_m if result.found else None))
     if args.plot:
         title = f"{scenario.name}: n = {args.n}, k = {args.k}, seed {args.seed}, {args.edge_check}"
@@ -346,6 +378,15 @@ def _plan(args, scenario, settings: PRMSettings) -> int:
     if not _emit(_json(summary) if args.json else _plan_text(summary)):
         return EXIT_WRITE_FAILED
     return EXIT_FOUND if result.found else EXIT_NOT_FOUND
+
+
+def _configurations(result, scenario, elbow: str) -> list:
+    """The joint path [rad]: the path itself in the joint space, its inverse kinematics on ``elbow`` in the hand space."""
+    if not result.found or result.space == "joint":
+        return result.path.tolist()
+    from .model.arm import inverse_kinematics
+
+    return inverse_kinematics(result.path, scenario.arm, elbow).tolist()
 
 
 def _no_free_space(args, scenario, exc: NoFreeSpaceError, reference) -> int:

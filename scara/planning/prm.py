@@ -28,7 +28,7 @@ import numpy as np
 
 from .._arrays import check_positive_int, check_seed
 from ..geometry.polyline import polyline_length
-from .edges import check_discrete_step, check_edge_kind
+from .edges import EDGE_CHECKS, check_discrete_step
 from .metrics import check_metric
 from .roadmap import Candidates, Roadmap, build_roadmap  # noqa: F401  (Roadmap, Candidates: public here too)
 from .samplers import check_sampler
@@ -57,9 +57,13 @@ class SettingsError(ValueError):
 class PRMSettings:
     """Everything that determines a roadmap and its queries, besides the space.
 
-    ``step_m`` is the discrete edge check's spacing (None: its default,
-    :attr:`scara.planning.edges.DiscreteEdges.DEFAULT_STEP`; the edge checker
-    built from the settings holds the step in effect); the other checks ignore it.
+    ``step_m`` is the discrete edge check's spacing in the hand space (None:
+    its default, :attr:`scara.planning.edges.DiscreteEdges.DEFAULT_STEP`; the
+    edge checker built from the settings holds the step in effect), and
+    ``step_rad`` its spacing in the joint space (None:
+    :data:`scara.planning.joint_space.DEFAULT_STEP_RAD`); the other checks
+    ignore them. ``edge_check`` is ``"exact"`` (hand space), ``"certified"``
+    (joint space), ``"discrete"`` or ``"nodes-only"`` (either).
     ``try_direct``: try the straight edge from start to goal first. The
     replication's runs with unchecked or coarsely checked edges turn it off
     to keep the paper's setting, in which start and goal join the roadmap only.
@@ -73,6 +77,7 @@ class PRMSettings:
     step_m: float | None = None
     elbow: str = "down"
     try_direct: bool = True
+    step_rad: float | None = None
 
     def __post_init__(self) -> None:
         for name in ("n", "k"):
@@ -83,14 +88,22 @@ class PRMSettings:
         if self.n * min(self.k, self.n) > MAX_NEIGHBOUR_PAIRS:
             raise SettingsError("k", f"n k must be at most {MAX_NEIGHBOUR_PAIRS} (about 1 GB of candidate edges), "
                                      f"got n = {self.n}, k = {self.k}")
-        for name, check in (("metric", check_metric), ("sampler", check_sampler), ("edge_check", check_edge_kind)):
+        for name, check in (("metric", check_metric), ("sampler", check_sampler), ("edge_check", check_any_edge_kind)):
             _setting(name, check, getattr(self, name))
-        if self.edge_check == "discrete" and self.step_m is not None:
-            _setting("step_m", check_discrete_step, self.step_m)
+        for name in ("step_m", "step_rad"):
+            if self.edge_check == "discrete" and getattr(self, name) is not None:
+                _setting(name, check_discrete_step, getattr(self, name))
         if self.elbow not in ("up", "down"):
             raise SettingsError("elbow", f"elbow must be 'up' or 'down', got {self.elbow!r}")
         if not isinstance(self.try_direct, bool):
             raise SettingsError("try_direct", f"try_direct must be True or False, got {self.try_direct!r}")
+
+
+def check_any_edge_kind(kind: str) -> None:
+    """An edge check of either space: those of the hand space and ``"certified"`` (joint space)."""
+    kinds = EDGE_CHECKS + ("certified",)
+    if kind not in kinds:
+        raise ValueError(f"unknown edge check {kind!r}; choose one of: {', '.join(kinds)}")
 
 
 def _setting(field: str, check, *args) -> None:
@@ -108,7 +121,7 @@ class PlanResult:
     found: bool
     path: np.ndarray  # (m, d) states, start first, goal last; empty if not found
     length_m: float  # hand path length [m] (math.inf if not found)
-    cost: float  # path length under the roadmap's metric [m] (math.inf if not found)
+    cost: float  # path length under the roadmap's metric [m, or rad for joint angles] (math.inf if not found)
     n_nodes: int
     n_edges: int
     seed: int | None
@@ -116,111 +129,245 @@ class PlanResult:
     roadmap: Roadmap
     node_path: list[int]  # roadmap node ids along the path, without start and goal
     direct: bool = False  # the path is the straight edge from start to goal
+    start_branch: str = "hand"  # which configuration of the start the path leaves from ("elbow up", ...)
+    goal_branch: str = "hand"
+
+    @property
+    def space(self) -> str:
+        """``"hand"`` or ``"joint"``: the space the path's states live in."""
+        return self.roadmap.space.name
 
     def summary(self) -> dict:
         """A JSON-ready dict of the result (without the roadmap)."""
         s = self.roadmap.settings
         return {
             "found": self.found,
+            "space": self.space,
             "path": self.path.tolist(),
             "length": self.length_m if self.found else None,
             "cost": self.cost if self.found else None,
             "direct": self.direct,
+            "start_branch": self.start_branch if self.found else None,
+            "goal_branch": self.goal_branch if self.found else None,
             "n_nodes": self.n_nodes,
             "n_edges": self.n_edges,
             "seed": self.seed,
             "seconds": self.seconds["total"],
             "seconds_by_phase": {k: v for k, v in self.seconds.items() if k != "total"},
-            "settings": dataclasses.asdict(s) | {"step_m": self.roadmap.edges.step, "edge_label": self.roadmap.edges.label},
+            "settings": dataclasses.asdict(s) | {"step_m" if self.space == "hand" else "step_rad": self.roadmap.edges.step,
+                                                 "edge_label": self.roadmap.edges.label},
         }
 
 
-def query(roadmap: Roadmap, start, goal) -> PlanResult:
-    """Shortest roadmap path from ``start`` to ``goal`` (both states); see the module docstring.
+class EndError(ValueError):
+    """A query end (start or goal) has no valid configuration; ``name`` is ``"start"`` or ``"goal"``."""
 
-    Raises ``ValueError`` naming ``start`` or ``goal`` if either is not one
-    state of the space, or is not valid (with the reason). Start equal to goal
-    gives the zero-length path ``[start, goal]``.
+    def __init__(self, name: str, message: str):
+        super().__init__(message)
+        self.name = name
+
+
+def query(roadmap: Roadmap, start, goal) -> PlanResult:
+    """Shortest roadmap path from ``start`` to ``goal``; see the module docstring.
+
+    In the hand space ``start`` and ``goal`` are hand positions, each one
+    state. In the joint space they are hand positions too, and each has up to
+    two configurations (elbow down and elbow up,
+    :meth:`scara.planning.joint_space.JointSpace.end_states`): every valid
+    one is joined, and the path is the cheapest between any start
+    configuration and any goal configuration (the A* heuristic is the
+    distance to the nearest goal configuration, still admissible and
+    consistent). The result names the branch each end took.
+
+    Raises :class:`EndError` (a ``ValueError``) naming ``start`` or ``goal``
+    if either is not one point of the space, or has no valid configuration
+    (with the reason for each branch). Start equal to goal gives the
+    zero-length path ``[start, goal]``.
     """
     t0 = time.perf_counter()
     space, metric, settings = roadmap.space, roadmap.metric, roadmap.settings
-    ends = np.vstack([_valid_end(space, roadmap.validity, start, "start"),
-                      _valid_end(space, roadmap.validity, goal, "goal")])
-    end_emb = metric.embed(ends)
-    node_path: list[int] | None = None
-    direct = bool(np.array_equal(ends[0], ends[1]))
-    if not direct and settings.try_direct:
-        direct = bool(roadmap.edges.check(ends[:1], ends[1:]).ok[0])
-    if direct:
-        node_path = []
+    starts, start_names = _valid_ends(space, roadmap.validity, start, "start")
+    goals, goal_names = _valid_ends(space, roadmap.validity, goal, "goal")
+    start_emb, goal_emb = metric.embed(starts), metric.embed(goals)
+    route = _same_end(starts, goals)
+    if route is None and settings.try_direct:
+        route = _direct(roadmap, starts, goals, start_emb, goal_emb)
+    if route is not None and route[3]:  # a direct edge that nothing can beat
+        route = route[:3]
     else:
-        node_path = _search(roadmap, ends, end_emb)
+        searched = _search(roadmap, starts, goals, start_emb, goal_emb)
+        if searched is not None and (route is None or searched[3] < route[3]):
+            route = searched
+        route = None if route is None else route[:3]
     t1 = time.perf_counter()
 
-    found = node_path is not None
+    found = route is not None
+    si, node_path, gj = route if found else (0, [], 0)
     if found:
-        path = np.vstack([ends[:1], roadmap.points[node_path], ends[1:]])
-        length = polyline_length(space.hand_path(path))
-        emb_path = np.vstack([end_emb[:1], roadmap.embedding[node_path], end_emb[1:]])
+        path = np.vstack([starts[si:si + 1], roadmap.points[node_path], goals[gj:gj + 1]])
+        length = polyline_length(_hand_curve(space, path))
+        emb_path = np.vstack([start_emb[si:si + 1], roadmap.embedding[node_path], goal_emb[gj:gj + 1]])
         cost = float(np.sum(metric.distance(emb_path[1:], emb_path[:-1])))
     else:
-        node_path, path, length, cost = [], np.empty((0, ends.shape[1])), math.inf, math.inf
+        path, length, cost = np.empty((0, starts.shape[1])), math.inf, math.inf
     seconds = dict(roadmap.seconds, query=t1 - t0)
     seconds["total"] = sum(seconds.values())
     return PlanResult(found, path, length, cost, roadmap.n_nodes, roadmap.n_edges, roadmap.seed, seconds, roadmap,
-                      [int(i) for i in node_path], direct)
+                      [int(i) for i in node_path], found and not node_path, start_names[si], goal_names[gj])
 
 
-def _valid_end(space, validity, value, name: str) -> np.ndarray:
-    """``value`` as one valid state, or a ``ValueError`` naming ``name`` and saying why not."""
-    state = _one_state(space, value, name)
-    why = validity.why_invalid(state)
-    if why is not None:
-        raise ValueError(f"the {name} {tuple(state.tolist())} is not a valid configuration: {why}")
-    return state
+#: Joint-space edges are traced for the hand's length at this spacing [rad]: the chords then fall short of the
+#: hand's arc length by a relative 1e-6 or less (the hand turns by at most (l1 + l2) / min radius per rad).
+HAND_TRACE_STEP_RAD = 0.002
 
 
-def _one_state(space, value, name: str) -> np.ndarray:
-    states = space.as_states(value, name)
-    if states.shape[0] != 1:
-        raise ValueError(f"{name} must be one configuration of {space.dim} numbers, got {np.shape(value)}")
-    return states[0]
+def _hand_curve(space, path: np.ndarray) -> np.ndarray:
+    """The hand's positions along ``path`` [m]: the states themselves in the hand space; traced along each joint edge."""
+    if space.name == "hand" or len(path) < 2:
+        return space.hand_path(path)
+    pieces = np.maximum(np.ceil(space.edge_length(path[:-1], path[1:]) / HAND_TRACE_STEP_RAD).astype(int), 1)
+    edge = np.repeat(np.arange(len(pieces)), pieces)
+    t = (np.arange(edge.size) - np.repeat(np.cumsum(pieces) - pieces, pieces)) / np.repeat(pieces, pieces)
+    states = np.vstack([space.interpolate(path[edge], path[edge + 1], t), path[-1:]])
+    return space.hand_path(states)
 
 
-def _search(roadmap: Roadmap, ends: np.ndarray, end_emb: np.ndarray) -> list[int] | None:
-    """Link both ends to their k nearest nodes through the edge checker, then A*; the inner node ids or None."""
+def _valid_ends(space, validity, value, name: str) -> tuple[np.ndarray, tuple[str, ...]]:
+    """The valid states of a query end and their branch names, or an :class:`EndError` saying why there is none."""
+    try:
+        states, names = space.end_states(value, name)
+    except ValueError as exc:
+        raise EndError(name, str(exc)) from None
+    whys = [validity.why_invalid(q) for q in states]
+    keep = [i for i, why in enumerate(whys) if why is None]
+    if not keep:
+        if names == ("hand",):
+            raise EndError(name, f"the {name} {tuple(states[0].tolist())} is not a valid configuration: {whys[0]}")
+        point = tuple(float(v) for v in np.asarray(value, dtype=float).ravel())
+        reasons = "; ".join(f"{branch}: {why}" for branch, why in zip(names, whys))
+        raise EndError(name, f"the {name} {point} m has no collision-free configuration of the whole arm ({reasons})")
+    return states[keep], tuple(names[i] for i in keep)
+
+
+def check_ends(space, start, goal) -> None:
+    """:class:`EndError` unless both ``start`` and ``goal`` have a valid configuration in ``space``."""
+    for name, value in (("start", start), ("goal", goal)):
+        _valid_ends(space, space.validity(), value, name)
+
+
+def _same_end(starts: np.ndarray, goals: np.ndarray):
+    """``(i, [], j)`` for the first start configuration that equals a goal configuration (a path of length 0), or None."""
+    for i, s in enumerate(starts):
+        for j, g in enumerate(goals):
+            if np.array_equal(s, g):
+                return i, [], j, True
+    return None
+
+
+def _direct(roadmap: Roadmap, starts, goals, start_emb, goal_emb):
+    """The cheapest accepted straight edge from a start to a goal configuration: ``(i, [], j, cost, unbeatable)``, or None.
+
+    With one start and one goal (the hand space) an accepted direct edge is
+    the shortest path under any metric (triangle inequality). With several,
+    it is only known to be the shortest if no other pair's distance is less.
+    """
+    si, gj = np.repeat(np.arange(len(starts)), len(goals)), np.tile(np.arange(len(goals)), len(starts))
+    ok = roadmap.edges.check(starts[si], goals[gj]).ok
+    if not ok.any():
+        return None
+    dist = roadmap.metric.distance(start_emb[si], goal_emb[gj])
+    best = int(np.flatnonzero(ok)[np.argmin(dist[ok])])
+    return int(si[best]), [], int(gj[best]), bool(dist[best] <= dist.min())
+
+
+def _search(roadmap: Roadmap, starts, goals, start_emb, goal_emb):
+    """Link every end configuration to its k nearest nodes through the edge checker, then A*.
+
+    Returns ``(start index, inner node ids, goal index, cost)`` or None. The
+    virtual start's edge to a node is the cheapest of the start
+    configurations' edges to it (the first on a tie), and likewise for the goal.
+    """
     metric = roadmap.metric
     k = roadmap.neighbours.k_for(roadmap.n_nodes)
+    ends = np.vstack([starts, goals])
+    end_emb = np.vstack([start_emb, goal_emb])
     _, idx = metric.knn(roadmap.tree, end_emb, k)
-    owner = np.repeat([0, 1], idx.shape[1])
+    owner = np.repeat(np.arange(len(ends)), idx.shape[1])
     nodes = idx.ravel()
     ok = roadmap.edges.check(ends[owner], roadmap.points[nodes]).ok
     weights = metric.distance(end_emb[owner], roadmap.embedding[nodes])
-    links = ([], [])
+    n_starts = len(starts)
+    best: tuple[dict, dict] = ({}, {})  # node -> (weight, end index), per side
     for o, v, w, good in zip(owner.tolist(), nodes.tolist(), weights.tolist(), ok.tolist()):
         if good:
-            links[o].append((v, w))
-    # Heuristic: metric distance to the goal, for every node at once (ends last).
-    h = metric.distance(np.vstack([roadmap.embedding, end_emb]), end_emb[1]).tolist()
-    route = astar_with_ends(roadmap.graph, links[0], links[1], h)
-    return None if route is None else route[1:-1]
+            side, end = (0, o) if o < n_starts else (1, o - n_starts)
+            if v not in best[side] or w < best[side][v][0]:
+                best[side][v] = (w, end)
+    links = [[(v, w) for v, (w, _) in side.items()] for side in best]
+    # Heuristic: metric distance to the nearest goal configuration, for every node at once (ends last).
+    targets = np.vstack([roadmap.embedding, start_emb[:1], goal_emb[:1]])
+    h = metric.distance(targets, goal_emb[0])
+    for g in goal_emb[1:]:
+        h = np.minimum(h, metric.distance(targets, g))
+    route = astar_with_ends(roadmap.graph, links[0], links[1], h.tolist())
+    if route is None:
+        return None
+    inner = route[1:-1]
+    first, last = (route[1], route[-2]) if inner else (None, None)
+    if not inner:  # A* joins the virtual ends only through roadmap nodes
+        return None
+    w_start, si = best[0][first]
+    w_goal, gj = best[1][last]
+    emb = roadmap.embedding[inner]
+    cost = w_start + float(np.sum(metric.distance(emb[1:], emb[:-1]))) + w_goal
+    return si, inner, gj, cost
 
 
 def plan(scenario, n: int, k: int = DEFAULT_K, *, seed: int | np.random.Generator = 0, metric: str = "euclidean",
-         sampler: str = "uniform", edge_check: str = "exact", step_m: float | None = None,
-         elbow: str = "down", start=None, goal=None, try_direct: bool = True) -> PlanResult:
-    """Build a roadmap on ``scenario`` (hand space) and query it: the paper's whole timed run.
+         sampler: str = "uniform", edge_check: str | None = None, step_m: float | None = None,
+         elbow: str = "down", start=None, goal=None, try_direct: bool = True, space: str = "hand",
+         step_rad: float | None = None) -> PlanResult:
+    """Build a roadmap on ``scenario`` and query it: the paper's whole timed run.
 
-    ``start`` and ``goal`` default to the scenario's. See :class:`PRMSettings`
+    ``space``: ``"hand"`` (the paper's point robot, :class:`CartesianSpace`)
+    or ``"joint"`` (the whole arm,
+    :class:`~scara.planning.joint_space.JointSpace`; the scenario's base is
+    used as it is, see :meth:`scara.world.scenario.Scenario.for_whole_arm`).
+    ``edge_check`` defaults to the space's certified check: ``"exact"`` in the
+    hand space, ``"certified"`` in the joint space. ``start`` and ``goal``
+    (hand positions [m]) default to the scenario's. See :class:`PRMSettings`
     for the options, and :func:`scara.planning.roadmap.build_roadmap` and
     :func:`query` for the steps.
     """
-    settings = PRMSettings(n, k, metric, sampler, edge_check, step_m, elbow, try_direct)
+    state_space = make_space(scenario, space)
+    if edge_check is None:
+        edge_check = "exact" if space == "hand" else "certified"
+    settings = PRMSettings(n, k, metric, sampler, edge_check, step_m, elbow, try_direct, step_rad)
     check_seed(seed)
-    space = CartesianSpace(scenario)
+    try:
+        state_space.edge_checker(settings.edge_check, None)
+    except ValueError as exc:
+        raise SettingsError("edge_check", str(exc)) from None
     start = scenario.start if start is None else start
     goal = scenario.goal if goal is None else goal
-    for name, value in (("start", start), ("goal", goal)):  # bad ends are errors before any work
-        _valid_end(space, space.validity(), value, name)
-    roadmap = build_roadmap(space, settings, rng=seed)
+    check_ends(state_space, start, goal)  # bad ends are errors before any work
+    roadmap = build_roadmap(state_space, settings, rng=seed)
     return query(roadmap, start, goal)
+
+
+SPACES = ("hand", "joint")
+
+
+def make_space(scenario, space: str):
+    """The named state space on ``scenario``: ``"hand"`` or ``"joint"`` (a :class:`SettingsError` naming ``space`` otherwise).
+
+    The joint space raises :class:`~scara.planning.joint_validity.BaseInObstacleError`
+    (a ``ValueError``) if the base stands inside an obstacle.
+    """
+    if space == "hand":
+        return CartesianSpace(scenario)
+    if space == "joint":
+        from .joint_space import JointSpace
+
+        return JointSpace(scenario)
+    raise SettingsError("space", f"space must be one of: {', '.join(SPACES)}; got {space!r}")

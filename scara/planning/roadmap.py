@@ -97,7 +97,7 @@ def build_roadmap(space: StateSpace, settings, *, rng: int | np.random.Generator
     seed = int(rng) if isinstance(rng, (int, np.integer)) else None
     gen = np.random.default_rng(rng)
     validity = space.validity()
-    edges = space.edge_checker(settings.edge_check, settings.step_m)
+    edges = space.edge_checker(settings.edge_check, settings.step_rad if space.name == "joint" else settings.step_m)
     neighbours = FixedK(settings.k)
     metric = space.metric(settings.metric, settings.elbow)
 

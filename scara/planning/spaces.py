@@ -73,7 +73,10 @@ class CartesianSpace:
 
     def end_states(self, value, name: str) -> tuple[np.ndarray, tuple[str, ...]]:
         """A query end: the hand position itself, (1, 2), on the branch ``"hand"``."""
-        return self.as_states(value, name), ("hand",)
+        states = self.as_states(value, name)
+        if states.shape[0] != 1:
+            raise ValueError(f"{name} must be one configuration of {self.dim} numbers, got {np.shape(value)}")
+        return states, ("hand",)
 
     # ---- conveniences (the planner does not use them) ------------------------------------
 
