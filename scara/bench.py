@@ -154,6 +154,87 @@ def run(sizes=SIZES, reps: int = REPS, k: int = DEFAULT_K, maps=("circles", "squ
     return pd.DataFrame(rows)
 
 
+#: The whole arm (issue 11): joint-space plan against the hand-space plan of the same run, at these sizes.
+JOINT_SIZES = (1000, 10_000)
+#: Targets of the joint-space plan: (what, n, column, upper limit).
+JOINT_TARGETS = (
+    ("joint plan / hand plan [-]", 1000, "ratio_to_hand", 8.0),
+    ("joint plan peak memory [MB]", 1000, "peak_mb", 50.0),
+)
+#: Configurations per edge of the dense re-check of every returned joint path (outside the timing).
+DENSE_CHECK_PER_EDGE = 2000
+
+
+def joint_run(sizes=JOINT_SIZES, reps: int = REPS, k: int = DEFAULT_K, maps=("circles", "squares")) -> pd.DataFrame:
+    """The whole joint-space plan (build and query, certified edges) at its whole-arm base, beside the hand plan.
+
+    Both are timed in the same run, interleaved seed by seed (the hand plan on
+    the scenario as published, the joint plan with ``[base.whole_arm]``).
+    Every returned joint path is then re-checked densely
+    (:data:`DENSE_CHECK_PER_EDGE` configurations per edge, exact validity),
+    untimed: ``certified`` is True if every one passed.
+    """
+    rows = []
+    jobs = [(m, n) for m in maps for n in sizes]
+    for name, n in tqdm(jobs, desc="joint space", unit="case"):
+        hand_sc = load_scenario(name)
+        sc = hand_sc.for_whole_arm()
+        plan(sc, n, k, seed=reps, space="joint")  # warm-up, not timed
+        plan(hand_sc, n, k, seed=reps)
+        joint_s, hand_s, phases, found, dense_ok, costs = [], [], [], 0, True, []
+        for seed in range(reps):
+            r = plan(sc, n, k, seed=seed, space="joint")
+            joint_s.append(r.seconds["total"])
+            phases.append(r.seconds)
+            if r.found:
+                found += 1
+                costs.append(r.cost)
+                dense_ok &= _dense_free(r)
+            del r
+            h = plan(hand_sc, n, k, seed=seed)
+            hand_s.append(h.seconds["total"])
+            del h
+        ph = pd.DataFrame(phases).median()
+        med, hand = float(np.median(joint_s)), float(np.median(hand_s))
+        tracemalloc.start()
+        try:
+            plan(sc, n, k, seed=0, space="joint")
+            peak = tracemalloc.get_traced_memory()[1] / 1e6
+        finally:
+            tracemalloc.stop()
+        rows.append({"map": name, "n": n, "base": sc.arm.base_xy_m, "joint_ms": 1e3 * med,
+                     **{f"{p}_ms": 1e3 * ph[p] for p in ("sample", "neighbours", "edge_check", "graph", "query")},
+                     "hand_ms": 1e3 * hand, "ratio_to_hand": med / hand, "found": f"{found}/{reps}",
+                     "cost_rad_median": float(np.median(costs)) if costs else math.inf,
+                     "peak_mb": peak, "certified": bool(dense_ok)})
+    return pd.DataFrame(rows)
+
+
+def _dense_free(result) -> bool:
+    """Every edge of a joint path free at :data:`DENSE_CHECK_PER_EDGE` configurations (exact validity)."""
+    space, path = result.roadmap.space, result.path
+    t = np.linspace(0.0, 1.0, DENSE_CHECK_PER_EDGE)
+    for a, b in zip(path[:-1], path[1:]):
+        q = space.interpolate(np.repeat(a[None], t.size, 0), np.repeat(b[None], t.size, 0), t)
+        if not np.all(result.roadmap.validity.valid(q)):
+            return False
+    return True
+
+
+def check_joint_targets(table: pd.DataFrame) -> pd.DataFrame:
+    """Each :data:`JOINT_TARGETS` entry, and the dense re-check, against every map's row of that ``n``."""
+    rows = []
+    for what, n, column, limit in JOINT_TARGETS:
+        for _, row in table[table["n"] == n].iterrows():
+            value = float(row[column])
+            rows.append({"target": what, "map": row["map"], "n": n, "measured": value, "limit": limit,
+                         "met": bool(value <= limit)})
+    for _, row in table.iterrows():
+        rows.append({"target": "every joint path free (dense re-check)", "map": row["map"], "n": row["n"],
+                     "measured": float(row["certified"]), "limit": 1.0, "met": bool(row["certified"])})
+    return pd.DataFrame(rows, columns=["target", "map", "n", "measured", "limit", "met"])
+
+
 #: The exact reference on many obstacles: circle counts, radius [m], seeds, and its limits (seconds, MB at 200).
 REFERENCE_COUNTS = (40, 100, 200)
 REFERENCE_RADIUS_M = 0.008
@@ -237,14 +318,18 @@ def main(argv=None) -> int:
     parser.add_argument("--reps", type=_positive_int, default=REPS, help="repetitions per case (default 20)")
     parser.add_argument("--csv", help="also write the table to this CSV file")
     parser.add_argument("--check", action="store_true", help="exit with code 1 if a target is missed")
+    parser.add_argument("--joint-only", action="store_true", help="only the joint-space plan against the hand-space plan")
     parser.add_argument("--collector", action="store_true",
                         help="only measure what the garbage collector costs (plans with it on and off, interleaved)")
     args = parser.parse_args(argv)
     if args.collector:
         print(collector_cost(reps=args.reps if args.reps != REPS else 10).to_string(index=False, float_format=lambda x: f"{x:.1f}"))
         return 0
-    table = run(args.n, args.reps)
     info = machine_info()
+    joint_met = _joint_section(args.reps)
+    if args.joint_only:
+        return 1 if args.check and not joint_met else 0
+    table = run(args.n, args.reps)
     print(f"\n{info['cpu']} ({info['cores']} cores); Python {info['python']}, numpy {info['numpy']}, "
           f"scipy {info['scipy']}, networkx {info['networkx']}; k = {DEFAULT_K}; medians of {args.reps} repetitions")
     with pd.option_context("display.width", 200, "display.max_columns", 30):
@@ -264,7 +349,20 @@ def main(argv=None) -> int:
     big = reference[reference["circles"] == max(REFERENCE_COUNTS)].iloc[0]
     reference_met = all(big[column] <= limit for column, limit in REFERENCE_LIMITS.items())
     print(f"reference targets met: {'yes' if reference_met else 'NO'}")
-    return 1 if args.check and not (targets["met"].all() and reference_met) else 0
+    return 1 if args.check and not (targets["met"].all() and reference_met and joint_met) else 0
+
+
+def _joint_section(reps: int) -> bool:
+    """Run, print and check the joint-space benchmark; True if every target was met."""
+    joint = joint_run(reps=reps)
+    print(f"\nwhole arm: joint-space plan (certified edges, whole-arm base) against the hand-space plan, "
+          f"medians of {reps} seeds, interleaved:")
+    with pd.option_context("display.width", 220, "display.max_columns", 30):
+        print(joint.to_string(index=False, float_format=lambda x: f"{x:.3f}"))
+    targets = check_joint_targets(joint)
+    print(targets.assign(met=targets["met"].map({True: "yes", False: "NO"})).to_string(
+        index=False, float_format=lambda x: f"{x:.4g}"))
+    return bool(targets["met"].all())
 
 
 if __name__ == "__main__":
