@@ -1,0 +1,167 @@
+"""Whole-arm input: the scenario's [arm] and [base.whole_arm] fields, and the command line's --space joint errors."""
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import scara
+from scara.cli import main
+from scara.planning.joint_validity import BaseInObstacleError
+from scara.planning.prm import EndError, SettingsError, plan
+
+BASE = """\
+name = "test"
+description = "a small valid map"
+start = [0.4, 0.7]
+goal = [0.4, 0.1]
+
+[bounds]
+x = [0.0, 0.8]
+y = [0.0, 0.8]
+
+[base]
+position = [-0.05, 0.4]
+reason = "test"
+{whole_arm}
+{arm}
+[[obstacles]]
+type = "circle"
+center = [0.3, 0.4]
+radius = 0.2
+"""
+
+
+def write(tmp_path: Path, arm: str = "", whole_arm: str = "") -> Path:
+    path = tmp_path / "map.toml"
+    path.write_text(BASE.format(arm=arm, whole_arm=whole_arm))
+    return path
+
+
+def cli(capsys, *args):
+    code = main(list(args))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_no_arm_table_means_a_torus_and_segments(tmp_path):
+    sc = scara.load_scenario(write(tmp_path))
+    assert sc.joint_limits_rad is None and sc.link_radius_m == 0.0 and sc.whole_arm_base_xy_m is None
+    assert sc.for_whole_arm() is sc
+
+
+def test_limits_and_radius_are_read_in_radians_and_metres(tmp_path):
+    sc = scara.load_scenario(write(tmp_path, arm="[arm]\nlimits_deg = [[-170, 170], [-150, 90]]\nlink_radius_m = 0.02\n"))
+    assert np.allclose(sc.joint_limits_rad, np.radians([[-170, 170], [-150, 90]]))
+    assert sc.link_radius_m == 0.02
+
+
+def test_whole_arm_base_moves_the_arm_only_for_the_whole_arm(tmp_path):
+    sc = scara.load_scenario(write(tmp_path, whole_arm='[base.whole_arm]\nposition = [0.9, 0.4]\nreason = "why"\n'))
+    assert sc.arm.base_xy_m == (-0.05, 0.4)
+    whole = sc.for_whole_arm()
+    assert whole.arm.base_xy_m == (0.9, 0.4) and whole.base_reason == "why"
+
+
+@pytest.mark.parametrize("arm, field, words", [
+    ("[arm]\nlimits_deg = [[10, -10], [-90, 90]]\n", "arm.limits_deg[0]", "lower limit must be below upper limit"),
+    ("[arm]\nlimits_deg = [[-90, 90], [5, 5]]\n", "arm.limits_deg[1]", "lower limit must be below upper limit"),
+    ("[arm]\nlimits_deg = [[-90, inf], [-90, 90]]\n", "arm.limits_deg[0][1]", "must be finite"),
+    ("[arm]\nlimits_deg = [[-90, nan], [-90, 90]]\n", "arm.limits_deg[0][1]", "must be finite"),
+    ("[arm]\nlimits_deg = [[-200, 90], [-90, 90]]\n", "arm.limits_deg[0]", "[-180, 180]"),
+    ("[arm]\nlimits_deg = [[-90, 90]]\n", "arm.limits_deg", "two [lo, hi] pairs"),
+    ("[arm]\nlink_radius_m = -0.01\n", "arm.link_radius_m", "at least 0"),
+    ("[arm]\nlink_radius_m = inf\n", "arm.link_radius_m", "must be finite"),
+    ("[arm]\nradius = 0.01\n", "arm.radius", "unknown field"),
+])
+def test_bad_arm_fields_name_the_field(tmp_path, capsys, arm, field, words):
+    path = write(tmp_path, arm=arm)
+    with pytest.raises(scara.ScenarioError) as info:
+        scara.load_scenario(path)
+    assert f": {field}: " in str(info.value) and words in str(info.value)
+    code, out, err = cli(capsys, "plan", str(path), "--space", "joint")
+    assert code == 2 and out == "" and err.count("\n") == 1 and field in err
+
+
+def test_bad_whole_arm_base_names_the_field(tmp_path):
+    with pytest.raises(scara.ScenarioError, match=r"base\.whole_arm\.reason: missing required field"):
+        scara.load_scenario(write(tmp_path, whole_arm="[base.whole_arm]\nposition = [0.9, 0.4]\n"))
+
+
+def test_a_base_inside_an_obstacle_is_an_error_for_the_whole_arm_only(tmp_path, capsys):
+    path = tmp_path / "map.toml"
+    path.write_text(BASE.format(arm="", whole_arm="").replace("position = [-0.05, 0.4]", "position = [0.3, 0.45]")
+                    .replace("start = [0.4, 0.7]", "start = [0.75, 0.45]").replace("goal = [0.4, 0.1]", "goal = [0.6, 0.75]"))
+    sc = scara.load_scenario(path)
+    with pytest.raises(BaseInObstacleError, match=r"inside obstacles\[0\] \(circle\)"):
+        plan(sc, 50, space="joint")
+    code, out, err = cli(capsys, "plan", str(path), "--space", "joint")
+    assert code == 2 and out == "" and "stands inside obstacles[0]" in err and err.count("\n") == 1
+    code, _, err = cli(capsys, "plan", str(path), "--no-optimum")  # the hand alone: a warning, and planning goes on
+    assert code in (0, 1) and "warning" in err
+
+
+def test_a_base_within_the_link_radius_of_an_obstacle_is_an_error(tmp_path):
+    sc = scara.load_scenario(write(tmp_path, arm="[arm]\nlink_radius_m = 0.3\n"))
+    with pytest.raises(BaseInObstacleError, match="within the link radius"):
+        plan(sc, 50, space="joint")
+
+
+def test_an_end_whose_every_branch_collides_names_both_branches_and_the_obstacle(tmp_path, capsys):
+    sc = scara.load_scenario("squares")  # its published base: link 1 crosses square 3 on both branches at the start
+    with pytest.raises(EndError) as info:
+        plan(sc, 50, space="joint")
+    msg = str(info.value)
+    assert info.value.name == "start"
+    assert "elbow down: link 1 meets obstacles[2] (rectangle)" in msg and "elbow up: link 1 meets obstacles[2]" in msg
+    # The claim itself, independently (shapely): link 1 of each branch runs through square 3.
+    import shapely
+
+    square = shapely.Polygon(sc.obstacles[2].as_polygon().array)
+    for branch in ("down", "up"):
+        q = scara.inverse_kinematics(sc.start, sc.arm, branch)
+        link1 = shapely.LineString([sc.arm.base_xy_m, scara.model.arm.elbow_position(q, sc.arm)])
+        assert link1.intersection(square).length > 0.05
+
+
+def test_space_and_edge_check_mismatch_are_settings_errors():
+    sc = scara.load_scenario("circles")
+    with pytest.raises(SettingsError) as info:
+        plan(sc, 50, space="configuration")
+    assert info.value.field == "space"
+    with pytest.raises(SettingsError) as info:
+        plan(sc, 50, space="joint", edge_check="exact")
+    assert info.value.field == "edge_check"
+    with pytest.raises(SettingsError) as info:
+        plan(sc, 50, space="hand", edge_check="certified")
+    assert info.value.field == "edge_check"
+
+
+@pytest.mark.parametrize("args, words", [
+    (("--space", "joint", "--edge-check", "exact"), "--edge-check: exact is the hand space's check"),
+    (("--edge-check", "certified"), "--edge-check: certified is the joint space's check"),
+    (("--space", "torus"), "--space"),
+])
+def test_cli_space_errors(capsys, args, words):
+    code, out, err = cli(capsys, "plan", "circles", *args)
+    assert code == 2 and out == "" and words in err and err.count("\n") == 1
+
+
+def test_cli_joint_json_names_space_branches_and_configurations(capsys):
+    import json
+
+    code, out, _ = cli(capsys, "plan", "circles", "--space", "joint", "--n", "300", "--json", "--no-optimum")
+    s = json.loads(out)
+    assert code == 0 and s["space"] == "joint" and s["found"]
+    assert s["configurations"] == s["path"]
+    assert s["start_branch"] in ("elbow down", "elbow up") and s["goal_branch"] in ("elbow down", "elbow up")
+    q = np.array(s["configurations"])
+    sc = scara.load_scenario("circles").for_whole_arm()
+    assert np.allclose(scara.forward_kinematics(q[[0, -1]], sc.arm), [sc.start, sc.goal], atol=1e-9)
+    code, out, _ = cli(capsys, "plan", "circles", "--n", "100", "--json", "--no-optimum")
+    s = json.loads(out)
+    assert s["space"] == "hand" and s["start_branch"] == "hand"
+    assert np.allclose(scara.forward_kinematics(np.array(s["configurations"]), scara.load_scenario("circles").arm),
+                       s["path"], atol=1e-9)
+    assert math.isfinite(s["length"])
