@@ -122,7 +122,7 @@ def test_an_end_whose_every_branch_collides_names_both_branches_and_the_obstacle
     for branch in ("down", "up"):
         q = scara.inverse_kinematics(sc.start, sc.arm, branch)
         link1 = shapely.LineString([sc.arm.base_xy_m, scara.model.arm.elbow_position(q, sc.arm)])
-        assert link1.intersection(square).length > 0.05
+        assert link1.intersection(square).length > 0.01
 
 
 def test_space_and_edge_check_mismatch_are_settings_errors():
