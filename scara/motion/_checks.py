@@ -25,7 +25,7 @@ def positive_number(name: str, value, what: str = "a positive number") -> float:
     return float(value)
 
 
-def points(name: str, value, min_points: int = 2) -> np.ndarray:
+def points(name: str, value, min_points: int = 2, unit: str = "m") -> np.ndarray:
     """``value`` as a float array of shape (m, 2), ``m >= min_points``, all finite.
 
     The messages name ``name``: a ragged or non-numeric input, a wrong shape,
@@ -34,7 +34,7 @@ def points(name: str, value, min_points: int = 2) -> np.ndarray:
     try:
         pts = np.asarray(value, dtype=float)
     except (TypeError, ValueError) as exc:
-        raise ValueError(f"{name} must be an array of shape (m, 2) of numbers [m], got {type(value).__name__}: "
+        raise ValueError(f"{name} must be an array of shape (m, 2) of numbers [{unit}], got {type(value).__name__}: "
                          f"{exc}") from None
     if pts.ndim != 2 or pts.shape[1] != 2:
         raise ValueError(f"{name} must have shape (m, 2), got shape {pts.shape}")

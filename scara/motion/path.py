@@ -178,7 +178,7 @@ class JointPath:
         """The joint-space polyline through ``configurations`` (m, 2) [rad]; consecutive repeats dropped."""
         if topology not in ("box", "torus"):
             raise ValueError(f"topology must be 'box' or 'torus', got {topology!r}")
-        q = points("configurations", configurations, min_points=1)
+        q = points("configurations", configurations, min_points=1, unit="rad")
         if topology == "torus" and len(q) > 1:
             q = q[0] + np.concatenate([np.zeros((1, 2)), np.cumsum(wrap_angle(np.diff(q, axis=0)), axis=0)])
         q, lengths = _drop_repeats(q)

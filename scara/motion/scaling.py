@@ -28,6 +28,11 @@ import numpy as np
 HAND_SPEED_MAX_MPS = 0.25
 #: Default limit on the hand's acceleration along the path [m/s^2].
 HAND_ACCEL_MAX_MPS2 = 1.0
+#: Default limit on each joint's speed for a joint-space path [rad/s], of the order of the peaks that
+#: the hand limits above give the paper's maps (:func:`scara.motion.trajectory.time_path` says which).
+JOINT_SPEED_MAX_RADPS = 1.0
+#: Default limit on each joint's acceleration for a joint-space path [rad/s^2] (likewise).
+JOINT_ACCEL_MAX_RADPS2 = 5.0
 
 #: The timings :func:`scara.motion.trajectory.time_path` offers; a time-optimal
 #: one (TOPP-RA) is planned, not implemented.
@@ -79,6 +84,29 @@ def quintic_durations(lengths, speed_max: float, accel_max: float, duration_s: f
     """
     lengths = np.asarray(lengths, dtype=float)
     seg_t = np.maximum(_S1_PEAK * lengths / speed_max, np.sqrt(_S2_PEAK * lengths / accel_max))
+    return _knot_times(seg_t, duration_s)
+
+
+def quintic_durations_per_axis(deltas, speed_max, accel_max, duration_s: float | None = None) -> np.ndarray:
+    """Knot times [s] for rest-to-rest quintic pieces that move each axis by ``deltas`` (n, k).
+
+    Every axis ``j`` of a piece follows the same quintic, so it moves by
+    ``|d_j|`` with peak speed ``1.875 |d_j| / T`` and peak acceleration
+    ``5.7735 |d_j| / T^2``. A piece takes the shortest time that keeps every
+    axis within its limits, ``T = max_j max(1.875 |d_j| / speed_max_j,
+    sqrt(5.7735 |d_j| / accel_max_j))``: at least one axis reaches one of
+    its limits on every piece. ``speed_max``, ``accel_max``: one positive
+    number or one per axis, shape (k,). ``duration_s`` scales all piece times
+    by one factor, as in :func:`quintic_durations`.
+    """
+    d = np.abs(np.asarray(deltas, dtype=float))
+    speed_max, accel_max = np.asarray(speed_max, dtype=float), np.asarray(accel_max, dtype=float)
+    seg_t = np.max(np.maximum(_S1_PEAK * d / speed_max, np.sqrt(_S2_PEAK * d / accel_max)), axis=-1)
+    return _knot_times(seg_t, duration_s)
+
+
+def _knot_times(seg_t: np.ndarray, duration_s: float | None) -> np.ndarray:
+    """Cumulative piece times from 0; with ``duration_s`` all are scaled by one factor and the last knot set to it."""
     if duration_s is not None:
         seg_t *= duration_s / seg_t.sum()
     times = np.concatenate([[0.0], np.cumsum(seg_t)])

@@ -28,6 +28,42 @@ Joint rates come from the Jacobian: ``q' = J^-1 x'`` and
 ``q'' = J^-1 (x'' - J' q')`` (:mod:`scara.motion.rates`). Torques come from
 :func:`scara.inverse_dynamics` (eqs. (3)-(5)) under either gravity choice.
 
+**Joint-space paths** (``time_path(..., space="joint")``). A planner in the
+arm's joint space (:mod:`scara.planning.joint_space`) certifies straight
+edges in joint space, so there the arm follows those edges exactly:
+``q = q_i + u (q_{i+1} - q_i)`` on edge ``i`` (on the torus the difference
+is the short way round, each joint by at most pi), with the same
+conventions as the hand: at rest at every corner and a quintic ``u(tau)``
+per edge. Both joints then follow the same profile, joint ``j`` moving by
+``|dq_j|``, so an edge takes
+``T = max_j max(1.875 |dq_j| / qd_max_j, sqrt(5.7735 |dq_j| / qdd_max_j))``,
+the shortest time that keeps both joints within their speed and
+acceleration limits (one of the four is reached on every edge);
+``duration_s`` scales all edges by one factor as for the hand. ``q'`` and
+``q''`` are exact (no Jacobian is inverted, so the singular arm is no
+special case), the hand follows by forward kinematics and leaves the
+straight chords between its waypoints.
+
+The default joint limits, :data:`JOINT_SPEED_MAX_RADPS` = 1 rad/s and
+:data:`JOINT_ACCEL_MAX_RADPS2` = 5 rad/s^2, are round numbers of the order
+of what the hand limits above ask of the joints on the paper's maps, so
+that hand- and joint-space motions are comparable. Measured (10 kHz
+samples) on the hand-space plans ``plan(load_scenario(name), 1000,
+seed=0)``, timed with the default hand limits, elbow down / up:
+
+* circles (36 edges, 13.88 s): peak ``|q1'|`` 1.10 / 1.11 rad/s,
+  ``|q2'|`` 0.70 / 0.70 rad/s; peak ``|q1''|`` 6.96 / 7.05 rad/s^2,
+  ``|q2''|`` 5.35 / 5.35 rad/s^2;
+* squares (29 edges, 11.88 s): ``|q1'|`` 0.63 / 0.47, ``|q2'|`` 0.60 /
+  0.60 rad/s; ``|q1''|`` 3.10 / 3.00, ``|q2''|`` 4.55 / 4.55 rad/s^2.
+
+Over these eight (map, elbow, joint) peaks the speeds run from 0.47 to
+1.11 rad/s (median 0.67) and the accelerations from 3.0 to 7.0 rad/s^2
+(median 4.95): 1 rad/s is near the largest speed, 5 rad/s^2 the median
+acceleration. As for the hand, most edges are short enough to be limited
+by the acceleration (an edge moving a joint by less than
+``5.7735 qd_max^2 / (1.875^2 qdd_max)`` = 0.33 rad is).
+
 The pieces: a :class:`Trajectory` is a path geometry (:mod:`scara.motion.path`,
 where the hand goes, by arc length) and a time scaling
 (:mod:`scara.motion.scaling`, when it is where) on an arm. A start or goal on
@@ -46,12 +82,13 @@ from ..geometry.polyline import distance_to_polyline  # noqa: F401  (kept import
 from ..model.arm import Arm, Elbow, forward_kinematics, jacobian, jacobian_dot_qd  # noqa: F401
 from ..model.dynamics import GRAVITY_CHOICES, Gravity, inverse_dynamics
 from ._checks import points, positive_number
-from .limits import Limits, LimitViolation, check_limits  # noqa: F401
-from .path import HandPath, JointPath, PathGeometry, check_in_reach, knots  # noqa: F401
+from .limits import Limits, LimitViolation, check_limits, limit_pair  # noqa: F401
+from .path import HandPath, JointPath, PathGeometry, Topology, check_in_reach, knots  # noqa: F401
 from .rates import SINGULAR_SIN_Q2, hand_from_joints, joints_from_hand  # noqa: F401
 from .report import MotionReport, report  # noqa: F401
-from .scaling import (HAND_ACCEL_MAX_MPS2, HAND_SPEED_MAX_MPS, TIMINGS, QuinticScaling, Timing,  # noqa: F401
-                      TimeScaling, quintic, quintic_durations)
+from .scaling import (HAND_ACCEL_MAX_MPS2, HAND_SPEED_MAX_MPS, JOINT_ACCEL_MAX_RADPS2,  # noqa: F401
+                      JOINT_SPEED_MAX_RADPS, TIMINGS, QuinticScaling, Timing, TimeScaling, quintic,
+                      quintic_durations, quintic_durations_per_axis)
 from .shortcut import shortcut  # noqa: F401
 
 #: Default sampling rate of the trajectory table [Hz].
@@ -67,6 +104,10 @@ MIN_SAMPLES_PER_EDGE = 4
 #: Most rows a table may have: 10 million rows of 11 columns is 0.9 GB, and
 #: the Jacobians and intermediate arrays take several times that.
 MAX_TABLE_SAMPLES = 10_000_000
+
+#: What :func:`time_path` times: a hand path, or a joint-space one ("joints" as :attr:`PathGeometry.space` spells it).
+SPACES = ("hand", "joint", "joints")
+TOPOLOGIES = ("torus", "box")
 
 COLUMNS = ["t", "x", "y", "q1", "q2", "q1d", "q2d", "q1dd", "q2dd", "tau1", "tau2"]
 
@@ -212,26 +253,56 @@ def joint_geometry(path: PathGeometry, arm: Arm, elbow: Elbow, i, u) -> tuple[np
 
 def time_path(path, arm: Arm, *, elbow: Elbow = "down", gravity: Gravity = "vertical",
               duration_s: float | None = None, v_max_mps: float = HAND_SPEED_MAX_MPS,
-              a_max_mps2: float = HAND_ACCEL_MAX_MPS2, timing: Timing = "quintic") -> Trajectory:
+              a_max_mps2: float = HAND_ACCEL_MAX_MPS2, timing: Timing = "quintic", space: str = "hand",
+              topology: Topology | None = None, qd_max_radps=JOINT_SPEED_MAX_RADPS,
+              qdd_max_radps2=JOINT_ACCEL_MAX_RADPS2) -> Trajectory:
     """Time a polyline path (the module docstring says how) and return the :class:`Trajectory`.
 
-    ``path`` (m, 2) [m], m >= 2, in the map frame; repeated consecutive
-    points are dropped. A path whose points all coincide (start equals goal)
-    gives a trajectory of zero duration, at rest at that point (then
-    ``duration_s`` must be left unset). ``timing`` is ``"quintic"``, the
-    only one so far (:mod:`scara.motion.scaling`).
+    ``space="hand"`` (the default): ``path`` (m, 2) [m], m >= 2, in the map
+    frame; repeated consecutive points are dropped. A path whose points all
+    coincide (start equals goal) gives a trajectory of zero duration, at rest
+    at that point (then ``duration_s`` must be left unset). ``timing`` is
+    ``"quintic"``, the only one so far (:mod:`scara.motion.scaling`).
+    ``v_max_mps`` and ``a_max_mps2`` limit the hand; ``topology``,
+    ``qd_max_radps`` and ``qdd_max_radps2`` are not used.
+
+    ``space="joint"`` (or ``"joints"``, the name :attr:`PathGeometry.space`
+    gives): ``path`` is (m, 2) configurations [rad], m >= 2, joined straight
+    in joint space, or a :class:`~scara.motion.path.JointPath`. ``topology``
+    says which straight edges are meant and must be given with an array (the
+    certified edges of a joint-space planner depend on it, and neither
+    reading is safe for the other's paths): ``"torus"``, each joint the short
+    way round (by at most pi per edge; the joint angles of the motion are then
+    continuous and may leave ``[-pi, pi)``), or ``"box"``, the angles as
+    given. A ``JointPath`` carries its own topology (``topology`` may be left
+    unset or must equal it). Each edge takes the shortest quintic time within
+    the joint limits ``qd_max_radps`` [rad/s] and ``qdd_max_radps2``
+    [rad/s^2] (one number for both joints or a pair, defaults
+    :data:`JOINT_SPEED_MAX_RADPS` and :data:`JOINT_ACCEL_MAX_RADPS2`; the
+    module docstring gives the rule and the reason for the defaults);
+    ``v_max_mps`` and ``a_max_mps2`` are not used, nor is ``elbow`` (the
+    configurations fix the branch), though it is still checked.
 
     Raises ``ValueError`` naming the argument for fewer than two points,
     non-finite points or a wrong shape, a non-positive, non-finite or boolean
-    duration or limit, an unknown ``elbow``, ``gravity`` or ``timing``, and
-    :class:`scara.UnreachableError` if any point of the path (not only a
-    waypoint) is out of the arm's reach.
+    duration or limit, an unknown ``elbow``, ``gravity``, ``timing``,
+    ``space`` or ``topology`` (or one given for a hand path, or missing for a
+    joint-space array), and :class:`scara.UnreachableError` if any point of a
+    hand path (not only a waypoint) is out of the arm's reach.
     """
+    if space not in SPACES:
+        raise ValueError(f"space must be 'hand' or 'joint', got {space!r}")
+    if space != "hand":
+        return _time_joint_path(path, arm, elbow, gravity, duration_s, timing, topology, qd_max_radps,
+                                qdd_max_radps2)
+    if topology is not None:
+        raise ValueError(f"topology applies to a joint-space path (space='joint') only; a hand path is straight "
+                         f"in the map, so leave topology unset, got {topology!r}")
+    if isinstance(path, JointPath):
+        raise ValueError("path is a JointPath (configurations [rad]): pass space='joint' to time it")
     pts = points("path", path)
     _check_model(arm, elbow, gravity)
-    if timing not in TIMINGS:
-        raise ValueError(f"timing must be one of {TIMINGS} (a time-optimal timing is planned, not implemented), "
-                         f"got {timing!r}")
+    _check_timing(timing)
     v_max_mps = positive_number("v_max_mps", v_max_mps)
     a_max_mps2 = positive_number("a_max_mps2", a_max_mps2)
     if duration_s is not None:
@@ -246,6 +317,61 @@ def time_path(path, arm: Arm, *, elbow: Elbow = "down", gravity: Gravity = "vert
         raise ValueError(f"the timing gives an edge of zero or non-finite duration (duration_s={duration_s!r}, "
                          f"v_max_mps={v_max_mps!r}, a_max_mps2={a_max_mps2!r}): choose a longer duration_s")
     return Trajectory(hand_path, QuinticScaling(times), arm, elbow, gravity)
+
+
+def _time_joint_path(path, arm, elbow, gravity, duration_s, timing, topology, qd_max_radps,
+                     qdd_max_radps2) -> Trajectory:
+    """:func:`time_path` with ``space="joint"``: quintic rest-to-rest per straight joint-space edge."""
+    _check_model(arm, elbow, gravity)
+    _check_timing(timing)
+    if topology is not None and topology not in TOPOLOGIES:
+        raise ValueError(f"topology must be 'torus' or 'box', got {topology!r}")
+    qd_max = _joint_limit("qd_max_radps", qd_max_radps, "rad/s")
+    qdd_max = _joint_limit("qdd_max_radps2", qdd_max_radps2, "rad/s^2")
+    if duration_s is not None:
+        duration_s = positive_number("duration_s", duration_s, "a positive number of seconds")
+    if isinstance(path, JointPath):
+        if topology is not None and topology != path.topology:
+            raise ValueError(f"topology={topology!r} contradicts the JointPath's own topology {path.topology!r}: "
+                             f"leave topology unset for a JointPath")
+        points("path.vertices", path.vertices, min_points=1, unit="rad")
+        joint_path = path
+    else:
+        q = points("path", path, unit="rad")
+        if topology is None:
+            raise ValueError("topology must be given for a joint-space path: 'torus' (each joint the short way "
+                             "round, as a planner without joint limits joins configurations) or 'box' (the angles "
+                             "as given)")
+        joint_path = JointPath.through(q, topology)
+    if len(joint_path.lengths) == 0 and duration_s is not None:
+        raise ValueError(f"duration_s={duration_s!r} cannot be met: the path has no length (all its configurations "
+                         f"coincide), so its trajectory has zero duration; leave duration_s unset")
+    times = quintic_durations_per_axis(np.diff(joint_path.vertices, axis=0), qd_max, qdd_max, duration_s)
+    if not (np.all(np.isfinite(times)) and np.all(np.diff(times) > 0)):
+        raise ValueError(f"the timing gives an edge of zero or non-finite duration (duration_s={duration_s!r}, "
+                         f"qd_max_radps={qd_max_radps!r}, qdd_max_radps2={qdd_max_radps2!r}): "
+                         f"choose a longer duration_s")
+    return Trajectory(joint_path, QuinticScaling(times), arm, elbow, gravity)
+
+
+def _joint_limit(name: str, value, unit: str) -> np.ndarray:
+    """A joint limit as an array of two positive finite floats (joint 1, joint 2); ``ValueError`` naming ``name``."""
+    pair = None
+    if value is not None:
+        try:
+            pair = limit_pair(name, value)
+        except ValueError:
+            pass
+    if pair is None:
+        raise ValueError(f"{name} must be one positive finite number [{unit}] or a pair (joint 1, joint 2) of them, "
+                         f"got {value!r}")
+    return np.array(pair)
+
+
+def _check_timing(timing) -> None:
+    if timing not in TIMINGS:
+        raise ValueError(f"timing must be one of {TIMINGS} (a time-optimal timing is planned, not implemented), "
+                         f"got {timing!r}")
 
 
 def _check_model(arm, elbow, gravity) -> None:
