@@ -66,7 +66,7 @@ from .trajectory import SAMPLE_RATE_HZ, Trajectory
 LINKS = (1, 2)
 
 
-@dataclasses.dataclass(frozen=True)
+@dataclasses.dataclass(frozen=True, eq=False)  # array fields: compare the arrays, not the records
 class LinkContacts:
     """Per sample of a motion: which link meets which obstacle, and how much of it is inside.
 
