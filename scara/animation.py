@@ -36,15 +36,17 @@ def frame_times(duration_s: float, fps: float, max_frames: int = MAX_FRAMES) -> 
     return np.minimum(np.arange(n) / fps, duration_s)
 
 
-def _check_panels(panels) -> list[tuple[str, np.ndarray, np.ndarray, np.ndarray | None]]:
+def _check_panels(panels, scenario) -> list[tuple[str, np.ndarray, np.ndarray, np.ndarray | None, object]]:
     panels = list(panels)
     if not panels:
         raise ValueError("panels is empty: give at least one (title, t_s, q, hand_path)")
     out = []
     for k, panel in enumerate(panels):
-        if len(panel) != 4:
-            raise ValueError(f"panel {k} must be (title, t_s, q, hand_path), got {len(panel)} items")
-        title, t, q, hand = panel
+        if len(panel) not in (4, 5):
+            raise ValueError(f"panel {k} must be (title, t_s, q, hand_path) or (title, t_s, q, hand_path, scenario), "
+                             f"got {len(panel)} items")
+        title, t, q, hand = panel[:4]
+        own = panel[4] if len(panel) == 5 else scenario
         t, q = np.asarray(t, dtype=float), np.asarray(q, dtype=float)
         if t.ndim != 1 or len(t) == 0:
             raise ValueError(f"panel {k} ({title!r}): t_s must have shape (K,) with K >= 1, got {t.shape}")
@@ -59,7 +61,7 @@ def _check_panels(panels) -> list[tuple[str, np.ndarray, np.ndarray, np.ndarray 
             if hand.ndim != 2 or hand.shape[1] != 2 or len(hand) == 0:
                 raise ValueError(f"panel {k} ({title!r}): hand_path must have shape (P, 2) or be None, got {hand.shape}")
         # Unwrapped, so that interpolating between samples turns the short way across +-pi.
-        out.append((str(title), t, np.unwrap(q, axis=0), hand))
+        out.append((str(title), t, np.unwrap(q, axis=0), hand, own))
     return out
 
 
@@ -86,7 +88,10 @@ def animate_arms(scenario, panels, gif_path, *, fps: float = 20, max_frames: int
                  panel_size_in: float = 4.2, linewidth: float = 3.0) -> tuple[Path, int]:
     """Write a GIF of the arm moving over the map, one panel per motion, side by side.
 
-    ``panels``: a list of ``(title, t_s (K,), q (K, 2) [rad], hand_path (P, 2) [m] or None)``.
+    ``panels``: a list of ``(title, t_s (K,), q (K, 2) [rad], hand_path (P, 2) [m] or None)``,
+    each optionally with a fifth item, the panel's own scenario (for
+    example the same map with the arm at its whole-arm base); without it,
+    ``scenario``.
     Each panel shows the scenario (obstacles, bounds, start, goal, reach),
     the hand's path if given (dashed), the hand's trail so far and the arm
     at the frame's time, its links red where inside an obstacle (the
@@ -110,11 +115,10 @@ def animate_arms(scenario, panels, gif_path, *, fps: float = 20, max_frames: int
         raise ValueError(f"fps must be a finite number > 0, got {fps!r}")
     if not (isinstance(max_frames, (int, np.integer)) and max_frames >= 1):
         raise ValueError(f"max_frames must be an integer >= 1, got {max_frames!r}")
-    checked = _check_panels(panels)
+    checked = _check_panels(panels, scenario)
     path = _check_path(gif_path)
-    arm, obstacles, rho = scenario.arm, scenario.obstacles, scenario.link_radius_m
 
-    duration_s = max(float(t[-1]) for _, t, _, _ in checked)
+    duration_s = max(float(t[-1]) for _, t, _, _, _ in checked)
     times = frame_times(duration_s, float(fps), int(max_frames))
     play_fps = float(fps) if len(times) < 2 else (len(times) - 1) / duration_s
 
@@ -122,14 +126,15 @@ def animate_arms(scenario, panels, gif_path, *, fps: float = 20, max_frames: int
     axes = fig.subplots(1, len(checked), squeeze=False)[0]
     frames = []  # per panel: (outside, inside, joints) per frame
     artists = []
-    for ax, (title, t, q, hand) in zip(axes, checked):
-        draw_scenario(ax, scenario, reach=True, title=title)
+    for ax, (title, t, q, hand, own) in zip(axes, checked):
+        arm, obstacles, rho = own.arm, own.obstacles, own.link_radius_m
+        draw_scenario(ax, own, reach=True, title=title)
         per_frame = [arm_segments(qk, arm, obstacles, rho) for qk in _at(times, t, q)]
         joints = np.stack([f[2] for f in per_frame])  # (F, 3, 2)
         if hand is not None:
             draw_path(ax, hand, color="tab:orange", linewidth=1.0, linestyle="--", label="hand path", alpha=0.7)
         extent = joints.reshape(-1, 2) if hand is None else np.concatenate([joints.reshape(-1, 2), hand])
-        fit_limits(ax, scenario, extent)
+        fit_limits(ax, own, extent)
         ax.legend(loc="upper right", fontsize=6, framealpha=0.9)
         outside = LineCollection([], colors=LINK_COLOR, linewidths=linewidth, capstyle="round", zorder=7)
         inside = LineCollection([], colors=INSIDE_COLOR, linewidths=linewidth, capstyle="round", zorder=7.1)

@@ -156,6 +156,19 @@ def _parser() -> _Parser:
     t.add_argument("--rate", type=_positive_float, default=DEFAULT_RATE_HZ,
                    help=f"sampling rate of the table [Hz] (default {DEFAULT_RATE_HZ:g})")
     t.add_argument("--csv", metavar="FILE", help="write the table (t, x, y, q, q', q'', tau) to this CSV file")
+    a = sub.add_parser("animate", help="plan and time the motion, then write a GIF of the arm moving "
+                                          "(hand-only plan and whole-arm plan side by side by default)")
+    a.add_argument("scenario", help="a bundled scenario name (circles, squares) or a path to a .toml file")
+    a.add_argument("--space", choices=SPACES + ("both",), default="both",
+                   help="hand: the hand-only plan; joint: the whole-arm plan; both side by side (default)")
+    a.add_argument("--gif", metavar="FILE.gif", required=True, help="the GIF file to write")
+    a.add_argument("--fps", type=_positive_float, default=20.0, help="frames per second (default 20)")
+    a.add_argument("--n", type=_positive_int, default=1000, help="number of roadmap samples (default 1000)")
+    a.add_argument("--k", type=_positive_int, default=DEFAULT_K, help=f"neighbours per sample (default {DEFAULT_K})")
+    a.add_argument("--seed", type=_seed, default=0, help="random seed, an integer >= 0 (default 0)")
+    a.add_argument("--metric", choices=METRICS, default="euclidean", help="distance, eqs. (8)-(11) (default euclidean)")
+    a.add_argument("--elbow", choices=("down", "up"), default="down",
+                   help="elbow branch of the hand-only motion (default down: q2 >= 0)")
     return parser
 
 
@@ -166,6 +179,8 @@ def main(argv: list[str] | None = None) -> int:
     """Run the command line in process; returns the exit code (see the module docstring)."""
     try:
         args = _parser().parse_args(argv)
+        if args.command == "animate":
+            return _animate(args)
         settings = _settings(args)
         _check_outputs(args)
         scenario = load_scenario(args.scenario)
@@ -372,12 +387,33 @@ def _plan(args, scenario, settings: PRMSettings) -> int:
     summary.update(_optimum_fields(reference, result.length_m if result.found else None))
     if args.plot:
         title = f"{scenario.name}: n = {args.n}, k = {args.k}, seed {args.seed}, {args.edge_check}"
-        if not _save("--plot", args.plot, lambda: _figure().plan_figure(scenario, result, reference, title, pyplot=False)):
+        if args.space == "joint":
+            draw = lambda: _joint_plan_figure(scenario, result, title)  # noqa: E731
+        else:
+            draw = lambda: _figure().plan_figure(scenario, result, reference, title, pyplot=False)  # noqa: E731
+        if not _save("--plot", args.plot, draw):
             return EXIT_WRITE_FAILED
         summary["plot"] = args.plot
     if not _emit(_json(summary) if args.json else _plan_text(summary)):
         return EXIT_WRITE_FAILED
     return EXIT_FOUND if result.found else EXIT_NOT_FOUND
+
+
+def _joint_plan_figure(scenario, result, title: str):
+    """Snapshots of the arm along a found joint-space path (or the bare map if none was found)."""
+    import numpy as np
+
+    from .arm_plots import arm_snapshots_figure
+
+    if not result.found:
+        fig, ax = _figure().new_figure((6.4, 6.4), pyplot=False)
+        _figure().draw_scenario(ax, scenario, title=f"{title}: no path found")
+        return fig
+    space, path = result.roadmap.space, result.path
+    t = np.linspace(0.0, 1.0, 25)
+    dense = np.vstack([space.interpolate(np.repeat(a[None], t.size, 0), np.repeat(b[None], t.size, 0), t)
+                       for a, b in zip(path[:-1], path[1:])] or [path])
+    return arm_snapshots_figure(scenario, dense, title=title, n_snapshots=10, pyplot=False)
 
 
 def _configurations(result, scenario, elbow: str) -> list:
@@ -415,8 +451,13 @@ def _trajectory(args, scenario, settings: PRMSettings) -> int:
         msg = {"found": False, "scenario": scenario.name, "n_nodes": result.n_nodes, "n_edges": result.n_edges}
         text = _json(msg) if args.json else f"scenario {scenario.name}: no path found\n"
         return EXIT_NOT_FOUND if _emit(text) else EXIT_WRITE_FAILED
+    if args.shortcut and args.space == "joint":
+        _error("--shortcut: shortcutting is exact for hand-space paths only; leave it out with --space joint")
+        return EXIT_USAGE
     path = shortcut(result.path, scenario) if args.shortcut else result.path
     timing = dict(elbow=args.elbow, gravity=args.gravity, duration_s=args.duration)
+    if args.space == "joint":
+        timing.update(space="joint", topology=result.roadmap.space.topology)
     try:
         traj = time_path(path, scenario.arm, **timing)
     except ValueError as exc:  # e.g. a nodes-only path that crosses the unreachable disc
@@ -429,9 +470,17 @@ def _trajectory(args, scenario, settings: PRMSettings) -> int:
         return EXIT_USAGE
     reference = _optimum(args, scenario)
     figures = report(traj, table, scenario).as_dict()
-    summary = {"found": True, "scenario": scenario.name, "shortcut": args.shortcut, "gravity": args.gravity,
-               "elbow": args.elbow, "planned_length_m": result.length_m, "planned_points": len(result.path),
-               **figures, "points": len(path), **_optimum_fields(reference, figures["path_length_m"])}
+    from .motion.link_intrusion import link_intrusion
+
+    intrusion = link_intrusion(traj, scenario)
+    summary = {"found": True, "scenario": scenario.name, "space": args.space, "base": list(scenario.arm.base_xy_m),
+               "start_branch": result.start_branch, "goal_branch": result.goal_branch, "shortcut": args.shortcut,
+               "gravity": args.gravity, "elbow": args.elbow if args.space == "hand" else None,
+               "planned_length_m": result.length_m, "planned_points": len(result.path),
+               **figures, "points": len(path), **_optimum_fields(reference, figures["path_length_m"]),
+               "configurations": _configurations(result, scenario, args.elbow),
+               "link_inside_fraction_of_time": intrusion.fraction_of_time,
+               "link_inside_max_length_m": intrusion.max_inside_length_m}
     if args.shortcut:  # what the shortcut saved: time the planned path the same way
         try:
             summary["planned_duration_s"] = time_path(result.path, scenario.arm, **timing).duration_s
@@ -451,6 +500,36 @@ def _trajectory(args, scenario, settings: PRMSettings) -> int:
     else:
         text = _trajectory_text(summary, args, len(table))
     return EXIT_FOUND if _emit(text) else EXIT_WRITE_FAILED
+
+
+def _animate(args) -> int:
+    """``animate``: plan in the chosen space(s), time the motion(s), write the GIF (side by side for ``both``)."""
+    _check_output("--gif", args.gif, ".gif")
+    scenario = load_scenario(args.scenario)
+    spaces = ("hand", "joint") if args.space == "both" else (args.space,)
+    if "joint" in spaces:
+        _check_joint_scenario(scenario.for_whole_arm())
+    from .animation import animate_arms
+    from .replication.whole_arm import animation_panels, plan_in_space
+
+    try:
+        plans = [plan_in_space(scenario, space, args.n, seed=args.seed, k=args.k, metric=args.metric, elbow=args.elbow)
+                 for space in spaces]
+    except NoFreeSpaceError as exc:
+        _error(f"sampling found no free configuration: {exc}")
+        return EXIT_NOT_FOUND
+    missing = [p.space for p in plans if not p.result.found]
+    if missing:
+        text = f"scenario {scenario.name}: no path found in the {' and '.join(missing)} space (n = {args.n}, seed {args.seed})\n"
+        return EXIT_NOT_FOUND if _emit(text) else EXIT_WRITE_FAILED
+    try:
+        path, frames = animate_arms(scenario, animation_panels(plans), args.gif, fps=args.fps)
+    except OSError as exc:
+        _error(f"--gif: cannot write {args.gif!r}: {exc.strerror or exc}")
+        return EXIT_WRITE_FAILED
+    lines = [f"{p.label}: {p.trajectory.duration_s:.3f} s, a link inside an obstacle for "
+             f"{100 * p.intrusion.fraction_of_time:.1f} % of the time" for p in plans]
+    return EXIT_FOUND if _emit("\n".join(lines + [f"{frames} frames written to {path}"]) + "\n") else EXIT_WRITE_FAILED
 
 
 def _save(flag: str, path: str, write) -> bool:
@@ -523,6 +602,8 @@ def _trajectory_text(s: dict, args, n_rows: int) -> str:
     clearance = "no obstacles" if not math.isfinite(clearance) else f"clearance {clearance:.4f} m to obstacles"
     lines.append(f"hand off the path by at most {s['max_path_deviation_m']:.2e} m; {clearance}, "
                  f"{s['min_reach_margin_m']:.4f} m to the reach limits")
+    lines.append(f"a link inside an obstacle for {100 * s['link_inside_fraction_of_time']:.1f} % of the motion time "
+                 f"(at worst {s['link_inside_max_length_m']:.4f} m of link inside)")
     for key, unit in (("peak_qd_radps", "rad/s"), ("peak_qdd_radps2", "rad/s^2"), ("peak_tau_nm", "N m")):
         lines.append(f"{key}: joint 1 {s[key][0]:.4g}, joint 2 {s[key][1]:.4g} {unit}")
     for key in ("csv", "plot"):
