@@ -94,9 +94,13 @@ ends. Near obstacles the grid may also miss passages narrower than a few
 cells or whose moves the certificate refuses: "not found" means not found on
 this grid, not that no motion exists (:attr:`JointReference.reason`).
 
-Memory and time (measured, ``cells = 1024`` on this project's machine, one
-core): see ``scara/planning/whole_arm_base.py`` and the commit message; the
-graph holds at most ``16 cells^2`` arcs (int32 indices, float64 costs).
+Memory and time (measured on this project's machine, one core, the bundled
+maps at their ``[base.whole_arm]`` bases): ``cells = 1024`` takes 2.2 s
+(circles) and 3.3 s (squares) and peaks at about 0.4 GB for the whole
+process; ``cells = 2048`` takes 15 s and 1.3 GB. The graph holds at most
+``16 cells^2`` arcs (int32 indices, float64 costs), built and searched
+without a Python loop over cells; clearances are computed in batches of
+:data:`BATCH` configurations.
 """
 
 from __future__ import annotations
@@ -131,8 +135,11 @@ def move_factor(resolution_rad=(1.0, 1.0)) -> float:
     widest angle between two angularly adjacent moves, a line between them is
     followed by those two moves with at most ``1 / cos(alpha / 2)`` of its
     length (the ratio ``(|u| s + |v| r) / |s u + r v|`` over the cone of two
-    moves ``u``, ``v`` peaks where both unit moves are taken equally). Square
-    cells: 1.0275.
+    moves ``u``, ``v`` peaks where both unit moves are taken equally). On a
+    grid the bound is met: each two angularly adjacent offsets of
+    :data:`MOVES` have determinant +-1 (e.g. (1, 0), (2, 1); (2, 1), (1, 1)),
+    so every lattice displacement in their cone is a non-negative *integer*
+    combination of them. Square cells: 1.0275.
     """
     h = np.asarray(resolution_rad, dtype=float)
     if h.shape != (2,) or not np.all(h > 0):
@@ -193,6 +200,10 @@ class JointReference:
     goal_branches: tuple[str, ...]
     reason: str = ""
 
+    def __post_init__(self):
+        for array in (self.path, self.free, self.component, self.start_configs, self.goal_configs):
+            array.setflags(write=False)  # a result, not a workspace
+
     @property
     def joined(self) -> bool:
         """Whether the grid's free space joins a start configuration to a goal configuration."""
@@ -231,8 +242,18 @@ def _clearances(validity, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.nda
     return valid, c1, c2
 
 
-def _grid_arcs(free, c1, c2, h, l1, l2, periodic):
-    """The certified moves between free cells: (N, 16) neighbour index and (N, 16) accepted mask (module docstring)."""
+def grid_moves(free, c1, c2, resolution_rad, l1_m: float, l2_m: float, periodic: bool):
+    """The certified moves of the grid: (N, 16) flat neighbour indices (int32) and (N, 16) accepted (bool).
+
+    ``free``, ``c1``, ``c2``: (n, n) arrays over the cells (q1 along axis 0):
+    free cells and both links' clearances [m] at the centres. Entry
+    ``[i * n + j, k]`` is the move from cell ``(i, j)`` by ``MOVES[k]``
+    (wrapped on the torus; never accepted where it leaves the box), accepted
+    iff both cells are free and ``c_l(a) + c_l(b) > B_l(dq)`` for both links
+    (module docstring).
+    """
+    h = np.asarray(resolution_rad, dtype=float)
+    l1, l2 = l1_m, l2_m
     n = free.shape[0]
     ii, jj = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
     nbr = np.empty((n * n, len(MOVES)), dtype=np.int32)
@@ -333,7 +354,7 @@ def joint_reference(scenario: Scenario, cells: int = 1024) -> JointReference:
                               start_components=(), goal_components=(), reason=reason)
 
     # The grid's certified moves as CSR rows: the row-major (N, 16) table keeps them grouped by row.
-    nbr, ok = _grid_arcs(free, c1.reshape(n, n), c2.reshape(n, n), h, arm.l1_m, arm.l2_m, periodic)
+    nbr, ok = grid_moves(free, c1.reshape(n, n), c2.reshape(n, n), h, arm.l1_m, arm.l2_m, periodic)
     del valid, c1, c2
     lengths = np.hypot(*(MOVES * h).T)
     N, ns, ng = n * n, len(qs), len(qg)
@@ -393,12 +414,11 @@ def joint_reference(scenario: Scenario, cells: int = 1024) -> JointReference:
 
     cost, g, last, k = best
     if not math.isfinite(cost):
-        starts_joined = int(np.isin(component, start_components).sum())
-        reason = (f"on the {n} x {n} grid no certified path joins a start configuration to a goal configuration: "
-                  f"the start's configurations join {starts_joined} free cells, "
-                  f"{'none of which' if starts_joined else 'and none'} reach the goal's configurations "
-                  f"({len(goal_components)} component(s) next to the goal); "
-                  f"{int(free_flat.sum())} of {N} cells are free")
+        near_s = int(np.isin(component, np.array(start_components, dtype=np.int32)).sum())
+        near_g = int(np.isin(component, np.array(sorted(goal_components), dtype=np.int32)).sum())
+        reason = (f"on the {n} x {n} grid no certified path joins a start configuration to a goal configuration "
+                  f"({int(free_flat.sum())} of {N} cells free; the start's configurations reach {near_s} of them, "
+                  f"the goal's {near_g}, in no common component)")
         return JointReference(**none, **common, reason=reason)
 
     nodes = [last]

@@ -13,14 +13,14 @@ The study (:func:`base_study`)
 ------------------------------
 * **Grid.** Bases ``(i / 40, j / 40)`` [m] (``GRID_PER_M = 40``: a 2.5 cm
   grid; each the float of its decimal literal, as in base_placement) with x
-  and y in :data:`WINDOW_M` = [-0.5, 1.3] m. A base must be within
-  ``r_max = l1 + l2`` of both the start and the goal, and those lie in the
-  maps' box [0, 0.8]^2 m, so every base that could serve either bundled map
-  lies in [-0.65, 1.45]^2 and in fact (both points are at least 0.6 m
-  apart in one coordinate or hold y in [0.1, 0.781]) inside the window:
-  :func:`base_study` counts the reachable bases outside the window's box
-  and the reason string states that count (0 on both maps), so the search
-  is exhaustive there.
+  and y in :data:`WINDOW_M` = [-0.5, 1.3] m. A base must lie within
+  ``r_max = l1 + l2 = 0.65`` m of both the start and the goal, hence in the
+  box ``[max(start, goal) - r_max, min(start, goal) + r_max]`` (per
+  coordinate): x in [-0.25, 1.05], y in [0.05, 0.75] m on the circles map,
+  x in [0.022, 0.927], y in [0.131, 0.762] m on the squares map, both inside
+  the window. :func:`reachable_outside` counts the grid bases in reach of
+  both ends outside the window, and the reason states it (none on either
+  map): the search is exhaustive.
 * **Reachable.** Start and goal both in the closed annulus
   ``[|l1 - l2|, l1 + l2]`` about the base
   (:func:`scara.model.arm.is_reachable`).
@@ -28,10 +28,12 @@ The study (:func:`base_study`)
   ``CLEARANCE_M = 0.05`` m (less ``CLEARANCE_TOL_M``), as for the hand-space
   rule.
 * **Reference.** For each reachable, clear base, the joint reference on a
-  :data:`COARSE_CELLS` x :data:`COARSE_CELLS` grid (256: a cell of 1.41 deg;
-  about 50 ms a base on this project's machine, so a map's study, 216 to 444
-  clear bases in reach, takes about 25 s on one core; 128 cells take 7 s). Its ``found`` and ``cost_rad``
-  [rad] are recorded; bases not run have ``found = False`` and
+  :data:`COARSE_CELLS` x :data:`COARSE_CELLS` grid (256: a cell of 1.41 deg).
+  Measured on this project's machine, one core: 54 ms a base on the circles
+  map and 81 ms on the squares (rectangles cost more), so a map's study (444
+  and 216 clear bases in reach) takes 24 s and 18 s; 128 cells take about
+  7 s. Its ``found`` and
+  ``cost_rad`` [rad] are recorded; bases not run have ``found = False`` and
   ``cost_rad = NaN``, bases run without a motion ``cost_rad = inf``.
 
 The rule (:func:`place_whole_arm_base`)
@@ -52,7 +54,12 @@ whole-arm base on this grid, and the result says so with the counts.
 The coarse grid can miss a motion that only a finer grid finds (a passage a
 few coarse cells wide); such a base is not a candidate. The rule minimises
 the coarse cost, not the fine one: it is a documented, reproducible choice,
-not an optimum over the plane.
+not an optimum over the plane. On the circles map the costs are nearly flat:
+the eight cheapest bases lie within 4.4e-4 rad (0.01 %) of each other, far
+below what the grid resolves (a 16-connected path may be 2.75 % long), and
+the winner there changes with the coarse grid (128 cells pick (-0.075,
+0.375); 256 cells pick (0.05, 0.4)). The squares map's winner is the same at
+both.
 """
 
 from __future__ import annotations
