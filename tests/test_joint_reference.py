@@ -330,3 +330,18 @@ def test_a_map_with_no_whole_arm_base_says_so():
     assert result.base_xy_m is None and math.isnan(result.full_cost_rad) and result.reference is None
     assert "Of the 1 bases in reach of start and goal, 1 are clear and from 0 the 32-cell reference" in result.reason
     assert "admits no whole-arm base" in result.reason
+
+
+@pytest.mark.parametrize("name", ["circles", "squares"])
+def test_scenario_files_whole_arm_reason_states_the_references_costs(name):
+    """The files' [base.whole_arm] reason quotes the costs that the references give at that base today."""
+    from scara.planning.whole_arm_base import COARSE_CELLS, FULL_CELLS
+
+    sc = load_scenario(name)
+    assert sc.whole_arm_base_xy_m is not None
+    moved = sc.for_whole_arm()
+    coarse, full = joint_reference(moved, COARSE_CELLS), joint_reference(moved, FULL_CELLS)
+    assert coarse.found and full.found
+    assert f"picks ({sc.whole_arm_base_xy_m[0]:g}, {sc.whole_arm_base_xy_m[1]:g}) m" in sc.whole_arm_reason
+    assert f"{coarse.cost_rad:.4f} rad on {COARSE_CELLS} cells" in sc.whole_arm_reason
+    assert f"{full.cost_rad:.4f} rad on {FULL_CELLS}" in sc.whole_arm_reason
