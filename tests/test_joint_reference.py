@@ -298,10 +298,16 @@ def test_study_rows_are_consistent(tiny_study):
 def test_rule_picks_the_minimum(tiny_study):
     sc, table = tiny_study
     chosen = place_whole_arm_base(sc, coarse_cells=32, full_cells=64, window_m=WINDOW, table=table)
-    order = rank_whole_arm(table, sc.arm.base_xy_m)
+    factor = move_factor((2 * math.pi / 32,) * 2)
+    order = rank_whole_arm(table, sc.arm.base_xy_m, factor)
     cand = table[table.clear & table.found]
     first = table.loc[order[0]]
-    assert first.cost_rad == cand.cost_rad.min()
+    # The first choice is within the grid's resolution of the cheapest, and the nearest such to the hand base.
+    assert first.cost_rad <= cand.cost_rad.min() * factor
+    near = cand[cand.cost_rad <= cand.cost_rad.min() * factor]
+    d = np.hypot(near.x_m - sc.arm.base_xy_m[0], near.y_m - sc.arm.base_xy_m[1])
+    assert math.isclose(math.hypot(first.x_m - sc.arm.base_xy_m[0], first.y_m - sc.arm.base_xy_m[1]), d.min(),
+                        abs_tol=1e-9)
     taken = table.loc[order[len(chosen.rejected)]]
     assert chosen.base_xy_m == (taken.x_m, taken.y_m)
     assert chosen.coarse_cost_rad == taken.cost_rad and chosen.reference.found
@@ -314,10 +320,13 @@ def test_rule_ties_go_to_the_nearest_then_x_then_y():
     table = pd.DataFrame([dict(x_m=x, y_m=y, reachable=True, clear=True, found=math.isfinite(c), cost_rad=c)
                           for x, y, c in rows])
     table.loc[len(table)] = dict(x_m=0.2, y_m=0.2, reachable=True, clear=False, found=True, cost_rad=0.1)
-    order = [tuple(table.loc[i, ["x_m", "y_m"]]) for i in rank_whole_arm(table, (0.1, 0.0))]
+    order = [tuple(table.loc[i, ["x_m", "y_m"]]) for i in rank_whole_arm(table, (0.1, 0.0), 1.0 + 1e-9)]
     # Cost 0.9 first (inf: no motion; the cheap unclear base: never). Then the cost-1 tie (1 + 1e-12 within it):
     # (0, 0), (0.1, -0.1) and (0.1, 0.1) are 0.1 m from the hand-space base, (0.3, 0) 0.2 m; then x, then y.
     assert order == [(0.5, 0.5), (0.0, 0.0), (0.1, -0.1), (0.1, 0.1), (0.3, 0.0)]
+    # With a 20 % resolution, 0.9 and 1.0 tie: the nearest to the hand-space base goes first.
+    order = [tuple(table.loc[i, ["x_m", "y_m"]]) for i in rank_whole_arm(table, (0.1, 0.0), 1.2)]
+    assert order[:2] == [(0.0, 0.0), (0.1, -0.1)] and (0.5, 0.5) in order
 
 
 def test_a_map_with_no_whole_arm_base_says_so():

@@ -39,27 +39,31 @@ The study (:func:`base_study`)
 The rule (:func:`place_whole_arm_base`)
 ---------------------------------------
 Among the bases at least 5 cm clear of every obstacle where the coarse
-reference finds a whole-arm motion, take the one with the smallest
-``cost_rad``; costs within ``TIE_TOL_RAD = 1e-9`` rad tie, and ties go to the
-base nearest the hand-space base (``scenario.arm.base_xy_m`` as loaded, the
-``[base] position``; distances within ``DIST_TOL_M = 1e-9`` m tie, since
-``0.375 - 0.4`` and ``0.425 - 0.4`` differ in the last digits), then the
-smallest x, then the smallest y. The chosen
-base is then checked at full resolution (:data:`FULL_CELLS` = 1024: a cell of
-0.35 deg): if the full-resolution reference finds no motion, the next base in
-the rule's order is taken (and checked), and the reason says so. Where the
-coarse reference finds no motion from any clear base, the map admits no
+reference finds a whole-arm motion, take the cheapest, where "cheapest"
+allows for what the grid can resolve: every base whose coarse
+``cost_rad`` is within the grid's own uncertainty of the smallest, a
+factor :func:`~scara.planning.joint_reference.move_factor` (1.0275 for
+square cells: a 16-connected path may be 2.75 % longer than the straight
+line), ties; and ties go to the base nearest the hand-space base
+(``scenario.arm.base_xy_m`` as loaded, the ``[base] position``; distances
+within ``DIST_TOL_M = 1e-9`` m tie, since ``0.375 - 0.4`` and ``0.425 -
+0.4`` differ in the last digits), then the smallest x, then the smallest y.
+So the hand-space base is kept whenever the grid cannot tell it from the
+best, and moved only for a difference the grid resolves. The chosen base
+is then checked at full resolution (:data:`FULL_CELLS` = 1024: a cell of
+0.35 deg): if the full-resolution reference finds no motion, the next base
+in the rule's order is taken (and checked), and the reason says so. Where
+the coarse reference finds no motion from any clear base, the map admits no
 whole-arm base on this grid, and the result says so with the counts.
 
+Why the tolerance: on the circles map the costs are nearly flat (the eight
+cheapest bases lie within 4.4e-4 rad, 0.01 %, of each other), and with a
+tolerance of 1e-9 rad the winner changed with the coarse grid (128 cells
+picked (-0.075, 0.375), 256 cells (0.05, 0.4)), a choice made by grid noise.
+
 The coarse grid can miss a motion that only a finer grid finds (a passage a
-few coarse cells wide); such a base is not a candidate. The rule minimises
-the coarse cost, not the fine one: it is a documented, reproducible choice,
-not an optimum over the plane. On the circles map the costs are nearly flat:
-the eight cheapest bases lie within 4.4e-4 rad (0.01 %) of each other, far
-below what the grid resolves (a 16-connected path may be 2.75 % long), and
-the winner there changes with the coarse grid (128 cells pick (-0.075,
-0.375); 256 cells pick (0.05, 0.4)). The squares map's winner is the same at
-both.
+few coarse cells wide); such a base is not a candidate. It is a documented,
+reproducible choice, not an optimum over the plane.
 """
 
 from __future__ import annotations
@@ -72,7 +76,7 @@ import pandas as pd
 
 from ..model.arm import is_reachable
 from .base_placement import CLEARANCE_M, CLEARANCE_TOL_M
-from .joint_reference import JointReference, joint_reference
+from .joint_reference import JointReference, joint_reference, move_factor
 from .joint_validity import BaseInObstacleError, check_base_clear
 
 #: Base grid points per metre: bases ``(i / GRID_PER_M, j / GRID_PER_M)`` [m], a 2.5 cm grid.
@@ -83,8 +87,6 @@ WINDOW_M = ((-0.5, 1.3), (-0.5, 1.3))
 COARSE_CELLS = 256
 #: Cells per joint of the full-resolution check of the chosen base.
 FULL_CELLS = 1024
-#: Costs [rad] closer than this to the smallest tie.
-TIE_TOL_RAD = 1e-9
 
 #: Distances [m] to the hand-space base closer than this to the smallest tie (mirror bases differ by rounding).
 DIST_TOL_M = 1e-9
@@ -159,14 +161,18 @@ def base_study(scenario, *, cells: int = COARSE_CELLS, window_m=WINDOW_M, grid_p
     return pd.DataFrame(rows, columns=COLUMNS)
 
 
-def rank_whole_arm(table: pd.DataFrame, hand_base_xy_m, tie_tol_rad: float = TIE_TOL_RAD) -> list:
-    """Row labels of the candidates (clear, found) in the rule's order (module docstring)."""
+def rank_whole_arm(table: pd.DataFrame, hand_base_xy_m, tie_factor: float) -> list:
+    """Row labels of the candidates (clear, found) in the rule's order (module docstring).
+
+    ``tie_factor``: costs up to this factor times the smallest remaining tie
+    (:func:`~scara.planning.joint_reference.move_factor` of the coarse grid).
+    """
     cand = table[table["clear"] & table["found"]].copy()
     hx, hy = float(hand_base_xy_m[0]), float(hand_base_xy_m[1])
     cand["_d"] = np.hypot(cand["x_m"] - hx, cand["y_m"] - hy)
     order = []
     while len(cand):
-        tied = cand[cand["cost_rad"] <= cand["cost_rad"].min() + tie_tol_rad]
+        tied = cand[cand["cost_rad"] <= cand["cost_rad"].min() * tie_factor]
         tied = tied[tied["_d"] <= tied["_d"].min() + DIST_TOL_M]
         best = tied.sort_values(["x_m", "y_m"], kind="stable").index[0]
         order.append(best)
@@ -204,7 +210,7 @@ def _cell(scenario, cells: int) -> str:
 
 def place_whole_arm_base(scenario, *, coarse_cells: int = COARSE_CELLS, full_cells: int = FULL_CELLS,
                          window_m=WINDOW_M, grid_per_m: int = GRID_PER_M, clearance_m: float = CLEARANCE_M,
-                         tie_tol_rad: float = TIE_TOL_RAD, table: pd.DataFrame | None = None) -> WholeArmBase:
+                         table: pd.DataFrame | None = None) -> WholeArmBase:
     """The whole-arm base the rule chooses for ``scenario`` (module docstring), with a reason stating the numbers.
 
     ``table``: a study already made with the same settings (else it is made
@@ -225,8 +231,10 @@ def place_whole_arm_base(scenario, *, coarse_cells: int = COARSE_CELLS, full_cel
             f"y in [{y0:g}, {y1:g}] m ({inside}), among bases at least {100 * clearance_m:g} cm clear of every "
             f"obstacle from which the joint-space grid reference (16-connected, every move certified collision free "
             f"for both links) on {coarse_cells} x {coarse_cells} cells ({_cell(scenario, coarse_cells)}) finds a "
-            f"motion, take the one with the smallest joint-space cost; ties by distance to the hand-space base, "
-            f"then x, then y; check it on {full_cells} x {full_cells} cells ({_cell(scenario, full_cells)}) and "
+            f"motion, take the one with the smallest joint-space cost, where costs within the grid's resolution "
+            f"({100 * (_tie_factor(scenario, coarse_cells) - 1):.2f} %: a 16-connected path may be that much longer "
+            f"than the straight line) tie, and ties go to the base nearest the hand-space base, then the smallest x, "
+            f"then y; check it on {full_cells} x {full_cells} cells ({_cell(scenario, full_cells)}) and "
             f"take the next if that finds none.")
     counts = (f"Of the {n_reach} bases in reach of start and goal, {n_clear} are clear and from {n_found} the "
               f"{coarse_cells}-cell reference finds a motion")
@@ -239,7 +247,8 @@ def place_whole_arm_base(scenario, *, coarse_cells: int = COARSE_CELLS, full_cel
     else:
         hand_note = (f"From the hand-space base ({hand_base[0]:g}, {hand_base[1]:g}) m the {full_cells}-cell "
                      f"reference finds no motion: {at_hand.reason}.")
-    order = rank_whole_arm(table, hand_base, tie_tol_rad)
+    tie_factor = _tie_factor(scenario, coarse_cells)
+    order = rank_whole_arm(table, hand_base, tie_factor)
     if not order:
         reason = f"{rule} {counts}: this map admits no whole-arm base on this grid. {hand_note}"
         return WholeArmBase(None, math.nan, math.nan, reason, table)
@@ -256,9 +265,11 @@ def place_whole_arm_base(scenario, *, coarse_cells: int = COARSE_CELLS, full_cel
                   f"this map admits no whole-arm base by this rule. {hand_note}")
         return WholeArmBase(None, math.nan, math.nan, reason, table, tuple(rejected))
     coarse = float(row["cost_rad"])
-    tied = [table.loc[o] for o in order if o != label
-            and table.loc[o, "cost_rad"] <= table.loc[order[0], "cost_rad"] + tie_tol_rad]
-    tie_note = (" (tied with " + ", ".join(f"({t['x_m']:g}, {t['y_m']:g})" for t in tied) + ")") if tied else ""
+    found = table[table["clear"] & table["found"]]
+    cheapest = float(found["cost_rad"].min())
+    tied = [o for o in found.index if o != label and found.loc[o, "cost_rad"] <= cheapest * tie_factor]
+    tie_note = (f" (the cheapest base costs {cheapest:.4f} rad; {len(tied)} other bases lie within the resolution "
+                f"of it)") if tied else ""
     rej_note = ""
     if rejected:
         rej_note = (" The rule's first choice" + ("s " if len(rejected) > 1 else " ")
@@ -269,6 +280,15 @@ def place_whole_arm_base(scenario, *, coarse_cells: int = COARSE_CELLS, full_cel
               f"{ref.cost_rad:.4f} rad on {full_cells} ({ref.start_branch} to {ref.goal_branch}).{rej_note} "
               f"{hand_note}")
     return WholeArmBase(base, coarse, float(ref.cost_rad), reason, table, tuple(rejected), ref)
+
+
+def _tie_factor(scenario, cells: int) -> float:
+    """The coarse grid's resolution factor: costs within it of the cheapest tie."""
+    if scenario.joint_limits_rad is None:
+        sides = (2 * math.pi / cells,) * 2
+    else:
+        sides = tuple((hi - lo) / cells for lo, hi in scenario.joint_limits_rad)
+    return move_factor(sides)
 
 
 def _clear_of_obstacles(scenario) -> bool:
