@@ -351,26 +351,46 @@ def _plan_kwargs(args, settings: PRMSettings) -> dict:
                 step_rad=settings.step_rad)
 
 
+#: Cells per joint of the joint-space grid reference that ``--space joint`` compares against.
+JOINT_REFERENCE_CELLS = 1024
+
+
 def _optimum(args, scenario):
-    """The exact shortest path, or None with ``--no-optimum``."""
+    """The exact shortest hand path, or in the joint space the grid reference; None with ``--no-optimum``."""
     if args.no_optimum:
         return None
+    if args.space == "joint":
+        from .planning.joint_reference import joint_reference
+
+        return joint_reference(scenario, JOINT_REFERENCE_CELLS)
     from .planning.reference import shortest_path  # imported here: only this branch needs it
 
     return shortest_path(scenario)
 
 
-def _optimum_fields(reference, length_m: float | None) -> dict:
+def _optimum_fields(reference, length_m: float | None, joint_cost: float | None = None, metric: str = "euclidean") -> dict:
+    """The optimum's fields. Hand space: the exact shortest hand path [m]. Joint space: the grid reference's joint
+    length [rad], an upper bound within its resolution, compared with the plan's cost under the joint metric only."""
+    if reference is not None and hasattr(reference, "cost_rad"):
+        optimal = reference.cost_rad if reference.found else None
+        comparable = joint_cost is not None and optimal is not None and optimal > 0 and metric == "euclidean"
+        return {"optimal_length": optimal, "optimal_unit": "rad", "ratio_to_optimal": joint_cost / optimal if comparable else None,
+                "optimum_kind": f"joint-space grid {reference.cells} x {reference.cells}, 16-connected: an upper bound "
+                                f"up to a factor {reference.factor:.4f}",
+                "optimum_skipped": False}
     optimal = reference.length_m if reference is not None and reference.found else None
     ratio = length_m / optimal if length_m is not None and optimal is not None and optimal > 0 else None
-    return {"optimal_length": optimal, "ratio_to_optimal": ratio, "optimum_skipped": reference is None}
+    return {"optimal_length": optimal, "optimal_unit": "m", "ratio_to_optimal": ratio,
+            "optimum_kind": None if reference is None else "exact", "optimum_skipped": reference is None}
 
 
 def _optimum_text(s: dict) -> str:
     if s["optimum_skipped"]:
         return "shortest possible: not computed (--no-optimum)"
     if s["optimal_length"] is None:
-        return "no collision-free path exists"
+        return "no collision-free path exists" + (" (joint-space grid reference)" if s["optimal_unit"] == "rad" else "")
+    if s["optimal_unit"] == "rad":
+        return f"grid reference {s['optimal_length']:.6f} rad in joint space ({s['optimum_kind']})"
     return f"shortest possible {s['optimal_length']:.6f} m"
 
 
@@ -384,7 +404,8 @@ def _plan(args, scenario, settings: PRMSettings) -> int:
     summary["scenario"] = scenario.name
     summary["base"] = list(scenario.arm.base_xy_m)
     summary["configurations"] = _configurations(result, scenario, settings.elbow)
-    summary.update(_optimum_fields(reference, result.length_m if result.found else None))
+    summary.update(_optimum_fields(reference, result.length_m if result.found else None,
+                                   result.cost if result.found else None, settings.metric))
     if args.plot:
         title = f"{scenario.name}: n = {args.n}, k = {args.k}, seed {args.seed}, {args.edge_check}"
         if args.space == "joint":
@@ -477,7 +498,7 @@ def _trajectory(args, scenario, settings: PRMSettings) -> int:
                "start_branch": result.start_branch, "goal_branch": result.goal_branch, "shortcut": args.shortcut,
                "gravity": args.gravity, "elbow": args.elbow if args.space == "hand" else None,
                "planned_length_m": result.length_m, "planned_points": len(result.path),
-               **figures, "points": len(path), **_optimum_fields(reference, figures["path_length_m"]),
+               **figures, "points": len(path), **_optimum_fields(reference, figures["path_length_m"], result.cost, settings.metric),
                "configurations": _configurations(result, scenario, args.elbow),
                "link_inside_fraction_of_time": intrusion.fraction_of_time,
                "link_inside_max_length_m": intrusion.max_inside_length_m}
@@ -579,7 +600,12 @@ def _plan_text(s: dict) -> str:
     if s["found"]:
         ratio = "" if s["ratio_to_optimal"] is None else f" (ratio {s['ratio_to_optimal']:.4f})"
         direct = " (the direct edge from start to goal)" if s["direct"] else ""
-        lines.append(f"path: {len(s['path'])} points{direct}, length {s['length']:.6f} m; {optimum}{ratio}")
+        if s["space"] == "joint":
+            lines.append(f"path: {len(s['path'])} configurations{direct}, {s['start_branch']} to {s['goal_branch']}, "
+                         f"cost {s['cost']:.6f} (metric {st['metric']}), hand length {s['length']:.6f} m; "
+                         f"{optimum}{ratio}")
+        else:
+            lines.append(f"path: {len(s['path'])} points{direct}, length {s['length']:.6f} m; {optimum}{ratio}")
     else:
         lines.append(f"no path found; {optimum}")
     phases = ", ".join(f"{k} {1e3 * v:.2f}" for k, v in s["seconds_by_phase"].items())

@@ -438,8 +438,8 @@ def test_an_empty_scenario_file(capsys, tmp_path, no_work):
 def test_obstacles_after_the_base_table(capsys, tmp_path, no_work):
     path = variant(tmp_path, "after.toml", CIRCLES[: CIRCLES.index("[[obstacles]]")] + "obstacles = []\n")
     assert one_error_line(*cli(capsys, "plan", path)) == (
-        f"{path}: base.obstacles: unknown field (expected one of: position, reason, whole_arm); 'obstacles' is a top-level "
-        f"field, but in TOML a key written after a [base] header belongs to that table: write obstacles before the "
+        f"{path}: base.whole_arm.obstacles: unknown field (expected one of: position, reason); 'obstacles' is a top-level "
+        f"field, but in TOML a key written after a [base.whole_arm] header belongs to that table: write obstacles before the "
         f"first [table] header")
 
 

@@ -270,6 +270,9 @@ class _Ctx:
         (the top level then misses it, and "missing required field" would hide the cause)."""
         tables = [(name, doc.get(name), spec)
                   for name, spec in (("bounds", _BOUNDS_FIELDS), ("base", _BASE_FIELDS), ("arm", _ARM_FIELDS))]
+        base = doc.get("base")
+        if isinstance(base, dict) and isinstance(base.get("whole_arm"), dict):
+            tables.append(("base.whole_arm", base["whole_arm"], _WHOLE_ARM_FIELDS))
         obstacles = doc.get("obstacles")
         if isinstance(obstacles, list):
             for i, ob in enumerate(obstacles):
