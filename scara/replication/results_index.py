@@ -32,6 +32,10 @@ EXTRA = [
     ("the four figure runs against the paper", "figs04-07_runs.csv / .md", "02_prm_paths"),
     ("peak and RMS torques, vertical and horizontal gravity", "torque_peaks_*.csv / .md", "03, 04"),
     ("the discussion's figures and tables", "discussion_*", "06_discussion"),
+    ("beyond the paper, the whole arm: links inside obstacles along the hand-only plans, the C-space, the "
+     "joint-space plans and motions, the grid reference, the base study", "whole_arm_*", "07_whole_arm"),
+    ("animations: hand-only and whole-arm plans side by side (`_joint`), the hand-only plan alone (`_hand`)",
+     "anim_<map>_joint.gif, anim_<map>_hand.gif", "07_whole_arm"),
 ]
 
 

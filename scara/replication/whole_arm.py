@@ -82,3 +82,100 @@ def animation_panels(plans, rate_hz: float = PANEL_RATE_HZ) -> list[tuple]:
         title = f"{p.label}: {p.trajectory.duration_s:.2f} s, links inside {100 * p.intrusion.fraction_of_time:.0f} %"
         panels.append((title, t, q, hand, p.scenario))
     return panels
+
+
+# ---- notebook 07's tables ------------------------------------------------------------------------------------
+
+#: The notebook's sizes: the figure runs at n = 1000 (the benchmark's size), the reference ratios at both.
+FIGURE_N = 1000
+RATIO_NS = (1000, 10_000)
+RATIO_SEEDS = tuple(range(20))
+#: Cells per joint of the reference and of the C-space figures.
+REFERENCE_CELLS = 1024
+
+
+def intrusion_table(scenarios, n: int = FIGURE_N, seed: int = 0) -> "pd.DataFrame":
+    """How much the links of each hand-only plan are inside obstacles: per map and elbow branch (1 kHz samples)."""
+    import pandas as pd
+
+    rows = []
+    for sc in scenarios:
+        result = plan(sc, n, seed=seed)
+        for elbow in ("down", "up"):
+            traj = time_result(result, sc, elbow=elbow)
+            li = link_intrusion(traj, sc)
+            rows.append({"map": sc.name, "elbow": elbow, "duration_s": traj.duration_s,
+                         "time_inside_s": li.time_inside_s, "fraction_of_time": li.fraction_of_time,
+                         "fraction_link1": li.fraction_of_time_per_link[0],
+                         "fraction_link2": li.fraction_of_time_per_link[1],
+                         "max_inside_length_m": li.max_inside_length_m, "at_t_s": li.max_inside_length_t_s,
+                         "max_penetration_m": li.max_penetration_m})
+    return pd.DataFrame(rows)
+
+
+def hand_only_joint_curve(trajectory, rate_hz: float = PANEL_RATE_HZ) -> np.ndarray:
+    """The hand-only motion's configurations [rad], wrapped to ``[-pi, pi)``, for drawing over the C-obstacles."""
+    q = samples(trajectory, rate_hz)[1]
+    return (q + np.pi) % (2 * np.pi) - np.pi
+
+
+def roadmap_edges(result: PlanResult) -> np.ndarray:
+    """The accepted roadmap edges as pairs of configurations (E, 2, 2) [rad]."""
+    c, pts = result.roadmap.candidates, result.roadmap.points
+    return np.stack([pts[c.a[c.ok]], pts[c.b[c.ok]]], axis=1)
+
+
+def cspace_box(reference) -> tuple[np.ndarray, np.ndarray]:
+    """``lower_rad``, ``upper_rad`` for :func:`scara.arm_plots.cspace_figure` of a reference's ``free`` grid.
+
+    The reference's cell ``i`` is centred at ``lower + (i + 1/2) h``; the
+    figure puts cell ``i`` at ``lower + i h``: the box is shifted by half a cell.
+    """
+    h = np.asarray(reference.resolution_rad)
+    lower = np.asarray(reference.lower_rad) + h / 2
+    return lower, lower + h * reference.cells
+
+
+def reference_ratios(scenario, reference, ns=RATIO_NS, seeds=RATIO_SEEDS) -> "pd.DataFrame":
+    """Joint-space PRM cost (joint metric, certified) over the grid reference's, per n: median and range over seeds.
+
+    The reference is an upper bound on the optimum within its resolution (a
+    16-connected path may be up to ``reference.factor`` times a straight one),
+    so ratios slightly below 1 are possible and mean the PRM beat the grid.
+    """
+    import pandas as pd
+
+    rows = []
+    for n in ns:
+        costs, found = [], 0
+        for seed in seeds:
+            r = plan(scenario, n, seed=seed, space="joint")
+            if r.found:
+                found += 1
+                costs.append(r.cost)
+        ratio = np.array(costs) / reference.cost_rad
+        rows.append({"map": scenario.name, "n": n, "found": f"{found}/{len(seeds)}",
+                     "reference_rad": reference.cost_rad, "median_cost_rad": float(np.median(costs)),
+                     "ratio_median": float(np.median(ratio)), "ratio_min": float(ratio.min()),
+                     "ratio_max": float(ratio.max()), "grid_factor": reference.factor})
+    return pd.DataFrame(rows)
+
+
+def motion_table(plans) -> "pd.DataFrame":
+    """Duration, hand path length and peak joint rates and torques of each plan's motion, both gravity choices."""
+    import dataclasses as dc
+
+    import pandas as pd
+
+    rows = []
+    for p in plans:
+        for gravity in ("vertical", "horizontal"):
+            traj = dc.replace(p.trajectory, gravity=gravity)
+            table = traj.table()
+            peak = table.abs().max()
+            rows.append({"map": p.scenario.name, "plan": p.label, "gravity": gravity, "duration_s": traj.duration_s,
+                         "hand_length_m": p.result.length_m, "links_inside_fraction": p.intrusion.fraction_of_time,
+                         "peak_q1d_radps": peak["q1d"], "peak_q2d_radps": peak["q2d"],
+                         "peak_q1dd_radps2": peak["q1dd"], "peak_q2dd_radps2": peak["q2dd"],
+                         "peak_tau1_nm": peak["tau1"], "peak_tau2_nm": peak["tau2"]})
+    return pd.DataFrame(rows)
