@@ -179,3 +179,154 @@ def motion_table(plans) -> "pd.DataFrame":
                          "peak_q1dd_radps2": peak["q1dd"], "peak_q2dd_radps2": peak["q2dd"],
                          "peak_tau1_nm": peak["tau1"], "peak_tau2_nm": peak["tau2"]})
     return pd.DataFrame(rows)
+
+
+# ---- notebook 07's pages: one per map -------------------------------------------------------------------------
+
+
+@dataclasses.dataclass
+class WholeArmPage:
+    """One map's hand-only and whole-arm plans, and the joint-space references behind the C-space figures.
+
+    ``reference``: the grid reference at the whole-arm base; ``at_hand_base``:
+    the grid (free cells only matter) at the hand-space base, or None where
+    the two bases coincide.
+    """
+
+    name: str
+    scenario: object
+    hand: SpacePlan
+    joint: SpacePlan
+    reference: object
+    at_hand_base: object | None
+
+    @property
+    def same_base(self) -> bool:
+        return self.at_hand_base is None
+
+    def hand_only_figure(self, pyplot: bool = True):
+        """(a) Snapshots of the hand-only plan's arm, red where inside."""
+        from ..arm_plots import arm_snapshots_figure
+
+        p = self.hand
+        q = samples(p.trajectory)[1]
+        return arm_snapshots_figure(p.scenario, q, title=f"{self.name}: the hand-only plan as an arm (elbow down)\n"
+                                    f"a link inside an obstacle {100 * p.intrusion.fraction_of_time:.0f} % of the time",
+                                    n_snapshots=12, hand_path=p.result.path, pyplot=pyplot)
+
+    def joint_path_figure(self, pyplot: bool = True):
+        """(c) Snapshots of the whole-arm plan's arm."""
+        from ..arm_plots import arm_snapshots_figure
+
+        p = self.joint
+        q = samples(p.trajectory)[1]
+        return arm_snapshots_figure(p.scenario, q, title=f"{self.name}: the whole-arm plan ({p.result.start_branch} to "
+                                    f"{p.result.goal_branch})\na link inside an obstacle "
+                                    f"{100 * p.intrusion.fraction_of_time:.0f} % of the time", n_snapshots=12,
+                                    pyplot=pyplot)
+
+    def cspace_figures(self, pyplot: bool = True) -> dict:
+        """(b) File name -> figure: the C-space at the whole-arm base with the roadmap and path (and the hand-only
+        curve where the bases coincide); where they differ, a second one at the hand-space base with the curve."""
+        from ..arm_plots import cspace_figure
+
+        curve = hand_only_joint_curve(self.hand.trajectory)
+        lower, upper = cspace_box(self.reference)
+        figures = {f"whole_arm_b_cspace_{self.name}.png": cspace_figure(
+            self.reference.free, lower_rad=lower, upper_rad=upper, roadmap_edges=roadmap_edges(self.joint.result),
+            path=self.joint.result.path, hand_only_curve=curve if self.same_base else None, pyplot=pyplot,
+            title=f"{self.name}: C-space at the whole-arm base {self.joint.scenario.arm.base_xy_m}")}
+        if not self.same_base:
+            lower, upper = cspace_box(self.at_hand_base)
+            figures[f"whole_arm_b_cspace_{self.name}_hand_base.png"] = cspace_figure(
+                self.at_hand_base.free, lower_rad=lower, upper_rad=upper, hand_only_curve=curve, pyplot=pyplot,
+                title=f"{self.name}: C-space at the hand-space base {self.scenario.arm.base_xy_m}")
+        return figures
+
+    def save_cspace_figures(self, save) -> list[str]:
+        """Draw :meth:`cspace_figures` (with pyplot, for display) and write each with ``save(fig, name)``; the names."""
+        return [save(fig, name) for name, fig in self.cspace_figures().items()]
+
+    def curve_inside_share(self) -> float:
+        """The share of the hand-only plan's joint samples (200 Hz) that lie in C-obstacle cells of their base's grid."""
+        grid = self.reference if self.same_base else self.at_hand_base
+        curve = hand_only_joint_curve(self.hand.trajectory)
+        h = np.asarray(grid.resolution_rad)
+        cell = np.floor((curve - np.asarray(grid.lower_rad)) / h).astype(int) % grid.cells
+        return float(np.mean(~grid.free[cell[:, 0], cell[:, 1]]))
+
+    def motion_figure(self, pyplot: bool = True):
+        """(d) Joint angles, speeds, accelerations and torques of both motions, side by side (vertical gravity)."""
+        from ..arm_plots import joint_motion_figure
+
+        panels = [(p.label, p.trajectory.table()) for p in (self.hand, self.joint)]
+        return joint_motion_figure(panels, pyplot=pyplot,
+                                   title=f"{self.name}: hand-only plan against whole-arm plan (vertical gravity)")
+
+    def animate(self, out_dir, fps: float = 10, dpi: float = 60) -> list[str]:
+        """(f) ``anim_<map>_joint.gif`` (both plans side by side) and ``anim_<map>_hand.gif`` (the hand-only plan)."""
+        from pathlib import Path
+
+        from ..animation import animate_arms
+
+        both = animation_panels([self.hand, self.joint])
+        lines = []
+        for suffix, panels in (("joint", both), ("hand", both[:1])):
+            path, frames = animate_arms(self.scenario, panels, Path(out_dir) / f"anim_{self.name}_{suffix}.gif",
+                                        fps=fps, dpi=dpi)
+            lines.append(f"{path.name}: {frames} frames")
+        return lines
+
+
+def whole_arm_page(scenario, n: int = FIGURE_N, seed: int = 0, cells: int = REFERENCE_CELLS) -> WholeArmPage:
+    """Plan ``scenario`` in both spaces (:func:`plan_in_space`) and compute the grid references of the C-space figures."""
+    from ..planning.joint_reference import joint_reference
+
+    hand = plan_in_space(scenario, "hand", n, seed=seed)
+    joint = plan_in_space(scenario, "joint", n, seed=seed)
+    whole = scenario.for_whole_arm()
+    reference = joint_reference(whole, cells)
+    at_hand = None if whole.arm.base_xy_m == scenario.arm.base_xy_m else joint_reference(scenario, cells)
+    return WholeArmPage(scenario.name, scenario, hand, joint, reference, at_hand)
+
+
+@dataclasses.dataclass
+class BasePage:
+    """(e) One map's base study, the rule's choice, and what the notebook prints and draws."""
+
+    scenario: object
+    table: object  # pandas.DataFrame, scara.planning.whole_arm_base.base_study
+    chosen: object  # scara.planning.whole_arm_base.WholeArmBase
+
+    def summary(self) -> str:
+        t, c = self.table, self.chosen
+        run = t[t["reachable"] & t["clear"]]
+        return (f"{self.scenario.name}: {int(t['reachable'].sum())} bases in reach, {len(run)} clear, "
+                f"{int(run['found'].sum())} with a whole-arm motion; chosen {c.base_xy_m}: {c.coarse_cost_rad:.4f} rad "
+                f"(coarse grid), {c.full_cost_rad:.4f} rad (1024 cells)")
+
+    def save_table(self, out_dir) -> str:
+        """Write the study to ``whole_arm_bases_<map>.csv`` in ``out_dir`` (CSV only: over 2000 rows); the name."""
+        from pathlib import Path
+
+        name = f"whole_arm_bases_{self.scenario.name}.csv"
+        self.table.to_csv(Path(out_dir) / name, index=False)
+        return name
+
+    def figure(self, pyplot: bool = True):
+        from ..arm_plots import base_heatmap_figure
+
+        fig = base_heatmap_figure(self.table, self.scenario, chosen_xy_m=self.chosen.base_xy_m, pyplot=pyplot,
+                                  title=f"{self.scenario.name}: whole-arm motion cost [rad] by base position")
+        ax = fig.axes[0]
+        ax.plot(*self.scenario.arm.base_xy_m, "s", color="tab:blue", markersize=7, label="hand-space base", zorder=9)
+        ax.legend(loc="lower left", fontsize=7)
+        return fig
+
+
+def base_page(scenario) -> BasePage:
+    """The base study of ``scenario`` (:func:`~scara.planning.whole_arm_base.base_study`) and the rule's choice."""
+    from ..planning.whole_arm_base import base_study, place_whole_arm_base
+
+    table = base_study(scenario)
+    return BasePage(scenario, table, place_whole_arm_base(scenario, table=table))
