@@ -1,8 +1,10 @@
-"""Command line: ``python -m scara plan|trajectory SCENARIO [options]``.
+"""Command line: ``python -m scara plan|trajectory|animate SCENARIO [options]``.
 
 ``--space hand`` (the default, the paper's) plans for the hand as a point;
 ``--space joint`` plans for the whole arm in joint space, with the
 scenario's whole-arm base (``[base.whole_arm]``) where the file names one.
+``animate SCENARIO --gif FILE.gif`` plans, times and draws the motion (the
+hand-only and the whole-arm plans side by side by default).
 
 Exit codes:
 

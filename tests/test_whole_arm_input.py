@@ -165,3 +165,45 @@ def test_cli_joint_json_names_space_branches_and_configurations(capsys):
     assert np.allclose(scara.forward_kinematics(np.array(s["configurations"]), scara.load_scenario("circles").arm),
                        s["path"], atol=1e-9)
     assert math.isfinite(s["length"])
+
+
+def test_cli_animate_writes_a_gif_of_both_plans(capsys, tmp_path):
+    from PIL import Image
+
+    gif = tmp_path / "both.gif"
+    code, out, err = cli(capsys, "animate", "circles", "--gif", str(gif), "--n", "300", "--fps", "2")
+    assert code == 0 and err == "" and gif.is_file()
+    assert "hand only (the paper)" in out and "whole arm (joint space)" in out and "0.0 % of the time" in out
+    with Image.open(gif) as im:
+        assert im.n_frames > 5 and im.size[0] > 1.8 * im.size[1]  # two panels side by side
+
+
+@pytest.mark.parametrize("args, words", [
+    (("--gif", "/nonexistent-dir/x.gif"), "--gif: the directory"),
+    (("--gif", "x.png"), "--gif: the file name must end in .gif"),
+    (("--gif", "x.gif", "--fps", "0"), "--fps"),
+    (("--gif", "x.gif", "--space", "torus"), "--space"),
+])
+def test_cli_animate_bad_input_is_one_line_exit_2(capsys, tmp_path, monkeypatch, args, words):
+    monkeypatch.chdir(tmp_path)
+    code, out, err = cli(capsys, "animate", "circles", *args)
+    assert code == 2 and out == "" and words in err and err.count("\n") == 1
+
+
+def test_cli_joint_trajectory_reports_no_link_inside_and_the_hand_plan_does(capsys):
+    import json
+
+    code, out, _ = cli(capsys, "trajectory", "squares", "--space", "joint", "--n", "400", "--json", "--no-optimum")
+    s = json.loads(out)
+    assert code == 0 and s["space"] == "joint" and s["link_inside_fraction_of_time"] == 0.0
+    assert s["base"] == [0.775, 0.625] and s["elbow"] is None
+    q = np.array(s["configurations"])
+    # The motion starts and ends at the plan's end configurations (the end up to whole turns: angles are lifted).
+    first = np.array([s["columns"]["q1"][0], s["columns"]["q2"][0]])
+    last = np.array([s["columns"]["q1"][-1], s["columns"]["q2"][-1]])
+    assert np.allclose(first, q[0], atol=1e-12)
+    turns = (last - q[-1]) / (2 * math.pi)
+    assert np.allclose(turns, np.round(turns), atol=1e-9)
+    code, out, _ = cli(capsys, "trajectory", "squares", "--n", "400", "--json", "--no-optimum")
+    s = json.loads(out)
+    assert code == 0 and s["space"] == "hand" and s["link_inside_fraction_of_time"] > 0.5
