@@ -2,14 +2,16 @@
 
 * shapely (GEOS) checks every found joint path, sampled densely edge by edge,
   with forward kinematics and interpolation written out here, not the
-  package's geometry;
+  package's geometry (and the path's cost and hand length, recomputed);
 * the certified edge check is compared with dense sampling (10 000
   configurations per edge), and so is its per-node variant ``check_indexed``;
 * the motion bound behind it is checked on sampled points of both links;
 * wrap-around on the torus, and the long way round in a box of limits;
 * the query's cost over several start and goal configurations equals a
   networkx shortest path over a graph built here (OMPL's LazyPRM aims at its
-  first goal only, ompl#776; this planner must not);
+  first goal only, ompl#776; this planner must not). One case is marked
+  xfail (strict): an accepted direct edge that is not the cheapest still
+  hides a cheaper roadmap path (prm._direct's return value lacks the cost);
 * the hand space is unchanged, and the errors are the documented ones.
 """
 
@@ -195,6 +197,18 @@ def check_path_with_shapely(scenario, result):
     hand = fk_points(path[[0, -1]], scenario.arm.base_xy_m)[2]
     assert np.allclose(hand[0], scenario.start, rtol=0, atol=1e-9)
     assert np.allclose(hand[1], scenario.goal, rtol=0, atol=1e-9)
+    # The cost under the metric and the hand's length, recomputed here.
+    _, elbow, hand = fk_points(path, scenario.arm.base_xy_m)
+    metric = result.roadmap.metric.name
+    if metric == "euclidean":
+        steps = np.linalg.norm(own_displacement(path[:-1], path[1:], periodic), axis=1)
+    else:
+        de, dh = np.linalg.norm(np.diff(elbow, axis=0), axis=1), np.linalg.norm(np.diff(hand, axis=0), axis=1)
+        steps = np.hypot(de, dh) if metric == "arm-sum" else np.maximum(de, dh)
+    assert result.cost == pytest.approx(float(np.sum(steps)), rel=1e-12, abs=1e-12)
+    trace = np.vstack([fk_points(dense_edge(a, b, periodic, 2000), scenario.arm.base_xy_m)[2]
+                       for a, b in zip(path[:-1], path[1:])])
+    assert result.length_m == pytest.approx(float(np.sum(np.linalg.norm(np.diff(trace, axis=0), axis=1))), rel=1e-5)
     space = result.roadmap.space
     problems = []
     for a, b in zip(path[:-1], path[1:]):
@@ -449,8 +463,8 @@ def test_with_limits_the_path_goes_the_long_way_within_them(try_direct):
 
 # ---- 5. several start and goal configurations ---------------------------------------------------
 
-def independent_cost(result, start, goal):
-    """The cheapest start-goal cost over every valid end configuration, by networkx on a graph built here."""
+def independent_cost(result, start, goal, branches=("elbow down", "elbow up")):
+    """The cheapest start-goal cost over every valid end configuration (of ``branches``), by networkx on a graph built here."""
     rm = result.roadmap
     space, metric, edges = rm.space, rm.metric, rm.edges
     k = rm.neighbours.k_for(rm.n_nodes)
@@ -459,7 +473,7 @@ def independent_cost(result, start, goal):
     for side, value in (("s", start), ("g", goal)):
         states, names = space.end_states(value, side)
         for q, name in zip(states, names):
-            if rm.validity.valid(q[None])[0]:
+            if rm.validity.valid(q[None])[0] and name in branches:
                 ends[(side, name)] = q
     for key, q in ends.items():
         e = metric.embed(q[None])
@@ -508,17 +522,59 @@ def test_the_query_takes_the_cheapest_of_all_end_configurations(metric, try_dire
     assert branches - {("elbow down", "elbow down")}
 
 
-def test_the_cheapest_pair_may_end_elbow_up():
-    """A map where the goal is reached cheapest elbow up, and the start leaves elbow up: not the first configurations."""
-    sc = BASE_SCENARIO
-    result = plan(sc, 300, seed=1, space="joint")
-    assert result.found and (result.start_branch, result.goal_branch) != ("elbow down", "elbow down")
+def test_the_cheapest_pair_may_be_the_second_configuration_of_each_end():
+    """Both configurations of both ends are valid, and the cheapest path is elbow up to elbow up.
+
+    Aiming at the first configurations only (elbow down, as OMPL's LazyPRM
+    aims at its first goal, ompl#776) would cost more.
+    """
+    rng = np.random.default_rng(122)
+    sc = random_map(rng, limits=False, rho=0.01)
+    sc = dataclasses.replace(sc, start=valid_hand_point(sc, rng), goal=valid_hand_point(sc, rng))
+    space, validity = JointSpace(sc), ArmValidity(sc)
+    for end in (sc.start, sc.goal):
+        states, names = space.end_states(end, "end")
+        assert names == ("elbow down", "elbow up") and validity.valid(states).all()
+    result = plan(sc, 300, seed=0, space="joint")
+    assert result.found and (result.start_branch, result.goal_branch) == ("elbow up", "elbow up")
     check_against_networkx(sc, result)
-    # Mirror the map top to bottom (start and goal swap their roles): the goal must now be reached elbow up.
-    mirrored = dataclasses.replace(sc, start=sc.goal, goal=sc.start)
-    result = plan(mirrored, 300, seed=1, space="joint")
-    assert result.found and result.goal_branch == "elbow up"
-    check_against_networkx(mirrored, result)
+    first_only, _ = independent_cost(result, sc.start, sc.goal, branches=("elbow down",))
+    assert first_only > result.cost + 0.01  # 1.717 against 1.679 rad
+
+
+def test_the_first_configuration_may_be_invalid():
+    """The paper's circles map (whole arm): only elbow up is free at the start, only elbow down at the goal."""
+    sc = BASE_SCENARIO
+    for end, free in ((sc.start, [False, True]), (sc.goal, [True, False])):
+        states, _ = JointSpace(sc).end_states(end, "end")
+        assert ArmValidity(sc).valid(states).tolist() == free
+    result = plan(sc, 300, seed=1, space="joint")
+    assert result.found and (result.start_branch, result.goal_branch) == ("elbow up", "elbow down")
+    check_against_networkx(sc, result)
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "package bug: prm._direct returns (i, [], j, unbeatable) although its docstring says (i, [], j, cost, "
+    "unbeatable), so query() compares the searched cost with a bool (searched[3] < route[3]) and never lets a "
+    "cheaper roadmap path replace an accepted direct edge that is not provably shortest"))
+def test_an_accepted_direct_edge_does_not_hide_a_cheaper_roadmap_path():
+    """Start and goal 7 cm apart with a 1 cm circle between them: both same-branch edges are blocked.
+
+    The elbow-flip edges (down -> up, up -> down) are free but cost about
+    3.3 rad; a detour on one branch through the roadmap costs about 0.8 rad.
+    """
+    sc = scenario_with([Circle((0.45, 0.0), 0.01)], start=(0.45, -0.035), goal=(0.45, 0.035))
+    space, checker = JointSpace(sc), JointSpace(sc).edge_checker("certified")
+    starts, _ = space.end_states(sc.start, "start")
+    goals, _ = space.end_states(sc.goal, "goal")
+    same = checker.check(starts, goals).ok                  # down -> down, up -> up
+    flip = checker.check(starts, goals[::-1]).ok             # down -> up, up -> down
+    assert not same.any() and flip.all()
+    roadmap_only = plan(sc, 300, seed=0, space="joint", try_direct=False)
+    assert roadmap_only.found and roadmap_only.cost < 1.0
+    result = plan(sc, 300, seed=0, space="joint")
+    check_against_networkx(sc, result)
+    assert result.cost <= roadmap_only.cost + 1e-12
 
 
 # ---- 6. the hand space is unchanged ----------------------------------------------------------
