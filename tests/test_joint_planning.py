@@ -9,9 +9,8 @@
 * wrap-around on the torus, and the long way round in a box of limits;
 * the query's cost over several start and goal configurations equals a
   networkx shortest path over a graph built here (OMPL's LazyPRM aims at its
-  first goal only, ompl#776; this planner must not). One case is marked
-  xfail (strict): an accepted direct edge that is not the cheapest still
-  hides a cheaper roadmap path (prm._direct's return value lacks the cost);
+  first goal only, ompl#776; this planner must not), including a case where
+  an accepted direct edge is not the cheapest and a roadmap path must win;
 * the hand space is unchanged, and the errors are the documented ones.
 """
 
@@ -553,10 +552,6 @@ def test_the_first_configuration_may_be_invalid():
     check_against_networkx(sc, result)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "package bug: prm._direct returns (i, [], j, unbeatable) although its docstring says (i, [], j, cost, "
-    "unbeatable), so query() compares the searched cost with a bool (searched[3] < route[3]) and never lets a "
-    "cheaper roadmap path replace an accepted direct edge that is not provably shortest"))
 def test_an_accepted_direct_edge_does_not_hide_a_cheaper_roadmap_path():
     """Start and goal 7 cm apart with a 1 cm circle between them: both same-branch edges are blocked.
 

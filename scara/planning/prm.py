@@ -192,7 +192,7 @@ def query(roadmap: Roadmap, start, goal) -> PlanResult:
     route = _same_end(starts, goals)
     if route is None and settings.try_direct:
         route = _direct(roadmap, starts, goals, start_emb, goal_emb)
-    if route is not None and route[3]:  # a direct edge that nothing can beat
+    if route is not None and route[4]:  # a direct edge that nothing can beat
         route = route[:3]
     else:
         searched = _search(roadmap, starts, goals, start_emb, goal_emb)
@@ -256,11 +256,11 @@ def check_ends(space, start, goal) -> None:
 
 
 def _same_end(starts: np.ndarray, goals: np.ndarray):
-    """``(i, [], j)`` for the first start configuration that equals a goal configuration (a path of length 0), or None."""
+    """``(i, [], j, 0.0, True)`` for the first start configuration equal to a goal configuration (length 0, unbeatable), or None."""
     for i, s in enumerate(starts):
         for j, g in enumerate(goals):
             if np.array_equal(s, g):
-                return i, [], j, True
+                return i, [], j, 0.0, True
     return None
 
 
@@ -277,7 +277,7 @@ def _direct(roadmap: Roadmap, starts, goals, start_emb, goal_emb):
         return None
     dist = roadmap.metric.distance(start_emb[si], goal_emb[gj])
     best = int(np.flatnonzero(ok)[np.argmin(dist[ok])])
-    return int(si[best]), [], int(gj[best]), bool(dist[best] <= dist.min())
+    return int(si[best]), [], int(gj[best]), float(dist[best]), bool(dist[best] <= dist.min())
 
 
 def _search(roadmap: Roadmap, starts, goals, start_emb, goal_emb):
