@@ -55,11 +55,38 @@ def test_check_targets_compares_each_covered_target_with_its_limit():
     assert check_targets(table[table["n"] == 100]).empty
 
 
+FAKE_JOINT = pd.DataFrame([{"map": "circles", "n": 1000, "ratio_to_hand": 2.0, "peak_mb": 3.0, "certified": True},
+                           {"map": "squares", "n": 1000, "ratio_to_hand": 3.0, "peak_mb": 3.0, "certified": True}])
+
+
+def test_joint_targets_compare_ratio_memory_and_the_dense_recheck():
+    from scara.bench import check_joint_targets
+
+    ok = check_joint_targets(FAKE_JOINT)
+    assert ok["met"].all() and len(ok) == 6
+    slow = FAKE_JOINT.assign(ratio_to_hand=[8.5, 3.0], certified=[True, False])
+    met = {(r.target, r.map): r.met for r in check_joint_targets(slow).itertuples()}
+    assert not met[("joint plan / hand plan [-]", "circles")] and met[("joint plan / hand plan [-]", "squares")]
+    assert not met[("every joint path free (dense re-check)", "squares")]
+
+
+def test_joint_run_times_both_spaces_and_rechecks_the_paths():
+    from scara.bench import joint_run
+
+    table = joint_run(sizes=(200,), reps=2, maps=("circles",))
+    row = table.iloc[0]
+    assert row["found"] == "2/2" and bool(row["certified"]) and row["joint_ms"] > 0 and row["hand_ms"] > 0
+    assert row["ratio_to_hand"] == row["joint_ms"] / row["hand_ms"]
+
+
 def test_bench_check_flag_sets_the_exit_code(monkeypatch, capsys):
     import scara.bench as bench
 
     fake = pd.DataFrame([{"map": "circles", "n": 1000, "median_ms": 7.0, "ratio_to_floor": 2.1, "peak_mb": 3.0}])
     monkeypatch.setattr(bench, "run", lambda sizes, reps: fake)
+    monkeypatch.setattr(bench, "joint_run", lambda reps: FAKE_JOINT)
+    # The exact reference's timing runs for real in `make bench`; here its table is given, within its limits.
+    monkeypatch.setattr(bench, "reference_run", lambda: pd.DataFrame([{"circles": 200, "median_s": 0.5, "peak_mb": 58.0}]))
     assert bench.main(["--n", "1000"]) == 0
     assert bench.main(["--n", "1000", "--check"]) == 1
     assert "NO" in capsys.readouterr().out
@@ -79,3 +106,11 @@ def test_collector_cost_measures_both_and_restores_the_collector():
     assert list(table.columns) == ["map", "n", "graph_on_ms", "graph_off_ms", "query_on_ms", "query_off_ms",
                                    "plan_on_ms", "plan_off_ms"]
     assert (table.drop(columns=["map", "n"]) > 0).all().all()
+
+
+def test_reference_run_reports_time_and_memory():
+    from scara.bench import reference_run
+
+    table = reference_run(counts=(10,), seeds=(0, 1))
+    row = table.iloc[0]
+    assert row["maps"] == 2 and 0 < row["median_s"] <= row["max_s"] and row["peak_mb"] > 0
