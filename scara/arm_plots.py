@@ -29,9 +29,10 @@ from matplotlib.colors import ListedColormap
 from matplotlib.lines import Line2D
 
 from .geometry.links import capsules_blocker, link_points
-from .geometry.obstacles import Circle
 from .geometry.segments import FREE
 from .model.arm import Arm
+from .motion.link_intrusion import inside_intervals as link_inside_intervals
+from .motion.link_intrusion import merged_intervals
 from .plotting import JOINT_QUANTITIES, draw_obstacles, draw_path, draw_reach, draw_scenario, new_figure
 
 #: Colours of a link outside and inside obstacles, and of the C-obstacles.
@@ -42,117 +43,23 @@ C_OBSTACLE_COLOR = "0.55"
 MIN_INSIDE_M = 1e-9
 
 
-# ---- closed-form inside parts of a segment ---------------------------------------------------------
-
-
-def _disc_interval(a: np.ndarray, d: np.ndarray, center, radius: float) -> tuple[float, float] | None:
-    """The open interval of ``t`` with ``|a + t d - center| < radius`` (not clipped), or None."""
-    rel = a - np.asarray(center, dtype=float)
-    aa = float(d @ d)
-    bb = 2.0 * float(d @ rel)
-    cc = float(rel @ rel) - radius * radius
-    if aa == 0.0:
-        return (-math.inf, math.inf) if cc < 0 else None
-    disc = bb * bb - 4.0 * aa * cc
-    if disc <= 0.0:
-        return None
-    root = math.sqrt(disc)
-    return (-bb - root) / (2.0 * aa), (-bb + root) / (2.0 * aa)
-
-
-def _convex_interval(a: np.ndarray, d: np.ndarray, vertices: np.ndarray) -> tuple[float, float] | None:
-    """The open interval of ``t`` with ``a + t d`` inside the convex polygon ``vertices`` (counter-clockwise), or None.
-
-    Cyrus-Beck: each edge's outward half-plane bounds ``t`` from one side.
-    """
-    lo, hi = -math.inf, math.inf
-    e = np.roll(vertices, -1, axis=0) - vertices
-    normal = np.stack([e[:, 1], -e[:, 0]], axis=1)  # outward for counter-clockwise vertices
-    num = np.einsum("ij,ij->i", normal, a - vertices)  # n . (a - v) < 0 inside
-    den = normal @ d
-    for n_i, d_i in zip(num, den):
-        if d_i == 0.0:
-            if n_i >= 0.0:
-                return None
-        elif d_i > 0.0:
-            hi = min(hi, -n_i / d_i)
-        else:
-            lo = max(lo, -n_i / d_i)
-    return (lo, hi) if lo < hi else None
-
-
-def _polygon_intervals(a: np.ndarray, d: np.ndarray, polygon) -> list[tuple[float, float]]:
-    """The intervals of ``t`` in ``[0, 1]`` with ``a + t d`` in the interior of a simple polygon (convex or not).
-
-    The segment crosses the boundary only at its crossings with the edges;
-    between two consecutive crossings it is wholly inside or wholly outside,
-    and the midpoint decides (``polygon.contains``, touching is outside).
-    """
-    v = polygon.array
-    e = np.roll(v, -1, axis=0) - v
-    rel = v - a
-    den = d[0] * e[:, 1] - d[1] * e[:, 0]
-    ok = den != 0.0
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = (rel[:, 0] * e[:, 1] - rel[:, 1] * e[:, 0]) / den
-        s = (rel[:, 0] * d[1] - rel[:, 1] * d[0]) / den
-    cuts = t[ok & (s >= 0.0) & (s <= 1.0) & (t > 0.0) & (t < 1.0)]
-    ts = np.unique(np.concatenate([[0.0, 1.0], cuts]))
-    mids = a + 0.5 * (ts[:-1] + ts[1:])[:, None] * d
-    inside = np.asarray(polygon.contains(mids), dtype=bool).reshape(-1)
-    return [(float(t0), float(t1)) for t0, t1, yes in zip(ts[:-1], ts[1:], inside) if yes]
-
-
-def _merge(intervals, length_m: float) -> np.ndarray:
-    """Intervals clipped to ``[0, 1]``, merged where they overlap, those shorter than :data:`MIN_INSIDE_M` dropped: (k, 2)."""
-    clipped = sorted((max(t0, 0.0), min(t1, 1.0)) for t0, t1 in intervals)
-    out: list[list[float]] = []
-    for t0, t1 in clipped:
-        if t1 <= t0:
-            continue
-        if out and t0 <= out[-1][1]:
-            out[-1][1] = max(out[-1][1], t1)
-        else:
-            out.append([t0, t1])
-    keep = [iv for iv in out if (iv[1] - iv[0]) * length_m > MIN_INSIDE_M]
-    return np.asarray(keep, dtype=float).reshape(-1, 2)
+# ---- inside parts of a segment ---------------------------------------------------------------------------
 
 
 def inside_intervals(a, b, obstacles, radius_m: float = 0.0) -> np.ndarray:
     """(k, 2): the disjoint, sorted intervals ``[t0, t1]`` of ``[0, 1]`` where segment ``a b`` [m] is inside an obstacle.
 
-    ``radius_m = 0``: the points ``a + t (b - a)`` in the open interior of any
-    obstacle. ``radius_m = rho > 0`` (a capsule): the points nearer than
-    ``rho`` to an obstacle, i.e. inside the obstacle grown by ``rho`` (a
-    circle of radius ``r + rho``; a polygon together with a strip of
-    half-width ``rho`` along each edge and a disc of radius ``rho`` at each
-    vertex). All closed form: a quadratic per disc, Cyrus-Beck per convex
-    piece, edge crossings for non-convex polygons. Intervals shorter than
-    :data:`MIN_INSIDE_M` (touching) are dropped. Empty where the segment is free.
+    The closed-form intervals of :func:`scara.motion.link_intrusion.inside_intervals`
+    (the same that the motion's intrusion figures count: the open interior,
+    or within ``radius_m`` of an obstacle for a capsule), merged where they
+    overlap; pieces shorter than :data:`MIN_INSIDE_M` (touching) are dropped.
     """
-    a, b = np.asarray(a, dtype=float).reshape(2), np.asarray(b, dtype=float).reshape(2)
+    a, b = np.asarray(a, dtype=float).reshape(1, 2), np.asarray(b, dtype=float).reshape(1, 2)
     if not radius_m >= 0.0:
         raise ValueError(f"radius_m must be a number >= 0, got {radius_m!r}")
-    d = b - a
-    found: list[tuple[float, float]] = []
-    for ob in obstacles:
-        if isinstance(ob, Circle):
-            iv = _disc_interval(a, d, ob.center, ob.radius + radius_m)
-            if iv is not None:
-                found.append(iv)
-            continue
-        poly = ob.as_polygon()
-        found.extend(_polygon_intervals(a, d, poly))
-        if radius_m > 0.0:
-            v = poly.array
-            e = np.roll(v, -1, axis=0) - v
-            n = np.stack([e[:, 1], -e[:, 0]], axis=1) / np.hypot(e[:, 0], e[:, 1])[:, None] * radius_m
-            for v_i, e_i, n_i in zip(v, e, n):
-                for iv in (_disc_interval(a, d, v_i, radius_m),
-                           _convex_interval(a, d, np.array([v_i + n_i, v_i + e_i + n_i, v_i + e_i - n_i, v_i - n_i]))):
-                    if iv is not None:
-                        found.append(iv)
-    return _merge(found, float(np.hypot(*d)))
+    intervals = merged_intervals(*link_inside_intervals(a, b, obstacles, radius_m))[0]
+    length_m = float(np.hypot(*(b - a)[0]))
+    return intervals[(intervals[:, 1] - intervals[:, 0]) * length_m > MIN_INSIDE_M].reshape(-1, 2)
 
 
 def split_segment(a, b, intervals: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

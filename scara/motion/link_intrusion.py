@@ -298,6 +298,12 @@ def merged_length(starts: np.ndarray, stops: np.ndarray) -> np.ndarray:
     return _merge(starts, stops)[0]
 
 
+def merged_intervals(starts: np.ndarray, stops: np.ndarray) -> list[np.ndarray]:
+    """Each row's intervals (``starts``, ``stops`` (N, J)) merged where they overlap: a list of N sorted (k, 2) arrays."""
+    _, rows, s, e = _merge(starts, stops)
+    return [np.stack([s[rows == i], e[rows == i]], axis=1) for i in range(len(starts))]
+
+
 def _merge(starts, stops):
     """Union of each row's intervals: its total length (N,) and the merged intervals, flat (row, start, stop).
 
