@@ -13,6 +13,9 @@ newton metres):
 * :func:`plan` (build a PRM roadmap and query it, paper section 3),
   :func:`build_roadmap`, :func:`query`, and :func:`shortest_path`, the exact
   shortest collision-free path that PRM results are measured against.
+* The whole arm (beyond the paper): ``plan(..., space="joint")``,
+  :class:`JointSpace`, :class:`BaseInObstacleError`, :class:`EndError`, and
+  :func:`joint_reference`, the joint-space grid reference.
 """
 
 from . import collision
@@ -32,6 +35,9 @@ from .planning.reference import ReferencePath, shortest_path
 from .world.scenario import Scenario, ScenarioError, bundled_scenarios, load_scenario
 from .planning.samplers import NoFreeSpaceError
 from .planning.spaces import CartesianSpace
+from .planning.joint_space import JointSpace
+from .planning.joint_validity import BaseInObstacleError
+from .planning.prm import EndError
 
 __all__ = [
     "collision",
@@ -57,6 +63,10 @@ __all__ = [
     "load_scenario",
     "bundled_scenarios",
     "CartesianSpace",
+    "JointSpace",
+    "BaseInObstacleError",
+    "EndError",
+    "joint_reference",
     "PRMSettings",
     "Roadmap",
     "PlanResult",
@@ -76,4 +86,8 @@ def __getattr__(name: str):
         import importlib
 
         return importlib.import_module(".trajectory", __name__)
+    if name == "joint_reference":  # scipy.sparse loads with it
+        from .planning.joint_reference import joint_reference
+
+        return joint_reference
     raise AttributeError(f"module 'scara' has no attribute {name!r}")
