@@ -492,18 +492,13 @@ def _trajectory(args, scenario, settings: PRMSettings) -> int:
         _error(f"--rate: {exc}")
         return EXIT_USAGE
     reference = _optimum(args, scenario)
-    figures = report(traj, table, scenario).as_dict()
-    from .motion.link_intrusion import link_intrusion
-
-    intrusion = link_intrusion(traj, scenario)
+    figures = report(traj, table, scenario).as_dict()  # with link_inside_fraction_of_time, link_inside_max_length_m
     summary = {"found": True, "scenario": scenario.name, "space": args.space, "base": list(scenario.arm.base_xy_m),
                "start_branch": result.start_branch, "goal_branch": result.goal_branch, "shortcut": args.shortcut,
                "gravity": args.gravity, "elbow": args.elbow if args.space == "hand" else None,
                "planned_length_m": result.length_m, "planned_points": len(result.path),
                **figures, "points": len(path), **_optimum_fields(reference, figures["path_length_m"], result.cost, settings.metric),
-               "configurations": _configurations(result, scenario, args.elbow),
-               "link_inside_fraction_of_time": intrusion.fraction_of_time,
-               "link_inside_max_length_m": intrusion.max_inside_length_m}
+               "configurations": _configurations(result, scenario, args.elbow)}
     if args.shortcut:  # what the shortcut saved: time the planned path the same way
         try:
             summary["planned_duration_s"] = time_path(result.path, scenario.arm, **timing).duration_s

@@ -30,6 +30,11 @@ class MotionReport:
     peak_tau_nm: tuple[float, float]
     duration_s: float
     path_length_m: float  # length of the polyline through the waypoints
+    # How much the links are inside obstacles at the table's samples (scara.motion.link_intrusion; NaN without a
+    # scenario): the share of the motion time during which some link meets an obstacle's interior, and the largest
+    # length of link inside obstacles at one sample [m].
+    link_inside_fraction_of_time: float = math.nan
+    link_inside_max_length_m: float = math.nan
 
     def as_dict(self) -> dict:
         return dataclasses.asdict(self)
@@ -50,7 +55,10 @@ def report(traj: "Trajectory", table, scenario=None) -> MotionReport:
     the hand from the straight edges between ``traj.waypoints`` (zero up to
     rounding for a hand path; the chords' sag for a joint-space path).
     Raises ``ValueError`` naming ``table`` if it is not a non-empty table
-    with the trajectory's columns.
+    with the trajectory's columns. With a ``scenario`` the report also says
+    how much the links are inside its obstacles at the table's samples
+    (:func:`scara.motion.link_intrusion.link_intrusion`): for the paper's
+    hand-space plans the hand is free, the links are not.
     """
     cols = table_columns(table, ["q1", "q2", "q1d", "q2d", "q1dd", "q2dd", "tau1", "tau2"])
     q = np.column_stack([cols["q1"], cols["q2"]])
@@ -59,6 +67,12 @@ def report(traj: "Trajectory", table, scenario=None) -> MotionReport:
     clearance = float(np.min(scenario.clearance(hand))) if scenario is not None and scenario.obstacles else math.inf
     peak = lambda names: tuple(float(np.max(np.abs(cols[c]))) for c in names)  # noqa: E731
     waypoints = traj.waypoints
+    inside = (math.nan, math.nan)
+    if scenario is not None:
+        from .link_intrusion import link_intrusion  # imports the trajectory module, which imports this one
+
+        li = link_intrusion(table, scenario)
+        inside = (li.fraction_of_time, li.max_inside_length_m)
     return MotionReport(
         max_path_deviation_m=float(np.max(distance_to_polyline(hand, waypoints))),
         min_obstacle_clearance_m=clearance,
@@ -68,4 +82,6 @@ def report(traj: "Trajectory", table, scenario=None) -> MotionReport:
         peak_tau_nm=peak(["tau1", "tau2"]),
         duration_s=traj.duration_s,
         path_length_m=polyline_length(waypoints),
+        link_inside_fraction_of_time=inside[0],
+        link_inside_max_length_m=inside[1],
     )
