@@ -70,3 +70,49 @@ def test_the_whole_arm_has_none_and_the_reference_says_why():
 def test_the_joint_prm_returns_no_path_where_the_reference_finds_none(seed):
     result = plan(walled_map(), 3000, seed=seed, space="joint")
     assert not result.found and result.n_edges > 0
+
+
+WALLED_TOML = """\
+name = "walled"
+description = "two thin walls along the x axis with a 2 cm hole: the hand passes, the whole arm cannot"
+start = [0.5, 0.3]
+goal = [0.5, -0.3]
+
+[bounds]
+x = [-0.7, 0.7]
+y = [-0.7, 0.7]
+
+[base]
+position = [0.0, 0.0]
+reason = "between the walls"
+
+[[obstacles]]
+type = "rectangle"
+center = [-0.375, 0.0]
+size = [0.65, 0.01]
+
+[[obstacles]]
+type = "rectangle"
+center = [0.25, 0.0]
+size = [0.4, 0.01]
+
+[[obstacles]]
+type = "rectangle"
+center = [0.585, 0.0]
+size = [0.23, 0.01]
+"""
+
+
+def test_cli_no_whole_arm_path_is_exit_1_and_the_hand_path_exit_0(tmp_path, capsys):
+    import json
+
+    from scara.cli import main
+
+    path = tmp_path / "walled.toml"
+    path.write_text(WALLED_TOML)
+    code = main(["plan", str(path), "--space", "joint", "--n", "1000", "--json"])
+    s = json.loads(capsys.readouterr().out)
+    assert code == 1 and not s["found"] and s["optimal_length"] is None and s["optimal_unit"] == "rad"
+    code = main(["plan", str(path), "--n", "2000", "--json"])
+    s = json.loads(capsys.readouterr().out)
+    assert code == 0 and s["found"] and s["optimal_length"] is not None
