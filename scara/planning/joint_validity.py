@@ -5,7 +5,9 @@ limits (if the scenario sets any) and neither link meets the interior of an
 obstacle (:func:`scara.geometry.links.capsules_blocker`: closed form for
 circles, rotated rectangles and polygons, links as segments or as capsules of
 the scenario's ``link_radius_m``). Touching a boundary is free, as for the
-hand.
+hand. The scenario's bounds are the hand's sampling box and do not confine
+the arm: the map holds no obstacle beyond them, so the links and the hand
+may pass outside.
 
 At ``q2 = +-pi`` link 2 lies folded back along link 1; the configuration is
 valid if both segments are clear, and the links are never tested against
