@@ -312,12 +312,9 @@ def _search(roadmap: Roadmap, starts, goals, start_emb, goal_emb):
     route = astar_with_ends(roadmap.graph, links[0], links[1], h.tolist())
     if route is None:
         return None
-    inner = route[1:-1]
-    first, last = (route[1], route[-2]) if inner else (None, None)
-    if not inner:  # A* joins the virtual ends only through roadmap nodes
-        return None
-    w_start, si = best[0][first]
-    w_goal, gj = best[1][last]
+    inner = route[1:-1]  # never empty: the virtual ends are joined only through roadmap nodes
+    w_start, si = best[0][inner[0]]
+    w_goal, gj = best[1][inner[-1]]
     emb = roadmap.embedding[inner]
     cost = w_start + float(np.sum(metric.distance(emb[1:], emb[:-1]))) + w_goal
     return si, inner, gj, cost
