@@ -339,6 +339,12 @@ def _check_output(flag: str, value: str, suffix: str | None) -> None:
 
 
 def _check_against_scenario(args, scenario) -> None:
+    if args.command == "trajectory" and args.space == "joint":
+        if args.shortcut:
+            raise UsageError("--shortcut: shortcutting is exact for hand-space paths only; leave it out with --space joint")
+        if args.elbow != "down":
+            raise UsageError("--elbow: a joint-space path fixes the elbow at every configuration; leave --elbow out "
+                             "with --space joint")
     if args.command == "trajectory" and args.duration is not None and tuple(scenario.start) == tuple(scenario.goal):
         raise UsageError(f"--duration: the start equals the goal in scenario {scenario.name}, so the path has no "
                          f"length and its trajectory lasts zero seconds; leave --duration unset")
@@ -474,9 +480,6 @@ def _trajectory(args, scenario, settings: PRMSettings) -> int:
         msg = {"found": False, "scenario": scenario.name, "n_nodes": result.n_nodes, "n_edges": result.n_edges}
         text = _json(msg) if args.json else f"scenario {scenario.name}: no path found\n"
         return EXIT_NOT_FOUND if _emit(text) else EXIT_WRITE_FAILED
-    if args.shortcut and args.space == "joint":
-        _error("--shortcut: shortcutting is exact for hand-space paths only; leave it out with --space joint")
-        return EXIT_USAGE
     path = shortcut(result.path, scenario) if args.shortcut else result.path
     timing = dict(elbow=args.elbow, gravity=args.gravity, duration_s=args.duration)
     if args.space == "joint":
@@ -523,6 +526,10 @@ def _trajectory(args, scenario, settings: PRMSettings) -> int:
 def _animate(args) -> int:
     """``animate``: plan in the chosen space(s), time the motion(s), write the GIF (side by side for ``both``)."""
     _check_output("--gif", args.gif, ".gif")
+    try:  # the machine's limits, before any work
+        PRMSettings(args.n, args.k, args.metric)
+    except SettingsError as exc:
+        raise UsageError(f"{SETTING_FLAGS.get(exc.field, exc.field)}: {exc}") from None
     scenario = load_scenario(args.scenario)
     spaces = ("hand", "joint") if args.space == "both" else (args.space,)
     if "joint" in spaces:

@@ -207,3 +207,56 @@ def test_cli_joint_trajectory_reports_no_link_inside_and_the_hand_plan_does(caps
     code, out, _ = cli(capsys, "trajectory", "squares", "--n", "400", "--json", "--no-optimum")
     s = json.loads(out)
     assert code == 0 and s["space"] == "hand" and s["link_inside_fraction_of_time"] > 0.5
+
+
+def test_cli_animate_machine_limits_are_one_line_exit_2(capsys, tmp_path):
+    code, out, err = cli(capsys, "animate", "circles", "--gif", str(tmp_path / "a.gif"), "--n", "3000000")
+    assert code == 2 and out == "" and err.startswith("python -m scara: error: --n:") and err.count("\n") == 1
+
+
+@pytest.mark.parametrize("flag, words", [("--shortcut", "--shortcut: shortcutting is exact for hand-space paths"),
+                                         (("--elbow", "up"), "--elbow: a joint-space path fixes the elbow")])
+def test_cli_joint_trajectory_refuses_hand_only_options_before_any_work(capsys, monkeypatch, flag, words):
+    import scara.cli as cli_module
+
+    monkeypatch.setattr(cli_module, "plan", lambda *a, **k: pytest.fail("planned before refusing the option"))
+    flags = [flag] if isinstance(flag, str) else list(flag)
+    code, out, err = cli(capsys, "trajectory", "circles", "--space", "joint", *flags)
+    assert code == 2 and out == "" and words in err and err.count("\n") == 1
+
+
+def test_a_step_of_the_other_space_is_a_settings_error():
+    sc = scara.load_scenario("circles")
+    with pytest.raises(SettingsError) as info:
+        plan(sc, 50, space="joint", edge_check="discrete", step_m=0.5)
+    assert info.value.field == "step_m" and "step_rad" in str(info.value)
+    with pytest.raises(SettingsError) as info:
+        plan(sc, 50, step_rad=0.1)
+    assert info.value.field == "step_rad"
+    with pytest.raises(SettingsError, match=r"at least 1e-06 rad.*certified"):
+        plan(sc, 50, space="joint", edge_check="discrete", step_rad=1e-9)
+    r = plan(sc, 100, space="joint", edge_check="discrete", step_rad=0.05)
+    assert r.roadmap.edges.step == 0.05 and r.roadmap.edges.label == "discrete 0.05 rad"
+
+
+def test_an_end_on_the_seam_is_found_within_box_limits():
+    """Inverse kinematics gives q1 = pi for a hand on the -x axis; limits [-180, 0] deg hold it as -pi."""
+    import dataclasses
+
+    from scara.planning.joint_space import JointSpace
+
+    sc = scara.load_scenario("circles")
+    sc = dataclasses.replace(sc, arm=sc.arm.at((0.0, 0.0)), obstacles=(),
+                             joint_limits_rad=((-math.pi, 0.0), (-math.pi / 2, math.pi / 2)))
+    space = JointSpace(sc)
+    q, names = space.end_states((-0.65, 0.0), "start")
+    assert np.allclose(q, [[-math.pi, 0.0]]) and bool(space.validity().valid(q)[0])
+    assert np.allclose(scara.forward_kinematics(q, sc.arm), [[-0.65, 0.0]], atol=1e-12)
+
+
+def test_joint_trajectory_reports_the_hands_traced_length(capsys):
+    import json
+
+    code, out, _ = cli(capsys, "trajectory", "circles", "--space", "joint", "--n", "300", "--json", "--no-optimum")
+    s = json.loads(out)
+    assert code == 0 and math.isclose(s["path_length_m"], s["planned_length_m"], rel_tol=1e-5)

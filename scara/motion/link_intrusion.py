@@ -63,7 +63,6 @@ from ._checks import is_real, positive_number, table_columns
 from .trajectory import SAMPLE_RATE_HZ, Trajectory
 
 #: The links, in the order of the per-link arrays: base to elbow, elbow to hand.
-LINKS = (1, 2)
 
 
 @dataclasses.dataclass(frozen=True, eq=False)  # array fields: compare the arrays, not the records

@@ -29,7 +29,7 @@ class MotionReport:
     peak_qdd_radps2: tuple[float, float]
     peak_tau_nm: tuple[float, float]
     duration_s: float
-    path_length_m: float  # length of the polyline through the waypoints
+    path_length_m: float  # the hand's path [m]: the polyline through the waypoints; for a joint path, its trace at the table's samples
     # How much the links are inside obstacles at the table's samples (scara.motion.link_intrusion; NaN without a
     # scenario): the share of the motion time during which some link meets an obstacle's interior, and the largest
     # length of link inside obstacles at one sample [m].
@@ -81,7 +81,8 @@ def report(traj: "Trajectory", table, scenario=None) -> MotionReport:
         peak_qdd_radps2=peak(["q1dd", "q2dd"]),
         peak_tau_nm=peak(["tau1", "tau2"]),
         duration_s=traj.duration_s,
-        path_length_m=polyline_length(waypoints),
+        # A joint path moves the hand along curves, not along the chords between its waypoints.
+        path_length_m=polyline_length(hand if traj.path.space == "joints" else waypoints),
         link_inside_fraction_of_time=inside[0],
         link_inside_max_length_m=inside[1],
     )

@@ -172,6 +172,18 @@ class JointSpace:
             return DiscreteJointEdges(self, self._validity, DEFAULT_STEP_RAD if step is None else step)
         return NodesOnly()
 
+    def _into_box(self, q: np.ndarray) -> np.ndarray:
+        """In a box, each angle moved by a whole turn where that brings it within the limits (an end on the
+        +-pi seam: inverse kinematics gives pi where the limits may hold only -pi); on the torus ``q`` as it is."""
+        if self.periodic:
+            return q
+        q = q.copy()
+        for j in range(2):
+            for shifted in (q[j] - TWO_PI, q[j] + TWO_PI):
+                if not self.lower[j] <= q[j] <= self.upper[j] and self.lower[j] <= shifted <= self.upper[j]:
+                    q[j] = shifted
+        return q
+
     # ---- the query's ends ----------------------------------------------------------------
 
     def end_states(self, value, name: str) -> tuple[np.ndarray, tuple[str, ...]]:
@@ -188,7 +200,7 @@ class JointSpace:
             raise ValueError(f"{name} must be one hand position (two numbers, metres), got {np.shape(value)}")
         qs, names = [], []
         for branch in ("down", "up"):
-            q = self.as_states(inverse_kinematics(point, self.arm, branch), name)[0]
+            q = self._into_box(self.as_states(inverse_kinematics(point, self.arm, branch), name)[0])
             if not any(np.allclose(q, other, rtol=0, atol=1e-12) for other in qs):
                 qs.append(q)
                 names.append(f"elbow {branch}")

@@ -90,13 +90,25 @@ class PRMSettings:
                                      f"got n = {self.n}, k = {self.k}")
         for name, check in (("metric", check_metric), ("sampler", check_sampler), ("edge_check", check_any_edge_kind)):
             _setting(name, check, getattr(self, name))
-        for name in ("step_m", "step_rad"):
-            if self.edge_check == "discrete" and getattr(self, name) is not None:
-                _setting(name, check_discrete_step, getattr(self, name))
+        if self.edge_check == "discrete" and self.step_m is not None:
+            _setting("step_m", check_discrete_step, self.step_m)
+        if self.edge_check == "discrete" and self.step_rad is not None:
+            _setting("step_rad", check_joint_step, self.step_rad)
         if self.elbow not in ("up", "down"):
             raise SettingsError("elbow", f"elbow must be 'up' or 'down', got {self.elbow!r}")
         if not isinstance(self.try_direct, bool):
             raise SettingsError("try_direct", f"try_direct must be True or False, got {self.try_direct!r}")
+
+
+def check_joint_step(step) -> None:
+    """A ``ValueError`` unless ``step`` [rad] is a finite number of at least ``DiscreteEdges.MIN_STEP`` (1e-6)."""
+    from .edges import DiscreteEdges
+
+    if isinstance(step, bool) or not isinstance(step, (int, float, np.floating)) or not math.isfinite(step) or step <= 0:
+        raise ValueError(f"the discrete joint-space edge check needs a positive step in radians, got {step!r}")
+    if step < DiscreteEdges.MIN_STEP:
+        raise ValueError(f"the discrete edge check's step must be at least {DiscreteEdges.MIN_STEP:g} rad, got {step!r}: "
+                         "finer steps make millions of states per edge (use the certified check instead)")
 
 
 def check_any_edge_kind(kind: str) -> None:
@@ -217,7 +229,7 @@ def query(roadmap: Roadmap, start, goal) -> PlanResult:
 
 
 #: Joint-space edges are traced for the hand's length at this spacing [rad]: the chords then fall short of the
-#: hand's arc length by a relative 1e-6 or less (the hand turns by at most (l1 + l2) / min radius per rad).
+#: hand's arc length by a few parts in a million (3e-6 measured on edges through q2 = 0).
 HAND_TRACE_STEP_RAD = 0.002
 
 
@@ -337,6 +349,10 @@ def plan(scenario, n: int, k: int = DEFAULT_K, *, seed: int | np.random.Generato
     :func:`query` for the steps.
     """
     state_space = make_space(scenario, space)
+    wrong_step = {"hand": ("step_rad", step_rad, "step_m [m]"), "joint": ("step_m", step_m, "step_rad [rad]")}[space]
+    if wrong_step[1] is not None:
+        raise SettingsError(wrong_step[0], f"{wrong_step[0]} is the other space's discrete step; with space={space!r} "
+                                           f"give {wrong_step[2]}")
     if edge_check is None:
         edge_check = "exact" if space == "hand" else "certified"
     settings = PRMSettings(n, k, metric, sampler, edge_check, step_m, elbow, try_direct, step_rad)

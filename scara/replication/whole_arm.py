@@ -235,11 +235,13 @@ class WholeArmPage:
         figures = {f"whole_arm_b_cspace_{self.name}.png": cspace_figure(
             self.reference.free, lower_rad=lower, upper_rad=upper, roadmap_edges=roadmap_edges(self.joint.result),
             path=self.joint.result.path, hand_only_curve=curve if self.same_base else None, pyplot=pyplot,
+            periodic=self.reference.topology == "torus",
             title=f"{self.name}: C-space at the whole-arm base {self.joint.scenario.arm.base_xy_m}")}
         if not self.same_base:
             lower, upper = cspace_box(self.at_hand_base)
             figures[f"whole_arm_b_cspace_{self.name}_hand_base.png"] = cspace_figure(
                 self.at_hand_base.free, lower_rad=lower, upper_rad=upper, hand_only_curve=curve, pyplot=pyplot,
+                periodic=self.at_hand_base.topology == "torus",
                 title=f"{self.name}: C-space at the hand-space base {self.scenario.arm.base_xy_m}")
         return figures
 
