@@ -62,8 +62,6 @@ from ..geometry.segments import FREE
 from ._checks import is_real, positive_number, table_columns
 from .trajectory import SAMPLE_RATE_HZ, Trajectory
 
-#: The links, in the order of the per-link arrays: base to elbow, elbow to hand.
-
 
 @dataclasses.dataclass(frozen=True, eq=False)  # array fields: compare the arrays, not the records
 class LinkContacts:
