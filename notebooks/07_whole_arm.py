@@ -65,7 +65,7 @@ for page in pages:
 # inside obstacles at one instant (`scara.motion.link_intrusion`).
 
 # %%
-intrusion = intrusion_table(scenarios, n=FIGURE_N, seed=FIGURE_SEED)
+intrusion = intrusion_table(pages)
 save_table(intrusion, "whole_arm_intrusion")
 intrusion.round(3)
 

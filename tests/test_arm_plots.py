@@ -14,30 +14,12 @@ from PIL import Image, ImageSequence
 from scara import arm_plots as ap
 from scara.animation import animate_arms, frame_times
 from scara.geometry.links import capsules_blocker, link_points
-from scara.geometry.obstacles import Circle
 from scara.geometry.segments import FREE
 from scara.model.arm import inverse_kinematics
 from scara.world.scenario import load_scenario
+from shapely_oracle import shapely_bracket
 
 SCENARIOS = {name: load_scenario(name) for name in ("circles", "squares")}
-QUAD_SEGS = 256  # shapely's segments per quarter circle
-
-
-def shapely_bracket(obstacles, radius_m: float):
-    """Two shapely regions with inner <= the exact grown obstacles <= outer (circles as inscribed / circumscribed polygons)."""
-    grow = 1.0 / math.cos(math.pi / (4 * QUAD_SEGS))  # a polygon whose chords are this much farther out circumscribes
-    inner, outer = [], []
-    for ob in obstacles:
-        if isinstance(ob, Circle):
-            c = shapely.Point(ob.center)
-            inner.append(c.buffer(ob.radius + radius_m, quad_segs=QUAD_SEGS))
-            outer.append(c.buffer((ob.radius + radius_m) * grow, quad_segs=QUAD_SEGS))
-        else:
-            p = shapely.Polygon(ob.as_polygon().array)
-            inner.append(p.buffer(radius_m, quad_segs=QUAD_SEGS) if radius_m else p)
-            outer.append(p.buffer(radius_m * grow, quad_segs=QUAD_SEGS) if radius_m else p)
-    return shapely.union_all(inner), shapely.union_all(outer)
-
 
 def random_links(scenario, n: int, seed: int):
     q = np.random.default_rng(seed).uniform(-math.pi, math.pi, (n, 2))

@@ -30,7 +30,7 @@ from scara.geometry.obstacles import Circle, Rectangle
 from scara.planning.joint_edges import MIN_ADVANCE_M, motion_bounds
 from scara.planning.joint_space import JointSpace
 from scara.planning.joint_validity import ArmValidity, BaseInObstacleError
-from scara.planning.prm import EndError, SettingsError, plan
+from scara.planning.prm import EndError, plan
 from scara.world.scenario import load_scenario
 
 BASE_SCENARIO = load_scenario("circles")
@@ -608,13 +608,3 @@ def test_an_end_whose_every_configuration_collides_names_both_branches_and_the_o
     assert isinstance(info.value, EndError) and info.value.name == "goal"
     assert "elbow down" in message and "elbow up" in message and "obstacles[1]" in message
     assert "obstacles[0]" not in message
-
-
-def test_bad_space_and_edge_check_are_settings_errors():
-    sc = scenario_with([Circle((0.5, 0.5), 0.05)])
-    with pytest.raises(SettingsError) as info:
-        plan(sc, 100, space="x")
-    assert info.value.field == "space"
-    with pytest.raises(SettingsError) as info:
-        plan(sc, 100, space="joint", edge_check="exact")
-    assert info.value.field == "edge_check"

@@ -27,6 +27,7 @@ from scara.motion.link_intrusion import inside_intervals, link_contacts, link_in
 from scara.motion.path import wrap_angle
 from scara.motion.scaling import quintic
 from scara.motion.trajectory import COLUMNS, time_path
+from shapely_oracle import shapely_bracket
 
 CIRCLES = scara.load_scenario("circles")
 SQUARES = scara.load_scenario("squares")
@@ -202,28 +203,10 @@ def test_a_joint_path_object_keeps_its_topology_and_is_not_a_hand_path():
 # --- link intrusion: the oracle ----------------------------------------------------------------------------------
 
 
-def _shapely_obstacles(scenario, radius_m=0.0, quad_segs=256):
-    """The union of the obstacles (dilated by ``radius_m``) as two GEOS polygons that bracket it: inscribed and
-    circumscribed (a circle or round corner is a regular polygon with its vertices on the arc; scaling its radius by
-    1 / cos(half the vertex angle) puts the arc inside instead)."""
-    grow = 1.0 / math.cos(math.pi / (4 * quad_segs))
-    inner, outer = [], []
-    for ob in scenario.obstacles:
-        if isinstance(ob, Circle):
-            c = shapely.Point(ob.center)
-            inner.append(c.buffer(ob.radius + radius_m, quad_segs=quad_segs))
-            outer.append(c.buffer((ob.radius + radius_m) * grow, quad_segs=quad_segs))
-        else:
-            poly = shapely.Polygon(ob.as_polygon().array)
-            inner.append(poly.buffer(radius_m, quad_segs=quad_segs) if radius_m else poly)
-            outer.append(poly.buffer(radius_m * grow, quad_segs=quad_segs) if radius_m else poly)
-    return shapely.union_all(inner), shapely.union_all(outer)
-
-
 def _oracle(contacts, scenario, rows, radius_m=0.0):
     """Per sample in ``rows`` and link: (inside length, meets interior) under the inner and outer union."""
     base, elbow, hand = link_points(contacts.q_rad[rows], scenario.arm)
-    inner, outer = _shapely_obstacles(scenario, radius_m)
+    inner, outer = shapely_bracket(scenario.obstacles, radius_m)
     out = {}
     for j, (a, b) in enumerate([(base, elbow), (elbow, hand)]):
         lines = shapely.linestrings(np.stack([a, b], axis=1))
@@ -276,7 +259,7 @@ def test_link_intrusion_matches_shapely_on_the_circles_plan(circles_motion):
     total = np.zeros((n, 2))
     np.add.at(total, (contacts.part_sample, contacts.part_link - 1), lengths)
     np.testing.assert_allclose(total, contacts.inside_length_m, atol=1e-12)
-    _, outer = _shapely_obstacles(CIRCLES)
+    _, outer = shapely_bracket(CIRCLES.obstacles)
     parts = shapely.linestrings(np.stack([contacts.part_start_m, contacts.part_end_m], axis=1))
     assert np.all(shapely.covered_by(parts, outer))
 

@@ -70,9 +70,12 @@ class DiscreteEdges:
     #: States checked at once (about 50 MB of work arrays).
     CHUNK_STATES = 1_000_000
 
+    #: The step's unit, and the space's certified check (for messages).
+    UNIT, CERTIFIED = "m", "exact"
+
     def __init__(self, space, validity, step: float | None = None):
         step = self.DEFAULT_STEP if step is None else step
-        check_discrete_step(step)
+        check_discrete_step(step, self.UNIT, self.CERTIFIED)
         self.space, self.validity, self.step = space, validity, float(step)
 
     @property
@@ -121,10 +124,16 @@ class NodesOnly:
         return EdgeVerdict(np.ones(n, dtype=bool), np.full(n, FREE, dtype=np.int16))
 
 
-def check_discrete_step(step) -> None:
-    """A ``ValueError`` unless ``step`` is a finite number of at least :data:`DiscreteEdges.MIN_STEP`."""
+def check_discrete_step(step, unit: str = "m", instead: str = "exact") -> None:
+    """A ``ValueError`` unless ``step`` is a finite number of at least :data:`DiscreteEdges.MIN_STEP`.
+
+    ``unit``: the step's unit in messages (``"m"`` in the hand space, ``"rad"``
+    in the joint space); ``instead``: the space's certified check, advised
+    for finer steps.
+    """
+    words = {"m": "metres", "rad": "radians"}.get(unit, unit)
     if isinstance(step, bool) or not isinstance(step, (int, float, np.floating)) or not math.isfinite(step) or step <= 0:
-        raise ValueError(f"the discrete edge check needs a positive step in metres, got {step!r}")
+        raise ValueError(f"the discrete edge check needs a positive step in {words}, got {step!r}")
     if step < DiscreteEdges.MIN_STEP:
-        raise ValueError(f"the discrete edge check's step must be at least {DiscreteEdges.MIN_STEP:g} m, got {step!r}: "
-                         "finer steps make millions of states per edge (use the exact check instead)")
+        raise ValueError(f"the discrete edge check's step must be at least {DiscreteEdges.MIN_STEP:g} {unit}, got {step!r}: "
+                         f"finer steps make millions of states per edge (use the {instead} check instead)")

@@ -33,6 +33,7 @@ import math
 import numpy as np
 
 from .._arrays import as_pairs
+from ..geometry.links import link_points
 from ..model.arm import inverse_kinematics
 from ..world.scenario import Scenario
 from .edges import DiscreteEdges, NodesOnly
@@ -87,14 +88,15 @@ class ArmPointsMetric(MetricSpace):
     """Eqs. (10)-(11) on joint angles: the elbow and hand positions [m] from forward kinematics, (N, 4)."""
 
     def embed(self, q: np.ndarray) -> np.ndarray:
-        from ..geometry.links import link_points
-
         _, elbow, hand = link_points(q, self.arm)
         return np.concatenate([elbow, hand], axis=-1)
 
 
 class DiscreteJointEdges(DiscreteEdges):
     """:class:`~scara.planning.edges.DiscreteEdges` with its step in radians (joint-space length)."""
+
+    DEFAULT_STEP = DEFAULT_STEP_RAD
+    UNIT, CERTIFIED = "rad", "certified"
 
     @property
     def label(self) -> str:
@@ -137,8 +139,7 @@ class JointSpace:
         """The named metric (module docstring); ``elbow`` is not needed here (forward kinematics is unique)."""
         if name in ("euclidean", "chebyshev"):
             return JointMetric(name, self.periodic)
-        metric = ArmPointsMetric(name, self.arm, elbow)
-        return metric
+        return ArmPointsMetric(name, self.arm, elbow)
 
     def displacement(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """``b - a`` [rad], the short way round on the torus (each joint in ``[-pi, pi)``)."""
@@ -155,8 +156,6 @@ class JointSpace:
 
     def hand_path(self, states: np.ndarray) -> np.ndarray:
         """The hand's positions [m] at the configurations (forward kinematics)."""
-        from ..geometry.links import link_points
-
         return link_points(states, self.arm)[2]
 
     def validity(self) -> ArmValidity:
@@ -169,7 +168,7 @@ class JointSpace:
         if kind == "certified":
             return CertifiedJointEdges(self, self._validity)
         if kind == "discrete":
-            return DiscreteJointEdges(self, self._validity, DEFAULT_STEP_RAD if step is None else step)
+            return DiscreteJointEdges(self, self._validity, step)
         return NodesOnly()
 
     def _into_box(self, q: np.ndarray) -> np.ndarray:

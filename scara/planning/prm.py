@@ -93,22 +93,11 @@ class PRMSettings:
         if self.edge_check == "discrete" and self.step_m is not None:
             _setting("step_m", check_discrete_step, self.step_m)
         if self.edge_check == "discrete" and self.step_rad is not None:
-            _setting("step_rad", check_joint_step, self.step_rad)
+            _setting("step_rad", check_discrete_step, self.step_rad, "rad", "certified")
         if self.elbow not in ("up", "down"):
             raise SettingsError("elbow", f"elbow must be 'up' or 'down', got {self.elbow!r}")
         if not isinstance(self.try_direct, bool):
             raise SettingsError("try_direct", f"try_direct must be True or False, got {self.try_direct!r}")
-
-
-def check_joint_step(step) -> None:
-    """A ``ValueError`` unless ``step`` [rad] is a finite number of at least ``DiscreteEdges.MIN_STEP`` (1e-6)."""
-    from .edges import DiscreteEdges
-
-    if isinstance(step, bool) or not isinstance(step, (int, float, np.floating)) or not math.isfinite(step) or step <= 0:
-        raise ValueError(f"the discrete joint-space edge check needs a positive step in radians, got {step!r}")
-    if step < DiscreteEdges.MIN_STEP:
-        raise ValueError(f"the discrete edge check's step must be at least {DiscreteEdges.MIN_STEP:g} rad, got {step!r}: "
-                         "finer steps make millions of states per edge (use the certified check instead)")
 
 
 def check_any_edge_kind(kind: str) -> None:

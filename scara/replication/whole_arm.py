@@ -94,17 +94,21 @@ RATIO_SEEDS = tuple(range(20))
 REFERENCE_CELLS = 1024
 
 
-def intrusion_table(scenarios, n: int = FIGURE_N, seed: int = 0) -> "pd.DataFrame":
-    """How much the links of each hand-only plan are inside obstacles: per map and elbow branch (1 kHz samples)."""
+def intrusion_table(pages) -> "pd.DataFrame":
+    """How much the links of each page's hand-only plan are inside obstacles, per elbow branch (1 kHz samples).
+
+    The plan is the page's own (:func:`whole_arm_page`), timed on each branch
+    (the page's motion is the elbow-down one).
+    """
     import pandas as pd
 
     rows = []
-    for sc in scenarios:
-        result = plan(sc, n, seed=seed)
+    for page in pages:
+        p = page.hand
         for elbow in ("down", "up"):
-            traj = time_result(result, sc, elbow=elbow)
-            li = link_intrusion(traj, sc)
-            rows.append({"map": sc.name, "elbow": elbow, "duration_s": traj.duration_s,
+            traj = p.trajectory if elbow == p.trajectory.elbow else time_result(p.result, p.scenario, elbow=elbow)
+            li = p.intrusion if elbow == p.trajectory.elbow else link_intrusion(traj, p.scenario)
+            rows.append({"map": page.name, "elbow": elbow, "duration_s": traj.duration_s,
                          "time_inside_s": li.time_inside_s, "fraction_of_time": li.fraction_of_time,
                          "fraction_link1": li.fraction_of_time_per_link[0],
                          "fraction_link2": li.fraction_of_time_per_link[1],
