@@ -30,6 +30,7 @@ from .._arrays import check_positive_int, check_seed
 from ..geometry.polyline import polyline_length
 from .edges import EDGE_CHECKS, check_discrete_step
 from .metrics import check_metric
+from .neighbours import neighbour_rule
 from .roadmap import Candidates, Roadmap, build_roadmap  # noqa: F401  (Roadmap, Candidates: public here too)
 from .samplers import check_sampler
 from .search import astar_with_ends
@@ -67,6 +68,11 @@ class PRMSettings:
     ``try_direct``: try the straight edge from start to goal first. The
     replication's runs with unchecked or coarsely checked edges turn it off
     to keep the paper's setting, in which start and goal join the roadmap only.
+    ``planner`` (:data:`PLANNERS`): ``"prm"``, the paper's, each node tries its
+    ``k`` nearest; ``"prm*"``, ``k(n) = ceil(e (1 + 1/d) ln n)`` instead of
+    ``k`` (:class:`~scara.planning.neighbours.KStar`); ``"lazy-prm"`` and
+    ``"lazy-prm*"``, the same roadmaps with edges checked only when a
+    shortest path uses them (:mod:`scara.planning.lazy`).
     """
 
     n: int
@@ -78,16 +84,20 @@ class PRMSettings:
     elbow: str = "down"
     try_direct: bool = True
     step_rad: float | None = None
+    planner: str = "prm"
 
     def __post_init__(self) -> None:
         for name in ("n", "k"):
             _setting(name, check_positive_int, getattr(self, name), name)
+        _setting("planner", check_planner, self.planner)
         if self.n > MAX_NODES:
             raise SettingsError("n", f"n must be at most {MAX_NODES} (a plan takes about 2.6 kB per node, so "
                                      f"{MAX_NODES} nodes take about 5 GB), got {self.n}")
-        if self.n * min(self.k, self.n) > MAX_NEIGHBOUR_PAIRS:
-            raise SettingsError("k", f"n k must be at most {MAX_NEIGHBOUR_PAIRS} (about 1 GB of candidate edges), "
-                                     f"got n = {self.n}, k = {self.k}")
+        k = self.k_for(self.n)
+        if self.n * min(k, self.n) > MAX_NEIGHBOUR_PAIRS:
+            field, said = ("n", f"{self.planner}'s k(n) = {k}") if self.planner.endswith("*") else ("k", f"k = {k}")
+            raise SettingsError(field, f"n k must be at most {MAX_NEIGHBOUR_PAIRS} (about 1 GB of candidate edges), "
+                                       f"got n = {self.n}, {said}")
         for name, check in (("metric", check_metric), ("sampler", check_sampler), ("edge_check", check_any_edge_kind)):
             _setting(name, check, getattr(self, name))
         if self.edge_check == "discrete" and self.step_m is not None:
@@ -98,6 +108,25 @@ class PRMSettings:
             raise SettingsError("elbow", f"elbow must be 'up' or 'down', got {self.elbow!r}")
         if not isinstance(self.try_direct, bool):
             raise SettingsError("try_direct", f"try_direct must be True or False, got {self.try_direct!r}")
+
+
+    @property
+    def lazy(self) -> bool:
+        """The planner checks edges only when a shortest path uses them."""
+        return self.planner.startswith("lazy")
+
+    def k_for(self, n_nodes: int) -> int:
+        """The neighbour count in effect for a roadmap of ``n_nodes`` nodes (every space here has d = 2)."""
+        return neighbour_rule(self.planner, self.k, 2).k_for(n_nodes)
+
+
+#: The planners :class:`PRMSettings` accepts.
+PLANNERS = ("prm", "prm*", "lazy-prm", "lazy-prm*")
+
+
+def check_planner(planner: str) -> None:
+    if planner not in PLANNERS:
+        raise ValueError(f"unknown planner {planner!r}; choose one of: {', '.join(PLANNERS)}")
 
 
 def check_any_edge_kind(kind: str) -> None:
@@ -132,6 +161,8 @@ class PlanResult:
     direct: bool = False  # the path is the straight edge from start to goal
     start_branch: str = "hand"  # which configuration of the start the path leaves from ("elbow up", ...)
     goal_branch: str = "hand"
+    edges_checked: int = 0  # edge checks spent, building and querying (the direct edge and the ends' links included)
+    searches: int = 1  # graph searches the query ran (a lazy planner searches again after each rejected path)
 
     @property
     def space(self) -> str:
@@ -152,6 +183,11 @@ class PlanResult:
             "goal_branch": self.goal_branch if self.found else None,
             "n_nodes": self.n_nodes,
             "n_edges": self.n_edges,
+            "planner": s.planner,
+            "k_used": self.roadmap.neighbours.k_for(self.n_nodes),
+            "edges_checked": self.edges_checked,
+            "validity_checks": self.roadmap.validity_checks,
+            "searches": self.searches,
             "seed": self.seed,
             "seconds": self.seconds["total"],
             "seconds_by_phase": {k: v for k, v in self.seconds.items() if k != "total"},
@@ -190,13 +226,15 @@ def query(roadmap: Roadmap, start, goal) -> PlanResult:
     starts, start_names = _valid_ends(space, roadmap.validity, start, "start")
     goals, goal_names = _valid_ends(space, roadmap.validity, goal, "goal")
     start_emb, goal_emb = metric.embed(starts), metric.embed(goals)
+    edges = _CountedEdges(roadmap.edges)
+    searches = 0
     route = _same_end(starts, goals)
     if route is None and settings.try_direct:
-        route = _direct(roadmap, starts, goals, start_emb, goal_emb)
+        route = _direct(roadmap, edges, starts, goals, start_emb, goal_emb)
     if route is not None and route[4]:  # a direct edge that nothing can beat
         route = route[:3]
     else:
-        searched = _search(roadmap, starts, goals, start_emb, goal_emb)
+        searched, searches = _search(roadmap, edges, starts, goals, start_emb, goal_emb), 1
         if searched is not None and (route is None or searched[3] < route[3]):
             route = searched
         route = None if route is None else route[:3]
@@ -214,7 +252,19 @@ def query(roadmap: Roadmap, start, goal) -> PlanResult:
     seconds = dict(roadmap.seconds, query=t1 - t0)
     seconds["total"] = sum(seconds.values())
     return PlanResult(found, path, length, cost, roadmap.n_nodes, roadmap.n_edges, roadmap.seed, seconds, roadmap,
-                      [int(i) for i in node_path], found and not node_path, start_names[si], goal_names[gj])
+                      [int(i) for i in node_path], found and not node_path, start_names[si], goal_names[gj],
+                      roadmap.edges_checked + edges.count, searches)
+
+
+class _CountedEdges:
+    """An edge checker that counts the edges it is asked about (a query's :attr:`PlanResult.edges_checked`)."""
+
+    def __init__(self, edges):
+        self.edges, self.count = edges, 0
+
+    def check(self, a: np.ndarray, b: np.ndarray):
+        self.count += len(a)
+        return self.edges.check(a, b)
 
 
 #: Joint-space edges are traced for the hand's length at this spacing [rad]: the chords then fall short of the
@@ -265,7 +315,7 @@ def _same_end(starts: np.ndarray, goals: np.ndarray):
     return None
 
 
-def _direct(roadmap: Roadmap, starts, goals, start_emb, goal_emb):
+def _direct(roadmap: Roadmap, edges, starts, goals, start_emb, goal_emb):
     """The cheapest accepted straight edge from a start to a goal configuration: ``(i, [], j, cost, unbeatable)``, or None.
 
     With one start and one goal (the hand space) an accepted direct edge is
@@ -273,7 +323,7 @@ def _direct(roadmap: Roadmap, starts, goals, start_emb, goal_emb):
     it is only known to be the shortest if no other pair's distance is less.
     """
     si, gj = np.repeat(np.arange(len(starts)), len(goals)), np.tile(np.arange(len(goals)), len(starts))
-    ok = roadmap.edges.check(starts[si], goals[gj]).ok
+    ok = edges.check(starts[si], goals[gj]).ok
     if not ok.any():
         return None
     dist = roadmap.metric.distance(start_emb[si], goal_emb[gj])
@@ -281,7 +331,7 @@ def _direct(roadmap: Roadmap, starts, goals, start_emb, goal_emb):
     return int(si[best]), [], int(gj[best]), float(dist[best]), bool(dist[best] <= dist.min())
 
 
-def _search(roadmap: Roadmap, starts, goals, start_emb, goal_emb):
+def _search(roadmap: Roadmap, edges, starts, goals, start_emb, goal_emb):
     """Link every end configuration to its k nearest nodes through the edge checker, then A*.
 
     Returns ``(start index, inner node ids, goal index, cost)`` or None. The
@@ -295,7 +345,7 @@ def _search(roadmap: Roadmap, starts, goals, start_emb, goal_emb):
     _, idx = metric.knn(roadmap.tree, end_emb, k)
     owner = np.repeat(np.arange(len(ends)), idx.shape[1])
     nodes = idx.ravel()
-    ok = roadmap.edges.check(ends[owner], roadmap.points[nodes]).ok
+    ok = edges.check(ends[owner], roadmap.points[nodes]).ok
     weights = metric.distance(end_emb[owner], roadmap.embedding[nodes])
     n_starts = len(starts)
     best: tuple[dict, dict] = ({}, {})  # node -> (weight, end index), per side
@@ -324,7 +374,7 @@ def _search(roadmap: Roadmap, starts, goals, start_emb, goal_emb):
 def plan(scenario, n: int, k: int = DEFAULT_K, *, seed: int | np.random.Generator = 0, metric: str = "euclidean",
          sampler: str = "uniform", edge_check: str | None = None, step_m: float | None = None,
          elbow: str = "down", start=None, goal=None, try_direct: bool = True, space: str = "hand",
-         step_rad: float | None = None) -> PlanResult:
+         step_rad: float | None = None, planner: str = "prm") -> PlanResult:
     """Build a roadmap on ``scenario`` and query it: the paper's whole timed run.
 
     ``space``: ``"hand"`` (the paper's point robot, :class:`CartesianSpace`)
@@ -332,7 +382,9 @@ def plan(scenario, n: int, k: int = DEFAULT_K, *, seed: int | np.random.Generato
     :class:`~scara.planning.joint_space.JointSpace`; the scenario's base is
     used as it is, see :meth:`scara.world.scenario.Scenario.for_whole_arm`).
     ``edge_check`` defaults to the space's certified check: ``"exact"`` in the
-    hand space, ``"certified"`` in the joint space. ``start`` and ``goal``
+    hand space, ``"certified"`` in the joint space. ``planner``: ``"prm"``,
+    ``"prm*"``, ``"lazy-prm"`` or ``"lazy-prm*"`` (:data:`PLANNERS`; the
+    starred ones ignore ``k``). ``start`` and ``goal``
     (hand positions [m]) default to the scenario's. See :class:`PRMSettings`
     for the options, and :func:`scara.planning.roadmap.build_roadmap` and
     :func:`query` for the steps.
@@ -344,7 +396,7 @@ def plan(scenario, n: int, k: int = DEFAULT_K, *, seed: int | np.random.Generato
                                            f"give {wrong_step[2]}")
     if edge_check is None:
         edge_check = "exact" if space == "hand" else "certified"
-    settings = PRMSettings(n, k, metric, sampler, edge_check, step_m, elbow, try_direct, step_rad)
+    settings = PRMSettings(n, k, metric, sampler, edge_check, step_m, elbow, try_direct, step_rad, planner)
     check_seed(seed)
     try:
         state_space.edge_checker(settings.edge_check, None)

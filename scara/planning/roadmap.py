@@ -36,8 +36,8 @@ import networkx as nx
 import numpy as np
 
 from .._arrays import check_seed
-from .interfaces import EdgeChecker, Metric, StateSpace, ValidityChecker
-from .neighbours import FixedK, candidate_pairs
+from .interfaces import EdgeChecker, Metric, NeighbourRule, StateSpace, ValidityChecker
+from .neighbours import candidate_pairs, neighbour_rule
 from .samplers import make_sampler
 
 
@@ -80,7 +80,9 @@ class Roadmap:
     candidates: Candidates
     validity: ValidityChecker
     edges: EdgeChecker
-    neighbours: FixedK
+    neighbours: NeighbourRule
+    validity_checks: int = 0  # validity checks the sampler spent
+    edges_checked: int = 0  # edge checks spent building (every candidate for an eager roadmap, none for a lazy one)
 
     @property
     def n_nodes(self) -> int:
@@ -98,11 +100,12 @@ def build_roadmap(space: StateSpace, settings, *, rng: int | np.random.Generator
     gen = np.random.default_rng(rng)
     validity = space.validity()
     edges = space.edge_checker(settings.edge_check, settings.step_rad if space.name == "joint" else settings.step_m)
-    neighbours = FixedK(settings.k)
+    neighbours = neighbour_rule(settings.planner, settings.k, space.dim)
     metric = space.metric(settings.metric, settings.elbow)
 
     t0 = time.perf_counter()
-    points, n_drawn = make_sampler(settings.sampler, space, validity, gen).sample(settings.n)
+    sampler = make_sampler(settings.sampler, space, validity, gen)
+    points, n_drawn = sampler.sample(settings.n)
     t1 = time.perf_counter()
     points, emb = locality_order(metric, points)
     tree = metric.tree(emb)
@@ -118,7 +121,7 @@ def build_roadmap(space: StateSpace, settings, *, rng: int | np.random.Generator
     t4 = time.perf_counter()
     seconds = {"sample": t1 - t0, "neighbours": t2 - t1, "edge_check": t3 - t2, "graph": t4 - t3}
     return Roadmap(graph, points, space, settings, metric, emb, tree, seed, n_drawn, seconds, candidates, validity,
-                   edges, neighbours)
+                   edges, neighbours, sampler.validity_checks, len(candidates))
 
 
 def locality_order(metric: Metric, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -60,6 +60,8 @@ class RejectionSampler:
 
     def __init__(self, space, validity, rng: np.random.Generator):
         self.space, self.validity, self.rng = space, validity, rng
+        #: Validity checks spent so far [-]: every candidate judged, including those of a last batch beyond the n-th valid one.
+        self.validity_checks = 0
 
     def draw(self, count: int) -> np.ndarray:
         """The next ``count`` candidates of the sequence, shape (count, d)."""
@@ -77,6 +79,7 @@ class RejectionSampler:
         while have < n:
             batch = min(int(math.ceil((n - have) / rate * 1.1)) + 16, MAX_BATCH)
             cand = self.draw(batch)
+            self.validity_checks += len(cand)
             valid = np.flatnonzero(self.validity.valid(cand))[: n - have]
             # Count the candidates up to the n-th accepted one only.
             drawn += batch if have + len(valid) < n else int(valid[-1]) + 1
