@@ -234,7 +234,12 @@ def query(roadmap: Roadmap, start, goal) -> PlanResult:
     if route is not None and route[4]:  # a direct edge that nothing can beat
         route = route[:3]
     else:
-        searched, searches = _search(roadmap, edges, starts, goals, start_emb, goal_emb), 1
+        if settings.lazy:
+            from .lazy import lazy_search
+
+            searched, searches = lazy_search(roadmap, edges, starts, goals, start_emb, goal_emb)
+        else:
+            searched, searches = _search(roadmap, edges, starts, goals, start_emb, goal_emb), 1
         if searched is not None and (route is None or searched[3] < route[3]):
             route = searched
         route = None if route is None else route[:3]

@@ -47,13 +47,17 @@ class Candidates:
 
     ``a``, ``b`` (E,) int64 node ids with ``a < b``, sorted by ``(a, b)``;
     ``ok`` (E,) bool, the edge checker's verdict; ``blocked_by`` (E,) int16,
-    as in :class:`~scara.planning.interfaces.EdgeVerdict`.
+    as in :class:`~scara.planning.interfaces.EdgeVerdict`. ``checked`` (E,)
+    bool: which edges were checked, or None if all were (an eager roadmap).
+    A lazy roadmap (:mod:`scara.planning.lazy`) checks edges as its queries
+    need them: ``ok`` is then False only for the edges found blocked so far.
     """
 
     a: np.ndarray
     b: np.ndarray
     ok: np.ndarray
     blocked_by: np.ndarray
+    checked: np.ndarray | None = None
 
     @property
     def n_accepted(self) -> int:
@@ -111,6 +115,9 @@ def build_roadmap(space: StateSpace, settings, *, rng: int | np.random.Generator
     tree = metric.tree(emb)
     a, b = candidate_pairs(metric, tree, emb, neighbours.k_for(len(points)))
     t2 = time.perf_counter()
+    if settings.lazy:
+        return _lazy_roadmap(points, space, settings, metric, emb, tree, seed, n_drawn, validity, edges, neighbours,
+                             sampler, a, b, {"sample": t1 - t0, "neighbours": t2 - t1})
     # A checker that works per node (the certified joint check: each node's clearance once) says so.
     check_indexed = getattr(edges, "check_indexed", None)
     verdict = check_indexed(points, a, b) if check_indexed else edges.check(points[a], points[b])
@@ -122,6 +129,21 @@ def build_roadmap(space: StateSpace, settings, *, rng: int | np.random.Generator
     seconds = {"sample": t1 - t0, "neighbours": t2 - t1, "edge_check": t3 - t2, "graph": t4 - t3}
     return Roadmap(graph, points, space, settings, metric, emb, tree, seed, n_drawn, seconds, candidates, validity,
                    edges, neighbours, sampler.validity_checks, len(candidates))
+
+
+def _lazy_roadmap(points, space, settings, metric, emb, tree, seed, n_drawn, validity, edges, neighbours, sampler,
+                  a, b, seconds) -> Roadmap:
+    """Stage 3 skipped: every candidate kept unchecked, and the search matrix built (:mod:`scara.planning.lazy`)."""
+    from .lazy import LazyRoadmap, search_matrix, unchecked_candidates
+
+    t0 = time.perf_counter()
+    candidates = Candidates(a, b, *unchecked_candidates(a))
+    matrix = search_matrix(len(points), a, b, metric.distance(emb[a], emb[b]))  # the lazy search's graph
+    seconds = dict(seconds, edge_check=0.0, graph=time.perf_counter() - t0)
+    roadmap = LazyRoadmap(None, points, space, settings, metric, emb, tree, seed, n_drawn, seconds, candidates, validity,
+                          edges, neighbours, sampler.validity_checks, 0)
+    roadmap.matrix = matrix
+    return roadmap
 
 
 def locality_order(metric: Metric, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
