@@ -39,7 +39,7 @@ from pathlib import Path
 from .model.dynamics import GRAVITY_CHOICES
 from .planning.edges import EDGE_CHECKS, DiscreteEdges
 from .planning.metrics import METRICS
-from .planning.prm import DEFAULT_K, SPACES, PRMSettings, SettingsError, check_ends, make_space, plan
+from .planning.prm import DEFAULT_K, PLANNERS, SPACES, PRMSettings, SettingsError, check_ends, make_space, plan
 from .planning.samplers import SAMPLERS, NoFreeSpaceError
 from .world.scenario import ScenarioError, load_scenario
 
@@ -54,7 +54,7 @@ EXIT_BROKEN_PIPE = 128 + 13  # 128 + SIGPIPE
 DEFAULT_RATE_HZ = 1000.0
 
 #: The command-line flag of each :class:`PRMSettings` field (``SettingsError.field``).
-SETTING_FLAGS = {"n": "--n", "k": "--k", "metric": "--metric", "sampler": "--sampler", "edge_check": "--edge-check",
+SETTING_FLAGS = {"n": "--n", "k": "--k", "planner": "--planner", "metric": "--metric", "sampler": "--sampler", "edge_check": "--edge-check",
                  "step_m": "--step", "step_rad": "--step", "elbow": "--elbow", "space": "--space"}
 #: The local planner each space uses unless ``--edge-check`` says otherwise.
 DEFAULT_EDGE_CHECK = {"hand": "exact", "joint": "certified"}
@@ -126,6 +126,9 @@ def _add_plan_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=_seed, default=0, help="random seed, an integer >= 0 (default 0)")
     p.add_argument("--metric", choices=METRICS, default="euclidean", help="distance, eqs. (8)-(11) (default euclidean)")
     p.add_argument("--sampler", choices=SAMPLERS, default="uniform", help="sample sequence (default uniform)")
+    p.add_argument("--planner", choices=PLANNERS, default="prm",
+                   help="prm (the paper's, k fixed), prm* (k = ceil(e (1 + 1/d) ln n)), or their lazy forms, which "
+                        "check an edge only when a shortest path uses it (default prm)")
     p.add_argument("--space", choices=SPACES, default="hand",
                    help="hand: the hand as a point, as in the paper (default); joint: the whole arm, in joint space")
     p.add_argument("--edge-check", choices=EDGE_CHECKS + ("certified",), default=None,
@@ -285,7 +288,8 @@ def _settings(args) -> PRMSettings:
     step_m, step_rad = (args.step, None) if args.space == "hand" else (None, args.step)
     try:
         return PRMSettings(args.n, args.k, args.metric, args.sampler, args.edge_check, step_m,
-                           getattr(args, "elbow", "down"), try_direct=not args.no_direct, step_rad=step_rad)
+                           getattr(args, "elbow", "down"), try_direct=not args.no_direct, step_rad=step_rad,
+                           planner=args.planner)
     except SettingsError as exc:
         raise UsageError(f"{SETTING_FLAGS.get(exc.field, exc.field)}: {exc}") from None
 
@@ -356,7 +360,7 @@ def _check_against_scenario(args, scenario) -> None:
 def _plan_kwargs(args, settings: PRMSettings) -> dict:
     return dict(seed=args.seed, metric=settings.metric, sampler=settings.sampler, edge_check=settings.edge_check,
                 step_m=settings.step_m, elbow=settings.elbow, try_direct=settings.try_direct, space=args.space,
-                step_rad=settings.step_rad)
+                step_rad=settings.step_rad, planner=settings.planner)
 
 
 #: Cells per joint of the joint-space grid reference that ``--space joint`` compares against.
@@ -599,7 +603,8 @@ def _plan_text(s: dict) -> str:
     st = s["settings"]
     lines = [f"scenario {s['scenario']}: n = {st['n']}, k = {st['k']}, seed {s['seed']}, metric {st['metric']}, "
              f"sampler {st['sampler']}, edge check {st['edge_check']}",
-             f"roadmap: {s['n_nodes']} nodes, {s['n_edges']} edges"]
+             f"roadmap: {s['n_nodes']} nodes, {s['n_edges']} edges; planner {st['planner']} (k = {s['k_used']} in effect), "
+             f"{s['edges_checked']} edges checked, {s['searches']} {'search' if s['searches'] == 1 else 'searches'}"]
     optimum = _optimum_text(s)
     if s["found"]:
         ratio = "" if s["ratio_to_optimal"] is None else f" (ratio {s['ratio_to_optimal']:.4f})"
