@@ -235,6 +235,70 @@ def check_joint_targets(table: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=["target", "map", "n", "measured", "limit", "met"])
 
 
+#: PRM*, lazy PRM* and PRM (k = 10) at this size, interleaved seed by seed in the same run (issue 12).
+PLANNERS_N = 10_000
+#: Targets of the planners' section: (what, column, limit, "max" if the value must not exceed it, else "min").
+PLANNER_TARGETS = (
+    ("PRM* median length / optimum [-]", "prm*_ratio", 1.006, "max"),
+    ("PRM* plan / PRM (k = 10) plan [-]", "prm*_over_prm", 4.0, "max"),
+    ("eager / lazy PRM* edge checks [-]", "checks_eager_over_lazy", 10.0, "min"),
+    ("eager / lazy PRM* plan time [-]", "eager_over_lazy", 2.0, "min"),
+    ("largest |lazy - eager| length / length [-]", "lazy_length_diff", 1e-12, "max"),
+)
+
+
+def planners_run(n: int = PLANNERS_N, reps: int = REPS, maps=("circles", "squares")) -> pd.DataFrame:
+    """PRM (k = 10), PRM* and lazy PRM* on the same seeds, interleaved, hand space, exact edges.
+
+    Per map: the median plan times [ms] and their ratios, the median length
+    over the exact optimum (PRM*), the median edge checks, and the largest
+    relative difference between the lazy and the eager PRM*'s lengths.
+    """
+    rows = []
+    for name in tqdm(maps, desc="planners", unit="map"):
+        sc = load_scenario(name)
+        optimum = shortest_path(sc).length_m
+        for planner in ("prm", "prm*", "lazy-prm*"):
+            plan(sc, n, seed=reps, planner=planner)  # warm-up (imports, caches), not timed
+        t = {p: [] for p in ("prm", "prm*", "lazy-prm*")}
+        ratio, checks, lazy_checks, diff, found = [], [], [], 0.0, 0
+        for seed in range(reps):
+            lengths = {}
+            for planner in t:
+                r = plan(sc, n, seed=seed, planner=planner)
+                t[planner].append(r.seconds["total"])
+                lengths[planner] = r.length_m
+                if planner == "prm*":
+                    checks.append(r.edges_checked)
+                    ratio.append(r.length_m / optimum)
+                    found += r.found
+                if planner == "lazy-prm*":
+                    lazy_checks.append(r.edges_checked)
+                del r
+            diff = max(diff, abs(lengths["lazy-prm*"] - lengths["prm*"]) / lengths["prm*"])
+        med = {p: float(np.median(v)) for p, v in t.items()}
+        rows.append({"map": name, "n": n, "prm_ms": 1e3 * med["prm"], "prm*_ms": 1e3 * med["prm*"],
+                     "lazy-prm*_ms": 1e3 * med["lazy-prm*"], "prm*_over_prm": med["prm*"] / med["prm"],
+                     "eager_over_lazy": med["prm*"] / med["lazy-prm*"], "prm*_ratio": float(np.median(ratio)),
+                     "prm*_ratio_max": float(np.max(ratio)), "found": f"{found}/{reps}",
+                     "prm*_checks": float(np.median(checks)), "lazy_checks": float(np.median(lazy_checks)),
+                     "checks_eager_over_lazy": float(np.median(checks) / np.median(lazy_checks)),
+                     "lazy_length_diff": diff})
+    return pd.DataFrame(rows)
+
+
+def check_planner_targets(table: pd.DataFrame) -> pd.DataFrame:
+    """Each :data:`PLANNER_TARGETS` entry against every map's row."""
+    rows = []
+    for what, column, limit, kind in PLANNER_TARGETS:
+        for _, row in table.iterrows():
+            value = float(row[column])
+            rows.append({"target": what, "map": row["map"], "n": row["n"], "measured": value,
+                         "limit": f"{'<=' if kind == 'max' else '>='} {limit:g}",
+                         "met": bool(value <= limit if kind == "max" else value >= limit)})
+    return pd.DataFrame(rows)
+
+
 #: The exact reference on many obstacles: circle counts, radius [m], seeds, and its limits (seconds, MB at 200).
 REFERENCE_COUNTS = (40, 100, 200)
 REFERENCE_RADIUS_M = 0.008
@@ -319,6 +383,8 @@ def main(argv=None) -> int:
     parser.add_argument("--csv", help="also write the table to this CSV file")
     parser.add_argument("--check", action="store_true", help="exit with code 1 if a target is missed")
     parser.add_argument("--joint-only", action="store_true", help="only the joint-space plan against the hand-space plan")
+    parser.add_argument("--planners-only", action="store_true",
+                        help="only PRM, PRM* and lazy PRM* at n = 10 000 (issue 12's targets)")
     parser.add_argument("--collector", action="store_true",
                         help="only measure what the garbage collector costs (plans with it on and off, interleaved)")
     args = parser.parse_args(argv)
@@ -326,6 +392,9 @@ def main(argv=None) -> int:
         print(collector_cost(reps=args.reps if args.reps != REPS else 10).to_string(index=False, float_format=lambda x: f"{x:.1f}"))
         return 0
     info = machine_info()
+    planners_met = _planners_section(args.reps)
+    if args.planners_only:
+        return 1 if args.check and not planners_met else 0
     joint_met = _joint_section(args.reps)
     if args.joint_only:
         return 1 if args.check and not joint_met else 0
@@ -349,7 +418,20 @@ def main(argv=None) -> int:
     big = reference[reference["circles"] == max(REFERENCE_COUNTS)].iloc[0]
     reference_met = all(big[column] <= limit for column, limit in REFERENCE_LIMITS.items())
     print(f"reference targets met: {'yes' if reference_met else 'NO'}")
-    return 1 if args.check and not (targets["met"].all() and reference_met and joint_met) else 0
+    return 1 if args.check and not (targets["met"].all() and reference_met and joint_met and planners_met) else 0
+
+
+def _planners_section(reps: int) -> bool:
+    """Run, print and check PRM, PRM* and lazy PRM*; True if every target was met."""
+    table = planners_run(reps=reps)
+    print(f"\nplanners at n = {PLANNERS_N}: PRM (k = {DEFAULT_K}), PRM* and lazy PRM*, hand space, exact edges, "
+          f"medians of {reps} seeds, interleaved:")
+    with pd.option_context("display.width", 220, "display.max_columns", 30):
+        print(table.to_string(index=False, float_format=lambda x: f"{x:.4g}"))
+    targets = check_planner_targets(table)
+    print(targets.assign(met=targets["met"].map({True: "yes", False: "NO"})).to_string(
+        index=False, float_format=lambda x: f"{x:.4g}"))
+    return bool(targets["met"].all())
 
 
 def _joint_section(reps: int) -> bool:
