@@ -20,7 +20,7 @@ class to inherit from.
   returns an :class:`EdgeVerdict` for many edges at once, with which obstacle
   blocks each rejected edge.
 * :class:`NeighbourRule`: how many neighbours each node tries (pseudo-code
-  lines 9-10): a fixed k today; PRM*'s k(n) fits too.
+  lines 9-10): a fixed k (the paper's PRM), or PRM*'s k(n).
 * :class:`Sampler`: draws ``n`` valid states (pseudo-code lines 4-8);
   :data:`scara.planning.samplers.SAMPLERS` is the registry of named ones.
 

@@ -15,6 +15,10 @@ separate from querying it, so one roadmap serves many queries:
   searches with the metric distance to the goal as heuristic: admissible
   and consistent for any metric by the triangle inequality, so the path
   found is a shortest path in the roadmap. The roadmap is not modified.
+  The lazy planners (``planner="lazy-prm"``, ``"lazy-prm*"``,
+  :mod:`scara.planning.lazy`) search the unchecked candidates instead,
+  check the edges of the path found, and search again without the blocked
+  ones; their roadmap keeps what they learn of its edges.
 * :func:`plan`: build and query, the paper's whole timed run.
 """
 
