@@ -16,6 +16,14 @@ adds one. Each takes ``(space, validity, rng)`` and has ``sample(n)``:
   :class:`numpy.random.Generator`.
 * ``"halton"``: a scrambled Halton sequence (:class:`scipy.stats.qmc.Halton`),
   its scrambling seeded from the same generator.
+* ``"gaussian"``: Boor, Overmars and van der Stappen's Gaussian sampling
+  (:class:`GaussianSampler`): states near the boundary of the free space.
+* ``"bridge"``: Hsu, Jiang, Reif and Sun's bridge test
+  (:class:`BridgeSampler`): states in narrow passages.
+
+The two pair samplers draw from two child generators spawned from ``rng``
+(one uniform stream, one normal stream), so their states are exactly those
+of a one-pair-at-a-time loop over those streams, whatever the batch size.
 """
 
 from __future__ import annotations
@@ -111,6 +119,149 @@ class HaltonSampler(RejectionSampler):
 
     def draw(self, count: int) -> np.ndarray:
         return self.space.from_unit(self._halton.random(count))
+
+
+#: Standard deviation of the Gaussian and bridge samplers' second state, as a fraction of the space's extent [-]
+#: (OMPL's ``magic::STD_DEV_AS_SPACE_EXTENT_FRACTION``).
+GAUSSIAN_SIGMA_FRACTION = 0.1
+
+
+def space_extent(space) -> float:
+    """The space's extent, in its own units ([m] or [rad]): the diagonal of its sampling box, ``|upper - lower|``.
+
+    OMPL's ``getMaximumExtent`` is that diagonal for a real vector space; for a
+    torus of two SO(2) joints OMPL would take ``2 pi`` (the sum of the
+    components' extents); here the sampling box's diagonal ``2 sqrt(2) pi``
+    serves for both the torus and a box of joint limits.
+    """
+    return float(np.hypot(*(np.asarray(space.upper, dtype=float) - np.asarray(space.lower, dtype=float))))
+
+
+def _periodic_box(space, q: np.ndarray) -> np.ndarray:
+    """``q`` wrapped into the sampling box ``[lower, upper)`` on a periodic space (the joint torus), else unchanged.
+
+    On the torus ``[-pi, pi)^2`` this is :func:`scara.planning.joint_space.wrap`
+    to the bit (``(q + pi) % 2 pi - pi``). A box (the hand's bounds, joint
+    limits) is not wrapped: a state beyond it is left for the validity checker
+    to refuse.
+    """
+    if not getattr(space, "periodic", False):
+        return q
+    lower, upper = np.asarray(space.lower, dtype=float), np.asarray(space.upper, dtype=float)
+    return (q - lower) % (upper - lower) + lower
+
+
+class PairSampler:
+    """Shared machinery of the Gaussian and bridge samplers: two seeded streams, batches, exact counts.
+
+    ``rng`` spawns two child generators (:meth:`numpy.random.Generator.spawn`):
+    :attr:`uniform_rng` gives the first state of each pair (uniform in the
+    sampling box, as :meth:`StateSpace.sample_uniform`), :attr:`normal_rng`
+    the Gaussian offsets ``N(0, sigma^2 I)`` of the second, with ``sigma`` =
+    :data:`GAUSSIAN_SIGMA_FRACTION` times :func:`space_extent`. A batch of
+    ``count`` pairs reads the same numbers, in the same order, as ``count``
+    single pairs would (numpy fills an array draw by draw), so the kept states
+    do not depend on the batch size. A batch never exceeds :data:`MAX_BATCH`
+    pairs.
+    """
+
+    name = "pair"
+
+    def __init__(self, space, validity, rng: np.random.Generator):
+        self.space, self.validity = space, validity
+        self.uniform_rng, self.normal_rng = rng.spawn(2)
+        #: Standard deviation of the second state's offset, in the space's units ([m] or [rad]).
+        self.sigma = GAUSSIAN_SIGMA_FRACTION * space_extent(space)
+        #: Validity checks spent so far [-]: every state passed to ``validity.valid``, including those of a last
+        #: batch beyond the n-th kept state.
+        self.validity_checks = 0
+
+    def _valid(self, states: np.ndarray) -> np.ndarray:
+        """The validity checker on ``states``, counted; no call for an empty array."""
+        if len(states) == 0:
+            return np.zeros(0, dtype=bool)
+        self.validity_checks += len(states)
+        return np.asarray(self.validity.valid(states), dtype=bool)
+
+    def _near(self, q1: np.ndarray) -> np.ndarray:
+        """Second states ``q1 + N(0, sigma^2 I)``, one normal row per row of ``q1``, wrapped on the torus."""
+        return _periodic_box(self.space, q1 + self.sigma * self.normal_rng.standard_normal(q1.shape))
+
+    def batch(self, count: int) -> tuple[np.ndarray, np.ndarray]:
+        """Run ``count`` pairs: the kept states (m, d) and the index (m,) of the pair that gave each, ascending."""
+        raise NotImplementedError
+
+    def sample(self, n: int) -> tuple[np.ndarray, int]:
+        """``n`` kept states (n, d) and the number of pairs used up to the n-th kept one.
+
+        Raises :class:`NoFreeSpaceError` if :data:`MAX_BARREN_DRAWS` pairs give
+        no state at all.
+        """
+        kept: list[np.ndarray] = []
+        have = drawn = 0
+        rate = 0.5  # first guess of the yield per pair (as the rejection sampler's); then the yield seen so far
+        while have < n:
+            count = min(int(math.ceil((n - have) / rate * 1.1)) + 16, MAX_BATCH)
+            states, index = self.batch(count)
+            states, index = states[: n - have], index[: n - have]
+            drawn += count if have + len(index) < n else int(index[-1]) + 1
+            kept.append(states)
+            have += len(index)
+            if have == 0 and drawn >= MAX_BARREN_DRAWS:
+                raise NoFreeSpaceError(f"no {self.name} sample in {drawn} draws: {self.barren}")
+            rate = max(have / drawn, 1e-3)
+        return np.concatenate(kept)[:n], drawn
+
+
+@register_sampler("gaussian")
+class GaussianSampler(PairSampler):
+    """Gaussian sampling (Boor, Overmars and van der Stappen, "The Gaussian sampling strategy for probabilistic
+    roadmap planners", IEEE ICRA 1999), as OMPL's ``GaussianValidStateSampler``.
+
+    Each pair: ``q1`` uniform in the sampling box, ``q2 = q1 + N(0, sigma^2 I)``
+    (wrapped on the torus; beyond a box it is invalid). If exactly one of the
+    two is valid, that one is kept. The kept states lie within about ``sigma``
+    of the free space's boundary. Two validity checks per pair. Unlike OMPL,
+    which clamps ``q2`` into the bounds, a ``q2`` beyond the box is judged as it
+    is (invalid), as in the paper, where leaving the workspace is a collision.
+    """
+
+    barren = "no pair has exactly one valid state (the free space seems empty, or the whole box is free)"
+
+    def batch(self, count: int) -> tuple[np.ndarray, np.ndarray]:
+        q1 = self.space.sample_uniform(self.uniform_rng, count)
+        q2 = self._near(q1)
+        v1, v2 = self._valid(q1), self._valid(q2)
+        index = np.flatnonzero(v1 != v2)
+        return np.where(v1[index, None], q1[index], q2[index]), index
+
+
+@register_sampler("bridge")
+class BridgeSampler(PairSampler):
+    """The bridge test (Hsu, Jiang, Reif and Sun, "The bridge test for sampling narrow passages with probabilistic
+    roadmap planners", IEEE ICRA 2003), pure, as OMPL's ``BridgeTestValidStateSampler``.
+
+    Each draw: ``q1`` uniform in the sampling box; if it is invalid,
+    ``q2 = q1 + N(0, sigma^2 I)`` (wrapped on the torus; beyond a box it is
+    invalid); if ``q2`` is invalid too, the bridge's midpoint
+    ``interpolate(q1, q2, 1/2)`` (the short way on the torus) is kept if it is
+    valid. Validity checks: 1 per draw, +1 when ``q1`` is invalid, +1 more for
+    the midpoint when ``q2`` is invalid too. A normal offset is drawn only for an
+    invalid ``q1``, in draw order. The kept states concentrate where free space
+    is narrow between obstacles (a short bridge across it).
+    """
+
+    barren = "no bridge has a valid midpoint (the free space seems empty, or has no narrow part at this sigma)"
+
+    def batch(self, count: int) -> tuple[np.ndarray, np.ndarray]:
+        q1 = self.space.sample_uniform(self.uniform_rng, count)
+        first_bad = np.flatnonzero(~self._valid(q1))
+        q2 = self._near(q1[first_bad])
+        both_bad = ~self._valid(q2)
+        a, b = q1[first_bad[both_bad]], q2[both_bad]
+        mid = self.space.interpolate(a, b, np.full(len(a), 0.5)) if len(a) else a
+        ok = self._valid(mid)
+        return mid[ok], first_bad[both_bad][ok]
 
 
 def make_sampler(name: str, space, validity, rng: np.random.Generator):
