@@ -134,7 +134,7 @@ def space_extent(space) -> float:
     components' extents); here the sampling box's diagonal ``2 sqrt(2) pi``
     serves for both the torus and a box of joint limits.
     """
-    return float(np.hypot(*(np.asarray(space.upper, dtype=float) - np.asarray(space.lower, dtype=float))))
+    return math.dist(np.asarray(space.lower, dtype=float).tolist(), np.asarray(space.upper, dtype=float).tolist())
 
 
 def _periodic_box(space, q: np.ndarray) -> np.ndarray:

@@ -23,6 +23,11 @@ A scenario is a TOML file (read with :mod:`tomllib`)::
     limits_deg = [[-170, 170], [-150, 150]]   # [lo, hi] per joint; none: both joints wrap
     link_radius_m = 0.01          # the links as capsules of this radius (default 0: segments)
 
+    [passage]                     # optional: a segment across a narrow passage's mouth [m]
+    from = [0.34841, 0.55]
+    to = [0.366255, 0.55]
+    name = "the gap"              # optional
+
     [[obstacles]]
     type = "circle"               # or "rectangle", "polygon"
     center = [0.3, 0.4]
@@ -53,6 +58,7 @@ import numpy as np
 from ..model.arm import PAPER_ARM, Arm, distance_from_base, is_reachable
 from ..geometry.obstacles import Circle, Obstacle, Polygon, Rectangle
 from ..paths import SCENARIOS
+from .passage import Passage
 
 
 class ScenarioError(ValueError):
@@ -102,6 +108,8 @@ class Scenario:
     #: Where the base stands for whole-arm planning (``[base.whole_arm]``), and why; None if the file names none.
     whole_arm_base_xy_m: tuple[float, float] | None = None
     whole_arm_reason: str = ""
+    #: A marked narrow passage (``[passage]``): :meth:`Passage.crosses` tells whether a hand path goes through it.
+    passage: Passage | None = None
 
     def for_whole_arm(self) -> "Scenario":
         """This scenario with the arm at its whole-arm base (``[base.whole_arm]``), or unchanged if it names none."""
@@ -224,11 +232,12 @@ def _resolve(name_or_path: str | os.PathLike) -> Path:
 # ---- parsing --------------------------------------------------------------------------
 
 _TOP_FIELDS = {"name": True, "description": True, "bounds": True, "start": True, "goal": True, "base": True,
-               "arm": False, "obstacles": True}
+               "arm": False, "passage": False, "obstacles": True}
 _BOUNDS_FIELDS = {"x": True, "y": True}
 _BASE_FIELDS = {"position": True, "reason": True, "whole_arm": False}
 _WHOLE_ARM_FIELDS = {"position": True, "reason": True}
 _ARM_FIELDS = {"limits_deg": False, "link_radius_m": False}
+_PASSAGE_FIELDS = {"from": True, "to": True, "name": False}
 _OBSTACLE_FIELDS = {
     "circle": {"type": True, "center": True, "radius": True},
     "rectangle": {"type": True, "center": True, "size": True, "rotation_deg": False},
@@ -269,7 +278,8 @@ class _Ctx:
         """A top-level field written after a table header lands in that table: say so before anything else
         (the top level then misses it, and "missing required field" would hide the cause)."""
         tables = [(name, doc.get(name), spec)
-                  for name, spec in (("bounds", _BOUNDS_FIELDS), ("base", _BASE_FIELDS), ("arm", _ARM_FIELDS))]
+                  for name, spec in (("bounds", _BOUNDS_FIELDS), ("base", _BASE_FIELDS), ("arm", _ARM_FIELDS),
+                                     ("passage", _PASSAGE_FIELDS))]
         base = doc.get("base")
         if isinstance(base, dict) and isinstance(base.get("whole_arm"), dict):
             tables.append(("base.whole_arm", base["whole_arm"], _WHOLE_ARM_FIELDS))
@@ -336,6 +346,7 @@ def _parse(doc: dict, path: Path, arm: Arm) -> Scenario:
         whole_arm_base = ctx.pair(doc["base"]["whole_arm"]["position"], "base.whole_arm.position")
         whole_arm_reason = ctx.string(doc["base"]["whole_arm"]["reason"], "base.whole_arm.reason")
     limits, link_radius = _parse_arm(ctx, doc.get("arm", {}))
+    passage = _parse_passage(ctx, doc["passage"]) if "passage" in doc else None
 
     obstacles_doc = doc["obstacles"]
     if not isinstance(obstacles_doc, list):
@@ -345,7 +356,7 @@ def _parse(doc: dict, path: Path, arm: Arm) -> Scenario:
     start = ctx.pair(doc["start"], "start")
     goal = ctx.pair(doc["goal"], "goal")
     scenario = Scenario(name, description, bounds, start, goal, arm, base_reason, obstacles, path, limits, link_radius,
-                        whole_arm_base, whole_arm_reason)
+                        whole_arm_base, whole_arm_reason, passage)
     for field, point in (("start", start), ("goal", goal)):
         _check_query_point(ctx, scenario, field, point)
     return scenario
@@ -375,6 +386,17 @@ def _parse_arm(ctx: _Ctx, table) -> tuple[tuple[tuple[float, float], tuple[float
         if radius < 0:
             raise ctx.fail("arm.link_radius_m", f"must be at least 0, got {radius:g}")
     return limits, radius
+
+
+def _parse_passage(ctx: _Ctx, table) -> Passage:
+    """``[passage]``: ``from`` and ``to`` [m], two distinct finite points, and an optional ``name``."""
+    ctx.fields(table, "passage", _PASSAGE_FIELDS)
+    start = ctx.pair(table["from"], "passage.from")
+    end = ctx.pair(table["to"], "passage.to")
+    name = ctx.string(table.get("name", ""), "passage.name")
+    if start == end:
+        raise ctx.fail("passage.to", f"must differ from passage.from (the segment has zero length), got {list(end)}")
+    return Passage(start, end, name)
 
 
 def _parse_obstacle(ctx: _Ctx, ob, where: str) -> Obstacle:
