@@ -53,7 +53,7 @@ def test_the_valid_template_loads(tmp_path):
 
 
 def test_bundled_names():
-    assert scara.bundled_scenarios() == ["circles", "squares"]
+    assert scara.bundled_scenarios() == ["circles", "narrow", "squares"]
 
 
 def test_circles_map_is_the_papers():
@@ -157,7 +157,7 @@ def test_an_empty_map_is_allowed(tmp_path):
 
 
 def test_unknown_bundled_name_lists_the_bundled_ones():
-    with pytest.raises(scara.ScenarioError, match="unknown scenario 'triangles'; bundled scenarios: circles, squares"):
+    with pytest.raises(scara.ScenarioError, match="unknown scenario 'triangles'; bundled scenarios: circles, narrow, squares"):
         scara.load_scenario("triangles")
 
 
@@ -324,3 +324,177 @@ def test_base_obstacle_tells_where_the_base_stands(tmp_path):
     edge = scara.load_scenario(write(tmp_path, VALID.replace("position = [-0.05, 0.4]", "position = [0.3, 0.6]")
                                      .replace("start = [0.4, 0.7]", "start = [0.7, 0.75]")))
     assert edge.base_obstacle is None
+
+
+# ---- the narrow map and the [passage] table -----------------------------------------------------------
+
+
+def hand_free_region(sc, cut=None):
+    """The hand's free region (shapely): the bounds box and the reach annulus, minus the obstacles (and ``cut``)."""
+    import shapely
+
+    b, arm = sc.bounds, sc.arm
+    base = shapely.Point(arm.base_xy_m)
+    annulus = base.buffer(arm.r_max_m, quad_segs=256).difference(base.buffer(arm.r_min_m, quad_segs=256))
+    walls = shapely.union_all([shapely.Polygon(ob.as_polygon().array) for ob in sc.obstacles])
+    free = shapely.box(b.xmin, b.ymin, b.xmax, b.ymax).intersection(annulus).difference(walls)
+    return free if cut is None else free.difference(cut)
+
+
+def component_of(region, point):
+    import shapely
+
+    parts = [g for g in getattr(region, "geoms", [region]) if g.covers(shapely.Point(point))]
+    assert len(parts) == 1
+    return parts[0]
+
+
+def test_the_narrow_maps_slit_is_the_hands_only_route():
+    """shapely: the free region is one piece; cut it along the slit (a strip 0.1 mm thick) and start and goal part."""
+    import shapely
+
+    sc = scara.load_scenario("narrow")
+    assert sc.name == "narrow" and "slit" in sc.description
+    left, right = sc.obstacles
+    assert math.isclose(right.bbox[0] - left.bbox[1], 0.004, abs_tol=1e-12)  # the slit is 4 mm wide
+    free = hand_free_region(sc)
+    assert component_of(free, sc.start).equals(component_of(free, sc.goal))
+    cut = shapely.box(0.397, 0.34995, 0.403, 0.35005)  # across the slit, wider than it
+    parted = hand_free_region(sc, cut)
+    assert not component_of(parted, sc.start).equals(component_of(parted, sc.goal))
+    # The same cut anywhere else along the wall parts nothing: the wall already does.
+    elsewhere = hand_free_region(sc, shapely.box(0.197, 0.34995, 0.203, 0.35005))
+    assert component_of(elsewhere, sc.start).equals(component_of(elsewhere, sc.goal))
+
+
+def test_the_narrow_maps_shortest_path_runs_through_the_slit():
+    from scara.planning.reference import shortest_path
+
+    sc = scara.load_scenario("narrow")
+    ref = shortest_path(sc)
+    assert ref.found
+    corners = [(0.398, 0.34), (0.402, 0.36)]  # the slit's corners, by hand: start, them, goal
+    by_hand = math.dist(sc.start, corners[0]) + math.dist(*corners) + math.dist(corners[1], sc.goal)
+    assert ref.length_m == pytest.approx(by_hand, abs=1e-12)
+    assert sc.passage.name == "slit" and sc.passage.crosses(ref.waypoints())
+    # A path around the wall does not cross the marker.
+    assert not sc.passage.crosses(np.array([sc.start, (0.2, 0.33), (0.2, 0.37), sc.goal]))
+
+
+def test_the_narrow_map_without_a_whole_arm_base():
+    from scara.planning.joint_space import JointSpace
+
+    sc = scara.load_scenario("narrow")
+    assert sc.whole_arm_base_xy_m is None and sc.for_whole_arm() is sc
+    JointSpace(sc.for_whole_arm())  # the base stands clear: the joint space exists
+    assert float(sc.clearance(np.array(sc.arm.base_xy_m))) >= 0.05
+    assert np.all(scara.is_reachable(np.array([sc.start, sc.goal, (0.4, 0.35)]), sc.arm))
+
+
+def test_the_squares_gap_is_marked_and_its_shortest_path_uses_it():
+    from scara.planning.reference import shortest_path
+    from scara.replication.discussion import Gap, uses_gap
+
+    sc = scara.load_scenario("squares")
+    assert sc.passage.from_xy_m == (0.34841, 0.55) and sc.passage.to_xy_m == (0.366255, 0.55)
+    assert math.isclose(sc.passage.width_m, 0.017845, abs_tol=1e-12)
+    path = shortest_path(sc).waypoints()
+    assert sc.passage.crosses(path) and uses_gap(path, Gap((0.34841, 0.366255), (0.45, 0.7)))
+    assert scara.load_scenario("circles").passage is None
+
+
+PASSAGE = '\n[passage]\nname = "p"\nfrom = [0.6, 0.7]\nto = [0.7, 0.7]\n'
+
+
+def with_passage(text: str) -> str:
+    return VALID.replace("\n[[obstacles]]", text + "\n[[obstacles]]", 1)
+
+
+def test_a_passage_table_loads(tmp_path):
+    sc = scara.load_scenario(write(tmp_path, with_passage(PASSAGE)))
+    from scara.world.passage import Passage
+
+    assert sc.passage == Passage((0.6, 0.7), (0.7, 0.7), "p")
+    sc = scara.load_scenario(write(tmp_path, with_passage(PASSAGE.replace('name = "p"\n', ""))))
+    assert sc.passage.name == ""
+
+
+@pytest.mark.parametrize("old, new, fragment", [
+    ("from = [0.6, 0.7]", "from = [nan, 0.7]", "passage.from[0]: must be finite"),
+    ("to = [0.7, 0.7]", "to = [0.7, inf]", "passage.to[1]: must be finite"),
+    ("from = [0.6, 0.7]", "from = [0.6, 0.7, 0.8]", "passage.from: must be a list of two numbers"),
+    ("to = [0.7, 0.7]", "to = 0.7", "passage.to: must be a list of two numbers"),
+    ("to = [0.7, 0.7]", 'to = ["a", 0.7]', "passage.to[0]: must be a number"),
+    ("to = [0.7, 0.7]", "to = [0.6, 0.7]", "passage.to: must differ from passage.from (the segment has zero length)"),
+    ("to = [0.7, 0.7]\n", "", "passage.to: missing required field"),
+    ('name = "p"', "name = 3", "passage.name: must be a string"),
+    ('name = "p"', 'name = "p"\nwidth = 1', "passage.width: unknown field"),
+    ('[passage]\nname = "p"\nfrom = [0.6, 0.7]\nto = [0.7, 0.7]', "passage = 3", "passage: must be a table"),
+])
+def test_a_bad_passage_is_named(tmp_path, old, new, fragment):
+    text = PASSAGE.replace(old, new, 1)
+    assert text != PASSAGE
+    if text.startswith("\npassage"):  # a top-level key must come before the first table
+        full = VALID.replace('name = "test"', 'name = "test"\npassage = 3', 1)
+    else:
+        full = with_passage(text)
+    path = write(tmp_path, full)
+    with pytest.raises(scara.ScenarioError) as info:
+        scara.load_scenario(path)
+    assert str(info.value).startswith(str(path)) and fragment in str(info.value), str(info.value)
+
+
+def test_passage_crosses_agrees_with_shapely():
+    """Random polylines, and touching cases on exactly representable coordinates, against shapely's intersects."""
+    import shapely
+
+    from scara.world.passage import Passage
+
+    gate = Passage((0.25, 0.5), (0.75, 0.5), "gate")
+    segment = shapely.LineString([gate.from_xy_m, gate.to_xy_m])
+    rng = np.random.default_rng(0)
+    agree = {True: 0, False: 0}
+    for _ in range(2000):
+        path = rng.random((int(rng.integers(2, 6)), 2))
+        want = bool(shapely.LineString(path).intersects(segment))
+        assert gate.crosses(path) == want
+        agree[want] += 1
+    assert min(agree.values()) > 300  # both answers well represented
+    touching = [
+        [(0.5, 0.25), (0.5, 0.5)],          # ends on the segment
+        [(0.75, 0.5), (1.0, 0.75)],         # touches its end point
+        [(0.0, 0.5), (0.25, 0.5)],          # collinear, sharing an end
+        [(0.0, 0.5), (1.0, 0.5)],           # collinear, overlapping
+        [(0.5, 0.5)],                       # a single point on it
+        [(0.5, 0.75), (0.5, 0.75), (0.5, 0.25)],  # a repeated vertex, then crossing
+    ]
+    missing = [
+        [(0.0, 0.5), (0.125, 0.5)],         # collinear, short of it
+        [(0.5, 0.5 + 2 ** -20), (1.0, 0.75)],  # just above it
+        [(0.5, 0.75)],
+        [(0.875, 0.25), (0.875, 0.75)],     # crosses its line beyond the end
+    ]
+    for path, want in [(p, True) for p in touching] + [(p, False) for p in missing]:
+        geom = shapely.Point(path[0]) if len(path) == 1 else shapely.LineString(path)
+        assert bool(geom.intersects(segment)) == want, path
+        assert gate.crosses(np.array(path)) == want, path
+
+
+@pytest.mark.parametrize("kwargs, fragment", [
+    ({"from_xy_m": (0.0, math.nan), "to_xy_m": (1.0, 0.0)}, "Passage.from_xy_m must be two finite numbers"),
+    ({"from_xy_m": (0.0, 0.0), "to_xy_m": (1.0, 0.0, 2.0)}, "Passage.to_xy_m must be two finite numbers"),
+    ({"from_xy_m": (0.5, 0.5), "to_xy_m": (0.5, 0.5)}, "zero length"),
+])
+def test_a_bad_passage_object_is_refused(kwargs, fragment):
+    from scara.world.passage import Passage
+
+    with pytest.raises(ValueError, match=fragment):
+        Passage(**kwargs)
+
+
+def test_crosses_refuses_a_path_of_the_wrong_shape():
+    sc = scara.load_scenario("narrow")
+    with pytest.raises(ValueError, match=r"hand_path must be a polyline of shape \(N, 2\)"):
+        sc.passage.crosses(np.zeros((3, 3)))
+    with pytest.raises(ValueError, match="hand_path must hold finite coordinates"):
+        sc.passage.crosses(np.array([[0.0, 0.0], [np.nan, 1.0]]))
