@@ -1,4 +1,4 @@
-"""Command line: ``python -m scara plan|trajectory|animate SCENARIO [options]``.
+"""Command line: ``python -m scara plan|trajectory|animate SCENARIO [options]``, ``python -m scara sweep SPEC.toml``.
 
 ``--space hand`` (the default, the paper's) plans for the hand as a point;
 ``--space joint`` plans for the whole arm in joint space, with the
@@ -34,6 +34,7 @@ import json
 import math
 import os
 import sys
+import time
 from pathlib import Path
 
 from .model.dynamics import GRAVITY_CHOICES
@@ -171,6 +172,15 @@ def _parser() -> _Parser:
     a.add_argument("--metric", choices=METRICS, default="euclidean", help="distance, eqs. (8)-(11) (default euclidean)")
     a.add_argument("--elbow", choices=("down", "up"), default="down",
                    help="elbow branch of the hand-only motion (default down: q2 >= 0)")
+    w = sub.add_parser("sweep", help="run a grid of plans described by a TOML spec (scara.study.sweep), "
+                                      "in parallel, into a Parquet table (resumable)")
+    w.add_argument("spec", metavar="SPEC.toml", help="the sweep spec (format: scara.study.sweep, README \"Sweeps\")")
+    w.add_argument("--jobs", type=_positive_int, default=1, help="worker processes (default 1: in this process)")
+    w.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                   help="run on a dask.distributed cluster, e.g. tcp://host:8786 (--jobs is then ignored)")
+    w.add_argument("--out", metavar="FILE.parquet", default=None,
+                   help="the table to write, and to resume from (default: the spec's path with .parquet); "
+                        "a CSV with the same stem is written beside it")
     return parser
 
 
@@ -183,6 +193,8 @@ def main(argv: list[str] | None = None) -> int:
         args = _parser().parse_args(argv)
         if args.command == "animate":
             return _animate(args)
+        if args.command == "sweep":
+            return _sweep(args)
         settings = _settings(args)
         _check_outputs(args)
         scenario = load_scenario(args.scenario)
@@ -555,6 +567,45 @@ def _animate(args) -> int:
     lines = [f"{p.label}: {p.trajectory.duration_s:.3f} s, a link inside an obstacle for "
              f"{100 * p.intrusion.fraction_of_time:.1f} % of the time" for p in plans]
     return EXIT_FOUND if _emit("\n".join(lines + [f"{frames} frames written to {path}"]) + "\n") else EXIT_WRITE_FAILED
+
+
+def _sweep(args) -> int:
+    """``sweep``: check the spec and the outputs, run the grid (resuming from ``--out``), write the table.
+
+    Exit codes: 0 every run done and written; 1 the table could not be
+    written; 2 a bad spec, output path or unreachable scheduler; 130 interrupted
+    (the runs so far are written; run the same command again to resume).
+    """
+    from .study.sweep import SchedulerError, SpecError, csv_path, load_spec, read_table, run_sweep
+
+    try:
+        spec = load_spec(args.spec)
+    except SpecError as exc:
+        raise UsageError(str(exc)) from None
+    if args.out is None:
+        spec_path = Path(args.spec)
+        args.out = str(spec_path.with_name(spec_path.stem + ".parquet"))
+    _check_output("--out", args.out, ".parquet")
+    _check_output("--out", str(csv_path(args.out)), ".csv")
+    try:
+        read_table(args.out)
+    except ValueError as exc:
+        raise UsageError(f"--out: {exc}") from None
+    t0 = time.perf_counter()
+    try:
+        table = run_sweep(spec, jobs=args.jobs, scheduler=args.scheduler, out=args.out)
+    except SchedulerError as exc:
+        raise UsageError(str(exc)) from None
+    except KeyboardInterrupt:
+        _error(f"interrupted; the runs done so far are in {args.out}: run the same command again to resume")
+        return 130
+    except OSError as exc:
+        _error(f"--out: cannot write {args.out!r}: {exc.strerror or exc}")
+        return EXIT_WRITE_FAILED
+    found = int(table["found"].sum())
+    text = (f"{len(table)} runs ({found} found a path) in {time.perf_counter() - t0:.1f} s; "
+            f"written to {args.out} and {csv_path(args.out)}\n")
+    return EXIT_FOUND if _emit(text) else EXIT_WRITE_FAILED
 
 
 def _save(flag: str, path: str, write) -> bool:

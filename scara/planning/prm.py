@@ -283,6 +283,11 @@ def _hand_curve(space, path: np.ndarray) -> np.ndarray:
     return space.hand_path(states)
 
 
+def hand_curve(space, path: np.ndarray) -> np.ndarray:
+    """The hand's positions [m] along a ``path`` of ``space``'s states (traced along each edge in the joint space)."""
+    return _hand_curve(space, path)
+
+
 def _valid_ends(space, validity, value, name: str) -> tuple[np.ndarray, tuple[str, ...]]:
     """The valid states of a query end and their branch names, or an :class:`EndError` saying why there is none."""
     try:

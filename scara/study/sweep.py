@@ -1,0 +1,520 @@
+"""Sweeps: a grid of PRM plans described by a TOML spec, run in parallel, one table row per run.
+
+Command line: ``python -m scara sweep SPEC.toml [--jobs N] [--scheduler ADDRESS] [--out FILE.parquet]``
+(:mod:`scara.cli`). Python: ``run_sweep(load_spec("SPEC.toml"), jobs=2, out="study.parquet")``
+returns the table as a :class:`pandas.DataFrame`; a notebook reads the file back
+with ``pandas.read_parquet``.
+
+The spec
+--------
+One table, ``[sweep]``. Every field is checked, and an unknown field (or an
+unknown table) is an error too: :class:`SpecError`, whose message names the
+file and the field, ``SPEC.toml: sweep.n: ...``::
+
+    [sweep]
+    maps = ["circles", "squares"]     # required: bundled scenario names or .toml paths (relative to the spec's folder)
+    spaces = ["hand"]                 # optional, default ["hand"]; "hand" and/or "joint" (the whole arm)
+    planners = ["prm", "prm*"]        # optional, default ["prm"]; of scara.planning.prm.PLANNERS
+    samplers = ["uniform", "halton"]  # optional, default ["uniform"]; of scara.planning.samplers.SAMPLERS
+    n = [100, 1000]                   # required: an int, a list of ints, or a log grid
+                                      #   n = { from = 100, to = 100000, count = 8 } (rounded to ints, distinct)
+    seeds = 50                        # required: runs (replicates) per cell, an int >= 1
+    k = 10                            # optional, default 10: neighbours of prm and lazy-prm (prm* uses k(n))
+    metric = "euclidean"              # optional, default "euclidean"; of scara.planning.metrics.METRICS
+    seed = 2026                       # optional, default 0: root entropy of the seeds, an int >= 0
+
+Lists must not repeat an entry. Each (n, k, planner) is checked against the
+planner's limits (:class:`scara.planning.prm.PRMSettings`), each map is loaded,
+and for ``"joint"`` each map's whole-arm start and goal must have a
+collision-free configuration: all before any run.
+
+The grid and the seeds
+----------------------
+The runs are the product maps x spaces x planners x samplers x n x replicates,
+in that order (the last varies fastest); the table's rows are in this order.
+Run ``(map i, space j, planner, sampler l, n m, replicate r)`` plans with the seed
+
+    ``SeedSequence(spec.seed, spawn_key=(i, j, l, m, r)).generate_state(1, uint64)[0] >> 1``
+
+(63 bits, so that it fits a signed 64-bit column), recorded in the row's
+``seed``. The planner is deliberately *not* in the key: every planner of a
+cell sees the same samples (common random numbers), so a lazy planner's path
+can be compared run by run with its eager twin's. A seed depends only on the
+root seed and the run's position in the spec's lists: not on the number of
+workers, the backend, the order in which runs finish, or an interrupted and
+resumed sweep. So the table, but for its timing columns (``seconds*``), is the
+same bits however it was run.
+
+The table
+---------
+One row per run: ``map`` (as the spec names it), ``space``, ``planner``,
+``sampler``, ``metric``, ``n``, ``k`` (the neighbour count in effect,
+``k(n)`` for the starred planners), ``replicate``, ``seed``, ``found``,
+``length_m`` (the hand's path length), ``cost`` (under the metric; rad in the
+joint space), ``optimum``, ``optimum_unit`` (``"m"`` or ``"rad"``),
+``optimum_kind`` (``"exact"``: :func:`scara.planning.reference.shortest_path`;
+``"grid upper bound"``: :func:`scara.planning.joint_reference.joint_reference`
+on a 1024 x 1024 grid, an upper bound within its resolution), ``ratio``
+(``length_m / optimum`` in the hand space; ``cost / optimum`` in the joint
+space with the euclidean metric only, else missing), ``uses_passage`` (whether
+the hand path crosses the scenario's ``passage``, missing when the scenario
+has none or no path was found), ``edges_checked``, ``validity_checks``,
+``searches``, ``n_edges``, ``seconds`` (the plan's total) and ``seconds_PHASE``
+for each timed phase. A run that finds no path has ``found`` False and
+``length_m``, ``cost`` and ``ratio`` missing (NaN); a run whose sampler finds no
+free state at all has zero counters too.
+
+Running
+-------
+Runs go to :class:`joblib.Parallel` in chunks (several runs per task, so that
+each task's overhead is spread), with a tqdm bar on stderr. ``jobs > 1`` uses
+joblib's process backend (loky) with ``inner_max_num_threads=1``: each worker's
+BLAS and OpenMP pools get one thread, set in the workers only. (The planner's
+KD-tree queries are single-threaded below
+:data:`scara.planning.metrics.PARALLEL_QUERIES` queries, i.e. n < 4000; above
+it they use every core, which two workers on two cores oversubscribe mildly.)
+``scheduler="tcp://host:8786"`` runs the tasks on a dask.distributed cluster
+(``joblib.parallel_config(backend="dask")`` with a client of its own, not set
+as the process's default). The optima are computed once per (map, space), as
+tasks of the same pool, before the runs.
+
+Resuming
+--------
+With ``out``, the table is written (Parquet, and a CSV with the same stem next
+to it) every :data:`SAVE_EVERY_S` seconds while the runs come in, and at the
+end, also when interrupted. A sweep whose ``out`` already holds rows skips
+every run whose key columns (:data:`KEY_COLUMNS`, the seed included) match a
+row there, and keeps that row; rows of the file that are not runs of this
+spec are dropped. An interrupted sweep run again therefore finishes the work
+and gives the same table (but for the timing columns) as an uninterrupted one.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import os
+import sys
+import time
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from ..planning.metrics import METRICS
+from ..planning.prm import DEFAULT_K, PLANNERS, SPACES, PRMSettings, SettingsError, check_ends, hand_curve, make_space
+from ..world.scenario import ScenarioError, load_scenario
+
+#: Cells per joint of the joint-space grid reference (as ``python -m scara plan --space joint``).
+JOINT_REFERENCE_CELLS = 1024
+#: Seconds between two writes of the growing table.
+SAVE_EVERY_S = 10.0
+#: Columns that identify a run: a row of an earlier output with the same values is not run again.
+KEY_COLUMNS = ("map", "space", "planner", "sampler", "metric", "n", "k", "replicate", "seed")
+#: The columns of every table, in order (the ``seconds_PHASE`` columns follow them).
+COLUMNS = KEY_COLUMNS + ("found", "length_m", "cost", "optimum", "optimum_unit", "optimum_kind", "ratio",
+                         "uses_passage", "edges_checked", "validity_checks", "searches", "n_edges", "seconds")
+_DTYPES = {**{c: "string" for c in ("map", "space", "planner", "sampler", "metric", "optimum_unit", "optimum_kind")},
+           **{c: "int64" for c in ("n", "k", "replicate", "seed", "edges_checked", "validity_checks", "searches",
+                                   "n_edges")},
+           **{c: "float64" for c in ("length_m", "cost", "optimum", "ratio", "seconds")},
+           "found": "bool", "uses_passage": "boolean"}
+_FIELDS = ("maps", "spaces", "planners", "samplers", "n", "seeds", "k", "metric", "seed")
+#: Runs per task at most: each task is a chunk of runs (their order in the table does not depend on it).
+MAX_CHUNK = 64
+
+
+class SpecError(ValueError):
+    """A bad sweep spec; the message names the file and the field (``SPEC.toml: sweep.n: ...``)."""
+
+    def __init__(self, source: str, field: str, message: str):
+        super().__init__(f"{source}: {field}: {message}")
+        self.field = field
+
+
+class SchedulerError(ConnectionError):
+    """The dask scheduler cannot be reached; the message names its address."""
+
+
+@dataclasses.dataclass(frozen=True)
+class SweepSpec:
+    """A checked sweep spec (see the module docstring); ``scenarios[i]`` is ``maps[i]`` loaded."""
+
+    maps: tuple[str, ...]
+    n: tuple[int, ...]
+    seeds: int
+    spaces: tuple[str, ...] = ("hand",)
+    planners: tuple[str, ...] = ("prm",)
+    samplers: tuple[str, ...] = ("uniform",)
+    k: int = DEFAULT_K
+    metric: str = "euclidean"
+    seed: int = 0
+    scenarios: tuple = dataclasses.field(default=(), compare=False, repr=False)
+    source: str = "spec"
+
+    def runs(self) -> list["Run"]:
+        """Every run of the grid, in grid order (module docstring), with its seed."""
+        root = self.seed
+        out = []
+        for i, map_name in enumerate(self.maps):
+            for j, space in enumerate(self.spaces):
+                for planner in self.planners:
+                    for l, sampler in enumerate(self.samplers):
+                        for m, n in enumerate(self.n):
+                            k = PRMSettings(n, self.k, self.metric, sampler, planner=planner).k_for(n)
+                            for r in range(self.seeds):
+                                out.append(Run(map_name, space, planner, sampler, self.metric, n, k, r,
+                                               run_seed(root, (i, j, l, m, r)), self.k, i))
+        return out
+
+
+@dataclasses.dataclass(frozen=True)
+class Run:
+    """One run of a sweep: the key columns, the spec's ``k`` (``k_spec``) and the map's index in the spec."""
+
+    map: str
+    space: str
+    planner: str
+    sampler: str
+    metric: str
+    n: int
+    k: int  # in effect
+    replicate: int
+    seed: int
+    k_spec: int = DEFAULT_K
+    map_index: int = 0
+
+    @property
+    def key(self) -> tuple:
+        return (self.map, self.space, self.planner, self.sampler, self.metric, self.n, self.k, self.replicate, self.seed)
+
+
+def run_seed(root: int, spawn_key: tuple[int, ...]) -> int:
+    """The int seed of the run at ``spawn_key`` = (map, space, sampler, n, replicate) indices (module docstring)."""
+    state = np.random.SeedSequence(root, spawn_key=tuple(spawn_key)).generate_state(1, dtype=np.uint64)[0]
+    return int(state >> np.uint64(1))
+
+
+# ---- the spec ----------------------------------------------------------------------------
+
+
+def load_spec(path: str | os.PathLike) -> SweepSpec:
+    """Read and check a sweep spec file (module docstring); :class:`SpecError` naming the field if it is bad."""
+    path = Path(path)
+    source = str(path)
+    try:
+        data = path.read_bytes()
+    except IsADirectoryError:
+        raise SpecError(source, "file", "is a directory, not a sweep spec") from None
+    except OSError as exc:
+        raise SpecError(source, "file", f"cannot read the file: {exc.strerror or exc}") from None
+    try:
+        doc = tomllib.loads(data.decode("utf-8-sig"))
+    except UnicodeDecodeError as exc:
+        raise SpecError(source, "file", f"not UTF-8 text ({exc.reason}); save the file as UTF-8") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise SpecError(source, "file", f"malformed TOML: {exc}") from None
+    return parse_spec(doc, source, base_dir=path.parent)
+
+
+def parse_spec(doc: dict, source: str = "spec", base_dir: str | os.PathLike = ".") -> SweepSpec:
+    """Check a parsed spec (``{"sweep": {...}}``) and load its maps; ``.toml`` map paths are relative to ``base_dir``."""
+    extra = sorted(set(doc) - {"sweep"})
+    if extra:
+        raise SpecError(source, extra[0], "unknown table or key; a spec has one table, [sweep]")
+    table = doc.get("sweep")
+    if not isinstance(table, dict):
+        raise SpecError(source, "sweep", "missing: a spec needs a [sweep] table")
+    unknown = sorted(set(table) - set(_FIELDS))
+    if unknown:
+        raise SpecError(source, f"sweep.{unknown[0]}", f"unknown field; the fields are: {', '.join(_FIELDS)}")
+    for required in ("maps", "n", "seeds"):
+        if required not in table:
+            raise SpecError(source, f"sweep.{required}", "missing (required)")
+
+    def fail(field, message):
+        raise SpecError(source, f"sweep.{field}", message)
+
+    def names(field, default, choices=None):
+        value = table.get(field, default)
+        if not isinstance(value, list) or not value:
+            fail(field, f"must be a non-empty list of strings, got {value!r}")
+        for v in value:
+            if not isinstance(v, str) or not v:
+                fail(field, f"must be a non-empty list of strings, got the entry {v!r}")
+            if choices is not None and v not in choices:
+                fail(field, f"unknown entry {v!r}; choose from: {', '.join(choices)}")
+        if len(set(value)) < len(value):
+            fail(field, f"repeats an entry: {value!r}")
+        return tuple(value)
+
+    from ..planning.samplers import SAMPLERS  # the registry as it is now (samplers may be registered later)
+
+    maps = names("maps", None)
+    spaces = names("spaces", ["hand"], SPACES)
+    planners = names("planners", ["prm"], PLANNERS)
+    samplers = names("samplers", ["uniform"], tuple(SAMPLERS))
+    metric = table.get("metric", "euclidean")
+    if metric not in METRICS:
+        fail("metric", f"must be one of: {', '.join(METRICS)}; got {metric!r}")
+    k = _int(table.get("k", DEFAULT_K), 1, lambda m: fail("k", m))
+    seeds = _int(table["seeds"], 1, lambda m: fail("seeds", m))
+    seed = _int(table.get("seed", 0), 0, lambda m: fail("seed", m))
+    n = _sample_counts(table["n"], lambda m: fail("n", m))
+    for planner in planners:
+        for n_i in n:
+            try:
+                PRMSettings(n_i, k, metric, samplers[0], planner=planner)
+            except SettingsError as exc:
+                fail(exc.field if exc.field in ("n", "k") else "planners", f"{exc} (planner {planner})")
+    scenarios = []
+    for i, name in enumerate(maps):
+        where = Path(base_dir) / name if name.endswith(".toml") else name
+        try:
+            scenario = load_scenario(where)
+        except ScenarioError as exc:
+            fail(f"maps[{i}]", str(exc))
+        if "joint" in spaces:
+            try:
+                check_ends(make_space(scenario.for_whole_arm(), "joint"), scenario.start, scenario.goal)
+            except ValueError as exc:  # BaseInObstacleError, EndError
+                fail(f"maps[{i}]", f"{name} cannot be planned for the whole arm (spaces has \"joint\"): {exc}")
+        scenarios.append(scenario)
+    return SweepSpec(maps, n, seeds, spaces, planners, samplers, k, metric, seed, tuple(scenarios), source)
+
+
+def _int(value, least: int, fail) -> int:
+    if isinstance(value, bool) or not isinstance(value, int) or value < least:
+        fail(f"must be an integer >= {least}, got {value!r}")
+    return value
+
+
+def _sample_counts(value, fail) -> tuple[int, ...]:
+    """``n``: an int, a list of ints, or ``{from, to, count}`` (a log grid rounded to ints); distinct, each >= 1."""
+    if isinstance(value, dict):
+        unknown = sorted(set(value) - {"from", "to", "count"})
+        if unknown or len(value) != 3:
+            fail(f"a log grid is {{from = N, to = N, count = N}} (all three, nothing else), got {value!r}")
+        lo = _int(value["from"], 1, lambda m: fail(f"from {m}"))
+        hi = _int(value["to"], lo, lambda m: fail(f"to {m} (from)"))
+        count = _int(value["count"], 1, lambda m: fail(f"count {m}"))
+        if count == 1 and hi != lo:
+            fail(f"count = 1 needs from = to, got {value!r}")
+        counts = [int(round(v)) for v in np.geomspace(lo, hi, count)]
+        counts[0], counts[-1] = lo, hi
+        if len(set(counts)) < len(counts):
+            fail(f"the log grid {value!r} rounds to repeated counts {counts}; use fewer points or a wider range")
+        return tuple(counts)
+    if isinstance(value, int) and not isinstance(value, bool):
+        value = [value]
+    if not isinstance(value, list) or not value:
+        fail(f"must be an integer, a non-empty list of integers or {{from, to, count}}, got {value!r}")
+    for v in value:
+        _int(v, 1, lambda m: fail(f"every entry {m}"))
+    if len(set(value)) < len(value):
+        fail(f"repeats an entry: {value!r}")
+    return tuple(value)
+
+
+# ---- one run -------------------------------------------------------------------------------
+
+
+def optimum(scenario, space: str) -> tuple[float, str, str]:
+    """``(value, unit, kind)``: the exact shortest hand path [m], or in the joint space the grid reference [rad].
+
+    ``value`` is NaN if no collision-free path exists. ``scenario`` is the map as
+    loaded (the whole-arm base is taken here for the joint space).
+    """
+    if space == "joint":
+        from ..planning.joint_reference import joint_reference
+
+        ref = joint_reference(scenario.for_whole_arm(), JOINT_REFERENCE_CELLS)
+        return (ref.cost_rad if ref.found else math.nan), "rad", "grid upper bound"
+    from ..planning.reference import shortest_path
+
+    ref = shortest_path(scenario)
+    return (ref.length_m if ref.found else math.nan), "m", "exact"
+
+
+def run_one(run: Run, scenario, best: tuple[float, str, str]) -> dict:
+    """Plan one run on ``scenario`` (the map as loaded) and return its row (module docstring).
+
+    ``best`` is :func:`optimum` of the map and the run's space.
+    """
+    from ..planning.prm import plan
+    from ..planning.samplers import NoFreeSpaceError
+
+    world = scenario.for_whole_arm() if run.space == "joint" else scenario
+    row = {c: getattr(run, c) for c in KEY_COLUMNS}
+    value, unit, kind = best
+    row.update(optimum=value, optimum_unit=unit, optimum_kind=kind)
+    try:
+        result = plan(world, run.n, run.k_spec, seed=run.seed, metric=run.metric, sampler=run.sampler,
+                      planner=run.planner, space=run.space)
+    except NoFreeSpaceError:
+        row.update(found=False, length_m=math.nan, cost=math.nan, ratio=math.nan, uses_passage=pd.NA,
+                   edges_checked=0, validity_checks=0, searches=0, n_edges=0, seconds=math.nan)
+        return row
+    found = bool(result.found)
+    length = result.length_m if found else math.nan
+    cost = result.cost if found else math.nan
+    if run.space == "hand":
+        ratio = length / value
+    else:
+        ratio = cost / value if run.metric == "euclidean" else math.nan
+    passage = getattr(world, "passage", None)
+    uses = pd.NA if passage is None or not found else bool(passage.crosses(hand_curve(result.roadmap.space, result.path)))
+    row.update(found=found, length_m=length, cost=cost, ratio=ratio, uses_passage=uses,
+               edges_checked=int(result.edges_checked), validity_checks=int(result.roadmap.validity_checks),
+               searches=int(result.searches), n_edges=int(result.n_edges), seconds=float(result.seconds["total"]))
+    row.update({f"seconds_{phase}": float(s) for phase, s in result.seconds.items() if phase != "total"})
+    return row
+
+
+def _run_chunk(runs: list[Run], worlds: dict) -> list[dict]:
+    """A task: the runs of a chunk, in order; ``worlds[map_index, space]`` is ``(scenario, optimum)``."""
+    return [run_one(run, *worlds[run.map_index, run.space]) for run in runs]
+
+
+# ---- the table -----------------------------------------------------------------------------
+
+
+def make_table(rows: list[dict], order: dict | None = None) -> pd.DataFrame:
+    """The rows as a table with the columns' types (module docstring), sorted by ``order[key]`` if given."""
+    table = pd.DataFrame(rows)
+    phases = sorted(c for c in table.columns if c.startswith("seconds_"))
+    for c in COLUMNS:
+        if c not in table.columns:
+            table[c] = pd.NA
+    table = table[list(COLUMNS) + phases]
+    if "uses_passage" in table:
+        table["uses_passage"] = table["uses_passage"].astype("object").where(table["uses_passage"].notna(), pd.NA)
+    table = table.astype({**_DTYPES, **{p: "float64" for p in phases}})
+    if order is not None and len(table):
+        keys = zip(*(table[c].tolist() for c in KEY_COLUMNS))
+        table = table.iloc[np.argsort([order[key] for key in keys], kind="stable")]
+    return table.reset_index(drop=True)
+
+
+def csv_path(out: str | os.PathLike) -> Path:
+    """The CSV written beside the Parquet file ``out``: the same stem, ``.csv``."""
+    return Path(out).with_suffix(".csv")
+
+
+def read_table(out: str | os.PathLike) -> pd.DataFrame | None:
+    """The table already in ``out`` (None if there is no file); ``ValueError`` if it is not a sweep's table."""
+    out = Path(out)
+    if not out.exists():
+        return None
+    try:
+        table = pd.read_parquet(out)
+    except Exception as exc:  # pyarrow's errors are of several types
+        raise ValueError(f"{out} exists but cannot be read as a Parquet table: {exc}") from None
+    missing = [c for c in COLUMNS if c not in table.columns]
+    if missing:
+        raise ValueError(f"{out} exists but is not a sweep table (no column {missing[0]!r}); give another --out")
+    return table
+
+
+def write_table(table: pd.DataFrame, out: str | os.PathLike) -> None:
+    """Write ``table`` to ``out`` (Parquet) and its CSV twin, each through a temporary file (never half-written)."""
+    out = Path(out)
+    for path, write in ((out, lambda p: table.to_parquet(p, engine="pyarrow", index=False)),
+                        (csv_path(out), lambda p: table.to_csv(p, index=False))):
+        tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
+        try:
+            write(tmp)
+            os.replace(tmp, path)
+        finally:
+            if tmp.exists():
+                tmp.unlink()
+
+
+# ---- the sweep -----------------------------------------------------------------------------
+
+
+def run_sweep(spec: SweepSpec, jobs: int = 1, scheduler: str | None = None, out: str | os.PathLike | None = None,
+              progress: bool | None = None, connect_timeout_s: float = 5.0) -> pd.DataFrame:
+    """Run every run of ``spec`` not already in ``out``; return the whole table (module docstring).
+
+    ``jobs``: worker processes (1: in this process). ``scheduler``: a
+    dask.distributed scheduler address (``tcp://host:8786``); ``jobs`` is then
+    ignored and the cluster's workers run the tasks. Raises
+    :class:`SchedulerError` naming the address if it cannot be reached within
+    ``connect_timeout_s``. ``out``: the Parquet file to resume from and to write
+    (with its CSV twin); None writes nothing. ``progress``: a tqdm bar on
+    stderr; None shows it only on a terminal. On an interrupt the rows so far
+    are written before the exception goes on.
+    """
+    import joblib
+    from tqdm import tqdm
+
+    runs = spec.runs()
+    order = {run.key: i for i, run in enumerate(runs)}
+    done = []
+    if out is not None:
+        old = read_table(out)
+        if old is not None:
+            done = [row for row in make_table(old.to_dict("records")).to_dict("records")
+                    if tuple(row[c] for c in KEY_COLUMNS) in order]
+    have = {tuple(row[c] for c in KEY_COLUMNS) for row in done}
+    todo = [run for run in runs if run.key not in have]
+    rows = list(done)
+    client = None
+    if scheduler is not None:
+        client = _connect(scheduler, connect_timeout_s)
+        config = joblib.parallel_config(backend="dask", client=client)
+        workers = max(1, sum(client.nthreads().values()))
+    elif jobs > 1:
+        config = joblib.parallel_config(backend="loky", n_jobs=jobs, inner_max_num_threads=1)
+        workers = jobs
+    else:
+        config = joblib.parallel_config(backend="sequential")
+        workers = 1
+    saved_at = time.monotonic()
+    try:
+        with config, joblib.Parallel(n_jobs=-1 if client is not None else jobs, return_as="generator_unordered",
+                                     batch_size=1, pre_dispatch="2*n_jobs") as parallel:
+            needed = sorted({(run.map_index, run.space) for run in todo})
+            bests = parallel(joblib.delayed(_optimum_task)(i, space, spec.scenarios[i]) for i, space in needed)
+            worlds = {(i, space): (spec.scenarios[i], best) for i, space, best in bests}
+            size = max(1, min(MAX_CHUNK, len(todo) // (8 * workers)))
+            chunks = [todo[a:a + size] for a in range(0, len(todo), size)]
+            bar = tqdm(total=len(runs), initial=len(done), unit="run", file=sys.stderr,
+                       disable=None if progress is None else not progress, desc="sweep")
+            with bar:
+                for got in parallel(joblib.delayed(_run_chunk)(chunk, {key: worlds[key] for key in
+                                                                      {(r.map_index, r.space) for r in chunk}})
+                                    for chunk in chunks):
+                    rows.extend(got)
+                    bar.update(len(got))
+                    if out is not None and time.monotonic() - saved_at >= SAVE_EVERY_S:
+                        write_table(make_table(rows, order), out)
+                        saved_at = time.monotonic()
+    except BaseException:
+        if out is not None and len(rows) > len(done):
+            write_table(make_table(rows, order), out)
+        raise
+    finally:
+        if client is not None:
+            client.close()
+    table = make_table(rows, order)
+    if out is not None:
+        write_table(table, out)
+    return table
+
+
+def _optimum_task(i: int, space: str, scenario) -> tuple[int, str, tuple]:
+    return i, space, optimum(scenario, space)
+
+
+def _connect(address: str, timeout_s: float):
+    """A dask.distributed client of ``address``, not the process's default; :class:`SchedulerError` if unreachable."""
+    from distributed import Client
+
+    try:
+        return Client(address, timeout=f"{timeout_s}s", set_as_default=False)
+    except (OSError, TimeoutError, ValueError, TypeError) as exc:
+        raise SchedulerError(f"--scheduler: cannot reach the dask scheduler at {address!r} within {timeout_s:g} s "
+                             f"({type(exc).__name__}: {exc})") from None
