@@ -435,7 +435,7 @@ def write_table(table: pd.DataFrame, out: str | os.PathLike) -> None:
 
 
 def run_sweep(spec: SweepSpec, jobs: int = 1, scheduler: str | None = None, out: str | os.PathLike | None = None,
-              progress: bool | None = None, connect_timeout_s: float = 5.0) -> pd.DataFrame:
+              progress: bool | None = None, connect_timeout_s: float = 3.0) -> pd.DataFrame:
     """Run every run of ``spec`` not already in ``out``; return the whole table (module docstring).
 
     ``jobs``: worker processes (1: in this process). ``scheduler``: a
