@@ -576,7 +576,7 @@ def _sweep(args) -> int:
     written; 2 a bad spec, output path or unreachable scheduler; 130 interrupted
     (the runs so far are written; run the same command again to resume).
     """
-    from .study.sweep import SchedulerError, SpecError, csv_path, load_spec, read_table, run_sweep
+    from .study.sweep import SchedulerError, SpecError, TableWriteError, csv_path, load_spec, read_table, run_sweep
 
     try:
         spec = load_spec(args.spec)
@@ -599,8 +599,8 @@ def _sweep(args) -> int:
     except KeyboardInterrupt:
         _error(f"interrupted; the runs done so far are in {args.out}: run the same command again to resume")
         return 130
-    except OSError as exc:
-        _error(f"--out: cannot write {args.out!r}: {exc.strerror or exc}")
+    except TableWriteError as exc:
+        _error(f"--out: {exc}")
         return EXIT_WRITE_FAILED
     found = int(table["found"].sum())
     text = (f"{len(table)} runs ({found} found a path) in {time.perf_counter() - t0:.1f} s; "

@@ -228,3 +228,30 @@ def test_bad_options_exit_2_before_any_work(capsys, tmp_path, args, fragment):
     assert code == 2 and out == ""
     assert err.count("\n") == 1 and err.startswith("python -m scara: error: ") and fragment in err, err
     assert not (tmp_path / "s.parquet").exists()
+
+
+def test_an_interrupted_sweep_keeps_its_work_and_resumes_to_the_same_table(small, tmp_path, capsys, monkeypatch):
+    from scara.study import sweep
+
+    spec, fresh = small
+    out = tmp_path / "cut.parquet"
+    real, calls = sweep.run_one, []
+
+    def cut_short(*args):  # Ctrl-C during the 11th run
+        calls.append(1)
+        if len(calls) == 11:
+            raise KeyboardInterrupt
+        return real(*args)
+
+    monkeypatch.setattr(sweep, "run_one", cut_short)
+    monkeypatch.setattr(sweep, "SAVE_EVERY_S", 0.0)
+    code, _, err = cli(capsys, spec, "--out", out)
+    assert code == 130 and "run the same command again to resume" in err
+    partial = pd.read_parquet(out)
+    assert 0 < len(partial) <= 10  # the chunks finished before the interrupt, written
+    monkeypatch.setattr(sweep, "run_one", real)
+    assert cli(capsys, spec, "--out", out)[0] == 0
+    resumed = pd.read_parquet(out)
+    same_but_timing(fresh, resumed)
+    kept = resumed.merge(partial, on=list(KEY_COLUMNS), suffixes=("", "_partial"))
+    assert len(kept) == len(partial) and (kept["seconds"] == kept["seconds_partial"]).all()

@@ -134,7 +134,11 @@ class SpecError(ValueError):
 
 
 class SchedulerError(ConnectionError):
-    """The dask scheduler cannot be reached; the message names its address."""
+    """The dask scheduler cannot be reached, or has no workers; the message names its address."""
+
+
+class TableWriteError(OSError):
+    """The table could not be written (a full disk, ...); the message names the file."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -426,6 +430,8 @@ def write_table(table: pd.DataFrame, out: str | os.PathLike) -> None:
         try:
             write(tmp)
             os.replace(tmp, path)
+        except OSError as exc:
+            raise TableWriteError(f"cannot write {str(path)!r}: {exc.strerror or exc}") from None
         finally:
             if tmp.exists():
                 tmp.unlink()
@@ -514,7 +520,14 @@ def _connect(address: str, timeout_s: float):
     from distributed import Client
 
     try:
-        return Client(address, timeout=f"{timeout_s}s", set_as_default=False)
+        client = Client(address, timeout=f"{timeout_s}s", set_as_default=False)
     except (OSError, TimeoutError, ValueError, TypeError) as exc:
         raise SchedulerError(f"--scheduler: cannot reach the dask scheduler at {address!r} within {timeout_s:g} s "
                              f"({type(exc).__name__}: {exc})") from None
+    try:
+        client.wait_for_workers(1, timeout=timeout_s)
+    except (OSError, TimeoutError) as exc:
+        client.close()
+        raise SchedulerError(f"--scheduler: the dask scheduler at {address!r} has no workers after {timeout_s:g} s "
+                             f"(start some: dask worker {address})") from None
+    return client
