@@ -99,12 +99,16 @@ import time
 import tomllib
 from pathlib import Path
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import pandas as pd
 
 from ..planning.metrics import METRICS
 from ..planning.prm import DEFAULT_K, PLANNERS, SPACES, PRMSettings, SettingsError, check_ends, hand_curve, make_space
 from ..world.scenario import ScenarioError, load_scenario
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 #: Cells per joint of the joint-space grid reference (as ``python -m scara plan --space joint``).
 JOINT_REFERENCE_CELLS = 1024
@@ -121,8 +125,10 @@ _DTYPES = {**{c: "string" for c in ("map", "space", "planner", "sampler", "metri
            **{c: "float64" for c in ("length_m", "cost", "optimum", "ratio", "seconds")},
            "found": "bool", "uses_passage": "boolean"}
 _FIELDS = ("maps", "spaces", "planners", "samplers", "n", "seeds", "k", "metric", "seed")
-#: Runs per task at most: each task is a chunk of runs (their order in the table does not depend on it).
-MAX_CHUNK = 64
+#: Each task is a chunk of consecutive runs (the table does not depend on it): about this many chunks per worker,
+#: so that the last ones finish close together, and at most :data:`MAX_CHUNK` runs per chunk.
+CHUNKS_PER_WORKER = 32
+MAX_CHUNK = 32
 
 
 class SpecError(ValueError):
@@ -357,7 +363,7 @@ def run_one(run: Run, scenario, best: tuple[float, str, str]) -> dict:
         result = plan(world, run.n, run.k_spec, seed=run.seed, metric=run.metric, sampler=run.sampler,
                       planner=run.planner, space=run.space)
     except NoFreeSpaceError:
-        row.update(found=False, length_m=math.nan, cost=math.nan, ratio=math.nan, uses_passage=pd.NA,
+        row.update(found=False, length_m=math.nan, cost=math.nan, ratio=math.nan, uses_passage=None,
                    edges_checked=0, validity_checks=0, searches=0, n_edges=0, seconds=math.nan)
         return row
     found = bool(result.found)
@@ -368,7 +374,7 @@ def run_one(run: Run, scenario, best: tuple[float, str, str]) -> dict:
     else:
         ratio = cost / value if run.metric == "euclidean" else math.nan
     passage = getattr(world, "passage", None)
-    uses = pd.NA if passage is None or not found else bool(passage.crosses(hand_curve(result.roadmap.space, result.path)))
+    uses = None if passage is None or not found else bool(passage.crosses(hand_curve(result.roadmap.space, result.path)))
     row.update(found=found, length_m=length, cost=cost, ratio=ratio, uses_passage=uses,
                edges_checked=int(result.edges_checked), validity_checks=int(result.roadmap.validity_checks),
                searches=int(result.searches), n_edges=int(result.n_edges), seconds=float(result.seconds["total"]))
@@ -385,7 +391,12 @@ def _run_chunk(runs: list[Run], worlds: dict) -> list[dict]:
 
 
 def make_table(rows: list[dict], order: dict | None = None) -> pd.DataFrame:
-    """The rows as a table with the columns' types (module docstring), sorted by ``order[key]`` if given."""
+    """The rows as a table with the columns' types (module docstring), sorted by ``order[key]`` if given.
+
+    A missing ``uses_passage`` may be None or ``pandas.NA``.
+    """
+    import pandas as pd
+
     table = pd.DataFrame(rows)
     phases = sorted(c for c in table.columns if c.startswith("seconds_"))
     for c in COLUMNS:
@@ -408,6 +419,8 @@ def csv_path(out: str | os.PathLike) -> Path:
 
 def read_table(out: str | os.PathLike) -> pd.DataFrame | None:
     """The table already in ``out`` (None if there is no file); ``ValueError`` if it is not a sweep's table."""
+    import pandas as pd
+
     out = Path(out)
     if not out.exists():
         return None
@@ -485,7 +498,7 @@ def run_sweep(spec: SweepSpec, jobs: int = 1, scheduler: str | None = None, out:
             needed = sorted({(run.map_index, run.space) for run in todo})
             bests = parallel(joblib.delayed(_optimum_task)(i, space, spec.scenarios[i]) for i, space in needed)
             worlds = {(i, space): (spec.scenarios[i], best) for i, space, best in bests}
-            size = max(1, min(MAX_CHUNK, len(todo) // (8 * workers)))
+            size = max(1, min(MAX_CHUNK, len(todo) // (CHUNKS_PER_WORKER * workers)))
             chunks = [todo[a:a + size] for a in range(0, len(todo), size)]
             bar = tqdm(total=len(runs), initial=len(done), unit="run", file=sys.stderr,
                        disable=None if progress is None else not progress, desc="sweep")
