@@ -255,3 +255,21 @@ def test_an_interrupted_sweep_keeps_its_work_and_resumes_to_the_same_table(small
     same_but_timing(fresh, resumed)
     kept = resumed.merge(partial, on=list(KEY_COLUMNS), suffixes=("", "_partial"))
     assert len(kept) == len(partial) and (kept["seconds"] == kept["seconds_partial"]).all()
+
+
+def test_several_grids_run_into_one_table_with_their_own_seeds(tmp_path):
+    from scara.study.sweep import SpecError, parse_spec, run_sweep, run_seed
+
+    one = {"maps": ["circles"], "n": [60], "seeds": 2, "planners": ["prm"], "seed": 5}
+    two = {"maps": ["squares", "circles"], "n": [60], "seeds": 1, "spaces": ["joint"], "seed": 5}
+    spec = parse_spec({"sweep": [one, two]})
+    table = run_sweep(spec, jobs=1, progress=False)
+    assert list(zip(table["map"], table["space"])) == [("circles", "hand")] * 2 + [("squares", "joint"), ("circles", "joint")]
+    # Grid g's spawn keys start with g; a single grid's keys do not.
+    assert table["seed"].tolist() == [run_seed(5, (0, 0, 0, 0, 0, r)) for r in range(2)] + \
+        [run_seed(5, (1, i, 0, 0, 0, 0)) for i in range(2)]
+    single = run_sweep(parse_spec({"sweep": one}), jobs=1, progress=False)
+    assert single["seed"].tolist() == [run_seed(5, (0, 0, 0, 0, r)) for r in range(2)]
+    with pytest.raises(SpecError) as err:
+        parse_spec({"sweep": [one, dict(two, n=[0])]})
+    assert "sweep[1].n" in str(err.value)

@@ -23,6 +23,11 @@ file and the field, ``SPEC.toml: sweep.n: ...``::
     metric = "euclidean"              # optional, default "euclidean"; of scara.planning.metrics.METRICS
     seed = 2026                       # optional, default 0: root entropy of the seeds, an int >= 0
 
+Several grids go into one table as an array of tables, ``[[sweep]]``, each
+with the fields above (say, the hand space on three maps and the joint space
+on two): their runs follow one another, grid ``g``'s seeds lead their spawn
+keys with ``g``, and an error names ``sweep[g].field``.
+
 Lists must not repeat an entry. Each (n, k, planner) is checked against the
 planner's limits (:class:`scara.planning.prm.PRMSettings`), each map is loaded,
 and for ``"joint"`` each map's whole-arm start and goal must have a
@@ -163,8 +168,12 @@ class SweepSpec:
     scenarios: tuple = dataclasses.field(default=(), compare=False, repr=False)
     source: str = "spec"
 
-    def runs(self) -> list["Run"]:
-        """Every run of the grid, in grid order (module docstring), with its seed."""
+    def runs(self, grid: tuple[int, ...] = (), map_offset: int = 0) -> list["Run"]:
+        """Every run of the grid, in grid order (module docstring), with its seed.
+
+        ``grid``: the grid's index in a spec of several (it leads the spawn
+        keys); ``map_offset``: the index of its first map among all the spec's maps.
+        """
         root = self.seed
         out = []
         for i, map_name in enumerate(self.maps):
@@ -175,7 +184,30 @@ class SweepSpec:
                             k = PRMSettings(n, self.k, self.metric, sampler, planner=planner).k_for(n)
                             for r in range(self.seeds):
                                 out.append(Run(map_name, space, planner, sampler, self.metric, n, k, r,
-                                               run_seed(root, (i, j, l, m, r)), self.k, i))
+                                               run_seed(root, grid + (i, j, l, m, r)), self.k, map_offset + i))
+        return out
+
+
+@dataclasses.dataclass(frozen=True)
+class SweepGrids:
+    """A spec of several grids (``[[sweep]]`` tables), run into one table: their runs one grid after the other.
+
+    Grid ``g``'s seeds lead their spawn keys with ``g``, so no two grids share
+    seeds; ``scenarios`` are all the grids' maps, in order.
+    """
+
+    grids: tuple[SweepSpec, ...]
+    source: str = "spec"
+
+    @property
+    def scenarios(self) -> tuple:
+        return tuple(sc for grid in self.grids for sc in grid.scenarios)
+
+    def runs(self) -> list["Run"]:
+        out, offset = [], 0
+        for g, grid in enumerate(self.grids):
+            out.extend(grid.runs((g,), offset))
+            offset += len(grid.maps)
         return out
 
 
@@ -209,7 +241,7 @@ def run_seed(root: int, spawn_key: tuple[int, ...]) -> int:
 # ---- the spec ----------------------------------------------------------------------------
 
 
-def load_spec(path: str | os.PathLike) -> SweepSpec:
+def load_spec(path: str | os.PathLike) -> SweepSpec | SweepGrids:
     """Read and check a sweep spec file (module docstring); :class:`SpecError` naming the field if it is bad."""
     path = Path(path)
     source = str(path)
@@ -228,23 +260,36 @@ def load_spec(path: str | os.PathLike) -> SweepSpec:
     return parse_spec(doc, source, base_dir=path.parent)
 
 
-def parse_spec(doc: dict, source: str = "spec", base_dir: str | os.PathLike = ".") -> SweepSpec:
-    """Check a parsed spec (``{"sweep": {...}}``) and load its maps; ``.toml`` map paths are relative to ``base_dir``."""
+def parse_spec(doc: dict, source: str = "spec", base_dir: str | os.PathLike = ".") -> SweepSpec | SweepGrids:
+    """Check a parsed spec (``{"sweep": {...}}``, or ``{"sweep": [{...}, ...]}`` for several grids) and load its maps.
+
+    ``.toml`` map paths are relative to ``base_dir``. A field of grid ``g``
+    of several is named ``sweep[g].field`` in errors.
+    """
     extra = sorted(set(doc) - {"sweep"})
     if extra:
-        raise SpecError(source, extra[0], "unknown table or key; a spec has one table, [sweep]")
+        raise SpecError(source, extra[0], "unknown table or key; a spec has one table, [sweep] (or several, [[sweep]])")
     table = doc.get("sweep")
+    if isinstance(table, list):
+        if not table or not all(isinstance(t, dict) for t in table):
+            raise SpecError(source, "sweep", "[[sweep]] must be one or more tables")
+        return SweepGrids(tuple(_parse_grid(t, source, base_dir, f"sweep[{g}]") for g, t in enumerate(table)), source)
     if not isinstance(table, dict):
         raise SpecError(source, "sweep", "missing: a spec needs a [sweep] table")
+    return _parse_grid(table, source, base_dir, "sweep")
+
+
+def _parse_grid(table: dict, source: str, base_dir, prefix: str) -> SweepSpec:
+    """One grid's table, checked; errors name ``prefix.field``."""
     unknown = sorted(set(table) - set(_FIELDS))
     if unknown:
-        raise SpecError(source, f"sweep.{unknown[0]}", f"unknown field; the fields are: {', '.join(_FIELDS)}")
+        raise SpecError(source, f"{prefix}.{unknown[0]}", f"unknown field; the fields are: {', '.join(_FIELDS)}")
     for required in ("maps", "n", "seeds"):
         if required not in table:
-            raise SpecError(source, f"sweep.{required}", "missing (required)")
+            raise SpecError(source, f"{prefix}.{required}", "missing (required)")
 
     def fail(field, message):
-        raise SpecError(source, f"sweep.{field}", message)
+        raise SpecError(source, f"{prefix}.{field}", message)
 
     def names(field, default, choices=None):
         value = table.get(field, default)
@@ -453,7 +498,7 @@ def write_table(table: pd.DataFrame, out: str | os.PathLike) -> None:
 # ---- the sweep -----------------------------------------------------------------------------
 
 
-def run_sweep(spec: SweepSpec, jobs: int = 1, scheduler: str | None = None, out: str | os.PathLike | None = None,
+def run_sweep(spec: SweepSpec | SweepGrids, jobs: int = 1, scheduler: str | None = None, out: str | os.PathLike | None = None,
               progress: bool | None = None, connect_timeout_s: float = 3.0) -> pd.DataFrame:
     """Run every run of ``spec`` not already in ``out``; return the whole table (module docstring).
 
