@@ -168,3 +168,21 @@ def test_cli_planner_option(capsys):
     assert s["planner"] == "lazy-prm*" and s["k_used"] == KStar(2).k_for(800)
     assert 0 < s["edges_checked"] < s["n_edges"] / 10
     assert s["ratio_to_optimal"] >= 1 - 1e-12
+
+
+def test_a_path_through_one_roadmap_node():
+    """Start and goal both linked to the same single node: no roadmap edge on the path (a lazy search once failed here)."""
+    import dataclasses
+
+    sc = dataclasses.replace(scara.load_scenario("circles"), obstacles=())
+    for planner in ("lazy-prm", "prm"):
+        r = plan(sc, 1, seed=0, planner=planner, try_direct=False, k=1)
+        assert r.found == plan(sc, 1, seed=0, planner="prm", try_direct=False, k=1).found
+    # With one node, a found path is start -> node -> goal.
+    r = plan(sc, 1, seed=0, planner="lazy-prm", try_direct=False, k=1)
+    assert not r.found or len(r.node_path) == 1
+    found = [plan(sc, 1, seed=s, planner="lazy-prm", try_direct=False, k=1) for s in range(40)]
+    assert any(f.found for f in found)
+    for f in found:
+        e = plan(sc, 1, seed=f.seed, planner="prm", try_direct=False, k=1)
+        assert f.found == e.found and (not f.found or f.cost == e.cost)

@@ -209,7 +209,8 @@ def lazy_search(roadmap: LazyRoadmap, edges, starts, goals, start_emb, goal_emb)
         inner.reverse()
         gj = int(goal_links.end[best])
         s_link = int(np.flatnonzero((start_links.end == si) & (start_links.node == inner[0]))[0])
-        u, v = np.minimum(inner[:-1], inner[1:]), np.maximum(inner[:-1], inner[1:])
+        nodes = np.asarray(inner, dtype=np.int64)
+        u, v = np.minimum(nodes[:-1], nodes[1:]), np.maximum(nodes[:-1], nodes[1:])
         path_edges = np.searchsorted(keys, (u << 32) | v)
         # Check what is not known yet: the roadmap edges, the start link, the goal link.
         unknown = path_edges[~cand.checked[path_edges]]

@@ -23,8 +23,27 @@ optimum, so a ratio there may fall a little below 1), ``seconds``,
 
 from __future__ import annotations
 
+import os
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
+
+from ..paths import ROOT, results_dir
+
+#: The spec notebook 08 runs: ``make reproduce``'s size; ``SCARA_SWEEP_SPEC`` names another (the full study).
+DEFAULT_SPEC = ROOT / "data" / "sweeps" / "convergence.toml"
+
+
+def spec_path() -> Path:
+    """The sweep spec of notebook 08: ``$SCARA_SWEEP_SPEC`` if set (relative to the repository), else :data:`DEFAULT_SPEC`."""
+    given = os.environ.get("SCARA_SWEEP_SPEC")
+    return DEFAULT_SPEC if not given else (ROOT / given if not Path(given).is_absolute() else Path(given))
+
+
+def runs_path(spec: Path) -> Path:
+    """Where notebook 08 keeps a spec's runs: ``results/<spec stem>_runs.parquet`` (and ``.csv``)."""
+    return results_dir() / f"{Path(spec).stem}_runs.parquet"
 
 CELL = ["map", "space", "planner", "sampler", "n"]
 LINE = ["map", "space", "planner", "sampler"]
@@ -114,3 +133,26 @@ def passage_table(runs: pd.DataFrame, maps=("narrow", "squares"), space: str = "
                          through_passage_pct=100.0 * float(through.mean()) if len(found) else np.nan,
                          validity_checks_median=float(part["validity_checks"].median())))
     return pd.DataFrame(rows)
+
+
+def lazy_twins(runs: pd.DataFrame, lazy: str = "lazy-prm*", eager: str = "prm*") -> pd.DataFrame:
+    """Per map and space: the lazy planner against its eager twin on the same seeds (common random numbers).
+
+    ``same_found``: the runs that agree on finding a path [%]; ``length_diff_max``:
+    the largest ``|lazy - eager| / eager`` length; ``checks_ratio_median``: the
+    median of the eager run's edge checks over the lazy one's; ``time_ratio_median``
+    the same for the plan time.
+    """
+    key = ["map", "space", "sampler", "n", "replicate", "seed"]
+    a = runs[runs["planner"] == lazy].set_index(key)
+    b = runs[runs["planner"] == eager].set_index(key)
+    both = a.join(b, lsuffix="_lazy", rsuffix="_eager", how="inner")
+    both = both.assign(diff=(both["length_m_lazy"] - both["length_m_eager"]).abs() / both["length_m_eager"],
+                       checks=both["edges_checked_eager"] / both["edges_checked_lazy"].clip(lower=1),
+                       time=both["seconds_eager"] / both["seconds_lazy"],
+                       same=both["found_lazy"] == both["found_eager"])
+    grouped = both.reset_index().groupby(["map", "space"], sort=True)
+    return pd.DataFrame({"pairs": grouped.size(), "same_found_pct": 100.0 * grouped["same"].mean(),
+                         "length_diff_max": grouped["diff"].max(),
+                         "checks_ratio_median": grouped["checks"].median(),
+                         "time_ratio_median": grouped["time"].median()}).reset_index()

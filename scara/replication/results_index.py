@@ -36,6 +36,9 @@ EXTRA = [
      "joint-space plans and motions, the grid reference, the base study", "whole_arm_*", "07_whole_arm"),
     ("animations: hand-only and whole-arm plans side by side (`_joint`), the hand-only plan alone (`_hand`)",
      "anim_<map>_joint.gif, anim_<map>_hand.gif", "07_whole_arm"),
+    ("beyond the paper, convergence: PRM, PRM* and lazy PRM* with four samplers against the optimum, over n and "
+     "seeds; the sweep's runs (Parquet and CSV), summaries, slopes, the paper's claim tested, the narrow passage",
+     "convergence_*", "08_convergence"),
 ]
 
 
