@@ -23,11 +23,13 @@ def _order(values, known) -> list:
 def convergence_figure(table: pd.DataFrame, space: str = "hand", *, pyplot: bool = True):
     """Median ``length / optimum - 1`` against ``n`` (log-log), with the 10-90 % band; rows maps, columns planners.
 
-    One line per sampler. Cells whose median is not positive (a path as
-    short as the optimum, or in the joint space shorter than the grid
-    reference, which bounds the optimum from above) cannot be drawn on a log
-    axis and are left out; the table shows them.
+    One line per sampler. In the hand space the axes are logarithmic (cells
+    whose median is 0 are left out; the table shows them). In the joint
+    space the reference is the grid's, an upper bound of the optimum that a
+    PRM path can beat, so the excess is drawn in per cent on a linear axis,
+    with the reference as a dashed line at 0.
     """
+    log = space == "hand"
     part = table[table["space"] == space]
     maps = _order(part["map"], ("circles", "squares", "narrow"))
     planners = _order(part["planner"], tuple(PLANNER_STYLES))
@@ -39,19 +41,24 @@ def convergence_figure(table: pd.DataFrame, space: str = "hand", *, pyplot: bool
             cell = part[(part["map"] == name) & (part["planner"] == planner)]
             for sampler in _order(cell["sampler"], tuple(SAMPLER_COLORS)):
                 line = cell[cell["sampler"] == sampler].sort_values("n")
-                good = line[line["excess_median"] > 0]
+                scale = 1.0 if log else 100.0
+                good = line[line["excess_median"] > 0] if log else line.dropna(subset=["excess_median"])
                 color = SAMPLER_COLORS.get(sampler)
-                ax.plot(good["n"], good["excess_median"], "o-", ms=3, color=color, label=sampler)
-                band = line[(line["excess_q10"] > 0) & (line["excess_q90"] > 0)]
-                ax.fill_between(band["n"], band["excess_q10"], band["excess_q90"], color=color, alpha=0.15, lw=0)
+                ax.plot(good["n"], scale * good["excess_median"], "o-", ms=3, color=color, label=sampler)
+                band = line[(line["excess_q10"] > 0) & (line["excess_q90"] > 0)] if log else good
+                ax.fill_between(band["n"], scale * band["excess_q10"], scale * band["excess_q90"], color=color,
+                                alpha=0.15, lw=0)
             ax.set_xscale("log")
-            ax.set_yscale("log")
+            if log:
+                ax.set_yscale("log")
+            else:
+                ax.axhline(0.0, color="k", linestyle="--", linewidth=0.8)
             ax.grid(True, which="both", alpha=0.3)
             ax.set_title(f"{name}: {planner}", fontsize=10)
             if i == len(maps) - 1:
                 ax.set_xlabel("samples n")
             if j == 0:
-                ax.set_ylabel("length / optimum - 1" if space == "hand" else "cost / grid reference - 1")
+                ax.set_ylabel("length / optimum - 1" if log else "cost / grid reference - 1 [%]")
     axes[0][0].legend(fontsize=8, title="sampler (median, 10-90 %)", title_fontsize=8)
     fig.suptitle(f"{space} space: how the path approaches the optimum")
     fig.tight_layout()

@@ -135,8 +135,8 @@ def passage_table(runs: pd.DataFrame, maps=("narrow", "squares"), space: str = "
     return pd.DataFrame(rows)
 
 
-def lazy_twins(runs: pd.DataFrame, lazy: str = "lazy-prm*", eager: str = "prm*") -> pd.DataFrame:
-    """Per map and space: the lazy planner against its eager twin on the same seeds (common random numbers).
+def lazy_twins(runs: pd.DataFrame, lazy: str = "lazy-prm*", eager: str = "prm*", by=("map", "space")) -> pd.DataFrame:
+    """Per group ``by`` (map and space): the lazy planner against its eager twin on the same seeds (common random numbers).
 
     ``same_found``: the runs that agree on finding a path [%]; ``length_diff_max``:
     the largest ``|lazy - eager| / eager`` length; ``checks_ratio_median``: the
@@ -151,7 +151,7 @@ def lazy_twins(runs: pd.DataFrame, lazy: str = "lazy-prm*", eager: str = "prm*")
                        checks=both["edges_checked_eager"] / both["edges_checked_lazy"].clip(lower=1),
                        time=both["seconds_eager"] / both["seconds_lazy"],
                        same=both["found_lazy"] == both["found_eager"])
-    grouped = both.reset_index().groupby(["map", "space"], sort=True)
+    grouped = both.reset_index().groupby(list(by), sort=True)
     return pd.DataFrame({"pairs": grouped.size(), "same_found_pct": 100.0 * grouped["same"].mean(),
                          "length_diff_max": grouped["diff"].max(),
                          "checks_ratio_median": grouped["checks"].median(),
