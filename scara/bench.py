@@ -287,6 +287,27 @@ def planners_run(n: int = PLANNERS_N, reps: int = REPS, maps=("circles", "square
     return pd.DataFrame(rows)
 
 
+#: The sweep runner: this many runs at n = 1000 (circles and squares, PRM, uniform), --jobs 1 against --jobs 2.
+SWEEP_RUNS = 2000
+SWEEP_TARGET = 1.7  # at least this speed-up with two workers
+
+
+def sweep_speedup(runs: int = SWEEP_RUNS) -> pd.DataFrame:
+    """Wall time of one sweep of ``runs`` plans with one worker and with two, and the ratio (same run)."""
+    from .study.sweep import parse_spec, run_sweep
+
+    spec = parse_spec({"sweep": {"maps": ["circles", "squares"], "n": [1000], "seeds": runs // 2, "seed": 1}})
+    seconds, tables = {}, {}
+    for jobs in (1, 2):
+        t0 = time.perf_counter()
+        tables[jobs] = run_sweep(spec, jobs=jobs, progress=False)
+        seconds[jobs] = time.perf_counter() - t0
+    same = tables[1].drop(columns=[c for c in tables[1] if c.startswith("seconds")]).equals(
+        tables[2].drop(columns=[c for c in tables[2] if c.startswith("seconds")]))
+    return pd.DataFrame([{"runs": len(tables[1]), "jobs1_s": seconds[1], "jobs2_s": seconds[2],
+                          "speedup": seconds[1] / seconds[2], "same_table": bool(same)}])
+
+
 def check_planner_targets(table: pd.DataFrame) -> pd.DataFrame:
     """Each :data:`PLANNER_TARGETS` entry against every map's row."""
     rows = []
@@ -384,7 +405,7 @@ def main(argv=None) -> int:
     parser.add_argument("--check", action="store_true", help="exit with code 1 if a target is missed")
     parser.add_argument("--joint-only", action="store_true", help="only the joint-space plan against the hand-space plan")
     parser.add_argument("--planners-only", action="store_true",
-                        help="only PRM, PRM* and lazy PRM* at n = 10 000 (issue 12's targets)")
+                        help="only PRM, PRM* and lazy PRM* at n = 10 000, and the sweep's speed-up (issue 12's targets)")
     parser.add_argument("--collector", action="store_true",
                         help="only measure what the garbage collector costs (plans with it on and off, interleaved)")
     args = parser.parse_args(argv)
@@ -431,7 +452,13 @@ def _planners_section(reps: int) -> bool:
     targets = check_planner_targets(table)
     print(targets.assign(met=targets["met"].map({True: "yes", False: "NO"})).to_string(
         index=False, float_format=lambda x: f"{x:.4g}"))
-    return bool(targets["met"].all())
+    sweep = sweep_speedup()
+    row = sweep.iloc[0]
+    sweep_met = bool(row["speedup"] >= SWEEP_TARGET and row["same_table"])
+    print(f"\nsweep of {row['runs']} runs at n = 1000: --jobs 1 {row['jobs1_s']:.1f} s, --jobs 2 {row['jobs2_s']:.1f} s, "
+          f"speed-up {row['speedup']:.2f} (target >= {SWEEP_TARGET:g}); same table but the timings: "
+          f"{'yes' if row['same_table'] else 'NO'}; met: {'yes' if sweep_met else 'NO'}")
+    return bool(targets["met"].all()) and sweep_met
 
 
 def _joint_section(reps: int) -> bool:

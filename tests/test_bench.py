@@ -114,3 +114,22 @@ def test_reference_run_reports_time_and_memory():
     table = reference_run(counts=(10,), seeds=(0, 1))
     row = table.iloc[0]
     assert row["maps"] == 2 and 0 < row["median_s"] <= row["max_s"] and row["peak_mb"] > 0
+
+
+def test_planners_run_and_its_targets_on_a_small_case():
+    from scara.bench import check_planner_targets, planners_run
+
+    table = planners_run(n=600, reps=2, maps=("squares",))
+    row = table.iloc[0]
+    assert row["found"] == "2/2" and row["prm*_ratio"] >= 1.0 and row["lazy_length_diff"] <= 1e-12
+    assert row["checks_eager_over_lazy"] > 10
+    targets = check_planner_targets(table)
+    assert len(targets) == 5 and set(targets["target"]) >= {"eager / lazy PRM* edge checks [-]"}
+    assert targets.set_index("target").loc["eager / lazy PRM* edge checks [-]", "met"]
+
+
+def test_sweep_speedup_gives_the_same_table_with_one_and_two_workers():
+    from scara.bench import sweep_speedup
+
+    row = sweep_speedup(runs=40).iloc[0]
+    assert row["runs"] == 40 and row["same_table"] and row["jobs1_s"] > 0 and row["jobs2_s"] > 0
