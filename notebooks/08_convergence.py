@@ -92,9 +92,11 @@ assert (excess.loc[(["circles", "squares"], "prm", "uniform"), 10_000] > 0.03).a
 
 # %% [markdown]
 # **Fitted slopes.** The least-squares slope of log10(median excess) against
-# log10(n), from n = 500 on. PRM* falls roughly as n to a power; PRM's
-# fixed k flattens out, as the theory says it must (a fixed k does not make
-# PRM asymptotically optimal; Karaman and Frazzoli 2011).
+# log10(n), from n = 500 on. With uniform samples PRM*'s excess falls about
+# as n^-0.45 on both paper maps; PRM's (k = 10) about as n^-0.2, and at
+# n = 10 000 it is still 4 % above the optimum: a fixed k does not make PRM
+# asymptotically optimal (Karaman and Frazzoli 2011), and these numbers do
+# not show it converging.
 
 # %%
 excess_slopes = slopes(hand, "excess_median", min_n=500)
@@ -135,9 +137,12 @@ assert (p.loc[(["circles", "squares"], "hand", ["prm", "prm*", "lazy-prm*"])] < 
 
 # %% [markdown]
 # In the hand space the claim holds on both paper maps for every planner
-# (p < 0.01 with 10 seeds each). In the joint space the paper's PRM (k = 10)
-# shows no such gain on the circles map: with its fixed k its cost does not
-# fall between n = 100 and 1000.
+# (p < 0.01 with 10 seeds each). On the narrow map it holds for PRM*
+# (p = 0.04) only through success: no run finds the slit at n = 100, three
+# in ten do at n = 1000. In the joint space the claim is not supported at 10
+# seeds (p = 0.04 to 0.60): PRM*'s cost at n = 100 already lies within 0.2 %
+# of the grid reference (below it on the squares map), and that of the
+# paper's PRM (k = 10) does not fall between n = 100 and 1000.
 
 # %% [markdown]
 # ## The whole arm: joint-space cost against the grid reference
@@ -221,10 +226,12 @@ lazy_twins(runs, by=("map", "space", "n")).pivot_table(index=["map", "space"], c
 
 # %% [markdown]
 # Plan time, eager PRM* over lazy PRM* (above; machine-dependent). Lazy
-# wins where a path exists and the eager check of every candidate is the
-# cost; it loses on the narrow map at sizes where no path exists, since it
-# then searches, checks and searches again until every route is known to be
-# blocked.
+# wins where the eager check of every candidate is the cost: on the circles
+# map and in the joint space from n = 300 on, on the squares map from a few
+# thousand samples. It loses where its repeated searches cost more than the
+# checks they spare: at small n on the squares map, and on the narrow map
+# wherever most runs find no path, since it then searches, checks and
+# searches again until every route is known to be blocked.
 
 # %% [markdown]
 # ## Time against n
