@@ -87,19 +87,21 @@ class LazyRoadmap(Roadmap):
 
 @dataclasses.dataclass(frozen=True)
 class SearchMatrix:
-    """Both directions of every candidate edge in CSR form: arc ``i`` runs from its row to ``indices[i]``.
+    """Both directions of every candidate edge in CSR form: arc ``i`` runs from ``source[i]`` to ``indices[i]``.
 
-    ``edge[i]`` is the candidate edge of arc ``i``; ``forward[e]`` and
-    ``backward[e]`` are the arc positions of edge ``e``'s two directions;
-    ``weight`` (arcs) the metric's lengths, ``inf`` once the edge is blocked.
+    ``forward[e]`` and ``backward[e]`` are the arc positions of edge ``e``'s
+    two directions; ``weight`` (arcs) the metric's lengths, ``inf`` once the
+    edge is blocked; ``keys`` the edges' ``(a << 32) | b``, sorted (an edge's
+    id from its two nodes by binary search).
     """
 
     indptr: np.ndarray
     indices: np.ndarray
-    edge: np.ndarray
+    source: np.ndarray
     forward: np.ndarray
     backward: np.ndarray
     weight: np.ndarray
+    keys: np.ndarray
 
     def block(self, edges: np.ndarray) -> None:
         self.weight[self.forward[edges]] = np.inf
@@ -126,11 +128,10 @@ def search_matrix(n_nodes: int, a: np.ndarray, b: np.ndarray, weight: np.ndarray
     backward[by_b] = indptr[b[by_b]] + (np.arange(e) - back_first[b[by_b]])
     indices = np.empty(2 * e, dtype=np.int32)
     indices[forward], indices[backward] = b, a
-    edge = np.empty(2 * e, dtype=np.int64)
-    edge[forward] = edge[backward] = np.arange(e)
+    source = np.repeat(np.arange(n_nodes, dtype=np.int32), np.diff(indptr))
     arc_weight = np.empty(2 * e)
     arc_weight[forward] = arc_weight[backward] = weight
-    return SearchMatrix(indptr, indices, edge, forward, backward, arc_weight)
+    return SearchMatrix(indptr, indices, source, forward, backward, arc_weight, (a << 32) | b)
 
 
 class _Links:
@@ -153,7 +154,7 @@ BOUND_TRIES = 12
 #: The first round's bound on ``g + h``: this many times the heuristic at the start; a later round's:
 #: this many times the last round's cost.
 FIRST_BOUND = 1.1
-NEXT_BOUND = 1.01
+NEXT_BOUND = 1.003
 
 
 def lazy_search(roadmap: LazyRoadmap, edges, starts, goals, start_emb, goal_emb):
@@ -185,12 +186,15 @@ def lazy_search(roadmap: LazyRoadmap, edges, starts, goals, start_emb, goal_emb)
     indptr = np.concatenate([m.indptr, m.indptr[-1] + np.cumsum(counts), [m.indptr[-1] + len(order) + n_starts]])
     indices = np.concatenate([m.indices, start_links.node[order].astype(np.int32),
                               np.arange(n, n + n_starts, dtype=np.int32)])
-    row = np.repeat(np.arange(size), np.diff(indptr))
-    hh = np.concatenate([h, [0.0]])
-    weight = np.concatenate([m.weight, start_links.weight[order], np.zeros(n_starts)])
-    reduced = np.maximum(weight - hh[row] + hh[indices], 0.0)  # >= 0 up to rounding; inf stays inf
+    reduced = np.empty(len(indices))
+    arcs = len(m.indices)
+    # >= 0 up to rounding; inf stays inf.
+    np.maximum(m.weight - h[m.source] + h[m.indices], 0.0, out=reduced[:arcs])
+    starts_of = np.repeat(np.arange(n, n + n_starts), counts)
+    reduced[arcs:arcs + len(order)] = np.maximum(start_links.weight[order] - h[starts_of] + h[start_links.node[order]], 0.0)
+    reduced[arcs + len(order):] = h[n:n + n_starts]  # the source's arcs: 0 - 0 + h(start configuration)
     graph = csr_matrix((reduced, indices, indptr), shape=(size, size))
-    keys = (cand.a << 32) | cand.b
+    keys = m.keys
     points = roadmap.points
     goal_h = h[goal_links.node]
 
