@@ -450,8 +450,7 @@ def _planners_section(reps: int) -> bool:
     with pd.option_context("display.width", 220, "display.max_columns", 30):
         print(table.to_string(index=False, float_format=lambda x: f"{x:.4g}"))
     targets = check_planner_targets(table)
-    print(targets.assign(met=targets["met"].map({True: "yes", False: "NO"})).to_string(
-        index=False, float_format=lambda x: f"{x:.4g}"))
+    _print_targets(targets)
     sweep = sweep_speedup()
     row = sweep.iloc[0]
     sweep_met = bool(row["speedup"] >= SWEEP_TARGET and row["same_table"])
@@ -469,9 +468,13 @@ def _joint_section(reps: int) -> bool:
     with pd.option_context("display.width", 220, "display.max_columns", 30):
         print(joint.to_string(index=False, float_format=lambda x: f"{x:.3f}"))
     targets = check_joint_targets(joint)
+    _print_targets(targets)
+    return bool(targets["met"].all())
+
+
+def _print_targets(targets: pd.DataFrame) -> None:
     print(targets.assign(met=targets["met"].map({True: "yes", False: "NO"})).to_string(
         index=False, float_format=lambda x: f"{x:.4g}"))
-    return bool(targets["met"].all())
 
 
 if __name__ == "__main__":

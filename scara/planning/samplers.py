@@ -81,22 +81,40 @@ class RejectionSampler:
         Raises :class:`NoFreeSpaceError` if :data:`MAX_BARREN_DRAWS` candidates
         give no valid state.
         """
-        kept: list[np.ndarray] = []
-        have = drawn = 0
-        rate = 0.5  # first guess of the acceptance rate
-        while have < n:
-            batch = min(int(math.ceil((n - have) / rate * 1.1)) + 16, MAX_BATCH)
-            cand = self.draw(batch)
+        def batch(count: int) -> tuple[np.ndarray, np.ndarray]:
+            cand = self.draw(count)
             self.validity_checks += len(cand)
-            valid = np.flatnonzero(self.validity.valid(cand))[: n - have]
-            # Count the candidates up to the n-th accepted one only.
-            drawn += batch if have + len(valid) < n else int(valid[-1]) + 1
-            kept.append(cand[valid])
-            have += len(valid)
-            if have == 0 and drawn >= MAX_BARREN_DRAWS:
-                raise NoFreeSpaceError(f"no valid configuration in {drawn} draws: the free space seems empty")
-            rate = max(have / drawn, 1e-3)
-        return np.concatenate(kept)[:n], drawn
+            valid = np.flatnonzero(self.validity.valid(cand))
+            return cand[valid], valid
+
+        return collect(n, batch, "no valid configuration in {drawn} draws: the free space seems empty")
+
+
+def collect(n: int, batch, barren: str) -> tuple[np.ndarray, int]:
+    """The first ``n`` states a stream of draws keeps, in draw order, and the draws used up to the n-th one.
+
+    ``batch(count)`` makes the next ``count`` draws and returns the states
+    they keep and, for each, its draw's index in the batch (ascending).
+    Batches are sized from the yield seen so far, never beyond
+    :data:`MAX_BATCH`; the states kept are those a one-draw-at-a-time loop
+    would keep. :class:`NoFreeSpaceError` with ``barren`` (``{drawn}``
+    filled in) once :data:`MAX_BARREN_DRAWS` draws kept nothing.
+    """
+    kept: list[np.ndarray] = []
+    have = drawn = 0
+    rate = 0.5  # first guess of the yield per draw; then the yield seen so far
+    while have < n:
+        count = min(int(math.ceil((n - have) / rate * 1.1)) + 16, MAX_BATCH)
+        states, index = batch(count)
+        states, index = states[: n - have], index[: n - have]
+        # Count the draws up to the n-th kept state only.
+        drawn += count if have + len(index) < n else int(index[-1]) + 1
+        kept.append(states)
+        have += len(index)
+        if have == 0 and drawn >= MAX_BARREN_DRAWS:
+            raise NoFreeSpaceError(barren.format(drawn=drawn))
+        rate = max(have / drawn, 1e-3)
+    return np.concatenate(kept)[:n], drawn
 
 
 @register_sampler("uniform")
@@ -197,20 +215,7 @@ class PairSampler:
         Raises :class:`NoFreeSpaceError` if :data:`MAX_BARREN_DRAWS` pairs give
         no state at all.
         """
-        kept: list[np.ndarray] = []
-        have = drawn = 0
-        rate = 0.5  # first guess of the yield per pair (as the rejection sampler's); then the yield seen so far
-        while have < n:
-            count = min(int(math.ceil((n - have) / rate * 1.1)) + 16, MAX_BATCH)
-            states, index = self.batch(count)
-            states, index = states[: n - have], index[: n - have]
-            drawn += count if have + len(index) < n else int(index[-1]) + 1
-            kept.append(states)
-            have += len(index)
-            if have == 0 and drawn >= MAX_BARREN_DRAWS:
-                raise NoFreeSpaceError(f"no {self.name} sample in {drawn} draws: {self.barren}")
-            rate = max(have / drawn, 1e-3)
-        return np.concatenate(kept)[:n], drawn
+        return collect(n, self.batch, f"no {self.name} sample in {{drawn}} draws: {self.barren}")
 
 
 @register_sampler("gaussian")
