@@ -580,7 +580,8 @@ def _sweep(args) -> int:
     written; 2 a bad spec, output path or unreachable scheduler; 130 interrupted
     (the runs so far are written; run the same command again to resume).
     """
-    from .study.sweep import SchedulerError, SpecError, TableWriteError, csv_path, load_spec, read_table, run_sweep
+    from .study.sweep import (KEY_COLUMNS, SchedulerError, SpecError, TableWriteError, csv_path, load_spec, read_table,
+                              run_sweep)
 
     try:
         spec = load_spec(args.spec)
@@ -592,9 +593,15 @@ def _sweep(args) -> int:
     _check_output("--out", args.out, ".parquet")
     _check_output("--out", str(csv_path(args.out)), ".csv")
     try:
-        read_table(args.out)
+        old = read_table(args.out)
     except ValueError as exc:
         raise UsageError(f"--out: {exc}") from None
+    if old is not None:
+        keys = {run.key for run in spec.runs()}
+        stray = sum(key not in keys for key in zip(*(old[c].tolist() for c in KEY_COLUMNS)))
+        if stray:
+            _warning(f"--out {args.out} holds {stray} rows that are not runs of {args.spec}: the table written "
+                     f"in their place leaves them out")
     t0 = time.perf_counter()
     try:
         table = run_sweep(spec, jobs=args.jobs, scheduler=args.scheduler, out=args.out)

@@ -273,3 +273,17 @@ def test_several_grids_run_into_one_table_with_their_own_seeds(tmp_path):
     with pytest.raises(SpecError) as err:
         parse_spec({"sweep": [one, dict(two, n=[0])]})
     assert "sweep[1].n" in str(err.value)
+
+
+def test_the_cli_warns_before_it_drops_rows_of_another_spec(small, tmp_path, capsys):
+    spec, one = small
+    out = tmp_path / "other.parquet"
+    stray = one.iloc[:2].copy()
+    stray["seed"] += 1  # not runs of this spec
+    pd.concat([one, stray]).to_parquet(out)
+    code, _, err = cli(capsys, spec, "--out", out)
+    assert code == 0
+    assert "holds 2 rows that are not runs of" in err and err.count("\n") == 1
+    same_but_timing(one, pd.read_parquet(out))
+    code, _, err = cli(capsys, spec, "--out", out)  # nothing stray any more: no warning
+    assert code == 0 and err == ""

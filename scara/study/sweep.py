@@ -90,7 +90,8 @@ to it) every :data:`SAVE_EVERY_S` seconds while the runs come in, and at the
 end, also when interrupted. A sweep whose ``out`` already holds rows skips
 every run whose key columns (:data:`KEY_COLUMNS`, the seed included) match a
 row there, and keeps that row; rows of the file that are not runs of this
-spec are dropped. An interrupted sweep run again therefore finishes the work
+spec are dropped (``python -m scara sweep`` says how many, on stderr, before
+it starts). An interrupted sweep run again therefore finishes the work
 and gives the same table (but for the timing columns) as an uninterrupted one.
 """
 
