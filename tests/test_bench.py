@@ -85,11 +85,20 @@ def test_bench_check_flag_sets_the_exit_code(monkeypatch, capsys):
     fake = pd.DataFrame([{"map": "circles", "n": 1000, "median_ms": 7.0, "ratio_to_floor": 2.1, "peak_mb": 3.0}])
     monkeypatch.setattr(bench, "run", lambda sizes, reps: fake)
     monkeypatch.setattr(bench, "joint_run", lambda reps: FAKE_JOINT)
+    # The planners' section and the sweep run for real in `make bench`; here their tables are given, every target met.
+    planners = pd.DataFrame([{"map": "circles", "n": 10_000, "prm*_ratio": 1.005, "prm*_over_prm": 3.0,
+                              "checks_eager_over_lazy": 1000.0, "eager_over_lazy": 2.5, "lazy_length_diff": 0.0}])
+    monkeypatch.setattr(bench, "planners_run", lambda reps: planners)
+    monkeypatch.setattr(bench, "sweep_speedup", lambda: pd.DataFrame(
+        [{"runs": 2000, "jobs1_s": 40.0, "jobs2_s": 20.0, "speedup": 2.0, "same_table": True}]))
     # The exact reference's timing runs for real in `make bench`; here its table is given, within its limits.
     monkeypatch.setattr(bench, "reference_run", lambda: pd.DataFrame([{"circles": 200, "median_s": 0.5, "peak_mb": 58.0}]))
     assert bench.main(["--n", "1000"]) == 0
     assert bench.main(["--n", "1000", "--check"]) == 1
     assert "NO" in capsys.readouterr().out
+    assert bench.main(["--planners-only", "--check"]) == 0  # every planner target met in the given tables
+    planners.loc[0, "prm*_ratio"] = 1.007
+    assert bench.main(["--planners-only", "--check"]) == 1
     with pytest.raises(SystemExit) as exc:
         bench.main(["--n", "0"])
     assert exc.value.code == 2
