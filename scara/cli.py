@@ -55,8 +55,9 @@ EXIT_BROKEN_PIPE = 128 + 13  # 128 + SIGPIPE
 DEFAULT_RATE_HZ = 1000.0
 
 #: The command-line flag of each :class:`PRMSettings` field (``SettingsError.field``).
-SETTING_FLAGS = {"n": "--n", "k": "--k", "planner": "--planner", "metric": "--metric", "sampler": "--sampler", "edge_check": "--edge-check",
-                 "step_m": "--step", "step_rad": "--step", "elbow": "--elbow", "space": "--space"}
+SETTING_FLAGS = {"n": "--n", "k": "--k", "planner": "--planner", "metric": "--metric", "sampler": "--sampler",
+                 "edge_check": "--edge-check", "step_m": "--step", "step_rad": "--step", "elbow": "--elbow",
+                 "space": "--space"}
 #: The local planner each space uses unless ``--edge-check`` says otherwise.
 DEFAULT_EDGE_CHECK = {"hand": "exact", "joint": "certified"}
 

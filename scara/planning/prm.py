@@ -113,7 +113,6 @@ class PRMSettings:
         if not isinstance(self.try_direct, bool):
             raise SettingsError("try_direct", f"try_direct must be True or False, got {self.try_direct!r}")
 
-
     @property
     def lazy(self) -> bool:
         """The planner checks edges only when a shortest path uses them."""
