@@ -376,18 +376,14 @@ def _plan_kwargs(args, settings: PRMSettings) -> dict:
                 step_rad=settings.step_rad, planner=settings.planner)
 
 
-#: Cells per joint of the joint-space grid reference that ``--space joint`` compares against.
-JOINT_REFERENCE_CELLS = 1024
-
-
 def _optimum(args, scenario):
     """The exact shortest hand path, or in the joint space the grid reference; None with ``--no-optimum``."""
     if args.no_optimum:
         return None
     if args.space == "joint":
-        from .planning.joint_reference import joint_reference
+        from .planning.joint_reference import DEFAULT_CELLS, joint_reference
 
-        return joint_reference(scenario, JOINT_REFERENCE_CELLS)
+        return joint_reference(scenario, DEFAULT_CELLS)
     from .planning.reference import shortest_path  # imported here: only this branch needs it
 
     return shortest_path(scenario)

@@ -121,6 +121,8 @@ MOVES = np.array([(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-
                   (1, 2), (1, -2), (-1, 2), (-1, -2), (2, 1), (2, -1), (-2, 1), (-2, -1)], dtype=np.int64)
 #: Smallest grid accepted [cells per joint].
 MIN_CELLS = 8
+#: Cells per joint of the reference that the command line and the sweeps compare plans against (0.352 deg).
+DEFAULT_CELLS = 1024
 #: End configurations are joined to the free cell centres within this many cells (each joint) of their own cell.
 END_REACH_CELLS = 2
 #: Configurations per batch of clearance computations (bounds the memory of the closed-form distances).
@@ -298,7 +300,7 @@ def _near(a: np.ndarray, b: np.ndarray, n: int, periodic: bool) -> bool:
     return bool(np.all(d <= END_REACH_CELLS))
 
 
-def joint_reference(scenario: Scenario, cells: int = 1024) -> JointReference:
+def joint_reference(scenario: Scenario, cells: int = DEFAULT_CELLS) -> JointReference:
     """The shortest certified path on a ``cells x cells`` grid of the joint space (module docstring).
 
     Raises ``ValueError`` if ``cells`` is not an int ``>= MIN_CELLS``,

@@ -202,7 +202,7 @@ def lazy_search(roadmap: LazyRoadmap, edges, starts, goals, start_emb, goal_emb)
     bound = FIRST_BOUND * float(np.min(h[n:]))
     while True:
         searches += 1
-        dist, pred, best, total = _bounded_search(graph, size - 1, goal_links, goal_h, bound)
+        pred, best, total = _bounded_search(graph, size - 1, goal_links, goal_h, bound)
         if best is None:
             return None, searches
         bound = NEXT_BOUND * total  # the next round's cost is at least this round's
@@ -252,7 +252,7 @@ def lazy_search(roadmap: LazyRoadmap, edges, starts, goals, start_emb, goal_emb)
 def _bounded_search(graph, source: int, goal_links: _Links, goal_h: np.ndarray, bound: float):
     """A* (Dijkstra on reduced weights) from ``source`` with growing bounds on ``g + h``.
 
-    Returns ``(dist, pred, best goal link, its g + h)``, or ``best`` None if
+    Returns ``(predecessors, best goal link, its g + h)``, or ``best`` None if
     no goal link can be reached at all. A goal link's ``g + h`` is the
     reduced distance of its node plus ``w - h`` at the node, which is never
     negative (``h`` is the distance to the nearest goal configuration), so
@@ -268,9 +268,9 @@ def _bounded_search(graph, source: int, goal_links: _Links, goal_h: np.ndarray, 
         best = int(np.argmin(total))
         value = float(total[best])
         if np.isfinite(value) and value <= limit:
-            return dist, pred, best, value
+            return pred, best, value
         if not np.isfinite(limit):
-            return dist, pred, None, np.inf
+            return pred, None, np.inf
         bound = value * (1.0 + 1e-12) if np.isfinite(value) else bound * BOUND_GROWTH
     raise AssertionError("unreachable")  # the last attempt has no bound
 

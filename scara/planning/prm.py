@@ -252,7 +252,7 @@ def query(roadmap: Roadmap, start, goal) -> PlanResult:
     si, node_path, gj = route if found else (0, [], 0)
     if found:
         path = np.vstack([starts[si:si + 1], roadmap.points[node_path], goals[gj:gj + 1]])
-        length = polyline_length(_hand_curve(space, path))
+        length = polyline_length(hand_curve(space, path))
         emb_path = np.vstack([start_emb[si:si + 1], roadmap.embedding[node_path], goal_emb[gj:gj + 1]])
         cost = float(np.sum(metric.distance(emb_path[1:], emb_path[:-1])))
     else:
@@ -280,7 +280,7 @@ class _CountedEdges:
 HAND_TRACE_STEP_RAD = 0.002
 
 
-def _hand_curve(space, path: np.ndarray) -> np.ndarray:
+def hand_curve(space, path: np.ndarray) -> np.ndarray:
     """The hand's positions along ``path`` [m]: the states themselves in the hand space; traced along each joint edge."""
     if space.name == "hand" or len(path) < 2:
         return space.hand_path(path)
@@ -289,11 +289,6 @@ def _hand_curve(space, path: np.ndarray) -> np.ndarray:
     t = (np.arange(edge.size) - np.repeat(np.cumsum(pieces) - pieces, pieces)) / np.repeat(pieces, pieces)
     states = np.vstack([space.interpolate(path[edge], path[edge + 1], t), path[-1:]])
     return space.hand_path(states)
-
-
-def hand_curve(space, path: np.ndarray) -> np.ndarray:
-    """The hand's positions [m] along a ``path`` of ``space``'s states (traced along each edge in the joint space)."""
-    return _hand_curve(space, path)
 
 
 def _valid_ends(space, validity, value, name: str) -> tuple[np.ndarray, tuple[str, ...]]:

@@ -115,34 +115,27 @@ def build_roadmap(space: StateSpace, settings, *, rng: int | np.random.Generator
     tree = metric.tree(emb)
     a, b = candidate_pairs(metric, tree, emb, neighbours.k_for(len(points)))
     t2 = time.perf_counter()
-    if settings.lazy:
-        return _lazy_roadmap(points, space, settings, metric, emb, tree, seed, n_drawn, validity, edges, neighbours,
-                             sampler, a, b, {"sample": t1 - t0, "neighbours": t2 - t1})
-    # A checker that works per node (the certified joint check: each node's clearance once) says so.
-    check_indexed = getattr(edges, "check_indexed", None)
-    verdict = check_indexed(points, a, b) if check_indexed else edges.check(points[a], points[b])
-    candidates = Candidates(a, b, verdict.ok, verdict.blocked_by)
-    t3 = time.perf_counter()
-    a, b = a[verdict.ok], b[verdict.ok]
-    graph = graph_from_edges(points, a, b, metric.distance(emb[a], emb[b]))
+    if settings.lazy:  # stage 3 skipped: every candidate kept unchecked, and the lazy search's matrix built
+        from .lazy import LazyRoadmap, search_matrix, unchecked_candidates
+
+        kind, graph, checks, t3 = LazyRoadmap, None, 0, t2  # no edge checked: no edge-check time
+        candidates = Candidates(a, b, *unchecked_candidates(a))
+        matrix = search_matrix(len(points), a, b, metric.distance(emb[a], emb[b]))
+    else:
+        # A checker that works per node (the certified joint check: each node's clearance once) says so.
+        check_indexed = getattr(edges, "check_indexed", None)
+        verdict = check_indexed(points, a, b) if check_indexed else edges.check(points[a], points[b])
+        kind, checks = Roadmap, len(a)
+        candidates = Candidates(a, b, verdict.ok, verdict.blocked_by)
+        t3 = time.perf_counter()
+        a, b = a[verdict.ok], b[verdict.ok]
+        graph = graph_from_edges(points, a, b, metric.distance(emb[a], emb[b]))
     t4 = time.perf_counter()
     seconds = {"sample": t1 - t0, "neighbours": t2 - t1, "edge_check": t3 - t2, "graph": t4 - t3}
-    return Roadmap(graph, points, space, settings, metric, emb, tree, seed, n_drawn, seconds, candidates, validity,
-                   edges, neighbours, sampler.validity_checks, len(candidates))
-
-
-def _lazy_roadmap(points, space, settings, metric, emb, tree, seed, n_drawn, validity, edges, neighbours, sampler,
-                  a, b, seconds) -> Roadmap:
-    """Stage 3 skipped: every candidate kept unchecked, and the search matrix built (:mod:`scara.planning.lazy`)."""
-    from .lazy import LazyRoadmap, search_matrix, unchecked_candidates
-
-    t0 = time.perf_counter()
-    candidates = Candidates(a, b, *unchecked_candidates(a))
-    matrix = search_matrix(len(points), a, b, metric.distance(emb[a], emb[b]))  # the lazy search's graph
-    seconds = dict(seconds, edge_check=0.0, graph=time.perf_counter() - t0)
-    roadmap = LazyRoadmap(None, points, space, settings, metric, emb, tree, seed, n_drawn, seconds, candidates, validity,
-                          edges, neighbours, sampler.validity_checks, 0)
-    roadmap.matrix = matrix
+    roadmap = kind(graph, points, space, settings, metric, emb, tree, seed, n_drawn, seconds, candidates, validity,
+                   edges, neighbours, sampler.validity_checks, checks)
+    if settings.lazy:
+        roadmap.matrix = matrix
     return roadmap
 
 

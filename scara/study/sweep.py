@@ -116,8 +116,6 @@ from ..world.scenario import ScenarioError, load_scenario
 if TYPE_CHECKING:
     import pandas as pd
 
-#: Cells per joint of the joint-space grid reference (as ``python -m scara plan --space joint``).
-JOINT_REFERENCE_CELLS = 1024
 #: Seconds between two writes of the growing table.
 SAVE_EVERY_S = 10.0
 #: Columns that identify a run: a row of an earlier output with the same values is not run again.
@@ -383,9 +381,9 @@ def optimum(scenario, space: str) -> tuple[float, str, str]:
     loaded (the whole-arm base is taken here for the joint space).
     """
     if space == "joint":
-        from ..planning.joint_reference import joint_reference
+        from ..planning.joint_reference import DEFAULT_CELLS, joint_reference
 
-        ref = joint_reference(scenario.for_whole_arm(), JOINT_REFERENCE_CELLS)
+        ref = joint_reference(scenario.for_whole_arm(), DEFAULT_CELLS)
         return (ref.cost_rad if ref.found else math.nan), "rad", "grid upper bound"
     from ..planning.reference import shortest_path
 
