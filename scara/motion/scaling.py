@@ -4,16 +4,15 @@ A time scaling maps a time ``t`` [s] to the piece ``i`` the path is on, the
 fraction ``u in [0, 1]`` of that piece, and the rates ``u'`` [1/s] and
 ``u''`` [1/s^2]. With the piece's length ``L_i`` the arc length is
 ``s = s_i + u L_i``, so ``s' = L_i u'`` and ``s'' = L_i u''``.
-:class:`TimeScaling` is the protocol; :class:`QuinticScaling` is the one
-implemented, the paper replication's choice.
+:class:`TimeScaling` is the protocol; :class:`QuinticScaling` is the paper
+replication's choice.
 
-A time-optimal scaling (TOPP-RA under joint torque limits,
-:class:`scara.motion.limits.Limits`) fits the same protocol: on a polyline
-the hand must rest at every corner, so it is one rest-to-rest problem per
-piece (``u' = 0`` at both ends), solved over the piece's joint-space geometry
-``q(u), dq/du, d2q/du2`` (:func:`scara.motion.trajectory.joint_geometry`);
-its ``knot_times_s`` are the sums of the piece durations and ``at(t)``
-evaluates the piece's solution. It is not implemented here.
+The time-optimal scaling under joint speed, acceleration and torque limits
+(TOPP-RA, :class:`scara.motion.optimal.OptimalScaling`) fits the same
+protocol: on a polyline the motion must rest at every corner, so it is one
+rest-to-rest problem per piece (``u' = 0`` at both ends), solved over the
+piece's joint-space geometry ``q(u), dq/du, d2q/du2``
+(:func:`scara.motion.trajectory.joint_geometry`).
 """
 
 from __future__ import annotations
@@ -34,10 +33,10 @@ JOINT_SPEED_MAX_RADPS = 1.0
 #: Default limit on each joint's acceleration for a joint-space path [rad/s^2] (likewise).
 JOINT_ACCEL_MAX_RADPS2 = 5.0
 
-#: The timings :func:`scara.motion.trajectory.time_path` offers; a time-optimal
-#: one (TOPP-RA) is planned, not implemented.
-Timing = Literal["quintic"]
-TIMINGS = ("quintic",)
+#: The timings :func:`scara.motion.trajectory.time_path` offers: this module's quintic, and the
+#: time-optimal one under joint limits (:mod:`scara.motion.optimal`).
+Timing = Literal["quintic", "optimal"]
+TIMINGS = ("quintic", "optimal")
 
 #: Peak of ds/dtau and of |d2s/dtau2| for the quintic s(tau) [-].
 _S1_PEAK = 1.875

@@ -83,6 +83,7 @@ from ..model.arm import Arm, Elbow, forward_kinematics, jacobian, jacobian_dot_q
 from ..model.dynamics import GRAVITY_CHOICES, Gravity, inverse_dynamics
 from ._checks import points, positive_number
 from .limits import Limits, LimitViolation, check_limits, limit_pair  # noqa: F401
+from .optimal import DEFAULT_LIMITS, InfeasibleLimitsError, OptimalScaling, optimal_scaling  # noqa: F401
 from .path import HandPath, JointPath, PathGeometry, Topology, check_in_reach, knots  # noqa: F401
 from .rates import SINGULAR_SIN_Q2, hand_from_joints, joints_from_hand  # noqa: F401
 from .report import MotionReport, report  # noqa: F401
@@ -255,16 +256,25 @@ def time_path(path, arm: Arm, *, elbow: Elbow = "down", gravity: Gravity = "vert
               duration_s: float | None = None, v_max_mps: float = HAND_SPEED_MAX_MPS,
               a_max_mps2: float = HAND_ACCEL_MAX_MPS2, timing: Timing = "quintic", space: str = "hand",
               topology: Topology | None = None, qd_max_radps=JOINT_SPEED_MAX_RADPS,
-              qdd_max_radps2=JOINT_ACCEL_MAX_RADPS2) -> Trajectory:
+              qdd_max_radps2=JOINT_ACCEL_MAX_RADPS2, limits: Limits | None = None) -> Trajectory:
     """Time a polyline path (the module docstring says how) and return the :class:`Trajectory`.
 
     ``space="hand"`` (the default): ``path`` (m, 2) [m], m >= 2, in the map
     frame; repeated consecutive points are dropped. A path whose points all
     coincide (start equals goal) gives a trajectory of zero duration, at rest
-    at that point (then ``duration_s`` must be left unset). ``timing`` is
-    ``"quintic"``, the only one so far (:mod:`scara.motion.scaling`).
-    ``v_max_mps`` and ``a_max_mps2`` limit the hand; ``topology``,
-    ``qd_max_radps`` and ``qdd_max_radps2`` are not used.
+    at that point (then ``duration_s`` must be left unset). With the default
+    ``timing="quintic"``, ``v_max_mps`` and ``a_max_mps2`` limit the hand;
+    ``topology``, ``qd_max_radps`` and ``qdd_max_radps2`` are not used.
+
+    ``timing="optimal"`` (either space): the shortest rest-to-rest motion of
+    each edge within the joint ``limits`` (a :class:`Limits`, default
+    :data:`scara.motion.optimal.DEFAULT_LIMITS`: 3 rad/s, 20 rad/s^2, 60 and
+    20 N m), by TOPP-RA (:mod:`scara.motion.optimal`); ``duration_s``,
+    ``v_max_mps``, ``a_max_mps2``, ``qd_max_radps`` and ``qdd_max_radps2``
+    are not used (``duration_s`` must be left unset), and ``limits`` is used
+    by this timing only. It raises
+    :class:`~scara.motion.optimal.InfeasibleLimitsError` (a ``ValueError``)
+    where holding the arm still takes more torque than ``tau_max``.
 
     ``space="joint"`` (or ``"joints"``, the name :attr:`PathGeometry.space`
     gives): ``path`` is (m, 2) configurations [rad], m >= 2, joined straight
@@ -292,9 +302,11 @@ def time_path(path, arm: Arm, *, elbow: Elbow = "down", gravity: Gravity = "vert
     """
     if space not in SPACES:
         raise ValueError(f"space must be 'hand' or 'joint', got {space!r}")
+    _check_timing(timing)
+    limits = _optimal_limits(timing, limits, duration_s)
     if space != "hand":
         return _time_joint_path(path, arm, elbow, gravity, duration_s, timing, topology, qd_max_radps,
-                                qdd_max_radps2)
+                                qdd_max_radps2, limits)
     if topology is not None:
         raise ValueError(f"topology applies to a joint-space path (space='joint') only; a hand path is straight "
                          f"in the map, so leave topology unset, got {topology!r}")
@@ -302,7 +314,6 @@ def time_path(path, arm: Arm, *, elbow: Elbow = "down", gravity: Gravity = "vert
         raise ValueError("path is a JointPath (configurations [rad]): pass space='joint' to time it")
     pts = points("path", path)
     _check_model(arm, elbow, gravity)
-    _check_timing(timing)
     v_max_mps = positive_number("v_max_mps", v_max_mps)
     a_max_mps2 = positive_number("a_max_mps2", a_max_mps2)
     if duration_s is not None:
@@ -312,6 +323,8 @@ def time_path(path, arm: Arm, *, elbow: Elbow = "down", gravity: Gravity = "vert
     if len(hand_path.lengths) == 0 and duration_s is not None:
         raise ValueError(f"duration_s={duration_s!r} cannot be met: the path has no length (all its points coincide), "
                          f"so its trajectory has zero duration; leave duration_s unset")
+    if timing == "optimal":
+        return Trajectory(hand_path, optimal_scaling(hand_path, arm, elbow, gravity, limits), arm, elbow, gravity)
     times = quintic_durations(hand_path.lengths, v_max_mps, a_max_mps2, duration_s)
     if not (np.all(np.isfinite(times)) and np.all(np.diff(times) > 0)):
         raise ValueError(f"the timing gives an edge of zero or non-finite duration (duration_s={duration_s!r}, "
@@ -320,10 +333,9 @@ def time_path(path, arm: Arm, *, elbow: Elbow = "down", gravity: Gravity = "vert
 
 
 def _time_joint_path(path, arm, elbow, gravity, duration_s, timing, topology, qd_max_radps,
-                     qdd_max_radps2) -> Trajectory:
-    """:func:`time_path` with ``space="joint"``: quintic rest-to-rest per straight joint-space edge."""
+                     qdd_max_radps2, limits) -> Trajectory:
+    """:func:`time_path` with ``space="joint"``: rest-to-rest per straight joint-space edge, quintic or optimal."""
     _check_model(arm, elbow, gravity)
-    _check_timing(timing)
     if topology is not None and topology not in TOPOLOGIES:
         raise ValueError(f"topology must be 'torus' or 'box', got {topology!r}")
     qd_max = _joint_limit("qd_max_radps", qd_max_radps, "rad/s")
@@ -346,6 +358,8 @@ def _time_joint_path(path, arm, elbow, gravity, duration_s, timing, topology, qd
     if len(joint_path.lengths) == 0 and duration_s is not None:
         raise ValueError(f"duration_s={duration_s!r} cannot be met: the path has no length (all its configurations "
                          f"coincide), so its trajectory has zero duration; leave duration_s unset")
+    if timing == "optimal":
+        return Trajectory(joint_path, optimal_scaling(joint_path, arm, elbow, gravity, limits), arm, elbow, gravity)
     times = quintic_durations_per_axis(np.diff(joint_path.vertices, axis=0), qd_max, qdd_max, duration_s)
     if not (np.all(np.isfinite(times)) and np.all(np.diff(times) > 0)):
         raise ValueError(f"the timing gives an edge of zero or non-finite duration (duration_s={duration_s!r}, "
@@ -370,8 +384,24 @@ def _joint_limit(name: str, value, unit: str) -> np.ndarray:
 
 def _check_timing(timing) -> None:
     if timing not in TIMINGS:
-        raise ValueError(f"timing must be one of {TIMINGS} (a time-optimal timing is planned, not implemented), "
-                         f"got {timing!r}")
+        raise ValueError(f"timing must be one of {TIMINGS}, got {timing!r}")
+
+
+def _optimal_limits(timing, limits, duration_s) -> Limits | None:
+    """The optimal timing's limits (``DEFAULT_LIMITS`` unless given); ``ValueError`` for what does not apply."""
+    if timing != "optimal":
+        if limits is not None:
+            raise ValueError("limits apply to timing='optimal' only; the quintic timing takes v_max_mps and "
+                             "a_max_mps2 (hand) or qd_max_radps and qdd_max_radps2 (joint space)")
+        return None
+    if duration_s is not None:
+        raise ValueError(f"duration_s={duration_s!r} cannot be combined with timing='optimal', whose duration is "
+                         f"the shortest the limits allow; leave duration_s unset")
+    if limits is None:
+        return DEFAULT_LIMITS
+    if not isinstance(limits, Limits):
+        raise ValueError(f"limits must be a scara.motion.Limits, got {type(limits).__name__}")
+    return limits
 
 
 def _check_model(arm, elbow, gravity) -> None:

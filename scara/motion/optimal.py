@@ -1,0 +1,330 @@
+"""Time-optimal timing of a path under joint speed, acceleration and torque limits (TOPP-RA).
+
+The quintic timing (:class:`~scara.motion.scaling.QuinticScaling`) limits
+the hand and leaves the torques to follow. Here the limits are on the joints
+and the motors: ``|q'_j| <= qd_max_j``, ``|q''_j| <= qdd_max_j`` and
+``|tau_j| <= tau_max_j``, with ``tau`` from the model's inverse dynamics
+(eqs. (3)-(5), either gravity choice). The shortest motion along the path
+within them is found by TOPP-RA (Pham & Pham 2018), from the ``toppra``
+package with its Seidel solver; nothing of the parameterization is written
+here.
+
+**What toppra is given.** The path is the checked one, exactly: on each
+piece (edge) ``i`` the path coordinate is the arc length ``s in [0, L_i]``
+within the piece (in m for a hand path, rad for a joint path), and the
+joint geometry ``q(s)``, ``dq/ds``, ``d2q/ds2`` is evaluated exactly at
+each grid point (inverse kinematics and its rates for a hand path,
+:func:`scara.motion.trajectory.joint_geometry`; the straight joint edge for
+a joint path). No spline is fitted through the waypoints (a cubic spline
+overshoots the checked edges, toppra issues 9 and 13). With
+``q' = q_s s'`` and ``q'' = q_s s'' + q_ss s'^2``, eq. (3) becomes
+``tau = a(s) s'' + b(s) s'^2 + c(s)`` with ``a = M q_s``,
+``b = M q_ss + C(q, q_s) q_s`` and ``c = G`` (toppra's
+``JointTorqueConstraint``; :class:`_Torque` computes the same three terms
+from :func:`scara.inverse_dynamics` over all grid points at once instead of
+one call per point).
+
+**Rest at every corner.** A polyline has a kink at each vertex, which no
+finite acceleration can pass at speed, so each piece is its own
+rest-to-rest problem (``s' = 0`` at both ends), exact on its straight edge.
+The motion stops where the quintic timing stops; only the profile between
+corners changes. Blended corners are not offered: a blend leaves the
+checked edges, and would need its own exact (hand) or certified (joint)
+check.
+
+**Discretization.** TOPP-RA enforces the limits at grid points and holds
+``s''`` constant between them. Each piece gets
+:data:`GRID_INTERVALS_PER_EDGE` equal intervals and toppra's first-order
+interpolation discretization (the limits hold at both ends of every
+interval for that interval's ``s''``). Between grid points a limit can be
+exceeded a little; the tests check that on a 1 kHz resampling none is by
+more than 1 %.
+
+**The default limits** (:data:`DEFAULT_LIMITS`): joint speed 3 rad/s, joint
+acceleration 20 rad/s^2, torques 60 N m (joint 1) and 20 N m (joint 2).
+With vertical gravity, holding the paper's arm still takes up to 54.3 N m
+at joint 1 (stretched out horizontally, ``g (m1 l1 + m2 (l1 + l2))``) and
+12.6 N m at joint 2, so the torque limits leave little to accelerate with
+where the arm reaches out sideways, and they bind; the speed and
+acceleration limits are three to four times the peaks that the quintic
+hand timing asks of the joints on the paper's maps (about 1.1 rad/s and
+7 rad/s^2, :mod:`scara.motion.trajectory`), so the motion can be faster
+than the quintic one where the torques allow.
+
+**When no timing exists.** If holding the arm still somewhere on the path
+takes more torque than the limit (gravity alone, ``c(s)``), no timing can
+pass that point: :class:`InfeasibleLimitsError` names the joint, the limit,
+the torque needed, and where (the piece, ``s``, the hand and the joints).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+
+import numpy as np
+
+from ..model.arm import Arm, Elbow, forward_kinematics
+from ..model.dynamics import Gravity, inverse_dynamics
+from .limits import Limits
+
+#: Default joint limits of the time-optimal timing (the module docstring gives the reasons):
+#: 3 rad/s, 20 rad/s^2, 60 N m at joint 1 and 20 N m at joint 2.
+DEFAULT_LIMITS = Limits(qd_max=3.0, qdd_max=20.0, tau_max=(60.0, 20.0))
+
+#: Equal grid intervals per piece (edge) of the path given to TOPP-RA.
+GRID_INTERVALS_PER_EDGE = 50
+
+#: The limits' names, as :func:`scara.motion.limits.active_limits` spells them.
+LIMIT_QUANTITIES = ("qd", "qdd", "tau")
+
+
+class InfeasibleLimitsError(ValueError):
+    """The limits admit no motion along the path (``ValueError``: the command line gives exit 2)."""
+
+
+@dataclasses.dataclass(frozen=True)
+class OptimalScaling:
+    """A time-optimal rest-to-rest timing of each piece of a path (the module docstring).
+
+    Satisfies :class:`~scara.motion.scaling.TimeScaling`. On piece ``i``, TOPP-RA's
+    grid of fractions ``u_k`` carries path speeds ``u'_k`` [1/s] (0 at both
+    ends), and ``u''`` [1/s^2] is constant on each grid interval, so
+    ``u(t) = u_k + u'_k tau + u'' tau^2 / 2`` for ``tau = t - t_k``. Arrays
+    hold every interval of every piece in order:
+
+    * ``interval_piece`` (K,): the piece each interval is on;
+    * ``interval_t0_s``, ``interval_u0``, ``interval_ud0`` and
+      ``interval_udd`` (K,): its start time [s], fraction, ``u'`` [1/s] and
+      its constant ``u''`` [1/s^2];
+    * ``knot_times_s`` (m,): when the motion is at (and rests at) each vertex.
+
+    ``solve_time_s`` is the wall time toppra took; ``grid_s`` and
+    ``speed_limit`` (per piece, the grid's arc lengths [path unit] and the
+    largest feasible ``s'`` at each, the speed limit curve; ``None`` unless
+    asked for) serve the phase-plane figure.
+    """
+
+    knot_times_s: np.ndarray
+    interval_piece: np.ndarray
+    interval_t0_s: np.ndarray
+    interval_u0: np.ndarray
+    interval_ud0: np.ndarray
+    interval_udd: np.ndarray
+    lengths: np.ndarray
+    limits: Limits
+    solve_time_s: float = 0.0
+    grid_s: tuple | None = None
+    speed_limit: tuple | None = None
+
+    @property
+    def duration_s(self) -> float:
+        return float(self.knot_times_s[-1])
+
+    def at(self, t):
+        t = np.clip(np.asarray(t, dtype=float), 0.0, self.duration_s)
+        if len(self.knot_times_s) < 2:  # a path of zero length: at rest at its one point
+            z = np.zeros(t.shape)
+            return np.zeros(t.shape, dtype=int), z, z.copy(), z.copy()
+        k = np.clip(np.searchsorted(self.interval_t0_s, t, side="right") - 1, 0, len(self.interval_t0_s) - 1)
+        tau = t - self.interval_t0_s[k]
+        udd = self.interval_udd[k]
+        ud = np.maximum(self.interval_ud0[k] + udd * tau, 0.0)
+        u = np.clip(self.interval_u0[k] + self.interval_ud0[k] * tau + 0.5 * udd * tau * tau, 0.0, 1.0)
+        return self.interval_piece[k], u, ud, udd
+
+    def phase_plane(self) -> list[tuple[np.ndarray, np.ndarray, np.ndarray | None]]:
+        """Per piece: the grid's arc lengths ``s`` [path unit], the path speed ``s'`` on them [unit/s], and the
+        speed limit curve (``None`` unless the scaling was made with ``speed_limit=True``)."""
+        out = []
+        for i, length in enumerate(self.lengths):
+            on = self.interval_piece == i
+            u = np.append(self.interval_u0[on], 1.0)
+            ud = np.append(self.interval_ud0[on], 0.0)
+            out.append((u * length, ud * length, None if self.speed_limit is None else self.speed_limit[i]))
+        return out
+
+
+def optimal_scaling(path, arm: Arm, elbow: Elbow, gravity: Gravity, limits: Limits, *,
+                    grid_intervals: int = GRID_INTERVALS_PER_EDGE, speed_limit: bool = False) -> OptimalScaling:
+    """The time-optimal rest-to-rest timing of each piece of ``path`` under ``limits`` (module docstring).
+
+    ``path`` is a :class:`~scara.motion.path.PathGeometry` (a hand or a joint
+    path); ``limits`` a :class:`Limits` with an acceleration or a torque limit
+    (without either, nothing bounds how fast a piece starts). With
+    ``speed_limit=True`` the speed limit curve is computed too (for the phase
+    plane; it costs about as much again). Raises
+    :class:`InfeasibleLimitsError` where no timing exists, ``ValueError`` for
+    a path whose joint rates are not finite on the grid (a hand path that
+    starts or ends on a reach circle: the arm is singular there).
+    """
+    import toppra  # here: toppra imports matplotlib.pyplot, which ``import scara`` should not pay for
+    import toppra.algorithm
+    import toppra.constraint as tc
+
+    from .trajectory import joint_geometry  # the trajectory module imports this one
+
+    if limits.qdd_max is None and limits.tau_max is None:
+        raise ValueError("limits must include qdd_max or tau_max: with neither, nothing bounds how fast the motion "
+                         "can start")
+    n_pieces = len(path.lengths)
+    if n_pieces == 0:
+        z = np.zeros(0)
+        return OptimalScaling(np.zeros(1), z.astype(int), z, z, z, z, np.asarray(path.lengths), limits)
+    grid_u = np.linspace(0.0, 1.0, grid_intervals + 1)
+    pieces = np.repeat(np.arange(n_pieces), len(grid_u))
+    u = np.tile(grid_u, n_pieces)
+    q, q_u, q_uu = joint_geometry(path, arm, elbow, pieces, u)
+    length = np.repeat(path.lengths, len(grid_u))[:, None]
+    q_s, q_ss = q_u / length, q_uu / length**2
+    if not (np.all(np.isfinite(q_s)) and np.all(np.isfinite(q_ss))):
+        j = int(np.flatnonzero(~np.all(np.isfinite(q_s) & np.isfinite(q_ss), axis=1))[0])
+        raise ValueError(f"the joint rates dq/ds are not finite on piece {pieces[j]} at u = {u[j]:.3g} (hand at "
+                         f"{tuple(np.round(forward_kinematics(q[j], arm), 6))} m): the arm is singular there (on a "
+                         f"reach circle), where no time-optimal timing is defined; the quintic timing allows it")
+    _check_static_torque(q, pieces, u, arm, gravity, limits, path)
+
+    constraints = []
+    interp = tc.DiscretizationType.Interpolation
+    if limits.qd_max is not None:
+        v = np.array(limits.qd_max)
+        constraints.append(tc.JointVelocityConstraint(np.column_stack([-v, v])))
+    if limits.qdd_max is not None:
+        a = np.array(limits.qdd_max)
+        constraints.append(tc.JointAccelerationConstraint(np.column_stack([-a, a]), discretization_scheme=interp))
+    if limits.tau_max is not None:
+        tau = np.array(limits.tau_max)
+
+        def inv_dyn(q_, qd_, qdd_):
+            return inverse_dynamics(q_, qd_, qdd_, arm, gravity)
+
+        constraints.append(_torque_constraint(tc)(inv_dyn, np.column_stack([-tau, tau]), np.zeros(2),
+                                                  discretization_scheme=interp))
+    sizes = len(grid_u)
+    t_start = time.perf_counter()
+    knot_times = [0.0]
+    t0s, u0s, ud0s, udds, grids, limits_curve = [], [], [], [], [], []
+    for i in range(n_pieces):
+        rows = slice(i * sizes, (i + 1) * sizes)
+        L = float(path.lengths[i])
+        grid_s = grid_u * L
+        piece = _piece_class(toppra)(L, grid_s, q[rows], q_s[rows], q_ss[rows])
+        problem = toppra.algorithm.TOPPRA(constraints, piece, gridpoints=grid_s, solver_wrapper="seidel")
+        _, sd, _ = problem.compute_parameterization(0.0, 0.0)
+        if sd is None or not np.all(np.isfinite(sd)):
+            raise InfeasibleLimitsError(
+                f"TOPP-RA found no timing of piece {i} of {n_pieces} (return code "
+                f"{problem.problem_data.return_code}) under {_limits_text(limits)}")
+        sd = np.sqrt(np.maximum(np.asarray(sd, dtype=float) ** 2, 0.0))
+        sd[0] = sd[-1] = 0.0  # rest at both corners, as asked
+        ds = np.diff(grid_s)
+        moving = sd[1:] + sd[:-1]
+        if np.any(moving <= 0.0):
+            k = int(np.flatnonzero(moving <= 0.0)[0])
+            raise InfeasibleLimitsError(f"the limits allow no motion on piece {i} of {n_pieces} near s = "
+                                        f"{grid_s[k]:.6g} of {L:.6g} (the path speed is zero there) under "
+                                        f"{_limits_text(limits)}")
+        dt = 2.0 * ds / moving
+        sdd = (sd[1:] ** 2 - sd[:-1] ** 2) / (2.0 * ds)
+        start = knot_times[-1]
+        t0s.append(start + np.concatenate([[0.0], np.cumsum(dt)[:-1]]))
+        u0s.append(grid_u[:-1])
+        ud0s.append(sd[:-1] / L)
+        udds.append(sdd / L)
+        knot_times.append(start + float(np.sum(dt)))
+        if speed_limit:
+            feasible = problem.compute_feasible_sets()
+            grids.append(grid_s)
+            limits_curve.append(np.sqrt(np.maximum(feasible[:, 1], 0.0)))
+    solve_s = time.perf_counter() - t_start
+    return OptimalScaling(
+        knot_times_s=np.array(knot_times), interval_piece=np.repeat(np.arange(n_pieces), grid_intervals),
+        interval_t0_s=np.concatenate(t0s), interval_u0=np.concatenate(u0s), interval_ud0=np.concatenate(ud0s),
+        interval_udd=np.concatenate(udds), lengths=np.asarray(path.lengths, dtype=float), limits=limits,
+        solve_time_s=solve_s, grid_s=tuple(grids) if speed_limit else None,
+        speed_limit=tuple(limits_curve) if speed_limit else None)
+
+
+def _check_static_torque(q, pieces, u, arm, gravity, limits, path) -> None:
+    """``InfeasibleLimitsError`` where holding the arm still takes more torque than the limit (no timing passes)."""
+    if limits.tau_max is None:
+        return
+    static = inverse_dynamics(q, np.zeros_like(q), np.zeros_like(q), arm, gravity)
+    over = np.abs(static) / np.array(limits.tau_max)
+    if np.max(over) <= 1.0:
+        return
+    row, joint = np.unravel_index(int(np.argmax(over)), over.shape)
+    i = int(pieces[row])
+    hand = forward_kinematics(q[row], arm)
+    raise InfeasibleLimitsError(
+        f"tau_max for joint {joint + 1} is {limits.tau_max[joint]:g} N m, but holding the arm still on piece {i} "
+        f"of {len(path.lengths)} at s = {u[row] * path.lengths[i]:.6g} of {path.lengths[i]:.6g} (hand at "
+        f"({hand[0]:.4f}, {hand[1]:.4f}) m, q = ({q[row, 0]:.4f}, {q[row, 1]:.4f}) rad) takes "
+        f"{abs(static[row, joint]):.4g} N m against gravity: no timing can pass there")
+
+
+def _limits_text(limits: Limits) -> str:
+    return ", ".join(f"{name}_max = {getattr(limits, name + '_max')}" for name in LIMIT_QUANTITIES
+                     if getattr(limits, name + "_max") is not None)
+
+
+_CLASSES: dict = {}
+
+
+def _piece_class(toppra):
+    """toppra's ``AbstractGeometricPath`` for one piece, known only at the grid (defined once toppra is imported)."""
+    if "piece" not in _CLASSES:
+        class _Piece(toppra.interpolator.AbstractGeometricPath):
+            """One piece of the path on ``s in [0, L]``, exact at the grid points it is built with.
+
+            TOPP-RA evaluates the path at its grid only; anywhere else this raises,
+            so that nothing is interpolated by accident.
+            """
+
+            def __init__(self, length, grid_s, q, q_s, q_ss):
+                self._length, self._grid = length, grid_s
+                self._values = (q, q_s, q_ss)
+
+            @property
+            def dof(self):
+                return 2
+
+            @property
+            def path_interval(self):
+                return np.array([0.0, self._length])
+
+            def __call__(self, path_positions, order=0):
+                s = np.asarray(path_positions, dtype=float)
+                if s.shape != self._grid.shape or np.any(s != self._grid):
+                    raise ValueError("this path is known only at its grid points")
+                return self._values[order]
+
+        _CLASSES["piece"] = _Piece
+    return _CLASSES["piece"]
+
+
+def _torque_constraint(tc):
+    """toppra's ``JointTorqueConstraint`` with its coefficients computed over the whole grid at once."""
+    if "torque" not in _CLASSES:
+        from toppra.constraint.linear_constraint import canlinear_colloc_to_interpolate
+
+        class _Torque(tc.JointTorqueConstraint):
+            """``tau = a s'' + b s'^2 + c`` as toppra's ``JointTorqueConstraint`` defines them,
+            ``c = ID(q, 0, 0)``, ``a = ID(q, 0, q_s) - c``, ``b = ID(q, q_s, q_ss) - c``, from one
+            vectorised call per term instead of one per grid point (no friction)."""
+
+            def compute_constraint_params(self, path, gridpoints):
+                p, ps, pss = path.eval(gridpoints), path.evald(gridpoints), path.evaldd(gridpoints)
+                zero = np.zeros_like(p)
+                c = self.inv_dyn(p, zero, zero)
+                a = self.inv_dyn(p, zero, ps) - c
+                b = self.inv_dyn(p, ps, pss) - c
+                dof = path.dof
+                F = np.vstack([np.eye(dof), -np.eye(dof)])
+                g = np.concatenate([self.tau_lim[:, 1], -self.tau_lim[:, 0]])
+                if self.discretization_type == tc.DiscretizationType.Collocation:
+                    return a, b, c, F, g, None, None
+                return canlinear_colloc_to_interpolate(a, b, c, F, g, None, None, gridpoints, identical=True)
+
+        _CLASSES["torque"] = _Torque
+    return _CLASSES["torque"]
