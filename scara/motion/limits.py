@@ -1,9 +1,11 @@
 """Joint limits: which ones a sampled trajectory exceeds, and where.
 
-The paper states no joint limits, and the timing here does not enforce any
-(it limits the hand); :func:`check_limits` reports what a table would ask of
-the joints. :class:`Limits` is the same set of limits as one value, for the
-time-optimal scaling planned in :mod:`scara.motion.scaling`.
+The paper states no joint limits, and its quintic timing does not enforce
+any (it limits the hand); :func:`check_limits` reports what a table would
+ask of the joints. :class:`Limits` is the same set of limits as one value,
+the input of the time-optimal timing (:mod:`scara.motion.optimal`), and
+:func:`active_limits` says which of them binds at each sample: a
+time-optimal motion has one active at almost every instant.
 """
 
 from __future__ import annotations
@@ -100,3 +102,51 @@ def check_limits(table, qd_max=None, qdd_max=None, tau_max=None) -> list[LimitVi
                 out.append(LimitViolation(quantity, j, float(lim), float(np.max(v)), float(t[idx[0]]), float(t[idx[-1]]),
                                           float(over.mean())))
     return out
+
+
+#: How close to its limit a quantity must be to count as active (:func:`active_limits`): within 2 %.
+ACTIVE_TOLERANCE = 0.02
+
+
+def active_limits(table, limits: Limits, tolerance: float = ACTIVE_TOLERANCE) -> np.ndarray:
+    """Which limit is active at each row of ``table``: ``"qd1"``, ``"qdd2"``, ``"tau1"``, ... or ``""`` for none.
+
+    A limit is active where ``|value| >= (1 - tolerance) * limit``; where
+    several are, the one nearest to (or furthest over) its limit is named.
+    Returns a string array, one entry per row. A bad ``limits`` or table
+    raises ``ValueError``.
+    """
+    if not isinstance(limits, Limits):
+        raise ValueError(f"limits must be a scara.motion.Limits, got {type(limits).__name__}")
+    if not (is_real(tolerance) and 0 <= tolerance < 1):
+        raise ValueError(f"tolerance must be a number in [0, 1), got {tolerance!r}")
+    names, ratios = [], []
+    wanted = [c for q, cols in _COLUMNS.items() if getattr(limits, f"{q}_max") is not None for c in cols]
+    data = table_columns(table, ["t", *wanted])
+    for quantity, cols in _COLUMNS.items():
+        pair = getattr(limits, f"{quantity}_max")
+        if pair is None:
+            continue
+        for j, (col, lim) in enumerate(zip(cols, pair), start=1):
+            names.append(f"{quantity}{j}")
+            ratios.append(np.abs(data[col]) / lim)
+    if not names:
+        return np.full(len(data["t"]), "", dtype="<U4")
+    ratios = np.array(ratios)
+    best = np.argmax(ratios, axis=0)
+    label = np.array(names)[best]
+    return np.where(ratios[best, np.arange(ratios.shape[1])] >= 1.0 - tolerance, label, "")
+
+
+def share_none_active(table, limits: Limits, tolerance: float = ACTIVE_TOLERANCE) -> float:
+    """The share of the motion's time during which no limit is active (:func:`active_limits`), from the
+    table's samples weighted by the time each stands for (half the gap to each neighbour)."""
+    t = table_columns(table, ["t"])["t"]
+    if len(t) < 2:
+        return 0.0
+    weight = np.zeros(len(t))
+    gaps = np.diff(t)
+    weight[:-1] += gaps / 2
+    weight[1:] += gaps / 2
+    none = active_limits(table, limits, tolerance) == ""
+    return float(np.sum(weight[none]) / np.sum(weight))

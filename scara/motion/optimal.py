@@ -154,9 +154,12 @@ def optimal_scaling(path, arm: Arm, elbow: Elbow, gravity: Gravity, limits: Limi
     (without either, nothing bounds how fast a piece starts). With
     ``speed_limit=True`` the speed limit curve is computed too (for the phase
     plane; it costs about as much again). Raises
-    :class:`InfeasibleLimitsError` where no timing exists, ``ValueError`` for
-    a path whose joint rates are not finite on the grid (a hand path that
-    starts or ends on a reach circle: the arm is singular there).
+    :class:`InfeasibleLimitsError` where no timing exists, and ``ValueError``
+    if the joint geometry is not finite on the grid. A hand path may start or
+    end on a reach circle (the singular arm, where ``dq/ds`` is infinite and
+    :mod:`scara.motion.rates` takes the least-squares rate): from rest at
+    constant ``s''`` the joints then move like ``t``, at finite speed and
+    acceleration, and the limits hold (a test checks it at 20 kHz).
     """
     import toppra  # here: toppra imports matplotlib.pyplot, which ``import scara`` should not pay for
     import toppra.algorithm
@@ -179,9 +182,8 @@ def optimal_scaling(path, arm: Arm, elbow: Elbow, gravity: Gravity, limits: Limi
     q_s, q_ss = q_u / length, q_uu / length**2
     if not (np.all(np.isfinite(q_s)) and np.all(np.isfinite(q_ss))):
         j = int(np.flatnonzero(~np.all(np.isfinite(q_s) & np.isfinite(q_ss), axis=1))[0])
-        raise ValueError(f"the joint rates dq/ds are not finite on piece {pieces[j]} at u = {u[j]:.3g} (hand at "
-                         f"{tuple(np.round(forward_kinematics(q[j], arm), 6))} m): the arm is singular there (on a "
-                         f"reach circle), where no time-optimal timing is defined; the quintic timing allows it")
+        raise ValueError(f"the joint geometry dq/ds, d2q/ds2 is not finite on piece {pieces[j]} at u = {u[j]:.3g}: "
+                         f"no time-optimal timing is defined there")
     _check_static_torque(q, pieces, u, arm, gravity, limits, path)
 
     constraints = []

@@ -23,19 +23,23 @@ from ..planning.prm import PlanResult, plan
 PANEL_RATE_HZ = 200.0
 
 
-def time_result(result: PlanResult, scenario, *, elbow: str = "down", gravity: str = "vertical"):
+def time_result(result: PlanResult, scenario, *, elbow: str = "down", gravity: str = "vertical",
+                timing: str = "quintic"):
     """The :class:`~scara.motion.trajectory.Trajectory` of a found plan, timed in the space it was planned in.
 
     Hand space: the hand on the checked polyline, joints by inverse
     kinematics on ``elbow``. Joint space: the arm straight along the
     certified joint edges (the space's topology: the short way round on the
-    torus), quintic rest-to-rest under the default joint limits.
+    torus). Rest-to-rest on every edge: ``timing="quintic"`` under the
+    default hand or joint limits, or ``"optimal"`` (TOPP-RA under
+    :data:`scara.motion.optimal.DEFAULT_LIMITS`).
     """
     if not result.found:
         raise ValueError("no path was found, so there is no motion to time")
     if result.space == "hand":
-        return time_path(result.path, scenario.arm, elbow=elbow, gravity=gravity)
-    return time_path(result.path, scenario.arm, space="joint", topology=result.roadmap.space.topology, gravity=gravity)
+        return time_path(result.path, scenario.arm, elbow=elbow, gravity=gravity, timing=timing)
+    return time_path(result.path, scenario.arm, space="joint", topology=result.roadmap.space.topology, gravity=gravity,
+                     timing=timing)
 
 
 def samples(trajectory, rate_hz: float = PANEL_RATE_HZ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
