@@ -54,6 +54,12 @@ EXIT_BROKEN_PIPE = 128 + 13  # 128 + SIGPIPE
 #: agree), written here so that building the parser does not import the motion code.
 DEFAULT_RATE_HZ = 1000.0
 
+#: ``trajectory --timing optimal``'s limit flags, what they limit, and their defaults: the values of
+#: ``scara.motion.optimal.DEFAULT_LIMITS`` (tests/test_cli.py checks that they agree).
+LIMIT_FLAGS = (("--qd-max", "speed limits [rad/s]", (3.0, 3.0)),
+               ("--qdd-max", "acceleration limits [rad/s^2]", (20.0, 20.0)),
+               ("--tau-max", "torque limits [N m]", (60.0, 20.0)))
+
 #: The command-line flag of each :class:`PRMSettings` field (``SettingsError.field``).
 SETTING_FLAGS = {"n": "--n", "k": "--k", "planner": "--planner", "metric": "--metric", "sampler": "--sampler",
                  "edge_check": "--edge-check", "step_m": "--step", "step_rad": "--step", "elbow": "--elbow",
@@ -155,7 +161,14 @@ def _parser() -> _Parser:
     t = sub.add_parser("trajectory", help="plan, then time the path and compute joint motion and torques")
     _add_plan_options(t)
     t.add_argument("--duration", type=_positive_float, default=None,
-                   help="total duration [s] (default: from the hand limits 0.25 m/s and 1 m/s^2)")
+                   help="total duration [s] (default: from the hand limits 0.25 m/s and 1 m/s^2; quintic only)")
+    t.add_argument("--timing", choices=("quintic", "optimal"), default="quintic",
+                   help="quintic: minimum jerk per edge under the hand (or joint) limits, the paper replication's "
+                        "(default); optimal: the shortest motion within joint speed, acceleration and torque "
+                        "limits (TOPP-RA), at rest at every corner")
+    for flag, what, default in LIMIT_FLAGS:
+        t.add_argument(flag, nargs=2, type=float, metavar=("J1", "J2"), default=None,
+                       help=f"--timing optimal: {what} of joints 1 and 2 (default {default[0]:g} {default[1]:g})")
     t.add_argument("--gravity", choices=GRAVITY_CHOICES, default="vertical",
                    help="vertical: as published (default); horizontal: a real SCARA")
     t.add_argument("--elbow", choices=("down", "up"), default="down", help="elbow branch (default down: q2 >= 0)")
@@ -200,6 +213,8 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "sweep":
             return _sweep(args)
         settings = _settings(args)
+        if args.command == "trajectory":
+            args.limits = _limits(args)
         _check_outputs(args)
         scenario = load_scenario(args.scenario)
         if args.space == "joint":
@@ -305,6 +320,32 @@ def _settings(args) -> PRMSettings:
                            planner=args.planner)
     except SettingsError as exc:
         raise UsageError(f"{SETTING_FLAGS.get(exc.field, exc.field)}: {exc}") from None
+
+
+def _limits(args):
+    """``--timing optimal``'s joint limits (a ``Limits``), or ``None`` for the quintic timing. A bad value names
+    its flag, as does a limit given with ``--timing quintic`` or ``--duration`` with ``--timing optimal``."""
+    given = [flag for flag, _, _ in LIMIT_FLAGS if getattr(args, _dest(flag)) is not None]
+    if args.timing != "optimal":
+        if given:
+            raise UsageError(f"{given[0]}: applies to --timing optimal only (the quintic timing limits the hand)")
+        return None
+    if args.duration is not None:
+        raise UsageError("--duration: applies to --timing quintic only; the optimal timing's duration is the "
+                         "shortest the joint limits allow")
+    from .motion.limits import Limits  # here: building the parser does not import the motion code
+
+    values = {}
+    for (flag, what, default), field in zip(LIMIT_FLAGS, ("qd_max", "qdd_max", "tau_max")):
+        pair = getattr(args, _dest(flag)) or default
+        if not all(math.isfinite(v) and v > 0 for v in pair):
+            raise UsageError(f"{flag}: {what} must be positive finite numbers, got {' '.join(f'{v:g}' for v in pair)}")
+        values[field] = tuple(pair)
+    return Limits(**values)
+
+
+def _dest(flag: str) -> str:
+    return flag.lstrip("-").replace("-", "_")
 
 
 def _check_joint_scenario(scenario) -> None:
@@ -494,7 +535,8 @@ def _trajectory(args, scenario, settings: PRMSettings) -> int:
         text = _json(msg) if args.json else f"scenario {scenario.name}: no path found\n"
         return EXIT_NOT_FOUND if _emit(text) else EXIT_WRITE_FAILED
     path = shortcut(result.path, scenario) if args.shortcut else result.path
-    timing = dict(elbow=args.elbow, gravity=args.gravity, duration_s=args.duration)
+    timing = dict(elbow=args.elbow, gravity=args.gravity, duration_s=args.duration, timing=args.timing,
+                  limits=args.limits)
     if args.space == "joint":
         timing.update(space="joint", topology=result.roadmap.space.topology)
     try:
@@ -514,7 +556,7 @@ def _trajectory(args, scenario, settings: PRMSettings) -> int:
                "gravity": args.gravity, "elbow": args.elbow if args.space == "hand" else None,
                "planned_length_m": result.length_m, "planned_points": len(result.path),
                **figures, "points": len(path), **_optimum_fields(reference, figures["path_length_m"], result.cost, settings.metric),
-               "configurations": _configurations(result, scenario, args.elbow)}
+               "configurations": _configurations(result, scenario, args.elbow), **_timing_fields(traj, table)}
     if args.shortcut:  # what the shortcut saved: time the planned path the same way
         try:
             summary["planned_duration_s"] = time_path(result.path, scenario.arm, **timing).duration_s
@@ -534,6 +576,27 @@ def _trajectory(args, scenario, settings: PRMSettings) -> int:
     else:
         text = _trajectory_text(summary, args, len(table))
     return EXIT_FOUND if _emit(text) else EXIT_WRITE_FAILED
+
+
+def _timing_fields(traj, table) -> dict:
+    """The timing, and for the optimal one its limits, toppra's solve time, and which limit is active at each
+    sample of the table (``""``: none within 2 %) with the share of the time each is."""
+    if traj.scaling.__class__.__name__ != "OptimalScaling":
+        return {"timing": "quintic", "limits": None, "solve_time_s": None, "active_limit": None,
+                "share_none_active": None, "active_share": None}
+    import numpy as np
+
+    from .motion.limits import active_limits, share_none_active
+
+    limits = traj.scaling.limits
+    active = active_limits(table, limits)
+    names, counts = np.unique(active, return_counts=True)
+    return {"timing": "optimal",
+            "limits": {"qd_max_radps": list(limits.qd_max), "qdd_max_radps2": list(limits.qdd_max),
+                       "tau_max_nm": list(limits.tau_max)},
+            "solve_time_s": traj.scaling.solve_time_s, "active_limit": active.tolist(),
+            "share_none_active": share_none_active(table, limits),
+            "active_share": {str(k): int(c) / len(active) for k, c in zip(names, counts) if k}}
 
 
 def _animate(args) -> int:
@@ -682,7 +745,15 @@ def _plan_text(s: dict) -> str:
 def _trajectory_text(s: dict, args, n_rows: int) -> str:
     samples = "1 sample" if n_rows == 1 else f"{n_rows} samples"
     lines = [f"scenario {s['scenario']}: path {s['path_length_m']:.4f} m, {s['points']} points, "
-             f"{s['duration_s']:.3f} s, {samples} at {args.rate:g} Hz, gravity {args.gravity}"]
+             f"{s['duration_s']:.3f} s, {samples} at {args.rate:g} Hz, gravity {args.gravity}, timing {s['timing']}"]
+    if s["timing"] == "optimal":
+        lim = s["limits"]
+        shares = ", ".join(f"{k} {100 * v:.1f} %" for k, v in sorted(s["active_share"].items(), key=lambda kv: -kv[1]))
+        lines.append(f"time-optimal (TOPP-RA, {1000 * s['solve_time_s']:.0f} ms) within |q'| <= "
+                     f"{lim['qd_max_radps'][0]:g}, {lim['qd_max_radps'][1]:g} rad/s, |q''| <= "
+                     f"{lim['qdd_max_radps2'][0]:g}, {lim['qdd_max_radps2'][1]:g} rad/s^2, |tau| <= "
+                     f"{lim['tau_max_nm'][0]:g}, {lim['tau_max_nm'][1]:g} N m; active: {shares}; none within 2 % "
+                     f"for {100 * s['share_none_active']:.1f} % of the time")
     if args.shortcut:
         planned = "" if s["planned_duration_s"] is None else f", {s['planned_duration_s']:.3f} s"
         lines.append(f"shortcut from {s['planned_length_m']:.4f} m, {s['planned_points']} points{planned} as planned")

@@ -241,7 +241,7 @@ def test_the_motion_agrees_with_toppras_constant_acceleration_parametrizer():
 def test_the_vectorised_torque_constraint_equals_toppras():
     import toppra.constraint as tc
 
-    from scara.motion.optimal import _torque_constraint
+    from scara.motion.optimal import _torque_constraint, torque_coefficients
 
     edge = _StraightJointEdge([0.3, 1.1], [1.7, -0.2])
     grid = np.linspace(0.0, edge.length, 31)
@@ -250,14 +250,14 @@ def test_the_vectorised_torque_constraint_equals_toppras():
     def inv_dyn(q, qd, qdd):
         return scara.inverse_dynamics(q, qd, qdd, ARM, "vertical")
 
-    for scheme in (tc.DiscretizationType.Collocation, tc.DiscretizationType.Interpolation):
-        ours = _torque_constraint(tc)(inv_dyn, lim, np.zeros(2), discretization_scheme=scheme)
-        theirs = tc.JointTorqueConstraint(inv_dyn, lim, np.zeros(2), discretization_scheme=scheme)
-        for a, b in zip(ours.compute_constraint_params(edge, grid), theirs.compute_constraint_params(edge, grid)):
-            if a is None:
-                assert b is None
-            else:
-                np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12)
+    coefficients = torque_coefficients(edge.eval(grid), edge.evald(grid), edge.evaldd(grid), ARM, "vertical")
+    ours = _torque_constraint(tc)(coefficients, lim)
+    theirs = tc.JointTorqueConstraint(inv_dyn, lim, np.zeros(2), discretization_scheme=tc.DiscretizationType.Interpolation)
+    for a, b in zip(ours.compute_constraint_params(edge, grid), theirs.compute_constraint_params(edge, grid)):
+        if a is None:
+            assert b is None
+        else:
+            np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-12)
 
 
 # --- a motion of the arm ------------------------------------------------------------------------------------------

@@ -20,9 +20,9 @@ overshoots the checked edges, toppra issues 9 and 13). With
 ``q' = q_s s'`` and ``q'' = q_s s'' + q_ss s'^2``, eq. (3) becomes
 ``tau = a(s) s'' + b(s) s'^2 + c(s)`` with ``a = M q_s``,
 ``b = M q_ss + C(q, q_s) q_s`` and ``c = G`` (toppra's
-``JointTorqueConstraint``; :class:`_Torque` computes the same three terms
-from :func:`scara.inverse_dynamics` over all grid points at once instead of
-one call per point).
+``JointTorqueConstraint``; :func:`torque_coefficients` computes the same
+three terms from :func:`scara.inverse_dynamics` over all grid points of all
+pieces at once, instead of three calls per point).
 
 **Rest at every corner.** A polyline has a kink at each vertex, which no
 finite acceleration can pass at speed, so each piece is its own
@@ -33,12 +33,14 @@ checked edges, and would need its own exact (hand) or certified (joint)
 check.
 
 **Discretization.** TOPP-RA enforces the limits at grid points and holds
-``s''`` constant between them. Each piece gets
-:data:`GRID_INTERVALS_PER_EDGE` equal intervals and toppra's first-order
-interpolation discretization (the limits hold at both ends of every
-interval for that interval's ``s''``). Between grid points a limit can be
-exceeded a little; the tests check that on a 1 kHz resampling none is by
-more than 1 %.
+``s''`` constant between them. Each piece gets equal intervals, at least
+:data:`GRID_INTERVALS_PER_EDGE` and enough that none moves the joints by
+more than :data:`GRID_STEP_RAD` (:func:`grid_sizes`), with toppra's
+first-order interpolation discretization (the limits hold at both ends of
+every interval for that interval's ``s''``). Between grid points a limit
+can be exceeded a little, or left a little below; the tests check that on a
+1 kHz resampling none is exceeded by more than 1 %, and that no limit is
+within 2 % for less than 3 % of the time.
 
 **The default limits** (:data:`DEFAULT_LIMITS`): joint speed 3 rad/s, joint
 acceleration 20 rad/s^2, torques 60 N m (joint 1) and 20 N m (joint 2).
@@ -72,8 +74,14 @@ from .limits import Limits
 #: 3 rad/s, 20 rad/s^2, 60 N m at joint 1 and 20 N m at joint 2.
 DEFAULT_LIMITS = Limits(qd_max=3.0, qdd_max=20.0, tau_max=(60.0, 20.0))
 
-#: Equal grid intervals per piece (edge) of the path given to TOPP-RA.
+#: Fewest equal grid intervals per piece (edge) of the path given to TOPP-RA.
 GRID_INTERVALS_PER_EDGE = 50
+#: Largest joint motion within one grid interval [rad] (as the Euclidean length in (q1, q2)): longer
+#: pieces get more intervals. With constant ``s''`` between grid points, ``q''`` and ``tau`` drift off
+#: their limits within an interval. Measured on ``plan(squares, 300, seed=2)`` under limits of 3 rad/s,
+#: 20 rad/s^2 and (58, 18) N m (edges of up to 1.05 rad): no limit within 2 % for 11.4 % of the time
+#: with 50 intervals on every edge, 4.2 % with this step at 0.005 rad, 1.3 % at 0.0025 rad.
+GRID_STEP_RAD = 0.0025
 
 #: The limits' names, as :func:`scara.motion.limits.active_limits` spells them.
 LIMIT_QUANTITIES = ("qd", "qdd", "tau")
@@ -170,21 +178,23 @@ def optimal_scaling(path, arm: Arm, elbow: Elbow, gravity: Gravity, limits: Limi
     if limits.qdd_max is None and limits.tau_max is None:
         raise ValueError("limits must include qdd_max or tau_max: with neither, nothing bounds how fast the motion "
                          "can start")
+    t_start = time.perf_counter()
     n_pieces = len(path.lengths)
     if n_pieces == 0:
         z = np.zeros(0)
         return OptimalScaling(np.zeros(1), z.astype(int), z, z, z, z, np.asarray(path.lengths), limits)
-    grid_u = np.linspace(0.0, 1.0, grid_intervals + 1)
-    pieces = np.repeat(np.arange(n_pieces), len(grid_u))
-    u = np.tile(grid_u, n_pieces)
+    sizes = grid_sizes(path, arm, elbow, grid_intervals)
+    pieces = np.repeat(np.arange(n_pieces), sizes + 1)
+    u = np.concatenate([np.linspace(0.0, 1.0, k + 1) for k in sizes])
     q, q_u, q_uu = joint_geometry(path, arm, elbow, pieces, u)
-    length = np.repeat(path.lengths, len(grid_u))[:, None]
+    length = path.lengths[pieces][:, None]
     q_s, q_ss = q_u / length, q_uu / length**2
     if not (np.all(np.isfinite(q_s)) and np.all(np.isfinite(q_ss))):
         j = int(np.flatnonzero(~np.all(np.isfinite(q_s) & np.isfinite(q_ss), axis=1))[0])
         raise ValueError(f"the joint geometry dq/ds, d2q/ds2 is not finite on piece {pieces[j]} at u = {u[j]:.3g}: "
                          f"no time-optimal timing is defined there")
-    _check_static_torque(q, pieces, u, arm, gravity, limits, path)
+    coefficients = torque_coefficients(q, q_s, q_ss, arm, gravity)
+    _check_static_torque(coefficients[2], q, pieces, u, arm, limits, path)
 
     constraints = []
     interp = tc.DiscretizationType.Interpolation
@@ -194,24 +204,18 @@ def optimal_scaling(path, arm: Arm, elbow: Elbow, gravity: Gravity, limits: Limi
     if limits.qdd_max is not None:
         a = np.array(limits.qdd_max)
         constraints.append(tc.JointAccelerationConstraint(np.column_stack([-a, a]), discretization_scheme=interp))
-    if limits.tau_max is not None:
-        tau = np.array(limits.tau_max)
-
-        def inv_dyn(q_, qd_, qdd_):
-            return inverse_dynamics(q_, qd_, qdd_, arm, gravity)
-
-        constraints.append(_torque_constraint(tc)(inv_dyn, np.column_stack([-tau, tau]), np.zeros(2),
-                                                  discretization_scheme=interp))
-    sizes = len(grid_u)
-    t_start = time.perf_counter()
+    tau_lim = None if limits.tau_max is None else np.column_stack([-np.array(limits.tau_max), limits.tau_max])
+    offsets = np.concatenate([[0], np.cumsum(sizes + 1)])
     knot_times = [0.0]
     t0s, u0s, ud0s, udds, grids, limits_curve = [], [], [], [], [], []
     for i in range(n_pieces):
-        rows = slice(i * sizes, (i + 1) * sizes)
+        rows = slice(offsets[i], offsets[i + 1])
         L = float(path.lengths[i])
+        grid_u = u[rows]
         grid_s = grid_u * L
         piece = _piece_class(toppra)(L, grid_s, q[rows], q_s[rows], q_ss[rows])
-        problem = toppra.algorithm.TOPPRA(constraints, piece, gridpoints=grid_s, solver_wrapper="seidel")
+        torque = [] if tau_lim is None else [_torque_constraint(tc)(tuple(x[rows] for x in coefficients), tau_lim)]
+        problem = toppra.algorithm.TOPPRA(constraints + torque, piece, gridpoints=grid_s, solver_wrapper="seidel")
         _, sd, _ = problem.compute_parameterization(0.0, 0.0)
         if sd is None or not np.all(np.isfinite(sd)):
             raise InfeasibleLimitsError(
@@ -240,27 +244,54 @@ def optimal_scaling(path, arm: Arm, elbow: Elbow, gravity: Gravity, limits: Limi
             limits_curve.append(np.sqrt(np.maximum(feasible[:, 1], 0.0)))
     solve_s = time.perf_counter() - t_start
     return OptimalScaling(
-        knot_times_s=np.array(knot_times), interval_piece=np.repeat(np.arange(n_pieces), grid_intervals),
+        knot_times_s=np.array(knot_times), interval_piece=np.repeat(np.arange(n_pieces), sizes),
         interval_t0_s=np.concatenate(t0s), interval_u0=np.concatenate(u0s), interval_ud0=np.concatenate(ud0s),
         interval_udd=np.concatenate(udds), lengths=np.asarray(path.lengths, dtype=float), limits=limits,
         solve_time_s=solve_s, grid_s=tuple(grids) if speed_limit else None,
         speed_limit=tuple(limits_curve) if speed_limit else None)
 
 
-def _check_static_torque(q, pieces, u, arm, gravity, limits, path) -> None:
-    """``InfeasibleLimitsError`` where holding the arm still takes more torque than the limit (no timing passes)."""
+def grid_sizes(path, arm: Arm, elbow: Elbow, min_intervals: int = GRID_INTERVALS_PER_EDGE) -> np.ndarray:
+    """Grid intervals per piece: at least ``min_intervals``, and enough that no interval moves the joints by more
+    than :data:`GRID_STEP_RAD` (the joints' path length over the piece, measured on a ``min_intervals`` grid)."""
+    from .trajectory import joint_geometry
+
+    if not (isinstance(min_intervals, (int, np.integer)) and min_intervals >= 1):
+        raise ValueError(f"grid_intervals must be a positive integer, got {min_intervals!r}")
+    m = len(path.lengths)
+    u = np.linspace(0.0, 1.0, min_intervals + 1)
+    q = joint_geometry(path, arm, elbow, np.repeat(np.arange(m), len(u)), np.tile(u, m))[0].reshape(m, len(u), 2)
+    joint_length = np.sum(np.hypot(*np.diff(q, axis=1).transpose(2, 0, 1)), axis=1)
+    return np.maximum(min_intervals, np.ceil(joint_length / GRID_STEP_RAD)).astype(int)
+
+
+def torque_coefficients(q, q_s, q_ss, arm: Arm, gravity: Gravity) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``a``, ``b``, ``c`` of ``tau = a s'' + b s'^2 + c`` along a path (eq. (3) with ``q' = q_s s'``,
+    ``q'' = q_s s'' + q_ss s'^2``), each (N, 2) [N m per unit of s'', s'^2, 1], as toppra's
+    ``JointTorqueConstraint`` defines them from the inverse dynamics ``ID``: ``c = ID(q, 0, 0)`` (gravity),
+    ``a = ID(q, 0, q_s) - c`` (``M q_s``) and ``b = ID(q, q_s, q_ss) - c`` (``M q_ss + C(q, q_s) q_s``)."""
+    zero = np.zeros_like(q)
+    c = inverse_dynamics(q, zero, zero, arm, gravity)
+    a = inverse_dynamics(q, zero, q_s, arm, gravity) - c
+    b = inverse_dynamics(q, q_s, q_ss, arm, gravity) - c
+    return a, b, c
+
+
+def _check_static_torque(static, q, pieces, u, arm, limits, path) -> None:
+    """``InfeasibleLimitsError`` where holding the arm still (``static`` torque, (N, 2) [N m]) takes more torque than
+    the limit: no timing passes there."""
     if limits.tau_max is None:
         return
-    static = inverse_dynamics(q, np.zeros_like(q), np.zeros_like(q), arm, gravity)
     over = np.abs(static) / np.array(limits.tau_max)
     if np.max(over) <= 1.0:
         return
     row, joint = np.unravel_index(int(np.argmax(over)), over.shape)
     i = int(pieces[row])
     hand = forward_kinematics(q[row], arm)
+    unit = "m" if path.space == "hand" else "rad"
     raise InfeasibleLimitsError(
         f"tau_max for joint {joint + 1} is {limits.tau_max[joint]:g} N m, but holding the arm still on piece {i} "
-        f"of {len(path.lengths)} at s = {u[row] * path.lengths[i]:.6g} of {path.lengths[i]:.6g} (hand at "
+        f"of {len(path.lengths)} at s = {u[row] * path.lengths[i]:.6g} {unit} of {path.lengths[i]:.6g} (hand at "
         f"({hand[0]:.4f}, {hand[1]:.4f}) m, q = ({q[row, 0]:.4f}, {q[row, 1]:.4f}) rad) takes "
         f"{abs(static[row, joint]):.4g} N m against gravity: no timing can pass there")
 
@@ -306,26 +337,26 @@ def _piece_class(toppra):
 
 
 def _torque_constraint(tc):
-    """toppra's ``JointTorqueConstraint`` with its coefficients computed over the whole grid at once."""
+    """toppra's ``JointTorqueConstraint`` on coefficients computed beforehand (:func:`torque_coefficients`, for
+    every piece at once), instead of three calls of the inverse dynamics per grid point."""
     if "torque" not in _CLASSES:
         from toppra.constraint.linear_constraint import canlinear_colloc_to_interpolate
 
         class _Torque(tc.JointTorqueConstraint):
-            """``tau = a s'' + b s'^2 + c`` as toppra's ``JointTorqueConstraint`` defines them,
-            ``c = ID(q, 0, 0)``, ``a = ID(q, 0, q_s) - c``, ``b = ID(q, q_s, q_ss) - c``, from one
-            vectorised call per term instead of one per grid point (no friction)."""
+            """The torque limits ``tau_lim`` (2, 2) [N m] on one piece, whose ``(a, b, c)`` at its grid are given;
+            no friction, toppra's interpolation discretization."""
+
+            def __init__(self, coefficients, tau_lim):
+                super().__init__(None, tau_lim, np.zeros(2), discretization_scheme=tc.DiscretizationType.Interpolation)
+                self.coefficients = coefficients
 
             def compute_constraint_params(self, path, gridpoints):
-                p, ps, pss = path.eval(gridpoints), path.evald(gridpoints), path.evaldd(gridpoints)
-                zero = np.zeros_like(p)
-                c = self.inv_dyn(p, zero, zero)
-                a = self.inv_dyn(p, zero, ps) - c
-                b = self.inv_dyn(p, ps, pss) - c
+                a, b, c = self.coefficients
+                if len(gridpoints) != len(a):
+                    raise ValueError("the torque coefficients were computed on another grid")
                 dof = path.dof
                 F = np.vstack([np.eye(dof), -np.eye(dof)])
                 g = np.concatenate([self.tau_lim[:, 1], -self.tau_lim[:, 0]])
-                if self.discretization_type == tc.DiscretizationType.Collocation:
-                    return a, b, c, F, g, None, None
                 return canlinear_colloc_to_interpolate(a, b, c, F, g, None, None, gridpoints, identical=True)
 
         _CLASSES["torque"] = _Torque
