@@ -320,6 +320,77 @@ def check_planner_targets(table: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+#: The time-optimal timing (issue 13): plans at this size, and the target on the median time to time one path [ms].
+TIMING_N = 1000
+TIMING_TARGET_MS = 100.0
+
+
+def timing_run(n: int = TIMING_N, reps: int = REPS, maps=("circles", "squares")) -> pd.DataFrame:
+    """Time-optimal timing (TOPP-RA) of ``reps`` plans per map and space, both gravity choices.
+
+    Per (map, space, gravity): the median number of edges, the median wall
+    time of ``time_path(..., timing="optimal")`` [ms] and of the plan itself
+    (hand space: interleaved in the same run), the median and largest ratio
+    of the quintic duration to the optimal one, the median and largest share
+    of time with no limit within 2 %, and the largest excess over a limit on
+    a 1 kHz resampling.
+    """
+    from .motion.limits import share_none_active
+    from .motion.optimal import DEFAULT_LIMITS
+    from .replication.whole_arm import time_result
+
+    limits = DEFAULT_LIMITS
+    rows = []
+    for name in tqdm(maps, desc="timing", unit="map"):
+        for space in ("hand", "joint"):
+            sc = load_scenario(name)
+            sc = sc.for_whole_arm() if space == "joint" else sc
+            warm = plan(sc, n, seed=reps, space=space)  # warm-up (imports: toppra, caches), not timed
+            time_result(warm, sc, timing="optimal")
+            stats = {g: {"ms": [], "plan_ms": [], "ratio": [], "none": [], "excess": [], "edges": []}
+                     for g in ("vertical", "horizontal")}
+            for seed in range(reps):
+                r = plan(sc, n, seed=seed, space=space)
+                if not r.found:
+                    continue
+                for gravity, st in stats.items():
+                    t0 = time.perf_counter()
+                    optimal = time_result(r, sc, gravity=gravity, timing="optimal")
+                    st["ms"].append(1e3 * (time.perf_counter() - t0))
+                    st["plan_ms"].append(1e3 * r.seconds["total"])
+                    st["edges"].append(len(r.path) - 1)
+                    st["ratio"].append(time_result(r, sc, gravity=gravity).duration_s / optimal.duration_s)
+                    table = optimal.table(1000.0)
+                    st["none"].append(share_none_active(table, limits))
+                    over = [v.peak / v.limit - 1 for v in limits.violations(table)]
+                    st["excess"].append(max(over, default=0.0))
+            for gravity, st in stats.items():
+                rows.append({"map": name, "space": space, "gravity": gravity, "plans": len(st["ms"]),
+                             "edges": float(np.median(st["edges"])), "optimal_ms": float(np.median(st["ms"])),
+                             "plan_ms": float(np.median(st["plan_ms"])),
+                             "timing_over_plan": float(np.median(st["ms"]) / np.median(st["plan_ms"])),
+                             "quintic_over_optimal": float(np.median(st["ratio"])),
+                             "ratio_min": float(np.min(st["ratio"])), "ratio_max": float(np.max(st["ratio"])),
+                             "none_active": float(np.median(st["none"])), "none_active_max": float(np.max(st["none"])),
+                             "largest_excess": float(np.max(st["excess"]))})
+    return pd.DataFrame(rows)
+
+
+def _timing_section(reps: int) -> bool:
+    """Run, print and check the time-optimal timing; True if the target was met (hand space, every map, gravity)."""
+    table = timing_run(reps=reps)
+    print(f"\ntime-optimal timing (TOPP-RA, rest at every corner) of plans at n = {TIMING_N}, {reps} seeds per map and "
+          f"space; times in ms (medians), durations quintic / optimal:")
+    with pd.option_context("display.width", 220, "display.max_columns", 30):
+        print(table.to_string(index=False, float_format=lambda x: f"{x:.4g}"))
+    hand = table[table["space"] == "hand"]
+    targets = pd.DataFrame([{"target": "timing one paper path [ms]", "map": r["map"], "gravity": r["gravity"],
+                             "measured": r["optimal_ms"], "limit": f"<= {TIMING_TARGET_MS:g}",
+                             "met": bool(r["optimal_ms"] <= TIMING_TARGET_MS)} for _, r in hand.iterrows()])
+    _print_targets(targets)
+    return bool(targets["met"].all())
+
+
 #: The exact reference on many obstacles: circle counts, radius [m], seeds, and its limits (seconds, MB at 200).
 REFERENCE_COUNTS = (40, 100, 200)
 REFERENCE_RADIUS_M = 0.008
@@ -406,6 +477,8 @@ def main(argv=None) -> int:
     parser.add_argument("--joint-only", action="store_true", help="only the joint-space plan against the hand-space plan")
     parser.add_argument("--planners-only", action="store_true",
                         help="only PRM, PRM* and lazy PRM* at n = 10 000, and the sweep's speed-up (issue 12's targets)")
+    parser.add_argument("--timing-only", action="store_true",
+                        help="only the time-optimal timing of plans at n = 1000 (issue 13's targets)")
     parser.add_argument("--collector", action="store_true",
                         help="only measure what the garbage collector costs (plans with it on and off, interleaved)")
     args = parser.parse_args(argv)
@@ -413,6 +486,9 @@ def main(argv=None) -> int:
         print(collector_cost(reps=args.reps if args.reps != REPS else 10).to_string(index=False, float_format=lambda x: f"{x:.1f}"))
         return 0
     info = machine_info()
+    if args.timing_only:
+        return 1 if not _timing_section(args.reps) and args.check else 0
+    timing_met = _timing_section(args.reps)
     planners_met = _planners_section(args.reps)
     if args.planners_only:
         return 1 if args.check and not planners_met else 0
@@ -439,7 +515,8 @@ def main(argv=None) -> int:
     big = reference[reference["circles"] == max(REFERENCE_COUNTS)].iloc[0]
     reference_met = all(big[column] <= limit for column, limit in REFERENCE_LIMITS.items())
     print(f"reference targets met: {'yes' if reference_met else 'NO'}")
-    return 1 if args.check and not (targets["met"].all() and reference_met and joint_met and planners_met) else 0
+    return 1 if args.check and not (targets["met"].all() and reference_met and joint_met and planners_met
+                                    and timing_met) else 0
 
 
 def _planners_section(reps: int) -> bool:

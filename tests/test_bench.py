@@ -91,6 +91,10 @@ def test_bench_check_flag_sets_the_exit_code(monkeypatch, capsys):
     monkeypatch.setattr(bench, "planners_run", lambda reps: planners)
     monkeypatch.setattr(bench, "sweep_speedup", lambda: pd.DataFrame(
         [{"runs": 2000, "jobs1_s": 40.0, "jobs2_s": 20.0, "speedup": 2.0, "same_table": True}]))
+    # Likewise the time-optimal timing's section.
+    timing = pd.DataFrame([{"map": "circles", "space": "hand", "gravity": g, "optimal_ms": 60.0} for g in
+                           ("vertical", "horizontal")])
+    monkeypatch.setattr(bench, "timing_run", lambda reps: timing)
     # The exact reference's timing runs for real in `make bench`; here its table is given, within its limits.
     monkeypatch.setattr(bench, "reference_run", lambda: pd.DataFrame([{"circles": 200, "median_s": 0.5, "peak_mb": 58.0}]))
     assert bench.main(["--n", "1000"]) == 0
@@ -99,6 +103,9 @@ def test_bench_check_flag_sets_the_exit_code(monkeypatch, capsys):
     assert bench.main(["--planners-only", "--check"]) == 0  # every planner target met in the given tables
     planners.loc[0, "prm*_ratio"] = 1.007
     assert bench.main(["--planners-only", "--check"]) == 1
+    assert bench.main(["--timing-only", "--check"]) == 0
+    timing.loc[1, "optimal_ms"] = 120.0
+    assert bench.main(["--timing-only", "--check"]) == 1
     with pytest.raises(SystemExit) as exc:
         bench.main(["--n", "0"])
     assert exc.value.code == 2
@@ -135,6 +142,16 @@ def test_planners_run_and_its_targets_on_a_small_case():
     targets = check_planner_targets(table)
     assert len(targets) == 5 and set(targets["target"]) >= {"eager / lazy PRM* edge checks [-]"}
     assert targets.set_index("target").loc["eager / lazy PRM* edge checks [-]", "met"]
+
+
+def test_timing_run_times_both_spaces_within_the_limits():
+    from scara.bench import timing_run
+
+    table = timing_run(n=400, reps=2, maps=("squares",))
+    assert list(table["space"]) == ["hand", "hand", "joint", "joint"]
+    assert (table["plans"] == 2).all() and (table["optimal_ms"] > 0).all()
+    assert (table["ratio_min"] > 1).all()  # the optimal motion is shorter than the quintic one, every time
+    assert (table["largest_excess"] < 0.01).all() and (table["none_active_max"] < 0.03).all()
 
 
 def test_sweep_speedup_gives_the_same_table_with_one_and_two_workers():

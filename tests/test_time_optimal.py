@@ -180,7 +180,7 @@ def test_optimal_joint_motion_is_no_slower_than_the_best_uniformly_scaled_quinti
 
 
 def test_a_finer_grid_converges_to_the_same_duration():
-    """The grid's effect on the duration: 50 intervals per edge against 200, on a paper plan."""
+    """The grid's effect on the duration: the default grid against one at least four times finer, on a paper plan."""
     path = HandPath.through(scara.plan(SQUARES, 1000, seed=0).path)
     coarse = optimal_scaling(path, SQUARES.arm, "down", "vertical", DEFAULT_LIMITS)
     fine = optimal_scaling(path, SQUARES.arm, "down", "vertical", DEFAULT_LIMITS, grid_intervals=4 * GRID_INTERVALS_PER_EDGE)
@@ -267,8 +267,8 @@ def test_the_vectorised_torque_constraint_equals_toppras():
 def test_forward_dynamics_under_the_torques_reproduces_the_motion(gravity):
     """As for the quintic (tests/test_trajectory.py): integrate ``q'' = M^-1 (tau(t) - C q' - G)`` edge by edge from
     the planned state at rest at each corner. ``q''`` jumps at TOPP-RA's grid points, so the integration restarts at
-    each of them too (from the integrated state, not the planned one). One edge: 50 integrations of about 200
-    evaluations each, 7 s."""
+    each of them too (from the integrated state, not the planned one). One edge: one integration of about 200
+    evaluations per grid interval."""
     traj = time_path([[0.25, 0.55], [0.42, 0.62]], ARM, gravity=gravity, timing="optimal")
     sc = traj.scaling
 

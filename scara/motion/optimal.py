@@ -74,8 +74,11 @@ from .limits import Limits
 #: 3 rad/s, 20 rad/s^2, 60 N m at joint 1 and 20 N m at joint 2.
 DEFAULT_LIMITS = Limits(qd_max=3.0, qdd_max=20.0, tau_max=(60.0, 20.0))
 
-#: Fewest equal grid intervals per piece (edge) of the path given to TOPP-RA.
-GRID_INTERVALS_PER_EDGE = 50
+#: Fewest equal grid intervals per piece (edge) of the path given to TOPP-RA. Measured on the plans
+#: ``plan(circles | squares, 1000, seed=0..9)``, vertical gravity, with the step rule below: 30 against
+#: 50 changes the durations by at most 2e-4 (relative), the median share of time with no limit within 2 %
+#: from 0.96 to 1.10 % (circles) and 0.90 to 1.22 % (squares), and takes 12 % and 24 % fewer intervals.
+GRID_INTERVALS_PER_EDGE = 30
 #: Largest joint motion within one grid interval [rad] (as the Euclidean length in (q1, q2)): longer
 #: pieces get more intervals. With constant ``s''`` between grid points, ``q''`` and ``tau`` drift off
 #: their limits within an interval. Measured on ``plan(squares, 300, seed=2)`` under limits of 3 rad/s,
