@@ -39,6 +39,9 @@ EXTRA = [
     ("beyond the paper, convergence: PRM, PRM* and lazy PRM* with four samplers against the optimum, over n and "
      "seeds; the sweep's runs (Parquet and CSV), summaries, slopes, the paper's claim tested, the narrow passage",
      "convergence_*", "08_convergence"),
+    ("beyond the paper, time-optimal motion: the plans timed by TOPP-RA under joint speed, acceleration and "
+     "torque limits against the quintic timing; the joints against their limits, the phase plane, the ratios "
+     "over 20 plans", "time_optimal_*", "09_time_optimal"),
 ]
 
 
