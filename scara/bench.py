@@ -379,10 +379,8 @@ def timing_run(n: int = TIMING_N, reps: int = REPS, maps=("circles", "squares"))
 def _timing_section(reps: int) -> bool:
     """Run, print and check the time-optimal timing; True if the target was met (hand space, every map, gravity)."""
     table = timing_run(reps=reps)
-    print(f"\ntime-optimal timing (TOPP-RA, rest at every corner) of plans at n = {TIMING_N}, {reps} seeds per map and "
-          f"space; times in ms (medians), durations quintic / optimal:")
-    with pd.option_context("display.width", 220, "display.max_columns", 30):
-        print(table.to_string(index=False, float_format=lambda x: f"{x:.4g}"))
+    _print_section(f"time-optimal timing (TOPP-RA, rest at every corner) of plans at n = {TIMING_N}, {reps} seeds per "
+                   f"map and space; times in ms (medians), durations quintic / optimal:", table)
     hand = table[table["space"] == "hand"]
     targets = pd.DataFrame([{"target": "timing one paper path [ms]", "map": r["map"], "gravity": r["gravity"],
                              "measured": r["optimal_ms"], "limit": f"<= {TIMING_TARGET_MS:g}",
@@ -522,10 +520,8 @@ def main(argv=None) -> int:
 def _planners_section(reps: int) -> bool:
     """Run, print and check PRM, PRM* and lazy PRM*; True if every target was met."""
     table = planners_run(reps=reps)
-    print(f"\nplanners at n = {PLANNERS_N}: PRM (k = {DEFAULT_K}), PRM* and lazy PRM*, hand space, exact edges, "
-          f"medians of {reps} seeds, interleaved:")
-    with pd.option_context("display.width", 220, "display.max_columns", 30):
-        print(table.to_string(index=False, float_format=lambda x: f"{x:.4g}"))
+    _print_section(f"planners at n = {PLANNERS_N}: PRM (k = {DEFAULT_K}), PRM* and lazy PRM*, hand space, exact "
+                   f"edges, medians of {reps} seeds, interleaved:", table)
     targets = check_planner_targets(table)
     _print_targets(targets)
     sweep = sweep_speedup()
@@ -540,13 +536,18 @@ def _planners_section(reps: int) -> bool:
 def _joint_section(reps: int) -> bool:
     """Run, print and check the joint-space benchmark; True if every target was met."""
     joint = joint_run(reps=reps)
-    print(f"\nwhole arm: joint-space plan (certified edges, whole-arm base) against the hand-space plan, "
-          f"medians of {reps} seeds, interleaved:")
-    with pd.option_context("display.width", 220, "display.max_columns", 30):
-        print(joint.to_string(index=False, float_format=lambda x: f"{x:.3f}"))
+    _print_section(f"whole arm: joint-space plan (certified edges, whole-arm base) against the hand-space plan, "
+                   f"medians of {reps} seeds, interleaved:", joint, ".3f")
     targets = check_joint_targets(joint)
     _print_targets(targets)
     return bool(targets["met"].all())
+
+
+def _print_section(heading: str, table: pd.DataFrame, digits: str = ".4g") -> None:
+    """A blank line, the heading, and the table (wide, every column)."""
+    print(f"\n{heading}")
+    with pd.option_context("display.width", 220, "display.max_columns", 30):
+        print(table.to_string(index=False, float_format=lambda x: f"{x:{digits}}"))
 
 
 def _print_targets(targets: pd.DataFrame) -> None:

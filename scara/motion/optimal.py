@@ -110,10 +110,10 @@ class OptimalScaling:
       its constant ``u''`` [1/s^2];
     * ``knot_times_s`` (m,): when the motion is at (and rests at) each vertex.
 
-    ``solve_time_s`` is the wall time toppra took; ``grid_s`` and
-    ``speed_limit`` (per piece, the grid's arc lengths [path unit] and the
-    largest feasible ``s'`` at each, the speed limit curve; ``None`` unless
-    asked for) serve the phase-plane figure.
+    ``solve_time_s`` is the wall time of the whole timing (the joint
+    geometry, the torque coefficients and toppra); ``speed_limit`` (per
+    piece, the largest feasible ``s'`` [path unit/s] at each grid point, the
+    speed limit curve; ``None`` unless asked for) serves the phase plane.
     """
 
     knot_times_s: np.ndarray
@@ -125,7 +125,6 @@ class OptimalScaling:
     lengths: np.ndarray
     limits: Limits
     solve_time_s: float = 0.0
-    grid_s: tuple | None = None
     speed_limit: tuple | None = None
 
     @property
@@ -210,7 +209,7 @@ def optimal_scaling(path, arm: Arm, elbow: Elbow, gravity: Gravity, limits: Limi
     tau_lim = None if limits.tau_max is None else np.column_stack([-np.array(limits.tau_max), limits.tau_max])
     offsets = np.concatenate([[0], np.cumsum(sizes + 1)])
     knot_times = [0.0]
-    t0s, u0s, ud0s, udds, grids, limits_curve = [], [], [], [], [], []
+    t0s, u0s, ud0s, udds, limits_curve = [], [], [], [], []
     for i in range(n_pieces):
         rows = slice(offsets[i], offsets[i + 1])
         L = float(path.lengths[i])
@@ -243,15 +242,13 @@ def optimal_scaling(path, arm: Arm, elbow: Elbow, gravity: Gravity, limits: Limi
         knot_times.append(start + float(np.sum(dt)))
         if speed_limit:
             feasible = problem.compute_feasible_sets()
-            grids.append(grid_s)
             limits_curve.append(np.sqrt(np.maximum(feasible[:, 1], 0.0)))
     solve_s = time.perf_counter() - t_start
     return OptimalScaling(
         knot_times_s=np.array(knot_times), interval_piece=np.repeat(np.arange(n_pieces), sizes),
         interval_t0_s=np.concatenate(t0s), interval_u0=np.concatenate(u0s), interval_ud0=np.concatenate(ud0s),
         interval_udd=np.concatenate(udds), lengths=np.asarray(path.lengths, dtype=float), limits=limits,
-        solve_time_s=solve_s, grid_s=tuple(grids) if speed_limit else None,
-        speed_limit=tuple(limits_curve) if speed_limit else None)
+        solve_time_s=solve_s, speed_limit=tuple(limits_curve) if speed_limit else None)
 
 
 def grid_sizes(path, arm: Arm, elbow: Elbow, min_intervals: int = GRID_INTERVALS_PER_EDGE) -> np.ndarray:

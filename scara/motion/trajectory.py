@@ -64,6 +64,12 @@ acceleration. As for the hand, most edges are short enough to be limited
 by the acceleration (an edge moving a joint by less than
 ``5.7735 qd_max^2 / (1.875^2 qdd_max)`` = 0.33 rad is).
 
+**Time-optimal timing** (``time_path(..., timing="optimal", limits=...)``,
+either space): the same rest at every corner, but each edge as fast as
+joint speed, acceleration and torque limits allow, by TOPP-RA on the edge's
+exact joint geometry (:mod:`scara.motion.optimal`, which gives the default
+limits and the reasons for them).
+
 The pieces: a :class:`Trajectory` is a path geometry (:mod:`scara.motion.path`,
 where the hand goes, by arc length) and a time scaling
 (:mod:`scara.motion.scaling`, when it is where) on an arm. A start or goal on
@@ -144,7 +150,7 @@ class Trajectory:
 
     @property
     def times_s(self) -> np.ndarray:
-        """When the motion is at each vertex (at rest at every one, for the quintic scaling) [s]."""
+        """When the motion is at each vertex (at rest at every one, for both the quintic and the optimal scaling) [s]."""
         return self.scaling.knot_times_s
 
     @property
