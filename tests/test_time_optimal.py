@@ -17,7 +17,10 @@ Each claim against a reference of its own:
 * the torques reproduce the motion under the forward dynamics (the approach
   of ``tests/test_trajectory.py``);
 * where gravity alone needs more torque than the limit, the error names the
-  joint, the limit and the place; bad limits are refused by name.
+  joint, the limit and the place; bad limits are refused by name;
+* random joint and hand paths under random limits (hypothesis) keep every
+  limit within 1 % or are refused where gravity really exceeds a limit, and
+  take no less than the closed-form optimum without torque limits.
 """
 
 import dataclasses
@@ -25,6 +28,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
 import scara
@@ -138,6 +143,65 @@ def test_straight_joint_edges_take_the_closed_form_optimal_time(qd_max, qdd_max)
         exact = _trapezoid_s(length, float(np.min(qd * length / d)), float(np.min(qdd * length / d)))
         assert t1 - t0 >= exact * (1 - 1e-9)  # no discrete solution beats the continuous optimum
         assert t1 - t0 <= exact * 1.005, (t1 - t0, exact)
+
+
+@settings(max_examples=40, deadline=None)
+@given(q=st.lists(st.tuples(st.floats(-3.0, 3.0), st.floats(-3.0, 3.0)), min_size=2, max_size=3),
+       qd=st.floats(0.5, 5.0), qdd=st.floats(2.0, 40.0), tau1=st.floats(30.0, 90.0), tau2=st.floats(8.0, 30.0),
+       gravity=st.sampled_from(GRAVITIES))
+def test_random_joint_paths_keep_their_limits_or_are_refused(q, qd, qdd, tau1, tau2, gravity):
+    """Any joint path, any limits: either gravity alone exceeds a torque limit somewhere (refused, and the static
+    torque there really is over the limit), or the motion keeps every limit within 1 % at 2 kHz and takes at
+    least the closed-form optimum without torque limits (torque limits can only slow it down)."""
+    q = np.array(q)
+    if np.any(np.hypot(*np.diff(q, axis=0).T) < 1e-3):
+        return  # a repeated configuration: nothing to time on that edge
+    limits = Limits(qd_max=qd, qdd_max=qdd, tau_max=(tau1, tau2))
+    try:
+        traj = time_path(q, ARM, space="joint", topology="box", gravity=gravity, timing="optimal", limits=limits)
+    except InfeasibleLimitsError as exc:
+        assert gravity == "vertical" and "against gravity" in str(exc)
+        qs = np.concatenate([a + np.linspace(0, 1, 200)[:, None] * (b - a) for a, b in zip(q[:-1], q[1:])])
+        static = scara.inverse_dynamics(qs, 0 * qs, 0 * qs, ARM, gravity)
+        assert np.any(np.abs(static) > np.array([tau1, tau2]))
+        return
+    rate = max(2000.0, 5.0 / float(np.min(np.diff(traj.times_s))))
+    table = traj.table(rate)
+    assert check_limits(table, 1.01 * qd, 1.01 * qdd, (1.01 * tau1, 1.01 * tau2)) == []
+    unbounded_torque = time_path(q, ARM, space="joint", topology="box", gravity=gravity, timing="optimal",
+                                 limits=Limits(qd_max=qd, qdd_max=qdd))
+    assert traj.duration_s >= unbounded_torque.duration_s * (1 - 1e-9)
+    for (a, b), t0, t1 in zip(zip(q[:-1], q[1:]), unbounded_torque.times_s[:-1], unbounded_torque.times_s[1:]):
+        d = np.abs(b - a)
+        length = float(np.hypot(*d))
+        exact = _trapezoid_s(length, float(np.min(qd * length / np.maximum(d, 1e-300))),
+                             float(np.min(qdd * length / np.maximum(d, 1e-300))))
+        assert exact * (1 - 1e-9) <= t1 - t0 <= exact * 1.005
+
+
+@settings(max_examples=25, deadline=None)
+@given(polar=st.lists(st.tuples(st.floats(0.12, 0.62), st.floats(-math.pi, math.pi)), min_size=2, max_size=3),
+       tau1=st.floats(56.0, 90.0), gravity=st.sampled_from(GRAVITIES), elbow=st.sampled_from(["up", "down"]))
+def test_random_hand_paths_keep_their_limits(polar, tau1, gravity, elbow):
+    """Any hand path inside the reach (edges clear of the inner disc), either elbow: every limit within 1 % at
+    2 kHz, at rest at every corner, and faster than the quintic timing whenever the quintic keeps the limits."""
+    from hypothesis import assume
+
+    r, angle = np.array(polar).T
+    path = np.array(ARM.base_xy_m) + np.column_stack([r * np.cos(angle), r * np.sin(angle)])
+    assume(np.all(np.hypot(*np.diff(path, axis=0).T) > 1e-3))
+    limits = Limits(qd_max=3.0, qdd_max=20.0, tau_max=(tau1, 20.0))
+    try:
+        traj = time_path(path, ARM, elbow=elbow, gravity=gravity, timing="optimal", limits=limits)
+    except scara.UnreachableError:
+        assume(False)  # an edge crosses the unreachable disc around the base
+    rate = max(2000.0, 5.0 / float(np.min(np.diff(traj.times_s))))
+    table = traj.table(rate)
+    assert check_limits(table, 3.03, 20.2, (1.01 * tau1, 20.2)) == []
+    assert np.max(np.abs(traj.joints(traj.times_s)[1])) < 1e-9
+    quintic = time_path(path, ARM, elbow=elbow, gravity=gravity)
+    if not check_limits(quintic.table(rate), *_limits_tuple(limits)):
+        assert traj.duration_s < quintic.duration_s
 
 
 def _bisected_uniform_quintic(path, arm, gravity, limits, space, topology=None, rate_hz=20_000.0):
