@@ -55,7 +55,7 @@ EXIT_BROKEN_PIPE = 128 + 13  # 128 + SIGPIPE
 DEFAULT_RATE_HZ = 1000.0
 
 #: ``trajectory --timing optimal``'s limit flags, what they limit, and their defaults: the values of
-#: ``scara.motion.optimal.DEFAULT_LIMITS`` (tests/test_cli.py checks that they agree).
+#: ``scara.motion.optimal.DEFAULT_LIMITS`` (tests/test_cli_timing.py checks that they agree).
 LIMIT_FLAGS = (("--qd-max", "speed limits [rad/s]", (3.0, 3.0)),
                ("--qdd-max", "acceleration limits [rad/s^2]", (20.0, 20.0)),
                ("--tau-max", "torque limits [N m]", (60.0, 20.0)))
@@ -579,9 +579,12 @@ def _trajectory(args, scenario, settings: PRMSettings) -> int:
 
 
 def _timing_fields(traj, table) -> dict:
-    """The timing, and for the optimal one its limits, toppra's solve time, and which limit is active at each
-    sample of the table (``""``: none within 2 %) with the share of the time each is."""
-    if traj.scaling.__class__.__name__ != "OptimalScaling":
+    """The timing, and for the optimal one its limits, its solve time, which limit is active at each sample of
+    the table (``""``: none within 2 %), the share of the samples at which each is, and the share of the time
+    at which none is."""
+    from .motion.optimal import OptimalScaling
+
+    if not isinstance(traj.scaling, OptimalScaling):
         return {"timing": "quintic", "limits": None, "solve_time_s": None, "active_limit": None,
                 "share_none_active": None, "active_share": None}
     import numpy as np

@@ -86,22 +86,25 @@ def check_limits(table, qd_max=None, qdd_max=None, tau_max=None) -> list[LimitVi
     hold. A bad limit or table raises ``ValueError`` naming it.
     """
     limits = Limits(qd_max, qdd_max, tau_max)
-    wanted = [c for q, cols in _COLUMNS.items() if getattr(limits, f"{q}_max") is not None for c in cols]
-    data = table_columns(table, ["t", *wanted])
+    each = _each_limit(limits)
+    data = table_columns(table, ["t", *(col for _, _, col, _ in each)])
     out = []
     t = data["t"]
-    for quantity, cols in _COLUMNS.items():
-        pair = getattr(limits, f"{quantity}_max")
-        if pair is None:
-            continue
-        for j, (col, lim) in enumerate(zip(cols, pair), start=1):
-            v = np.abs(data[col])
-            over = v > lim
-            if np.any(over):
-                idx = np.flatnonzero(over)
-                out.append(LimitViolation(quantity, j, float(lim), float(np.max(v)), float(t[idx[0]]), float(t[idx[-1]]),
-                                          float(over.mean())))
+    for quantity, j, col, lim in each:
+        v = np.abs(data[col])
+        over = v > lim
+        if np.any(over):
+            idx = np.flatnonzero(over)
+            out.append(LimitViolation(quantity, j, float(lim), float(np.max(v)), float(t[idx[0]]), float(t[idx[-1]]),
+                                      float(over.mean())))
     return out
+
+
+def _each_limit(limits: Limits) -> list[tuple[str, int, str, float]]:
+    """``(quantity, joint, table column, limit)`` for every limit that is set, in :data:`_COLUMNS` order."""
+    return [(quantity, j, col, lim) for quantity, cols in _COLUMNS.items()
+            if getattr(limits, f"{quantity}_max") is not None
+            for j, (col, lim) in enumerate(zip(cols, getattr(limits, f"{quantity}_max")), start=1)]
 
 
 #: How close to its limit a quantity must be to count as active (:func:`active_limits`): within 2 %.
@@ -120,19 +123,12 @@ def active_limits(table, limits: Limits, tolerance: float = ACTIVE_TOLERANCE) ->
         raise ValueError(f"limits must be a scara.motion.Limits, got {type(limits).__name__}")
     if not (is_real(tolerance) and 0 <= tolerance < 1):
         raise ValueError(f"tolerance must be a number in [0, 1), got {tolerance!r}")
-    names, ratios = [], []
-    wanted = [c for q, cols in _COLUMNS.items() if getattr(limits, f"{q}_max") is not None for c in cols]
-    data = table_columns(table, ["t", *wanted])
-    for quantity, cols in _COLUMNS.items():
-        pair = getattr(limits, f"{quantity}_max")
-        if pair is None:
-            continue
-        for j, (col, lim) in enumerate(zip(cols, pair), start=1):
-            names.append(f"{quantity}{j}")
-            ratios.append(np.abs(data[col]) / lim)
-    if not names:
+    each = _each_limit(limits)
+    data = table_columns(table, ["t", *(col for _, _, col, _ in each)])
+    if not each:
         return np.full(len(data["t"]), "", dtype="<U4")
-    ratios = np.array(ratios)
+    names = [f"{quantity}{j}" for quantity, j, _, _ in each]
+    ratios = np.array([np.abs(data[col]) / lim for _, _, col, lim in each])
     best = np.argmax(ratios, axis=0)
     label = np.array(names)[best]
     return np.where(ratios[best, np.arange(ratios.shape[1])] >= 1.0 - tolerance, label, "")
