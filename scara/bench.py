@@ -325,6 +325,36 @@ TIMING_N = 1000
 TIMING_TARGET_MS = 100.0
 
 
+#: The same-run reference of the timing: toppra alone on this many straight joint edges of this many grid points.
+FLOOR_EDGES, FLOOR_POINTS = 30, 50
+
+
+def toppra_floor_ms(edges: int = FLOOR_EDGES, points: int = FLOOR_POINTS, reps: int = 5) -> float:
+    """Median time [ms] of toppra used as its documentation shows, with nothing of this project's around it: one
+    TOPPRA problem per straight joint edge (a two-point ``SplineInterpolator``), ``points`` grid points each, its
+    stock speed and acceleration constraints, the Seidel solver. (Its stock torque constraint calls the inverse
+    dynamics three times per grid point, from Python: with the model's that takes about ten times as long, so it
+    is left out.) How fast the machine runs toppra, in the same run as :func:`timing_run`."""
+    import toppra
+    import toppra.algorithm
+    import toppra.constraint as tc
+
+    rng = np.random.default_rng(0)
+    q = np.cumsum(rng.uniform(-0.15, 0.15, size=(edges + 1, 2)), axis=0) + [0.3, 1.2]
+    limits = [tc.JointVelocityConstraint(np.array([[-3.0, 3.0]] * 2)),
+              tc.JointAccelerationConstraint(np.array([[-20.0, 20.0]] * 2))]
+    times = []
+    for _ in range(reps + 1):  # the first is a warm-up
+        t0 = time.perf_counter()
+        for a, b in zip(q[:-1], q[1:]):
+            path = toppra.SplineInterpolator([0.0, 1.0], np.array([a, b]))
+            problem = toppra.algorithm.TOPPRA(limits, path, gridpoints=np.linspace(0.0, 1.0, points),
+                                              solver_wrapper="seidel")
+            problem.compute_parameterization(0.0, 0.0)
+        times.append(time.perf_counter() - t0)
+    return 1e3 * float(np.median(times[1:]))
+
+
 def timing_run(n: int = TIMING_N, reps: int = REPS, maps=("circles", "squares")) -> pd.DataFrame:
     """Time-optimal timing (TOPP-RA) of ``reps`` plans per map and space, both gravity choices.
 
@@ -378,9 +408,14 @@ def timing_run(n: int = TIMING_N, reps: int = REPS, maps=("circles", "squares"))
 
 def _timing_section(reps: int) -> bool:
     """Run, print and check the time-optimal timing; True if the target was met (hand space, every map, gravity)."""
+    floor_before = toppra_floor_ms()
     table = timing_run(reps=reps)
+    floor = 0.5 * (floor_before + toppra_floor_ms())
+    table["over_toppra_floor"] = table["optimal_ms"] / floor
     _print_section(f"time-optimal timing (TOPP-RA, rest at every corner) of plans at n = {TIMING_N}, {reps} seeds per "
                    f"map and space; times in ms (medians), durations quintic / optimal:", table)
+    print(f"toppra floor (toppra alone, stock constraints, {FLOOR_EDGES} straight joint edges of {FLOOR_POINTS} grid "
+          f"points, before and after): {floor_before:.1f} and {2 * floor - floor_before:.1f} ms")
     hand = table[table["space"] == "hand"]
     targets = pd.DataFrame([{"target": "timing one paper path [ms]", "map": r["map"], "gravity": r["gravity"],
                              "measured": r["optimal_ms"], "limit": f"<= {TIMING_TARGET_MS:g}",

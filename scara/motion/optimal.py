@@ -35,12 +35,13 @@ check.
 **Discretization.** TOPP-RA enforces the limits at grid points and holds
 ``s''`` constant between them. Each piece gets equal intervals, at least
 :data:`GRID_INTERVALS_PER_EDGE` and enough that none moves the joints by
-more than :data:`GRID_STEP_RAD` (:func:`grid_sizes`), with toppra's
+more than :data:`GRID_STEP_RAD` or turns their direction by more than
+:data:`GRID_TURN` (:func:`grid_sizes`), with toppra's
 first-order interpolation discretization (the limits hold at both ends of
 every interval for that interval's ``s''``). Between grid points a limit
 can be exceeded a little, or left a little below; the tests check that on a
-1 kHz resampling none is exceeded by more than 1 %, and that no limit is
-within 2 % for less than 3 % of the time.
+1 kHz resampling none is exceeded by more than 1 %, and that the time
+during which no limit is within 2 % is under 3 % of the motion.
 
 **The default limits** (:data:`DEFAULT_LIMITS`): joint speed 3 rad/s, joint
 acceleration 20 rad/s^2, torques 60 N m (joint 1) and 20 N m (joint 2).
@@ -74,17 +75,26 @@ from .limits import Limits
 #: 3 rad/s, 20 rad/s^2, 60 N m at joint 1 and 20 N m at joint 2.
 DEFAULT_LIMITS = Limits(qd_max=3.0, qdd_max=20.0, tau_max=(60.0, 20.0))
 
-#: Fewest equal grid intervals per piece (edge) of the path given to TOPP-RA. Measured on the plans
-#: ``plan(circles | squares, 1000, seed=0..9)``, vertical gravity, with the step rule below: 30 against
-#: 50 changes the durations by at most 2e-4 (relative), the median share of time with no limit within 2 %
-#: from 0.96 to 1.10 % (circles) and 0.90 to 1.22 % (squares), and takes 12 % and 24 % fewer intervals.
-GRID_INTERVALS_PER_EDGE = 30
-#: Largest joint motion within one grid interval [rad] (as the Euclidean length in (q1, q2)): longer
-#: pieces get more intervals. With constant ``s''`` between grid points, ``q''`` and ``tau`` drift off
-#: their limits within an interval. Measured on ``plan(squares, 300, seed=2)`` under limits of 3 rad/s,
-#: 20 rad/s^2 and (58, 18) N m (edges of up to 1.05 rad): no limit within 2 % for 11.4 % of the time
-#: with 50 intervals on every edge, 4.2 % with this step at 0.005 rad, 1.3 % at 0.0025 rad.
-GRID_STEP_RAD = 0.0025
+#: The grid TOPP-RA runs on: each piece (edge) gets equal intervals, at least GRID_INTERVALS_PER_EDGE,
+#: and enough that within one interval the joints move by at most GRID_STEP_RAD (Euclidean in (q1, q2))
+#: and the joint direction dq/du changes by at most GRID_TURN of its length (both measured on a probe grid
+#: of GRID_PROBE_INTERVALS per piece). With constant s'' between grid points, q'' and tau drift off their
+#: limits inside an interval, so a finer grid leaves fewer instants with no limit active, at the cost of
+#: time (toppra's Python loops cost about 50 us per interval). Measured on 16 paper plans (n = 1000, seeds
+#: 0-7, both maps, vertical gravity; median / largest share of time with no limit within 2 %, median
+#: intervals per plan, median time on a busy machine):
+#:
+#: * 30 per piece and 0.0025 rad, no turn rule: 1.2 % / 1.5 %, 1465 intervals, 142 ms;
+#: * 30 per piece and 0.005 rad, no turn rule: 2.1 % / 4.3 %, 1023 intervals, 120 ms;
+#: * these values: 1.9 % / 2.1 %, 903 intervals, 78 ms.
+#:
+#: The durations differ by less than 0.01 % between the three, and no limit is exceeded by more than 3e-5
+#: (relative) on a 1 kHz resampling with any of them. On ``plan(squares, 300, seed=2)`` (edges of up to
+#: 1.05 rad, limits 3 rad/s, 20 rad/s^2 and (58, 18) N m) the shares are 1.3 %, 5.6 % and 2.3 %.
+GRID_INTERVALS_PER_EDGE = 20
+GRID_STEP_RAD = 0.005
+GRID_TURN = 0.005
+GRID_PROBE_INTERVALS = 30
 
 #: The limits' names, as :func:`scara.motion.limits.active_limits` spells them.
 LIMIT_QUANTITIES = ("qd", "qdd", "tau")
@@ -252,17 +262,21 @@ def optimal_scaling(path, arm: Arm, elbow: Elbow, gravity: Gravity, limits: Limi
 
 
 def grid_sizes(path, arm: Arm, elbow: Elbow, min_intervals: int = GRID_INTERVALS_PER_EDGE) -> np.ndarray:
-    """Grid intervals per piece: at least ``min_intervals``, and enough that no interval moves the joints by more
-    than :data:`GRID_STEP_RAD` (the joints' path length over the piece, measured on a ``min_intervals`` grid)."""
+    """Grid intervals per piece: at least ``min_intervals``, and enough that within one interval the joints move
+    by at most :data:`GRID_STEP_RAD` and ``dq/du`` turns or stretches by at most :data:`GRID_TURN` of its length
+    (the sums of ``|dq|`` and of ``|d(dq/du)| / |dq/du|`` over a probe grid of :data:`GRID_PROBE_INTERVALS`)."""
     from .trajectory import joint_geometry
 
     if not (isinstance(min_intervals, (int, np.integer)) and min_intervals >= 1):
         raise ValueError(f"grid_intervals must be a positive integer, got {min_intervals!r}")
-    m = len(path.lengths)
-    u = np.linspace(0.0, 1.0, min_intervals + 1)
-    q = joint_geometry(path, arm, elbow, np.repeat(np.arange(m), len(u)), np.tile(u, m))[0].reshape(m, len(u), 2)
-    joint_length = np.sum(np.hypot(*np.diff(q, axis=1).transpose(2, 0, 1)), axis=1)
-    return np.maximum(min_intervals, np.ceil(joint_length / GRID_STEP_RAD)).astype(int)
+    m, k = len(path.lengths), GRID_PROBE_INTERVALS + 1
+    q, q_u, _ = joint_geometry(path, arm, elbow, np.repeat(np.arange(m), k), np.tile(np.linspace(0.0, 1.0, k), m))
+    q, q_u = q.reshape(m, k, 2), q_u.reshape(m, k, 2)
+    joint_length = np.sum(np.linalg.norm(np.diff(q, axis=1), axis=2), axis=1)
+    rate = np.linalg.norm(q_u, axis=2)
+    turn = np.sum(np.linalg.norm(np.diff(q_u, axis=1), axis=2) / np.maximum(rate[:, :-1], 1e-300), axis=1)
+    return np.maximum.reduce([np.full(m, min_intervals), np.ceil(joint_length / GRID_STEP_RAD),
+                              np.ceil(turn / GRID_TURN)]).astype(int)
 
 
 def torque_coefficients(q, q_s, q_ss, arm: Arm, gravity: Gravity) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
