@@ -88,7 +88,7 @@ assert (joint.query("gravity == 'vertical'")["active_tau"] > 0.7).all()
 #   motion at the acceleration limit: no joint ever reaches its speed limit
 #   (`active_qd` = 0), and on the circles map the torque limit is active for
 #   only 1.6 % of the time, so the two gravity choices give nearly the same
-#   motion (5.10 s and 5.07 s).
+#   motion (5.11 s and 5.08 s).
 # * **The whole-arm plans gain less under vertical gravity (1.7 times) than
 #   without it (2.4 times).** They swing the arm out sideways, where gravity
 #   alone takes most of joint 1's 60 N m, and the torque limit is the active
@@ -97,9 +97,10 @@ assert (joint.query("gravity == 'vertical'")["active_tau"] > 0.7).all()
 #   gravity they ask 70 N m of joint 1 while taking 1.7 times longer: a
 #   slower motion is not a feasible one when the load is gravity. The quintic
 #   hand-space motions stay within all limits.
-# * No limit is within 2 % for 0.4-1.2 % of the time: TOPP-RA holds the path
+# * No limit is within 2 % for 0.6-2.0 % of the time: TOPP-RA holds the path
 #   acceleration constant between its grid points, so the joint accelerations
-#   and torques drift a little off their limits inside each interval.
+#   and torques drift a little off their limits inside each interval (a finer
+#   grid lowers this share at a cost in time: `scara/motion/optimal.py`).
 
 # %% [markdown]
 # toppra's solve time per plan [ms] on this machine (it depends on the
