@@ -85,7 +85,7 @@ def phase_plane_figure(cases, *, title: str | None = None, pyplot: bool = True):
         for i, (s, sd, limit) in enumerate(scaling.phase_plane()):
             ax.plot(start[i] + s, sd, color="tab:blue", linewidth=1.0, label="time-optimal s'" if i == 0 else None)
             if limit is not None:
-                ax.plot(start[i] + s, np.minimum(limit, 1e6), color="tab:red", linestyle="--", linewidth=0.8,
+                ax.plot(start[i] + s, np.minimum(limit, 1e6), color="tab:red", linewidth=0.9,
                         label="speed limit curve" if i == 0 else None)
         top = max(float(np.max(sd)) for _, sd, _ in scaling.phase_plane())
         curve = max((float(np.max(limit)) for _, _, limit in scaling.phase_plane() if limit is not None), default=top)
