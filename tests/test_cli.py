@@ -109,7 +109,7 @@ def test_the_entry_point_and_its_exit_codes_through_the_shell(tmp_path):
         (["plan", "circles", "--edge-check", "fuzzy"], "--edge-check: invalid choice"),
         (["plan", "circles", "--step", "-1"], "--step: must be a positive number"),
         (["plan", "circles", "--seed", "x"], "--seed: must be an integer"),
-        (["plan", "triangles"], "unknown scenario 'triangles'; bundled scenarios: circles, narrow, squares"),
+        (["plan", "triangles"], "unknown scenario 'triangles'; bundled scenarios: circles, circles_crossing, circles_parked, narrow, squares"),
         (["plan", "no/such/file.toml"], "no/such/file.toml: no such scenario file"),
         (["plan", "circles", "--plot", "out.jpg"], "--plot: the file name must end in .png"),
         (["plan"], "the following arguments are required: scenario"),

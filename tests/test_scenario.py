@@ -53,7 +53,7 @@ def test_the_valid_template_loads(tmp_path):
 
 
 def test_bundled_names():
-    assert scara.bundled_scenarios() == ["circles", "narrow", "squares"]
+    assert scara.bundled_scenarios() == ["circles", "circles_crossing", "circles_parked", "narrow", "squares"]
 
 
 def test_circles_map_is_the_papers():
@@ -157,7 +157,7 @@ def test_an_empty_map_is_allowed(tmp_path):
 
 
 def test_unknown_bundled_name_lists_the_bundled_ones():
-    with pytest.raises(scara.ScenarioError, match="unknown scenario 'triangles'; bundled scenarios: circles, narrow, squares"):
+    with pytest.raises(scara.ScenarioError, match="unknown scenario 'triangles'; bundled scenarios: circles, circles_crossing, circles_parked, narrow, squares"):
         scara.load_scenario("triangles")
 
 

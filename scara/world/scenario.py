@@ -33,6 +33,12 @@ A scenario is a TOML file (read with :mod:`tomllib`)::
     center = [0.3, 0.4]
     radius = 0.2
 
+    [[moving]]                    # optional: obstacles that move (scara.world.moving)
+    type = "circle"               # any obstacle type, written where it is at t = 0
+    center = [-0.2, 0.6]
+    radius = 0.15
+    velocity = [0.3, 0.0]         # [m/s]; or waypoints = [[t, x, y], ...] [s, m, m]
+
 Rectangles take ``center``, ``size = [width, height]`` and an optional
 ``rotation_deg``; polygons take ``vertices = [[x, y], ...]`` (three or more,
 convex or not). Every error names the file and the field.
@@ -58,6 +64,7 @@ import numpy as np
 from ..model.arm import PAPER_ARM, Arm, distance_from_base, is_reachable
 from ..geometry.obstacles import Circle, Obstacle, Polygon, Rectangle
 from ..paths import SCENARIOS
+from .moving import MovingObstacle
 from .passage import Passage
 
 
@@ -110,6 +117,12 @@ class Scenario:
     whole_arm_reason: str = ""
     #: A marked narrow passage (``[passage]``): :meth:`Passage.crosses` tells whether a hand path goes through it.
     passage: Passage | None = None
+    #: Obstacles that move (``[[moving]]``, :mod:`scara.world.moving`); the planners see only ``obstacles``.
+    moving: tuple[MovingObstacle, ...] = ()
+
+    def obstacles_at(self, t_s: float) -> tuple[Obstacle, ...]:
+        """Every obstacle where it is at time ``t_s`` [s]: the fixed ones, then the moving ones in file order."""
+        return self.obstacles + tuple(m.at(t_s) for m in self.moving)
 
     def for_whole_arm(self) -> "Scenario":
         """This scenario with the arm at its whole-arm base (``[base.whole_arm]``), or unchanged if it names none."""
@@ -232,12 +245,13 @@ def _resolve(name_or_path: str | os.PathLike) -> Path:
 # ---- parsing --------------------------------------------------------------------------
 
 _TOP_FIELDS = {"name": True, "description": True, "bounds": True, "start": True, "goal": True, "base": True,
-               "arm": False, "passage": False, "obstacles": True}
+               "arm": False, "passage": False, "obstacles": True, "moving": False}
 _BOUNDS_FIELDS = {"x": True, "y": True}
 _BASE_FIELDS = {"position": True, "reason": True, "whole_arm": False}
 _WHOLE_ARM_FIELDS = {"position": True, "reason": True}
 _ARM_FIELDS = {"limits_deg": False, "link_radius_m": False}
 _PASSAGE_FIELDS = {"from": True, "to": True, "name": False}
+_MOTION_FIELDS = {"velocity": False, "waypoints": False}
 _OBSTACLE_FIELDS = {
     "circle": {"type": True, "center": True, "radius": True},
     "rectangle": {"type": True, "center": True, "size": True, "rotation_deg": False},
@@ -268,7 +282,7 @@ class _Ctx:
     def unknown(self, where: str, key: str, spec) -> ScenarioError:
         hint = ""
         if where and key in _TOP_FIELDS:
-            header = "[[obstacles]]" if where.startswith("obstacles[") else f"[{where}]"
+            header = next((f"[[{a}]]" for a in ("obstacles", "moving") if where.startswith(f"{a}[")), f"[{where}]")
             hint = (f"; {key!r} is a top-level field, but in TOML a key written after a {header} header "
                     f"belongs to that table: write {key} before the first [table] header")
         prefix = f"{where}." if where else ""
@@ -283,13 +297,14 @@ class _Ctx:
         base = doc.get("base")
         if isinstance(base, dict) and isinstance(base.get("whole_arm"), dict):
             tables.append(("base.whole_arm", base["whole_arm"], _WHOLE_ARM_FIELDS))
-        obstacles = doc.get("obstacles")
-        if isinstance(obstacles, list):
-            for i, ob in enumerate(obstacles):
-                if isinstance(ob, dict):
-                    kind = ob.get("type")
-                    spec = _OBSTACLE_FIELDS.get(kind, {"type": True}) if isinstance(kind, str) else {"type": True}
-                    tables.append((f"obstacles[{i}]", ob, spec))
+        for array, extra in (("obstacles", {}), ("moving", _MOTION_FIELDS)):
+            obstacles = doc.get(array)
+            if isinstance(obstacles, list):
+                for i, ob in enumerate(obstacles):
+                    if isinstance(ob, dict):
+                        kind = ob.get("type")
+                        spec = _OBSTACLE_FIELDS.get(kind, {"type": True}) if isinstance(kind, str) else {"type": True}
+                        tables.append((f"{array}[{i}]", ob, {**spec, **extra}))
         for where, table, spec in tables:
             if isinstance(table, dict):
                 for key in table:
@@ -353,12 +368,20 @@ def _parse(doc: dict, path: Path, arm: Arm) -> Scenario:
         raise ctx.fail("obstacles", "must be an array of tables ([[obstacles]])")
     obstacles = tuple(_parse_obstacle(ctx, ob, f"obstacles[{i}]") for i, ob in enumerate(obstacles_doc))
 
+    moving_doc = doc.get("moving", [])
+    if not isinstance(moving_doc, list):
+        raise ctx.fail("moving", "must be an array of tables ([[moving]])")
+    moving = tuple(_parse_moving(ctx, ob, f"moving[{i}]") for i, ob in enumerate(moving_doc))
+
     start = ctx.pair(doc["start"], "start")
     goal = ctx.pair(doc["goal"], "goal")
     scenario = Scenario(name, description, bounds, start, goal, arm, base_reason, obstacles, path, limits, link_radius,
-                        whole_arm_base, whole_arm_reason, passage)
+                        whole_arm_base, whole_arm_reason, passage, moving)
     for field, point in (("start", start), ("goal", goal)):
         _check_query_point(ctx, scenario, field, point)
+    for i, m in enumerate(moving):
+        if m.at(0.0).contains(np.asarray(start)):
+            raise ctx.fail("start", f"{start} lies inside moving[{i}] ({type(m.obstacle).__name__.lower()}) at t = 0")
     return scenario
 
 
@@ -427,6 +450,40 @@ def _parse_obstacle(ctx: _Ctx, ob, where: str) -> Obstacle:
         return Polygon(pts)
     except ValueError as exc:
         raise ctx.fail(f"{where}.vertices", str(exc)) from None
+
+
+def _parse_moving(ctx: _Ctx, ob, where: str) -> MovingObstacle:
+    """``[[moving]]``: an obstacle as in ``[[obstacles]]`` with exactly one of ``velocity`` and ``waypoints``."""
+    if not isinstance(ob, dict):
+        raise ctx.fail(where, f"must be a table, got {type(ob).__name__}")
+    motions = [key for key in _MOTION_FIELDS if key in ob]
+    if len(motions) != 1:
+        raise ctx.fail(where, f"needs exactly one motion, velocity = [vx, vy] [m/s] or waypoints = [[t, x, y], ...] "
+                              f"[s, m, m]; got {' and '.join(motions) or 'none'}")
+    shape = {key: value for key, value in ob.items() if key not in _MOTION_FIELDS}
+    if "type" in shape and isinstance(shape["type"], str) and shape["type"] in _OBSTACLE_FIELDS:
+        for key in shape:
+            if key not in _OBSTACLE_FIELDS[shape["type"]]:
+                raise ctx.unknown(where, key, {**_OBSTACLE_FIELDS[shape["type"]], motions[0]: False})
+    obstacle = _parse_obstacle(ctx, shape, where)
+    field = f"{where}.{motions[0]}"
+    try:
+        if motions[0] == "velocity":
+            return MovingObstacle(obstacle, "velocity", velocity_mps=ctx.pair(ob["velocity"], field))
+        rows = ob["waypoints"]
+        if not isinstance(rows, list) or len(rows) < 2:
+            raise ctx.fail(field, f"must be a list of at least two [t, x, y] (s, m, m), got {rows!r}")
+        parsed = []
+        for j, row in enumerate(rows):
+            if not isinstance(row, list) or len(row) != 3:
+                raise ctx.fail(f"{field}[{j}]", f"must be [t, x, y] (s, m, m), got {row!r}")
+            parsed.append(tuple(ctx.number(v, f"{field}[{j}][{k}]") for k, v in enumerate(row)))
+        times, xs, ys = zip(*parsed)
+        return MovingObstacle(obstacle, "waypoints", times_s=times, anchors_m=tuple(zip(xs, ys)))
+    except ValueError as exc:
+        if isinstance(exc, ScenarioError):
+            raise
+        raise ctx.fail(field, str(exc)) from None
 
 
 def _check_query_point(ctx: _Ctx, sc: Scenario, field: str, point: tuple[float, float]) -> None:

@@ -1,0 +1,110 @@
+"""Moving obstacles: an obstacle of the usual types, and where it is at each instant.
+
+The paper's future work is an arm that avoids a moving obstacle (a person, another machine). A scenario file
+lists such obstacles in ``[[moving]]`` (:mod:`scara.world.scenario`): each is an obstacle as in
+``[[obstacles]]``, written where it is at ``t = 0``, with one of two motions:
+
+* ``velocity = [vx, vy]`` [m/s]: a constant velocity from ``t = 0`` on, for ever;
+* ``waypoints = [[t, x, y], ...]`` [s, m, m]: the obstacle's anchor at those times (strictly increasing),
+  straight from one to the next at constant speed, at rest at the first before its time and at the last
+  after its time (so a waypoint held for a while is two waypoints at the same place).
+
+The anchor is the ``center`` of a circle or a rectangle and the mean of a polygon's vertices. The obstacle
+translates without turning. With waypoints, the place written in the file must be where the waypoints put
+the anchor at ``t = 0``: the two say the same thing, and a file where they differ is refused rather than
+read one way or the other.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Literal
+
+import numpy as np
+
+from ..geometry.obstacles import Circle, Obstacle, Polygon, Rectangle
+
+MotionKind = Literal["velocity", "waypoints"]
+
+
+def anchor(obstacle: Obstacle) -> np.ndarray:
+    """The point [m] a motion moves: a circle's or rectangle's centre, the mean of a polygon's vertices."""
+    if isinstance(obstacle, Polygon):
+        return np.mean(np.asarray(obstacle.vertices, dtype=float), axis=0)
+    return np.asarray(obstacle.center, dtype=float)
+
+
+def translated(obstacle: Obstacle, offset_m) -> Obstacle:
+    """``obstacle`` moved by ``offset_m`` (dx, dy) [m], same type, same shape and orientation."""
+    dx, dy = (float(v) for v in offset_m)
+    if isinstance(obstacle, Circle):
+        return Circle((obstacle.center[0] + dx, obstacle.center[1] + dy), obstacle.radius)
+    if isinstance(obstacle, Rectangle):
+        return Rectangle((obstacle.center[0] + dx, obstacle.center[1] + dy), obstacle.size, obstacle.rotation_deg)
+    if isinstance(obstacle, Polygon):
+        return Polygon(tuple((x + dx, y + dy) for x, y in obstacle.vertices))
+    raise ValueError(f"obstacle must be a Circle, Rectangle or Polygon, got {type(obstacle).__name__}")
+
+
+@dataclasses.dataclass(frozen=True)
+class MovingObstacle:
+    """An obstacle (its place at ``t = 0``) and its motion (the module docstring).
+
+    ``kind == "velocity"``: ``velocity_mps`` (vx, vy). ``kind == "waypoints"``: ``times_s`` (k,), strictly
+    increasing, and ``anchors_m`` (k, 2), the anchor's positions then, k >= 2. The constructor checks
+    both and raises ``ValueError`` naming the field.
+    """
+
+    obstacle: Obstacle
+    kind: MotionKind
+    velocity_mps: tuple[float, float] = (0.0, 0.0)
+    times_s: tuple[float, ...] = ()
+    anchors_m: tuple[tuple[float, float], ...] = ()
+
+    def __post_init__(self) -> None:
+        if self.kind == "velocity":
+            v = np.asarray(self.velocity_mps, dtype=float)
+            if v.shape != (2,) or not np.all(np.isfinite(v)):
+                raise ValueError(f"velocity must be two finite numbers [m/s], got {self.velocity_mps!r}")
+            object.__setattr__(self, "velocity_mps", (float(v[0]), float(v[1])))
+            return
+        if self.kind != "waypoints":
+            raise ValueError(f"kind must be 'velocity' or 'waypoints', got {self.kind!r}")
+        t = np.asarray(self.times_s, dtype=float)
+        p = np.asarray(self.anchors_m, dtype=float)
+        if t.ndim != 1 or len(t) < 2 or p.shape != (len(t), 2):
+            raise ValueError(f"waypoints must be at least two [t, x, y], got times {self.times_s!r} and "
+                             f"anchors {self.anchors_m!r}")
+        if not (np.all(np.isfinite(t)) and np.all(np.isfinite(p))):
+            raise ValueError("waypoints must hold finite numbers")
+        if np.any(np.diff(t) <= 0):
+            i = int(np.flatnonzero(np.diff(t) <= 0)[0])
+            raise ValueError(f"waypoint times must increase strictly: waypoint {i + 1} at t = {t[i + 1]:g} s does "
+                             f"not come after waypoint {i} at t = {t[i]:g} s")
+        object.__setattr__(self, "times_s", tuple(map(float, t)))
+        object.__setattr__(self, "anchors_m", tuple(map(tuple, p.tolist())))
+        start = self.anchor_at(0.0)
+        if not np.allclose(start, anchor(self.obstacle), rtol=0.0, atol=1e-9):
+            raise ValueError(f"the waypoints put the anchor at ({start[0]:.6g}, {start[1]:.6g}) m at t = 0, but the "
+                             f"obstacle is written at ({anchor(self.obstacle)[0]:.6g}, "
+                             f"{anchor(self.obstacle)[1]:.6g}) m: write it where it is at t = 0")
+
+    def anchor_at(self, t_s) -> np.ndarray:
+        """The anchor's position [m] at times ``t_s`` [s], shape ``t_s.shape + (2,)``."""
+        t = np.asarray(t_s, dtype=float)
+        if self.kind == "velocity":
+            return anchor(self.obstacle) + t[..., None] * np.asarray(self.velocity_mps)
+        times, p = np.asarray(self.times_s), np.asarray(self.anchors_m)
+        return np.stack([np.interp(t, times, p[:, 0]), np.interp(t, times, p[:, 1])], axis=-1)
+
+    def at(self, t_s: float) -> Obstacle:
+        """The obstacle where it is at time ``t_s`` [s]."""
+        return translated(self.obstacle, self.anchor_at(float(t_s)) - anchor(self.obstacle))
+
+    @property
+    def max_speed_mps(self) -> float:
+        """The largest speed [m/s] the obstacle ever moves at (what a planner must allow for)."""
+        if self.kind == "velocity":
+            return float(np.hypot(*self.velocity_mps))
+        steps = np.diff(np.asarray(self.anchors_m), axis=0)
+        return float(np.max(np.hypot(*steps.T) / np.diff(self.times_s)))
