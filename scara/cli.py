@@ -233,6 +233,7 @@ def main(argv: list[str] | None = None) -> int:
         _warning(f"the base {scenario.arm.base_xy_m} of scenario {scenario.name} stands inside obstacles[{i}] "
                  f"({type(scenario.obstacles[i]).__name__.lower()}); the hand alone is planned (the paper's point "
                  f"model), so planning goes on, but a real arm could not stand there")
+    _warn_moving(scenario)
     run_command = _plan if args.command == "plan" else _trajectory
     return run_command(args, scenario, settings)
 
@@ -346,6 +347,14 @@ def _limits(args):
 
 def _dest(flag: str) -> str:
     return flag.lstrip("-").replace("-", "_")
+
+
+def _warn_moving(scenario) -> None:
+    """Plans see only the fixed obstacles: say so when the scenario has moving ones ([[moving]])."""
+    if scenario.moving:
+        count = len(scenario.moving)
+        _warning(f"scenario {scenario.name} has {count} moving obstacle{'s' if count > 1 else ''} ([[moving]]); "
+                 f"this command plans around the fixed obstacles only (online replanning is not built yet)")
 
 
 def _check_joint_scenario(scenario) -> None:
@@ -610,6 +619,7 @@ def _animate(args) -> int:
     except SettingsError as exc:
         raise UsageError(f"{SETTING_FLAGS.get(exc.field, exc.field)}: {exc}") from None
     scenario = load_scenario(args.scenario)
+    _warn_moving(scenario)
     spaces = ("hand", "joint") if args.space == "both" else (args.space,)
     if "joint" in spaces:
         _check_joint_scenario(scenario.for_whole_arm())

@@ -416,7 +416,11 @@ def test_the_bundled_bases_give_no_warning(capsys):
     for name in scara.bundled_scenarios():
         code, out, err = cli(capsys, "plan", name, "--no-optimum")
         # The narrow map's 4 mm slit is its only route: 100 uniform samples miss it (exit code 1, no path).
-        assert (code, err) == (1 if name == "narrow" else 0, "")
+        # A map with moving obstacles says that the plan sees only the fixed ones.
+        moving = ("" if not scara.load_scenario(name).moving else
+                  f"python -m scara: warning: scenario {name} has 1 moving obstacle ([[moving]]); this command plans "
+                  f"around the fixed obstacles only (online replanning is not built yet)\n")
+        assert (code, err) == (1 if name == "narrow" else 0, moving)
 
 
 # ---- 8, 9. messages that name the real cause ---------------------------------------------------------
