@@ -338,10 +338,13 @@ def _limits(args):
 
     values = {}
     for (flag, what, default), field in zip(LIMIT_FLAGS, ("qd_max", "qdd_max", "tau_max")):
-        pair = getattr(args, _dest(flag)) or default
-        if not all(math.isfinite(v) and v > 0 for v in pair):
-            raise UsageError(f"{flag}: {what} must be positive finite numbers, got {' '.join(f'{v:g}' for v in pair)}")
-        values[field] = tuple(pair)
+        pair = tuple(getattr(args, _dest(flag)) or default)
+        try:
+            Limits(**{field: pair})  # the library's rule: positive and finite
+        except ValueError:
+            raise UsageError(f"{flag}: {what} must be positive finite numbers, got "
+                             f"{' '.join(f'{v:g}' for v in pair)}") from None
+        values[field] = pair
     return Limits(**values)
 
 

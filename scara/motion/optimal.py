@@ -96,9 +96,6 @@ GRID_STEP_RAD = 0.005
 GRID_TURN = 0.005
 GRID_PROBE_INTERVALS = 30
 
-#: The limits' names, as :func:`scara.motion.limits.active_limits` spells them.
-LIMIT_QUANTITIES = ("qd", "qdd", "tau")
-
 
 class InfeasibleLimitsError(ValueError):
     """The limits admit no motion along the path (``ValueError``: the command line gives exit 2)."""
@@ -233,7 +230,7 @@ def optimal_scaling(path, arm: Arm, elbow: Elbow, gravity: Gravity, limits: Limi
             raise InfeasibleLimitsError(
                 f"TOPP-RA found no timing of piece {i} of {n_pieces} (return code "
                 f"{problem.problem_data.return_code}) under {_limits_text(limits)}")
-        sd = np.sqrt(np.maximum(np.asarray(sd, dtype=float) ** 2, 0.0))
+        sd = np.array(sd, dtype=float)  # toppra's sqrt of the squared speeds: >= 0, or NaN (refused above)
         sd[0] = sd[-1] = 0.0  # rest at both corners, as asked
         ds = np.diff(grid_s)
         moving = sd[1:] + sd[:-1]
@@ -311,8 +308,8 @@ def _check_static_torque(static, q, pieces, u, arm, limits, path) -> None:
 
 
 def _limits_text(limits: Limits) -> str:
-    return ", ".join(f"{name}_max = {getattr(limits, name + '_max')}" for name in LIMIT_QUANTITIES
-                     if getattr(limits, name + "_max") is not None)
+    return ", ".join(f"{f.name} = {getattr(limits, f.name)}" for f in dataclasses.fields(limits)
+                     if getattr(limits, f.name) is not None)
 
 
 _CLASSES: dict = {}
