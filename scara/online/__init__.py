@@ -1,0 +1,1 @@
+"""Online replanning around moving obstacles (dynamic roadmaps)."""
