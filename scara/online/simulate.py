@@ -1,0 +1,462 @@
+"""The online loop: the obstacles move, the roadmap updates, the arm moves on, and every tick is checked.
+
+The paper's future work: an arm that "deviates from" an obstacle instead of
+stopping. :func:`simulate` runs one episode at ``rate_hz`` ticks per second.
+At each tick ``t``:
+
+1. **The obstacles move**: each moving obstacle is where its motion puts it
+   at ``t`` (:meth:`scara.world.moving.MovingObstacle.at`). The planner sees
+   where they are now and a bound on their speed
+   (:attr:`OnlineSettings.speed_bound_mps`), never their future motion.
+2. **The planner updates** (:class:`scara.online.dynamic.DynamicRoadmap`):
+   the edges under the obstacles' footprints, grown by the distance they can
+   travel within the planning horizon, are re-checked; if an edge of the
+   arm's remaining plan is now blocked (or it has none), A* searches again
+   from the node the arm is at or is moving to.
+3. **The arm advances.** It moves one roadmap edge at a time, each a
+   rest-to-rest quintic in its own space (:func:`scara.motion.scaling.quintic`)
+   under speed and acceleration limits: speed and acceleration are
+   continuous, and a new plan starts where the arm comes to rest, so no
+   re-timing ever jumps. Before it starts an edge, the arm checks it against
+   every moving obstacle grown by the distance that obstacle can travel
+   during the edge's whole duration (exactly in the hand space, certified in
+   the joint space).
+4. **The check**: the arm at ``t`` (the hand in the hand space, both links in
+   the joint space) against the exact geometry of every obstacle at ``t``;
+   the clearances and any contact go in the record.
+
+**Passive safety.** An edge is started only if no obstacle can reach it
+before the arm has come to rest at its end: the obstacle moves at most
+``v T`` during an edge of duration ``T``, and the edge was found clear of
+the obstacle grown by ``v T``. So the arm is never moving when a contact
+happens. An obstacle may still run into an arm at rest; such contacts are
+counted apart (``contacts_standing``).
+
+**When nothing is safe**, the arm waits where it is, and the events say why
+(no path in the updated roadmap, or the next edge could be reached by an
+obstacle in time). If an obstacle could reach the waiting arm within
+:attr:`OnlineSettings.threat_s`, the arm moves away instead: to the
+neighbouring node, along an edge that passes the same check, that is
+farthest from the obstacles where their last two positions say they will be.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+
+import numpy as np
+
+from ..geometry.links import link_points
+from ..geometry.obstacles import CONTACT_TOL_M
+from ..planning.prm import plan
+from ..motion.scaling import (HAND_ACCEL_MAX_MPS2, HAND_SPEED_MAX_MPS, JOINT_ACCEL_MAX_RADPS2, JOINT_SPEED_MAX_RADPS,
+                              quintic, quintic_durations, quintic_durations_per_axis)
+from ..model.arm import inverse_kinematics
+from ..world.moving import anchor
+from .clearance import clearances, in_contact
+from .dynamic import DynamicRoadmap
+
+
+@dataclasses.dataclass(frozen=True)
+class OnlineSettings:
+    """The online loop's settings (the module docstring); ``None`` means the default named beside it.
+
+    ``speed_max``, ``accel_max``: the arm's limits along an edge, [m/s] and
+    [m/s^2] for the hand (default :data:`HAND_SPEED_MAX_MPS`,
+    :data:`HAND_ACCEL_MAX_MPS2`), [rad/s] and [rad/s^2] per joint for the
+    whole arm (default :data:`JOINT_SPEED_MAX_RADPS`,
+    :data:`JOINT_ACCEL_MAX_RADPS2`): the same defaults as the offline timing.
+    ``speed_bound_mps``: what the planner assumes of the obstacles' speed
+    (default: the fastest moving obstacle's top speed). ``horizon_s``: the
+    planning horizon; edges within ``speed_bound_mps * horizon_s`` of an
+    obstacle are blocked for the search. ``threat_s``: a waiting arm moves
+    away from an obstacle that could reach it within this time.
+    ``max_time_s``: the episode stops there if the goal is not reached.
+    """
+
+    rate_hz: float = 100.0
+    horizon_s: float = 0.5
+    threat_s: float = 1.0
+    max_time_s: float = 60.0
+    speed_max: float | None = None
+    accel_max: float | None = None
+    speed_bound_mps: float | None = None
+
+    def __post_init__(self) -> None:
+        for name in ("rate_hz", "horizon_s", "threat_s", "max_time_s", "speed_max", "accel_max", "speed_bound_mps"):
+            value = getattr(self, name)
+            if value is None and name in ("speed_max", "accel_max", "speed_bound_mps"):
+                continue
+            positive = name != "speed_bound_mps"
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
+                    or value < 0 or (positive and value == 0):
+                raise ValueError(f"{name} must be a {'positive' if positive else 'non-negative'} finite number, "
+                                 f"got {value!r}")
+
+
+@dataclasses.dataclass(frozen=True)
+class _Move:
+    """One rest-to-rest quintic along an edge: from node ``a`` to node ``b``, starting at ``t0_s``."""
+
+    a: int
+    b: int
+    qa: np.ndarray
+    delta: np.ndarray  # qb - qa (the short way round on the torus)
+    t0_s: float
+    duration_s: float
+    kind: str  # "plan" or "evade"
+
+    def at(self, t_s: float) -> np.ndarray:
+        tau = min(max((t_s - self.t0_s) / self.duration_s, 0.0), 1.0)
+        s, _, _ = quintic(np.array(tau))
+        return self.qa + float(s) * self.delta
+
+    def rates(self, t_s: float) -> tuple[np.ndarray, np.ndarray]:
+        """Velocity and acceleration (state units per s and per s^2)."""
+        tau = min(max((t_s - self.t0_s) / self.duration_s, 0.0), 1.0)
+        _, s1, s2 = quintic(np.array(tau))
+        return float(s1) / self.duration_s * self.delta, float(s2) / self.duration_s ** 2 * self.delta
+
+    @property
+    def end_s(self) -> float:
+        return self.t0_s + self.duration_s
+
+
+@dataclasses.dataclass
+class Episode:
+    """One simulated episode: the record per tick, the events, and what was built.
+
+    ``log`` (:class:`pandas.DataFrame`, one row per tick): ``t_s``, ``q1_rad``,
+    ``q2_rad``, ``x_m``, ``y_m`` (the hand), ``state`` (``"moving"``,
+    ``"evading"``, ``"waiting"``, ``"ready"``, ``"at goal"``), ``moving``
+    (the arm is in motion), ``replanned``, ``update_ms`` and its phases
+    ``lookup_ms``, ``recheck_ms``, ``search_ms``, ``rechecked`` (edges),
+    ``blocked`` (edges), ``clearance_m`` (the least over every obstacle) and
+    one ``clearance_<obstacle>_m`` per obstacle (``fixed0``, ..., ``moving0``,
+    ...), ``contact``. ``events``: ``(t_s, kind, text)``, kinds ``"replan"``,
+    ``"wait"``, ``"evade"``, ``"goal"``, ``"timeout"``. ``flashes``: tick
+    number -> ids of the edges that became blocked at that tick.
+    """
+
+    scenario: object
+    space: str
+    settings: OnlineSettings
+    log: object
+    events: list
+    flashes: dict
+    roadmap: DynamicRoadmap
+    static: object  # the PlanResult the roadmap came from
+    speed_bound_mps: float
+
+    @property
+    def reached_goal(self) -> bool:
+        return any(kind == "goal" for _, kind, _ in self.events)
+
+    def summary(self) -> dict:
+        """A JSON-ready dict: the outcome, contacts, replans, waits and update-time percentiles [ms]."""
+        log = self.log
+        contact = log["contact"].to_numpy()
+        moving = log["moving"].to_numpy()
+        waiting = (log["state"] == "waiting").to_numpy()
+        dt = 1.0 / self.settings.rate_hz
+        upd = log["update_ms"].to_numpy()
+        goal_t = [t for t, kind, _ in self.events if kind == "goal"]
+        return {
+            "scenario": self.scenario.name,
+            "space": self.space,
+            "reached_goal": self.reached_goal,
+            "time_to_goal_s": goal_t[0] if goal_t else None,
+            "contacts": int(np.count_nonzero(contact)),
+            "contacts_moving": int(np.count_nonzero(contact & moving)),
+            "contacts_standing": int(np.count_nonzero(contact & ~moving)),
+            "min_clearance_m": float(log["clearance_m"].min()),
+            "replans": int(log["replanned"].sum()),
+            "waited": bool(waiting.any()),
+            "wait_time_s": float(np.count_nonzero(waiting) * dt),
+            "evasions": sum(kind == "evade" for _, kind, _ in self.events),
+            "ticks": len(log),
+            "rate_hz": self.settings.rate_hz,
+            "speed_bound_mps": self.speed_bound_mps,
+            "update_ms": {f"p{p}": float(np.percentile(upd, p)) for p in (50, 90, 99)} | {"max": float(upd.max())},
+            "phase_ms_median": {ph: float(log[f"{ph}_ms"].median()) for ph in ("lookup", "recheck", "search")},
+            "search_ms_when_searched": (float(log.loc[log["replanned"], "search_ms"].median())
+                                        if log["replanned"].any() else None),
+            "roadmap_nodes": int(len(self.roadmap.states)),
+            "roadmap_edges": int(self.roadmap.n_edges),
+            "index_entries": int(self.roadmap.index.n_entries),
+            "index_build_s": self.roadmap.index_build_s,
+            "events": [[t, kind, text] for t, kind, text in self.events],
+        }
+
+
+def limits_for(space: str, settings: OnlineSettings) -> tuple[float, float]:
+    """The arm's speed and acceleration limits in effect (the settings' or the space's default)."""
+    speed = settings.speed_max if settings.speed_max is not None else (
+        HAND_SPEED_MAX_MPS if space == "hand" else JOINT_SPEED_MAX_RADPS)
+    accel = settings.accel_max if settings.accel_max is not None else (
+        HAND_ACCEL_MAX_MPS2 if space == "hand" else JOINT_ACCEL_MAX_RADPS2)
+    return float(speed), float(accel)
+
+
+def simulate(scenario, rate_hz: float = 100.0, *, space: str = "hand", n: int = 1000, k: int = 10, seed: int = 0,
+             settings: OnlineSettings | None = None, **options) -> Episode:
+    """One online episode on ``scenario`` (the module docstring); returns an :class:`Episode`.
+
+    The roadmap is built once, by :func:`scara.planning.prm.plan` with ``n``,
+    ``k`` and ``seed`` on the scenario's fixed obstacles (the whole-arm base
+    in the joint space), and the arm starts at the start configuration that
+    plan leaves from. ``options`` are :class:`OnlineSettings` fields
+    (``horizon_s``, ``threat_s``, ``max_time_s``, ``speed_max``, ...).
+    """
+    settings = dataclasses.replace(settings or OnlineSettings(), rate_hz=rate_hz, **options)
+    static, dyn = build_online(scenario, space, n, k, seed)
+    return run_episode(scenario, dyn, static, settings)
+
+
+def build_online(scenario, space: str = "hand", n: int = 1000, k: int = 10, seed: int = 0):
+    """The static plan on ``scenario``'s fixed obstacles and its :class:`DynamicRoadmap`: what episodes share."""
+    if space == "joint":
+        scenario = scenario.for_whole_arm()
+    static = plan(scenario, n, k, seed=seed, space=space)
+    return static, DynamicRoadmap(static)
+
+
+def run_episode(scenario, dyn: DynamicRoadmap, static, settings: OnlineSettings | None = None) -> Episode:
+    """One episode with ``scenario``'s moving obstacles on a roadmap built by :func:`build_online` (same fixed map)."""
+    space = dyn.space.name
+    if space == "joint":
+        scenario = scenario.for_whole_arm()
+    if scenario.obstacles != dyn.scenario.obstacles or scenario.arm != dyn.scenario.arm:
+        raise ValueError("the scenario's fixed obstacles or arm differ from those the roadmap was built on")
+    return _run(scenario, space, settings or OnlineSettings(), static, dyn)
+
+
+def _run(scenario, space: str, settings: OnlineSettings, static, dyn: DynamicRoadmap) -> Episode:
+    import pandas as pd
+
+    moving = scenario.moving
+    v_bound = settings.speed_bound_mps
+    if v_bound is None:
+        v_bound = max((m.max_speed_mps for m in moving), default=0.0)
+    speed_max, accel_max = limits_for(space, settings)
+    dt = 1.0 / settings.rate_hz
+    n_ticks = int(math.floor(settings.max_time_s * settings.rate_hz + 1e-9)) + 1
+    margin = v_bound * settings.horizon_s
+    arm = scenario.arm
+    radius = scenario.link_radius_m
+    goals = set(dyn.goal_nodes)
+    names = [f"fixed{i}" for i in range(len(scenario.obstacles))] + [f"moving{i}" for i in range(len(moving))]
+
+    if static.found:
+        start = next(s for s, name in dyn.start_names.items() if name == static.start_branch)
+    else:
+        start = dyn.start_nodes[0]
+
+    def duration(a: int, b: int) -> float:
+        qa, qb = dyn.states[a], dyn.states[b]
+        if space == "hand":
+            return float(quintic_durations([np.hypot(*(qb - qa))], speed_max, accel_max)[1])
+        return float(quintic_durations_per_axis(dyn.space.displacement(qa, qb)[None], speed_max, accel_max)[1])
+
+    def delta(a: int, b: int) -> np.ndarray:
+        qa, qb = dyn.states[a], dyn.states[b]
+        return qb - qa if space == "hand" else dyn.space.displacement(qa, qb)
+
+    def arm_clearance(states: np.ndarray, obstacles) -> np.ndarray:
+        """(N, M) clearance [m] of the arm at each state to each obstacle."""
+        return clearances(space, arm, radius, states, obstacles)
+
+    cols = {name: [] for name in ("t_s", "state", "moving", "replanned", "update_ms", "lookup_ms", "recheck_ms",
+                                  "search_ms", "rechecked", "blocked")}
+    qs = []
+    events: list = []
+    flashes: dict = {}
+    node, move = start, None
+    route = None  # node path from the node the arm is at (or moving to) to a goal
+    waiting_why = None
+    prev_blocked = np.zeros(dyn.n_edges, dtype=bool)
+    freed, searched_from = False, None
+    prev_anchor = [anchor(m.at(0.0)) for m in moving]
+
+    for tick in range(n_ticks):
+        t = tick * dt
+        now = [m.at(t) for m in moving]
+        anchors = [anchor(ob) for ob in now]
+        velocity = [(p - q) / dt for p, q in zip(anchors, prev_anchor)] if tick else [np.zeros(2) for _ in now]
+        prev_anchor = anchors
+        # 2. the planner updates
+        times = dyn.update(now, margin) if now else None
+        newly = np.flatnonzero(dyn.blocked & ~prev_blocked)
+        if len(newly):
+            flashes[tick] = newly
+        freed = freed or bool(np.any(prev_blocked & ~dyn.blocked))
+        prev_blocked = dyn.blocked
+        # 3. the arm arrives, if its edge ends by now
+        if move is not None and t >= move.end_s - 1e-12:
+            node, move = move.b, None
+        target = move.b if move is not None else node
+        replanned = False
+        t_search = 0.0
+        # Search again only if the plan is blocked, or there is none and an edge was freed since the last search
+        # (with no edge freed, a search that found nothing would find nothing again).
+        if (route is None and (freed or target != searched_from)) or (
+                route is not None and (route[0] != target or dyn.path_blocked(route))):
+            t0 = time.perf_counter()
+            found_before = route is not None
+            route = dyn.search(target)
+            t_search = time.perf_counter() - t0
+            replanned, freed, searched_from = True, False, target
+            if tick and (route is not None) != found_before:
+                events.append((t, "replan", f"searched again from node {target}: " + (
+                    f"found a path of {len(route) - 1} edges" if route else "no path avoids the obstacles' footprints")))
+            elif tick and route is not None:
+                events.append((t, "replan", f"the plan was blocked; searched again from node {target}: found a path "
+                                            f"of {len(route) - 1} edges"))
+        if move is None:
+            if node in goals:
+                state = "at goal"
+            elif route is not None and len(route) > 1:
+                nxt = route[1]
+                t_move = duration(node, nxt)
+                if dyn.edges_clear(dyn.states[node], dyn.states[nxt], now, v_bound * t_move)[0]:
+                    move = _Move(node, nxt, dyn.states[node], delta(node, nxt), t, t_move, "plan")
+                    route = route[1:]
+                    state, waiting_why = "moving", None
+                else:
+                    ok = [bool(dyn.edges_clear(dyn.states[node], dyn.states[nxt], [ob], v_bound * t_move)[0])
+                          for ob in now]
+                    why = (f"waiting: moving{ok.index(False)} could reach the next edge ({node} -> {nxt}) "
+                           f"within its {t_move:.2f} s")
+                    state = "waiting"
+            else:
+                why = "waiting: no path to the goal avoids the moving obstacles' footprints"
+                state = "waiting"
+            if state == "waiting":
+                evade = _evasion(dyn, node, now, velocity, v_bound, settings.threat_s, duration, arm_clearance)
+                if evade is not None:
+                    w, t_move, text = evade
+                    move = _Move(node, w, dyn.states[node], delta(node, w), t, t_move, "evade")
+                    events.append((t, "evade", text))
+                    state, route, waiting_why = "evading", None, None
+                elif why != waiting_why:
+                    events.append((t, "wait", why))
+                    waiting_why = why
+        else:
+            state = "moving" if move.kind == "plan" else "evading"
+        q = move.at(t) if move is not None else dyn.states[node]
+        in_motion = move is not None and t > move.t0_s + 1e-12
+        for name, value in (("t_s", t), ("state", state), ("moving", in_motion), ("replanned", replanned),
+                            ("blocked", int(np.count_nonzero(dyn.blocked)))):
+            cols[name].append(value)
+        qs.append(q)
+        lookup = times.lookup_s if times else 0.0
+        recheck = times.recheck_s if times else 0.0
+        cols["lookup_ms"].append(lookup * 1e3)
+        cols["recheck_ms"].append(recheck * 1e3)
+        cols["search_ms"].append(t_search * 1e3)
+        cols["update_ms"].append((lookup + recheck + t_search) * 1e3)
+        cols["rechecked"].append(times.n_rechecked if times else 0)
+        if state == "at goal":
+            events.append((t, "goal", f"reached the goal at t = {t:.2f} s"))
+            break
+    else:
+        events.append((t, "timeout", f"the goal was not reached within {settings.max_time_s:g} s"))
+    # 4. the check, at every tick (done for all ticks at once: the same exact geometry, vectorised)
+    qs = np.array(qs)
+    t_s = np.array(cols["t_s"])
+    clear, contact = tick_check(scenario, space, qs, t_s)
+    hand = qs if space == "hand" else link_points(qs, arm)[2]
+    joints = qs if space == "joint" else inverse_kinematics(qs, arm, static.roadmap.settings.elbow)
+    log = pd.DataFrame(cols)
+    log.insert(1, "q1_rad", joints[:, 0])
+    log.insert(2, "q2_rad", joints[:, 1])
+    log.insert(3, "x_m", hand[:, 0])
+    log.insert(4, "y_m", hand[:, 1])
+    log["clearance_m"] = clear.min(axis=1) if clear.shape[1] else math.inf
+    log["contact"] = contact
+    for name, col in zip(names, clear.T):
+        log[f"clearance_{name}_m"] = col
+    return Episode(scenario, space, settings, log, events, flashes, dyn, static, v_bound)
+
+
+def tick_check(scenario, space: str, states: np.ndarray, t_s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The arm at ``states[i]`` at time ``t_s[i]`` against every obstacle where it is then (exact geometry).
+
+    Returns the clearances (N, M) [m] (fixed obstacles first, then the moving
+    ones, :func:`scara.online.clearance.clearances`) and (N,) bool, a contact
+    with any obstacle's interior. A moving obstacle translates, so the arm is
+    checked against it at ``t = 0`` with the arm moved back by the obstacle's
+    displacement.
+    """
+    arm, radius = scenario.arm, scenario.link_radius_m
+    fixed = clearances(space, arm, radius, states, scenario.obstacles)
+    columns, contact = [fixed], _contacts(space, arm, radius, states, scenario.obstacles, fixed)
+    for m in scenario.moving:
+        offset = m.anchor_at(t_s) - anchor(m.obstacle)
+        if space == "hand":
+            shifted = states - offset
+        else:
+            base, elbow, hand = link_points(states, arm)
+            shifted = (base - offset, elbow - offset, hand - offset)
+        c = clearances(space, arm, radius, shifted, (m.obstacle,))
+        columns.append(c)
+        contact |= _contacts(space, arm, radius, shifted, (m.obstacle,), c)
+    return np.hstack(columns), contact
+
+
+def _contacts(space, arm, radius, states, obstacles, clear) -> np.ndarray:
+    """(N,) bool: the arm meets an obstacle's interior; the exact test runs only where the clearance is at most 0."""
+    hit = np.zeros(len(clear), dtype=bool)
+    for j, ob in enumerate(obstacles):
+        near = np.flatnonzero(clear[:, j] <= CONTACT_TOL_M)
+        if len(near):
+            picked = states[near] if space == "hand" else tuple(p[near] for p in states)
+            hit[near] |= in_contact(space, arm, radius, picked, (ob,))
+    return hit
+
+
+def _evasion(dyn, node, now, velocity, v_bound, threat_s, duration, arm_clearance):
+    """``(node, duration, text)`` of the move away from a threatening obstacle, or None (no threat, or no safe move).
+
+    The candidates are the roadmap's :data:`EVADE_CANDIDATES` nodes nearest to
+    the arm, joined by straight edges that the roadmap's own (exact or
+    certified) check accepts against the fixed obstacles
+    (:meth:`DynamicRoadmap.near`), and that pass the moving obstacles' check
+    for their whole duration. Each is scored by its clearance from where the
+    obstacles are heading (their last two positions extrapolated) when the
+    move ends and :attr:`OnlineSettings.threat_s` later; the best one is taken
+    if it beats staying put.
+    """
+    from ..world.moving import translated
+
+    here = dyn.states[node]
+    c = arm_clearance(here, now)[0]
+    if np.all(c > v_bound * threat_s):
+        return None
+    j = int(np.argmin(c))
+    candidates = np.array(dyn.near(node, EVADE_CANDIDATES), dtype=np.int64)
+    if not len(candidates):
+        return None
+    t_move = np.array([duration(node, int(w)) for w in candidates])
+    ok = dyn.edges_clear(np.repeat(here[None], len(candidates), axis=0), dyn.states[candidates], now, v_bound * t_move)
+    candidates, t_move = candidates[ok], t_move[ok]
+    if not len(candidates):
+        return None
+    outlook = np.full((len(candidates), 2), np.inf)  # least clearance, at each candidate and here, over the look-aheads
+    for extra in (0.0, threat_s):
+        for i, (w, tm) in enumerate(zip(candidates, t_move)):
+            ahead = [translated(ob, v * (tm + extra)) for ob, v in zip(now, velocity)]
+            outlook[i] = np.minimum(outlook[i], arm_clearance(np.vstack([dyn.states[w], here]), ahead).min(axis=1))
+    gain = outlook[:, 0] - outlook[:, 1]
+    best = int(np.argmax(gain))
+    if not gain[best] > 0:
+        return None
+    w, tm = int(candidates[best]), float(t_move[best])
+    return w, tm, (f"evading: moving{j} is {c[j]:.3f} m away and could reach the arm within {threat_s:g} s; "
+                   f"moving to node {w} ({tm:.2f} s), {gain[best]:.3f} m farther than staying from where it is heading")
+
+
+#: Nodes tried as places to move away to (the nearest to the arm, straight edges checked against the fixed map).
+EVADE_CANDIDATES = 30
