@@ -10,8 +10,8 @@ obstacles, drawn from one seed (:func:`random_crossings`):
 * a straight line through a point drawn uniformly in the bounds, at a speed
   uniform in ``[SPEED_MIN_MPS, speed_max_mps]`` ("up to" the set's speed);
 * a delay uniform in ``[0, DELAY_MAX_S]`` before it sets off, so that the
-  circles arrive at different times; it then crosses the whole ring and
-  stops there, outside the map.
+  circles arrive at different times; it then crosses the whole ring, runs
+  on :data:`RUN_ON_M` beyond it and stops there, far outside the map.
 
 The motions are timed waypoints (:class:`scara.world.moving.MovingObstacle`),
 so an episode is a :class:`~scara.world.scenario.Scenario` like any other,
@@ -35,6 +35,9 @@ RADIUS_RANGE_M = (0.03, 0.08)
 RING_M = 0.8
 SPEED_MIN_MPS = 0.1
 DELAY_MAX_S = 6.0
+#: How far past the ring a circle runs on before it stops [m]: far enough that a planner which assumes it may
+#: still move at the speed bound leaves the map alone.
+RUN_ON_M = 3.0
 
 
 def random_crossings(scenario, seed: int, speed_max_mps: float, n_circles: int = N_CIRCLES):
@@ -56,8 +59,8 @@ def random_crossings(scenario, seed: int, speed_max_mps: float, n_circles: int =
         direction = (through - start) / np.linalg.norm(through - start)
         # The chord of the ring along this line: from the start to the far side, 2 R cos(angle to the centre).
         chord = 2.0 * float(np.dot(centre - start, direction))
-        end = start + chord * direction
-        times = (0.0, delay, delay + chord / speed)
+        end = start + (chord + RUN_ON_M) * direction
+        times = (0.0, delay, delay + (chord + RUN_ON_M) / speed)
         anchors = (tuple(start), tuple(start), tuple(end))
         moving.append(MovingObstacle(Circle(tuple(start), radius), "waypoints", times_s=times, anchors_m=anchors))
     return dataclasses.replace(scenario, name=f"{scenario.name}_random{seed}", moving=tuple(moving))

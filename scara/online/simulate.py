@@ -51,8 +51,7 @@ import numpy as np
 from ..geometry.links import link_points
 from ..geometry.obstacles import CONTACT_TOL_M
 from ..planning.prm import plan
-from ..motion.scaling import (HAND_ACCEL_MAX_MPS2, HAND_SPEED_MAX_MPS, JOINT_ACCEL_MAX_RADPS2, JOINT_SPEED_MAX_RADPS,
-                              quintic, quintic_durations, quintic_durations_per_axis)
+from ..motion.scaling import quintic, quintic_durations, quintic_durations_per_axis
 from ..model.arm import inverse_kinematics
 from ..world.moving import anchor
 from .clearance import clearances, in_contact
@@ -64,10 +63,8 @@ class OnlineSettings:
     """The online loop's settings (the module docstring); ``None`` means the default named beside it.
 
     ``speed_max``, ``accel_max``: the arm's limits along an edge, [m/s] and
-    [m/s^2] for the hand (default :data:`HAND_SPEED_MAX_MPS`,
-    :data:`HAND_ACCEL_MAX_MPS2`), [rad/s] and [rad/s^2] per joint for the
-    whole arm (default :data:`JOINT_SPEED_MAX_RADPS`,
-    :data:`JOINT_ACCEL_MAX_RADPS2`): the same defaults as the offline timing.
+    [m/s^2] for the hand, [rad/s] and [rad/s^2] per joint for the whole arm
+    (default :data:`ONLINE_LIMITS`).
     ``speed_bound_mps``: what the planner assumes of the obstacles' speed
     (default: the fastest moving obstacle's top speed). ``horizon_s``: the
     planning horizon; edges within ``speed_bound_mps * horizon_s`` of an
@@ -191,13 +188,19 @@ class Episode:
         }
 
 
+#: The online arm's default limits along an edge: the hand's speed [m/s] and acceleration [m/s^2], and each
+#: joint's [rad/s], [rad/s^2] (those of the time-optimal timing, :data:`scara.motion.optimal.DEFAULT_LIMITS`). The
+#: offline timing's hand limits (0.25 m/s, 1 m/s^2) are too slow to evade: a rest-to-rest quintic's average speed
+#: is at most 1 / 1.875 of its peak, so 0.13 m/s, less than half the obstacles' 0.3 m/s (the notebook measures
+#: both).
+ONLINE_LIMITS = {"hand": (1.0, 4.0), "joint": (3.0, 20.0)}
+
+
 def limits_for(space: str, settings: OnlineSettings) -> tuple[float, float]:
-    """The arm's speed and acceleration limits in effect (the settings' or the space's default)."""
-    speed = settings.speed_max if settings.speed_max is not None else (
-        HAND_SPEED_MAX_MPS if space == "hand" else JOINT_SPEED_MAX_RADPS)
-    accel = settings.accel_max if settings.accel_max is not None else (
-        HAND_ACCEL_MAX_MPS2 if space == "hand" else JOINT_ACCEL_MAX_RADPS2)
-    return float(speed), float(accel)
+    """The arm's speed and acceleration limits in effect (the settings' or :data:`ONLINE_LIMITS`)."""
+    speed, accel = ONLINE_LIMITS[space]
+    return (float(settings.speed_max if settings.speed_max is not None else speed),
+            float(settings.accel_max if settings.accel_max is not None else accel))
 
 
 def simulate(scenario, rate_hz: float = 100.0, *, space: str = "hand", n: int = 1000, k: int = 10, seed: int = 0,
@@ -317,30 +320,32 @@ def _run(scenario, space: str, settings: OnlineSettings, static, dyn: DynamicRoa
         if move is None:
             if node in goals:
                 state = "at goal"
-            elif route is not None and len(route) > 1:
-                nxt = route[1]
-                t_move = duration(node, nxt)
-                if dyn.edges_clear(dyn.states[node], dyn.states[nxt], now, v_bound * t_move)[0]:
-                    move = _Move(node, nxt, dyn.states[node], delta(node, nxt), t, t_move, "plan")
-                    route = route[1:]
-                    state, waiting_why = "moving", None
-                else:
-                    ok = [bool(dyn.edges_clear(dyn.states[node], dyn.states[nxt], [ob], v_bound * t_move)[0])
-                          for ob in now]
-                    why = (f"waiting: moving{ok.index(False)} could reach the next edge ({node} -> {nxt}) "
-                           f"within its {t_move:.2f} s")
-                    state = "waiting"
             else:
-                why = "waiting: no path to the goal avoids the moving obstacles' footprints"
-                state = "waiting"
-            if state == "waiting":
+                nxt = route[1] if route is not None and len(route) > 1 else None
+                # Threatened (an obstacle could reach the arm within threat_s): the plan's next node competes with
+                # every other place to move to, on where the obstacles are heading.
                 evade = _evasion(dyn, node, now, velocity, v_bound, settings.threat_s, duration, arm_clearance)
-                if evade is not None:
+                if evade is not None and evade[0] != nxt:
                     w, t_move, text = evade
                     move = _Move(node, w, dyn.states[node], delta(node, w), t, t_move, "evade")
                     events.append((t, "evade", text))
                     state, route, waiting_why = "evading", None, None
-                elif why != waiting_why:
+                elif nxt is not None:
+                    t_move = duration(node, nxt)
+                    if evade is not None or dyn.edges_clear(dyn.states[node], dyn.states[nxt], now, v_bound * t_move)[0]:
+                        move = _Move(node, nxt, dyn.states[node], delta(node, nxt), t, t_move, "plan")
+                        route = route[1:]
+                        state, waiting_why = "moving", None
+                    else:
+                        ok = [bool(dyn.edges_clear(dyn.states[node], dyn.states[nxt], [ob], v_bound * t_move)[0])
+                              for ob in now]
+                        why = (f"waiting: moving{ok.index(False)} could reach the next edge ({node} -> {nxt}) "
+                               f"within its {t_move:.2f} s")
+                        state = "waiting"
+                else:
+                    why = "waiting: no path to the goal avoids the moving obstacles' footprints"
+                    state = "waiting"
+                if state == "waiting" and why != waiting_why:
                     events.append((t, "wait", why))
                     waiting_why = why
         else:
@@ -433,7 +438,12 @@ def _evasion(dyn, node, now, velocity, v_bound, threat_s, duration, arm_clearanc
 
     here = dyn.states[node]
     c = arm_clearance(here, now)[0]
-    if np.all(c > v_bound * threat_s):
+    if np.all(c >= v_bound * (threat_s + REACTION_S)):
+        return None  # no obstacle can come that near within threat_s, whatever it does
+    window = np.linspace(0.0, threat_s, LOOKAHEAD_STEPS + 1)
+    heading = min(float(np.min(arm_clearance(here, [translated(ob, v * t_ahead) for ob, v in zip(now, velocity)])))
+                  for t_ahead in window)
+    if heading >= v_bound * REACTION_S:
         return None
     j = int(np.argmin(c))
     candidates = np.array(dyn.near(node, EVADE_CANDIDATES), dtype=np.int64)
@@ -444,19 +454,27 @@ def _evasion(dyn, node, now, velocity, v_bound, threat_s, duration, arm_clearanc
     candidates, t_move = candidates[ok], t_move[ok]
     if not len(candidates):
         return None
-    outlook = np.full((len(candidates), 2), np.inf)  # least clearance, at each candidate and here, over the look-aheads
-    for extra in (0.0, threat_s):
-        for i, (w, tm) in enumerate(zip(candidates, t_move)):
-            ahead = [translated(ob, v * (tm + extra)) for ob, v in zip(now, velocity)]
-            outlook[i] = np.minimum(outlook[i], arm_clearance(np.vstack([dyn.states[w], here]), ahead).min(axis=1))
+    # The least clearance at each candidate and here over the look-ahead window (the obstacles extrapolated).
+    states = np.vstack([dyn.states[candidates], here[None]])
+    outlook = np.full(len(states), np.inf)
+    for t_ahead in np.linspace(0.0, LOOKAHEAD_THREATS * threat_s, LOOKAHEAD_STEPS + 1)[1:]:
+        ahead = [translated(ob, v * t_ahead) for ob, v in zip(now, velocity)]
+        outlook = np.minimum(outlook, arm_clearance(states, ahead).min(axis=1))
+    outlook = np.column_stack([outlook[:-1], np.full(len(candidates), outlook[-1])])
     gain = outlook[:, 0] - outlook[:, 1]
     best = int(np.argmax(gain))
     if not gain[best] > 0:
         return None
     w, tm = int(candidates[best]), float(t_move[best])
-    return w, tm, (f"evading: moving{j} is {c[j]:.3f} m away and could reach the arm within {threat_s:g} s; "
+    return w, tm, (f"evading: moving{j} is {c[j]:.3f} m away and heading to within {max(heading, 0.0):.3f} m of the "
+                   f"arm within {threat_s:g} s; "
                    f"moving to node {w} ({tm:.2f} s), {gain[best]:.3f} m farther than staying from where it is heading")
 
 
+#: An arm at rest is threatened if an obstacle, extrapolated over ``threat_s``, comes within the distance the
+#: speed bound allows in this time [s] (what the extrapolation may be off by while the arm starts to move).
+REACTION_S = 0.2
+#: The evasion's look-ahead window, in units of ``threat_s``, and the instants it is checked at.
+LOOKAHEAD_THREATS, LOOKAHEAD_STEPS = 2.0, 8
 #: Nodes tried as places to move away to (the nearest to the arm, straight edges checked against the fixed map).
 EVADE_CANDIDATES = 30

@@ -1,0 +1,79 @@
+"""The episode table: many random episodes per map and speed set, one row each (issue's section 4).
+
+:func:`episode_table` builds one roadmap per map (:func:`scara.online.simulate.build_online`), runs the
+episodes of :func:`scara.online.episodes.random_crossings` on it for seeds ``0 .. episodes - 1``, and
+returns one row per episode: the outcome, contacts, waits, replans and update-time percentiles.
+:func:`share_table` summarises it per map and speed set. The episodes run in chunks on
+:class:`joblib.Parallel` (loky, one thread per worker); each depends only on its seed, so the table,
+timing columns aside, is the same bits for any number of workers.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..world.scenario import load_scenario
+from .episodes import random_crossings
+from .simulate import OnlineSettings, build_online, run_episode
+
+#: The columns that hold timings (they differ from run to run; everything else is the same bits).
+TIMING_COLUMNS = ("update_p50_ms", "update_p99_ms", "update_max_ms", "lookup_p50_ms", "recheck_p50_ms",
+                  "search_median_ms")
+
+
+def _chunk(map_name: str, space: str, speed_max_mps: float, seeds, settings: OnlineSettings | None, n: int, seed: int):
+    base = load_scenario(map_name)
+    static, dyn = build_online(base, space, n, seed=seed)
+    rows = []
+    for s in seeds:
+        ep = run_episode(random_crossings(base, int(s), speed_max_mps), dyn, static, settings)
+        summary = ep.summary()
+        log = ep.log
+        searched = log.loc[log["replanned"], "search_ms"]
+        rows.append({
+            "map": map_name, "space": space, "speed_max_mps": speed_max_mps, "episode": int(s),
+            "reached_goal": summary["reached_goal"], "time_to_goal_s": summary["time_to_goal_s"],
+            "waited": summary["waited"], "wait_time_s": summary["wait_time_s"], "evasions": summary["evasions"],
+            "contacts_moving": summary["contacts_moving"], "contacts_standing": summary["contacts_standing"],
+            "min_clearance_m": summary["min_clearance_m"], "replans": summary["replans"], "ticks": summary["ticks"],
+            "update_p50_ms": summary["update_ms"]["p50"], "update_p99_ms": summary["update_ms"]["p99"],
+            "update_max_ms": summary["update_ms"]["max"], "lookup_p50_ms": summary["phase_ms_median"]["lookup"],
+            "recheck_p50_ms": summary["phase_ms_median"]["recheck"],
+            "search_median_ms": float(searched.median()) if len(searched) else float("nan"),
+        })
+    return rows
+
+
+def episode_table(maps=("circles", "squares"), speeds_mps=(0.3, 0.5), episodes: int = 100, *, space: str = "hand",
+                  settings: OnlineSettings | None = None, n: int = 1000, seed: int = 0, jobs: int = 1, progress=False):
+    """One row per episode, maps x speed sets x episodes (the module docstring); a :class:`pandas.DataFrame`.
+
+    ``seed``: the roadmap's; episode ``e`` draws its circles from seed ``e``. ``jobs``: worker processes.
+    ``progress``: a tqdm bar over the chunks.
+    """
+    import joblib
+    import pandas as pd
+
+    chunk = max(1, episodes // 10)
+    tasks = [(m, v, range(lo, min(lo + chunk, episodes))) for m in maps for v in speeds_mps
+             for lo in range(0, episodes, chunk)]
+    calls = (joblib.delayed(_chunk)(m, space, v, seeds, settings, n, seed) for m, v, seeds in tasks)
+    with joblib.parallel_config(backend="loky" if jobs > 1 else "sequential", n_jobs=jobs, inner_max_num_threads=1):
+        results = joblib.Parallel(return_as="generator")(calls)
+        if progress:
+            from tqdm.auto import tqdm
+
+            results = tqdm(results, total=len(tasks), desc="episodes", unit="chunk")
+        rows = [row for got in results for row in got]
+    return pd.DataFrame(rows)
+
+
+def share_table(table):
+    """Per map and speed set: episodes, the shares that reach the goal and that wait, contacts, update times."""
+    g = table.groupby(["map", "speed_max_mps"], sort=False)
+    out = g.agg(episodes=("episode", "size"), reached_goal=("reached_goal", "mean"), waited=("waited", "mean"),
+                contacts_moving=("contacts_moving", "sum"), contacts_standing=("contacts_standing", "sum"),
+                episodes_standing_contact=("contacts_standing", lambda c: int(np.count_nonzero(c))),
+                time_to_goal_median_s=("time_to_goal_s", "median"), replans_median=("replans", "median"),
+                update_p50_ms=("update_p50_ms", "median"), update_p99_ms=("update_p99_ms", "median"))
+    return out.reset_index()
