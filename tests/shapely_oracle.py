@@ -28,3 +28,10 @@ def shapely_bracket(obstacles, radius_m: float = 0.0, quad_segs: int = QUAD_SEGS
             inner.append(poly.buffer(radius_m, quad_segs=quad_segs) if radius_m else poly)
             outer.append(poly.buffer(radius_m * grow, quad_segs=quad_segs) if radius_m else poly)
     return shapely.union_all(inner), shapely.union_all(outer)
+
+
+def obstacle_shape(ob, quad_segs: int = QUAD_SEGS):
+    """One obstacle as a shapely polygon: exact for polygons and rectangles, inscribed for a circle (within 1e-6 m)."""
+    if isinstance(ob, Circle):
+        return shapely.Point(ob.center).buffer(ob.radius, quad_segs=quad_segs)
+    return shapely.Polygon(ob.as_polygon().array)

@@ -54,6 +54,7 @@ from ..planning.prm import plan
 from ..motion.scaling import quintic, quintic_durations, quintic_durations_per_axis
 from ..model.arm import inverse_kinematics
 from ..world.moving import anchor
+from ..planning.joint_space import wrap
 from .clearance import clearances, in_contact
 from .dynamic import DynamicRoadmap
 
@@ -94,7 +95,7 @@ class OnlineSettings:
 
 
 @dataclasses.dataclass(frozen=True)
-class _Move:
+class Move:
     """One rest-to-rest quintic along an edge: from node ``a`` to node ``b``, starting at ``t0_s``."""
 
     a: int
@@ -105,16 +106,18 @@ class _Move:
     duration_s: float
     kind: str  # "plan" or "evade"
 
-    def at(self, t_s: float) -> np.ndarray:
-        tau = min(max((t_s - self.t0_s) / self.duration_s, 0.0), 1.0)
-        s, _, _ = quintic(np.array(tau))
-        return self.qa + float(s) * self.delta
+    def at(self, t_s) -> np.ndarray:
+        """The state at times ``t_s`` [s] (held at the ends outside the move), shape ``t_s.shape + (2,)``."""
+        s, _, _ = quintic(self._tau(t_s))
+        return self.qa + s[..., None] * self.delta
 
-    def rates(self, t_s: float) -> tuple[np.ndarray, np.ndarray]:
-        """Velocity and acceleration (state units per s and per s^2)."""
-        tau = min(max((t_s - self.t0_s) / self.duration_s, 0.0), 1.0)
-        _, s1, s2 = quintic(np.array(tau))
-        return float(s1) / self.duration_s * self.delta, float(s2) / self.duration_s ** 2 * self.delta
+    def rates(self, t_s) -> tuple[np.ndarray, np.ndarray]:
+        """Velocity and acceleration at times ``t_s`` (state units per s and per s^2)."""
+        _, s1, s2 = quintic(self._tau(t_s))
+        return s1[..., None] / self.duration_s * self.delta, s2[..., None] / self.duration_s ** 2 * self.delta
+
+    def _tau(self, t_s) -> np.ndarray:
+        return np.clip((np.asarray(t_s, dtype=float) - self.t0_s) / self.duration_s, 0.0, 1.0)
 
     @property
     def end_s(self) -> float:
@@ -146,6 +149,7 @@ class Episode:
     roadmap: DynamicRoadmap
     static: object  # the PlanResult the roadmap came from
     speed_bound_mps: float
+    moves: list = dataclasses.field(default_factory=list)  # every move started, in order (:class:`Move`)
 
     @property
     def reached_goal(self) -> bool:
@@ -274,6 +278,7 @@ def _run(scenario, space: str, settings: OnlineSettings, static, dyn: DynamicRoa
     cols = {name: [] for name in ("t_s", "state", "moving", "replanned", "update_ms", "lookup_ms", "recheck_ms",
                                   "search_ms", "rechecked", "blocked")}
     qs = []
+    moves: list[Move] = []
     events: list = []
     flashes: dict = {}
     node, move = start, None
@@ -327,13 +332,15 @@ def _run(scenario, space: str, settings: OnlineSettings, static, dyn: DynamicRoa
                 evade = _evasion(dyn, node, now, velocity, v_bound, settings.threat_s, duration, arm_clearance)
                 if evade is not None and evade[0] != nxt:
                     w, t_move, text = evade
-                    move = _Move(node, w, dyn.states[node], delta(node, w), t, t_move, "evade")
+                    move = Move(node, w, dyn.states[node], delta(node, w), t, t_move, "evade")
+                    moves.append(move)
                     events.append((t, "evade", text))
                     state, route, waiting_why = "evading", None, None
                 elif nxt is not None:
                     t_move = duration(node, nxt)
                     if evade is not None or dyn.edges_clear(dyn.states[node], dyn.states[nxt], now, v_bound * t_move)[0]:
-                        move = _Move(node, nxt, dyn.states[node], delta(node, nxt), t, t_move, "plan")
+                        move = Move(node, nxt, dyn.states[node], delta(node, nxt), t, t_move, "plan")
+                        moves.append(move)
                         route = route[1:]
                         state, waiting_why = "moving", None
                     else:
@@ -373,7 +380,8 @@ def _run(scenario, space: str, settings: OnlineSettings, static, dyn: DynamicRoa
     t_s = np.array(cols["t_s"])
     clear, contact = tick_check(scenario, space, qs, t_s)
     hand = qs if space == "hand" else link_points(qs, arm)[2]
-    joints = qs if space == "joint" else inverse_kinematics(qs, arm, static.roadmap.settings.elbow)
+    joints = (wrap(qs) if dyn.space.periodic else qs) if space == "joint" else inverse_kinematics(
+        qs, arm, static.roadmap.settings.elbow)
     log = pd.DataFrame(cols)
     log.insert(1, "q1_rad", joints[:, 0])
     log.insert(2, "q2_rad", joints[:, 1])
@@ -383,7 +391,7 @@ def _run(scenario, space: str, settings: OnlineSettings, static, dyn: DynamicRoa
     log["contact"] = contact
     for name, col in zip(names, clear.T):
         log[f"clearance_{name}_m"] = col
-    return Episode(scenario, space, settings, log, events, flashes, dyn, static, v_bound)
+    return Episode(scenario, space, settings, log, events, flashes, dyn, static, v_bound, moves)
 
 
 def tick_check(scenario, space: str, states: np.ndarray, t_s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -58,7 +58,9 @@ def episode_table(maps=("circles", "squares"), speeds_mps=(0.3, 0.5), episodes: 
     tasks = [(m, v, range(lo, min(lo + chunk, episodes))) for m in maps for v in speeds_mps
              for lo in range(0, episodes, chunk)]
     calls = (joblib.delayed(_chunk)(m, space, v, seeds, settings, n, seed) for m, v, seeds in tasks)
-    with joblib.parallel_config(backend="loky" if jobs > 1 else "sequential", n_jobs=jobs, inner_max_num_threads=1):
+    config = (joblib.parallel_config(backend="loky", n_jobs=jobs, inner_max_num_threads=1) if jobs > 1
+              else joblib.parallel_config(backend="sequential"))
+    with config:
         results = joblib.Parallel(return_as="generator")(calls)
         if progress:
             from tqdm.auto import tqdm

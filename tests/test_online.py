@@ -1,0 +1,339 @@
+"""Online replanning (scara.online): the update, the search, passive safety, and the loop's record.
+
+Every property is checked against a reference computed another way: the
+update against a re-check of every edge without the index (and, in the hand
+space, against shapely's distances); the certified joint re-check against
+dense sampling of both links; the warm-started A* against networkx's
+Dijkstra on the graph without the blocked edges; passive safety against a
+dense resampling of every move the arm made, with shapely, at the obstacles'
+true places at each instant.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import networkx as nx
+import numpy as np
+import pytest
+import shapely
+from hypothesis import given, settings, strategies as st
+from shapely.geometry import LineString, Point
+
+from scara.geometry.links import link_points
+from scara.geometry.obstacles import Circle, Rectangle
+from scara.online.dynamic import DynamicRoadmap
+from scara.online.episodes import RING_M, frozen, random_crossings
+from scara.online.simulate import ONLINE_LIMITS, OnlineSettings, build_online, run_episode, simulate
+from scara.online.study import TIMING_COLUMNS, episode_table
+from scara.planning.prm import plan
+from scara.world.scenario import load_scenario
+from shapely_oracle import obstacle_shape
+
+TIMING = ["update_ms", "lookup_ms", "recheck_ms", "search_ms"]
+
+
+@pytest.fixture(scope="module")
+def hand():
+    static, dyn = build_online(load_scenario("circles"), "hand", 300, seed=1)
+    return static, dyn
+
+
+@pytest.fixture(scope="module")
+def joint():
+    static, dyn = build_online(load_scenario("circles"), "joint", 300, seed=1)
+    return static, dyn
+
+
+def _obstacles(draw_xy, radii):
+    return [Circle(tuple(xy), r) for xy, r in zip(draw_xy, radii)]
+
+
+obstacle_lists = st.lists(
+    st.tuples(st.floats(-0.2, 1.0), st.floats(-0.2, 1.0), st.floats(0.02, 0.15), st.booleans()),
+    min_size=1, max_size=3)
+
+
+def _make(spec):
+    """Circles, and rectangles where the flag says so (rotated 30 degrees: no axis-aligned shortcut)."""
+    return [Rectangle((x, y), (2 * r, r), 30.0) if rect else Circle((x, y), r) for x, y, r, rect in spec]
+
+
+# ---- the update: the index never misses an edge, and the re-check is exact ----------------------------------------
+
+
+@settings(max_examples=40, deadline=None)
+@given(spec=obstacle_lists, margin=st.floats(0.0, 0.2))
+def test_hand_update_equals_every_edge_against_shapely(hand, spec, margin):
+    _, dyn = hand
+    obstacles = _make(spec)
+    dyn.update(obstacles, margin)
+    a, b = dyn.states[dyn.edge_a], dyn.states[dyn.edge_b]
+    # shapely: the segment's distance to each obstacle's polygon (circles as fine polygons: within 1e-4 m)
+    shapes = [obstacle_shape(ob) for ob in obstacles]
+    d = np.array([min(LineString([p, q]).distance(s) for s in shapes) for p, q in zip(a, b)])
+    clear_cut = np.abs(d - margin) > 2e-4  # away from the polygons' approximation of the circles
+    assert np.array_equal(dyn.blocked[clear_cut], (d < margin)[clear_cut])
+    # and every edge checked without the index, exactly: the index is conservative
+    assert np.array_equal(dyn.blocked, ~dyn.edges_clear(a, b, obstacles, margin))
+
+
+@settings(max_examples=15, deadline=None)
+@given(spec=obstacle_lists, margin=st.floats(0.0, 0.1))
+def test_joint_update_equals_every_edge_rechecked(joint, spec, margin):
+    _, dyn = joint
+    obstacles = _make(spec)
+    dyn.update(obstacles, margin)
+    a, b = dyn.states[dyn.edge_a], dyn.states[dyn.edge_b]
+    assert np.array_equal(dyn.blocked, ~dyn.edges_clear(a, b, obstacles, margin))
+
+
+def test_joint_recheck_never_accepts_what_dense_sampling_rejects(joint):
+    """Certified: an accepted edge keeps both links at least the margin (plus link radius) from the obstacle."""
+    _, dyn = joint
+    rng = np.random.default_rng(3)
+    arm = dyn.scenario.arm
+    accepted = rejected = 0
+    for _ in range(10):
+        ob = Circle((float(rng.uniform(0.0, 0.8)), float(rng.uniform(0.0, 0.8))), float(rng.uniform(0.03, 0.12)))
+        margin = float(rng.uniform(0.0, 0.08))
+        ids = rng.choice(dyn.n_edges, 60, replace=False)
+        qa, qb = dyn.states[dyn.edge_a[ids]], dyn.states[dyn.edge_b[ids]]
+        ok = dyn.edges_clear(qa, qb, [ob], margin)
+        t = np.linspace(0.0, 1.0, 401)
+        centre = Point(ob.center)
+        for i in np.flatnonzero(ok):
+            q = qa[i] + t[:, None] * dyn.space.displacement(qa[i], qb[i])
+            base, elbow, hand = link_points(q, arm)
+            # the least distance of either link, at 401 instants, to the obstacle (shapely)
+            links = np.concatenate([shapely.linestrings(np.stack([base, elbow], axis=1)),
+                                    shapely.linestrings(np.stack([elbow, hand], axis=1))])
+            dist = float(np.min(shapely.distance(links, centre))) - ob.radius  # shapely: segment to the centre
+            assert dist >= margin + dyn.scenario.link_radius_m - 1e-3
+        accepted += int(ok.sum())
+        rejected += int((~ok).sum())
+    assert accepted > 100 and rejected > 10  # both verdicts exercised
+
+
+def test_update_frees_edges_the_obstacle_has_left(hand):
+    _, dyn = hand
+    dyn.update([Circle((0.1, 0.65), 0.1)], 0.05)
+    before = dyn.blocked.copy()
+    dyn.update([Circle((0.7, 0.1), 0.05)], 0.05)
+    assert before.any() and not np.any(before & dyn.blocked & ~dyn.blocked)
+    dyn.update([], 0.0)
+    assert not dyn.blocked.any()
+
+
+# ---- the search: warm-started A* returns a cheapest path of the blocked graph --------------------------------------
+
+
+def _reference_cost(dyn, source):
+    g = nx.Graph()
+    g.add_nodes_from(range(len(dyn.states)))
+    for u, v, data in dyn.graph.edges(data=True):
+        if not dyn.blocked[data["id"]]:
+            g.add_edge(u, v, weight=data["weight"])
+    lengths = nx.single_source_dijkstra_path_length(g, source)
+    costs = [lengths[gl] for gl in dyn.goal_nodes if gl in lengths]
+    return min(costs) if costs else math.inf
+
+
+def _path_cost(dyn, path):
+    adj = dyn.graph._adj
+    return sum(adj[u][v]["weight"] for u, v in zip(path[:-1], path[1:]))
+
+
+@settings(max_examples=25, deadline=None)
+@given(spec=obstacle_lists, margin=st.floats(0.0, 0.1), source=st.integers(0, 299))
+def test_search_is_cheapest_on_the_blocked_graph(hand, spec, margin, source):
+    _, dyn = hand
+    dyn.update(_make(spec), margin)
+    best = _reference_cost(dyn, source)
+    for heuristic in ("cost-to-go", "distance"):
+        path = dyn.search(source, heuristic)
+        if math.isinf(best):
+            assert path is None
+            continue
+        assert path[0] == source and path[-1] in dyn.goal_nodes
+        assert not dyn.path_blocked(path)
+        assert _path_cost(dyn, path) == pytest.approx(best, rel=1e-12, abs=1e-12)
+
+
+def test_cost_to_go_is_dijkstra_from_the_goal(hand):
+    _, dyn = hand
+    lengths = nx.multi_source_dijkstra_path_length(dyn.graph, set(dyn.goal_nodes))
+    for node in range(0, len(dyn.states), 7):
+        assert dyn.cost_to_go[node] == pytest.approx(lengths.get(node, math.inf), rel=1e-12)
+
+
+def test_unblocked_search_finds_the_static_plans_cost(hand):
+    static, dyn = hand
+    dyn.update([], 0.0)
+    start = next(s for s, name in dyn.start_names.items() if name == static.start_branch)
+    path = dyn.search(start)
+    assert _path_cost(dyn, path) == pytest.approx(static.cost, rel=1e-9)
+
+
+# ---- the loop: passive safety, limits, the record ---------------------------------------------------------------
+
+
+def _dense_check(episode, samples_per_move=200):
+    """The least clearance to any moving obstacle over every move, densely resampled, by shapely: (min, moves)."""
+    sc = episode.scenario
+    arm = sc.arm
+    least = math.inf
+    for move in episode.moves:
+        t = np.linspace(move.t0_s, move.t0_s + move.duration_s, samples_per_move)
+        q = move.at(t)
+        for m in sc.moving:
+            for ti, qi in zip(t[1:-1], q[1:-1]):  # strictly inside the move: the arm is in motion
+                shape = obstacle_shape(m.at(float(ti)))
+                if episode.space == "hand":
+                    d = shape.distance(Point(qi)) if not shape.contains(Point(qi)) else -1.0
+                else:
+                    base, elbow, hand = (p[0] for p in link_points(qi[None], arm))
+                    d = min(LineString([base, elbow]).distance(shape), LineString([elbow, hand]).distance(shape))
+                    d -= sc.link_radius_m
+                least = min(least, d)
+    return least, len(episode.moves)
+
+
+@pytest.mark.parametrize("name", ["circles_crossing", "circles_parked"])
+def test_hand_episode_never_moves_into_a_contact(name):
+    ep = simulate(load_scenario(name), space="hand", n=500)
+    s = ep.summary()
+    assert s["contacts_moving"] == 0 and s["reached_goal"]
+    least, moves = _dense_check(ep, 60)
+    assert moves > 10 and least > -1e-4  # shapely's circles are polygons: within 1e-4 m
+
+
+def test_random_episodes_are_passively_safe(hand):
+    static, dyn = hand
+    base = load_scenario("circles")
+    worst = math.inf
+    for seed in range(4):
+        ep = run_episode(random_crossings(base, seed, 0.5), dyn, static)
+        assert ep.summary()["contacts_moving"] == 0
+        worst = min(worst, _dense_check(ep, 25)[0])
+    assert worst > -1e-4
+
+
+def test_joint_episode_never_moves_into_a_contact(joint):
+    static, dyn = joint
+    ep = run_episode(load_scenario("circles_crossing"), dyn, static, OnlineSettings(max_time_s=8.0))
+    assert ep.summary()["contacts_moving"] == 0
+    least, moves = _dense_check(ep, 25)
+    assert moves > 3 and least > -1e-4
+
+
+def test_the_per_tick_check_agrees_with_shapely():
+    ep = simulate(load_scenario("circles_crossing"), space="hand", n=300, max_time_s=6.0)
+    log = ep.log
+    m = ep.scenario.moving[0]
+    for t, x, y, c in zip(log.t_s[::7], log.x_m[::7], log.y_m[::7], log.clearance_moving0_m[::7]):
+        shape = obstacle_shape(m.at(t))
+        ref = -shape.exterior.distance(Point(x, y)) if shape.contains(Point(x, y)) else shape.distance(Point(x, y))
+        assert c == pytest.approx(ref, abs=2e-4)
+
+
+def test_moves_stay_within_the_arm_limits_and_rest_between():
+    ep = simulate(load_scenario("circles_parked"), space="hand", n=300)
+    v_max, a_max = ONLINE_LIMITS["hand"]
+    for move in ep.moves:
+        t = np.linspace(move.t0_s, move.t0_s + move.duration_s, 101)
+        v, a = move.rates(t)
+        assert np.max(np.hypot(*v.T)) <= v_max * (1 + 1e-9)
+        assert np.max(np.hypot(*a.T)) <= a_max * (1 + 1e-9)
+        assert np.allclose(v[[0, -1]], 0.0) and np.allclose(a[[0, -1]], 0.0)  # from rest to rest
+    # one move after another, never two at once, each from where the last ended
+    for before, after in zip(ep.moves[:-1], ep.moves[1:]):
+        assert after.t0_s >= before.t0_s + before.duration_s - 1e-9
+        assert np.allclose(after.qa, before.at(before.t0_s + before.duration_s))
+
+
+def test_parked_obstacle_makes_the_arm_wait_and_says_why():
+    ep = simulate(load_scenario("circles_parked"), space="hand", n=500)
+    waits = [text for _, kind, text in ep.events if kind == "wait"]
+    assert waits and all(text.startswith("waiting: ") for text in waits)
+    log = ep.log
+    waiting = log[log.state == "waiting"]
+    assert len(waiting) > 50 and not waiting.moving.any()
+    assert ep.summary()["time_to_goal_s"] > 4.667  # after the obstacle has left the goal
+
+
+def test_frozen_obstacle_never_moves():
+    sc = frozen(load_scenario("circles_crossing"))
+    assert sc.obstacles_at(0.0) == sc.obstacles_at(5.0)
+    assert sc.moving[0].max_speed_mps == 0.0
+
+
+def test_no_moving_obstacle_follows_the_static_plan():
+    sc = load_scenario("circles")
+    ep = simulate(sc, space="hand", n=300)
+    static = plan(sc, 300, seed=0)
+    visited = [ep.moves[0].a] + [m.b for m in ep.moves]
+    assert ep.reached_goal and ep.summary()["replans"] == 1  # the first search only
+    assert np.allclose(ep.roadmap.states[visited], static.path)
+
+
+def test_same_seed_same_bits():
+    sc = random_crossings(load_scenario("squares"), 5, 0.5)
+    one = simulate(sc, space="hand", n=300).log.drop(columns=TIMING)
+    two = simulate(sc, space="hand", n=300).log.drop(columns=TIMING)
+    assert one.equals(two)
+
+
+def test_episode_table_does_not_depend_on_workers():
+    kw = dict(maps=("circles",), speeds_mps=(0.5,), episodes=4, n=200,
+              settings=OnlineSettings(max_time_s=10.0))
+    one = episode_table(jobs=1, **kw).drop(columns=list(TIMING_COLUMNS))
+    two = episode_table(jobs=2, **kw).drop(columns=list(TIMING_COLUMNS))
+    assert len(one) == 4 and one.equals(two)
+
+
+# ---- random episodes and settings ----------------------------------------------------------------------------------
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), vmax=st.floats(0.1, 1.0))
+def test_random_crossings_start_outside_and_move_straight(seed, vmax):
+    base = load_scenario("circles")
+    sc = random_crossings(base, seed, vmax)
+    assert sc.obstacles == base.obstacles and sc == random_crossings(base, seed, vmax)
+    b = base.bounds
+    centre = np.array([(b.xmin + b.xmax) / 2, (b.ymin + b.ymax) / 2])
+    box = shapely.box(b.xmin, b.ymin, b.xmax, b.ymax)
+    for m in sc.moving:
+        assert m.max_speed_mps <= vmax * (1 + 1e-12)
+        assert np.isclose(np.linalg.norm(np.asarray(m.anchors_m[0]) - centre), RING_M)
+        assert not obstacle_shape(m.at(0.0)).intersects(box)
+        p = np.asarray(m.anchors_m)
+        u, w = p[2] - p[0], np.asarray(m.anchor_at(m.times_s[1] + 1.0)) - p[0]
+        cross = u[0] * w[1] - u[1] * w[0]
+        assert abs(cross) < 1e-9  # on the straight line from the start to the end
+
+
+@pytest.mark.parametrize("field, value", [("rate_hz", 0), ("rate_hz", math.nan), ("horizon_s", -1.0),
+                                          ("speed_bound_mps", -0.1), ("max_time_s", math.inf), ("threat_s", True)])
+def test_bad_settings_are_refused_naming_the_field(field, value):
+    with pytest.raises(ValueError, match=field):
+        OnlineSettings(**{field: value})
+
+
+def test_a_roadmap_of_another_map_is_refused(hand):
+    static, dyn = hand
+    with pytest.raises(ValueError, match="fixed obstacles"):
+        run_episode(load_scenario("squares"), dyn, static)
+
+
+def test_dynamic_roadmap_joins_the_ends_like_the_query():
+    sc = load_scenario("squares")
+    static = plan(sc, 300, seed=4)
+    dyn = DynamicRoadmap(static)
+    assert len(dyn.start_nodes) == 1 and len(dyn.goal_nodes) == 1
+    assert dataclasses.replace(sc).obstacles == dyn.scenario.obstacles
+    # every edge of the roadmap graph is in the dynamic graph with the same weight
+    for u, v, w in static.roadmap.graph.edges(data="weight"):
+        assert dyn.graph[u][v]["weight"] == w
