@@ -1,21 +1,28 @@
-"""Command line: ``python -m scara plan|trajectory|animate SCENARIO [options]``, ``python -m scara sweep SPEC.toml``.
+"""Command line: ``python -m scara plan|trajectory|animate|simulate SCENARIO [options]``, ``... sweep SPEC.toml``.
 
 ``--space hand`` (the default, the paper's) plans for the hand as a point;
 ``--space joint`` plans for the whole arm in joint space, with the
 scenario's whole-arm base (``[base.whole_arm]``) where the file names one.
 ``animate SCENARIO --gif FILE.gif`` plans, times and draws the motion (the
 hand-only and the whole-arm plans side by side by default).
+``simulate SCENARIO`` runs one online episode (:func:`scara.online.simulate.simulate`):
+the scenario's moving obstacles ([[moving]]) move, the roadmap is updated and
+the arm replans, waits or moves away at every tick; plan, trajectory and
+animate see the fixed obstacles only.
 
 Exit codes:
 
-* 0: a path was found;
-* 1: no path was found (one line or one JSON object on stdout), or an output
-  (stdout, ``--plot``, ``--csv``) could not be written (one line on stderr);
+* 0: a path was found (``simulate``: the arm reached the goal, with no
+  contact while moving);
+* 1: no path was found (one line or one JSON object on stdout; ``simulate``:
+  the goal was not reached within ``--max-time``, or a contact while moving,
+  which passive safety rules out, happened after all), or an output
+  (stdout, ``--plot``, ``--csv``, ``--gif``) could not be written (one line on stderr);
 * 2: bad arguments or a bad scenario: one line on stderr,
   ``python -m scara: error: ...`` naming the argument, file or field, nothing
   on stdout, never a traceback. Everything that can be checked before the
   work starts is checked then (settings, seed, output paths, scenario);
-  ``--rate`` can only be checked against the timed path.
+  ``trajectory --rate`` can only be checked against the timed path.
 
 A closed pipe on stdout (``... | head``) ends the run quietly with exit code
 141 (128 + SIGPIPE, what a shell reports for a command killed by SIGPIPE).
@@ -64,6 +71,14 @@ LIMIT_FLAGS = (("--qd-max", "speed limits [rad/s]", (3.0, 3.0)),
 SETTING_FLAGS = {"n": "--n", "k": "--k", "planner": "--planner", "metric": "--metric", "sampler": "--sampler",
                  "edge_check": "--edge-check", "step_m": "--step", "step_rad": "--step", "elbow": "--elbow",
                  "space": "--space"}
+#: ``simulate``'s flag of each :class:`scara.online.simulate.OnlineSettings` field it sets, and its default (the
+#: field's default: tests/test_cli_simulate.py checks that they agree).
+ONLINE_FLAGS = (("--rate", "rate_hz", 100.0, "ticks per second [Hz]"),
+                ("--horizon", "horizon_s", 0.5, "planning horizon [s]: edges within the obstacles' speed bound times "
+                                                "this of an obstacle are blocked for the search"),
+                ("--max-time", "max_time_s", 60.0, "the episode stops here if the goal is not reached [s]"))
+#: At most this many ticks (``--max-time`` times ``--rate``) per episode: the log holds one row per tick.
+MAX_TICKS = 1_000_000
 #: The local planner each space uses unless ``--edge-check`` says otherwise.
 DEFAULT_EDGE_CHECK = {"hand": "exact", "joint": "certified"}
 
@@ -189,6 +204,20 @@ def _parser() -> _Parser:
     a.add_argument("--metric", choices=METRICS, default="euclidean", help="distance, eqs. (8)-(11) (default euclidean)")
     a.add_argument("--elbow", choices=("down", "up"), default="down",
                    help="elbow branch of the hand-only motion (default down: q2 >= 0)")
+    s = sub.add_parser("simulate", help="one online episode: the moving obstacles move, the roadmap is updated and "
+                                         "the arm replans, waits or moves away at every tick")
+    s.add_argument("scenario", help="a bundled scenario name (circles_crossing, circles_parked, ...) or a path to a "
+                                    ".toml file; one without moving obstacles is allowed (the arm follows its plan)")
+    s.add_argument("--space", choices=SPACES, default="hand",
+                   help="hand: the hand as a point (default); joint: the whole arm, in joint space")
+    s.add_argument("--n", type=_positive_int, default=1000, help="number of roadmap samples (default 1000)")
+    s.add_argument("--k", type=_positive_int, default=DEFAULT_K, help=f"neighbours per sample (default {DEFAULT_K})")
+    s.add_argument("--seed", type=_seed, default=0, help="random seed of the roadmap, an integer >= 0 (default 0)")
+    for flag, _, default, what in ONLINE_FLAGS:
+        s.add_argument(flag, type=float, default=default, help=f"{what} (default {default:g})")
+    s.add_argument("--csv", metavar="FILE", help="write the log, one row per tick, to this CSV file")
+    s.add_argument("--gif", metavar="FILE.gif", help="write an animation of the episode to this GIF file")
+    s.add_argument("--json", action="store_true", help="print one JSON object (the episode's summary) instead of text")
     w = sub.add_parser("sweep", help="run a grid of plans described by a TOML spec (scara.study.sweep), "
                                       "in parallel, into a Parquet table (resumable)")
     w.add_argument("spec", metavar="SPEC.toml", help="the sweep spec (format: scara.study.sweep, README \"Sweeps\")")
@@ -212,6 +241,8 @@ def main(argv: list[str] | None = None) -> int:
             return _animate(args)
         if args.command == "sweep":
             return _sweep(args)
+        if args.command == "simulate":
+            return _simulate(args)
         settings = _settings(args)
         if args.command == "trajectory":
             args.limits = _limits(args)
@@ -228,11 +259,8 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_USAGE
     if args.step is not None and args.edge_check != "discrete":
         _warning(f"--step applies to --edge-check discrete only; ignored with --edge-check {args.edge_check}")
-    if scenario.base_obstacle is not None and args.space == "hand":
-        i = scenario.base_obstacle
-        _warning(f"the base {scenario.arm.base_xy_m} of scenario {scenario.name} stands inside obstacles[{i}] "
-                 f"({type(scenario.obstacles[i]).__name__.lower()}); the hand alone is planned (the paper's point "
-                 f"model), so planning goes on, but a real arm could not stand there")
+    if args.space == "hand":
+        _warn_base(scenario)
     _warn_moving(scenario)
     run_command = _plan if args.command == "plan" else _trajectory
     return run_command(args, scenario, settings)
@@ -352,6 +380,15 @@ def _dest(flag: str) -> str:
     return flag.lstrip("-").replace("-", "_")
 
 
+def _warn_base(scenario) -> None:
+    """The hand-only plan goes on with the base inside an obstacle: say so."""
+    if scenario.base_obstacle is not None:
+        i = scenario.base_obstacle
+        _warning(f"the base {scenario.arm.base_xy_m} of scenario {scenario.name} stands inside obstacles[{i}] "
+                 f"({type(scenario.obstacles[i]).__name__.lower()}); the hand alone is planned (the paper's point "
+                 f"model), so planning goes on, but a real arm could not stand there")
+
+
 def _warn_moving(scenario) -> None:
     """Plans see only the fixed obstacles: say so when the scenario has moving ones ([[moving]])."""
     if scenario.moving:
@@ -360,10 +397,11 @@ def _warn_moving(scenario) -> None:
                  f"this command plans around the fixed obstacles only (online replanning is not built yet)")
 
 
-def _check_joint_scenario(scenario) -> None:
-    """For the whole arm: the base must stand clear, and start and goal need a collision-free configuration."""
+def _check_joint_scenario(scenario, space: str = "joint") -> None:
+    """For the whole arm: the base must stand clear, and start and goal need a collision-free configuration
+    (in ``space``: the hand space's check, with ``space="hand"``)."""
     try:
-        check_ends(make_space(scenario, "joint"), scenario.start, scenario.goal)
+        check_ends(make_space(scenario, space), scenario.start, scenario.goal)
     except ValueError as exc:  # BaseInObstacleError, EndError
         raise UsageError(f"{scenario.source or scenario.name}: {exc}") from None
 
@@ -695,6 +733,75 @@ def _sweep(args) -> int:
     return EXIT_FOUND if _emit(text) else EXIT_WRITE_FAILED
 
 
+def _online_settings(args):
+    """``simulate``'s :class:`~scara.online.simulate.OnlineSettings`, checked by its own rule; a bad value names its
+    flag, as does an episode of more than :data:`MAX_TICKS` ticks."""
+    from .online.simulate import OnlineSettings
+
+    for flag, field, _, _ in ONLINE_FLAGS:
+        try:
+            OnlineSettings(**{field: getattr(args, _dest(flag))})
+        except ValueError as exc:
+            raise UsageError(f"{flag}: {exc}") from None
+    settings = OnlineSettings(**{field: getattr(args, _dest(flag)) for flag, field, _, _ in ONLINE_FLAGS})
+    ticks = math.floor(settings.max_time_s * settings.rate_hz + 1e-9) + 1
+    if ticks > MAX_TICKS:
+        raise UsageError(f"--max-time: {settings.max_time_s:g} s at --rate {settings.rate_hz:g} Hz is {ticks:.3g} "
+                         f"ticks; at most {MAX_TICKS} (the log holds one row per tick)")
+    return settings
+
+
+def _simulate(args) -> int:
+    """``simulate``: check everything, build the roadmap, run one online episode, report it (text or JSON)."""
+    settings = _online_settings(args)
+    try:  # the machine's limits, before any work
+        PRMSettings(args.n, args.k)
+    except SettingsError as exc:
+        raise UsageError(f"{SETTING_FLAGS.get(exc.field, exc.field)}: {exc}") from None
+    for flag, value, suffix in (("--csv", args.csv, None), ("--gif", args.gif, ".gif")):
+        if value is not None:
+            _check_output(flag, value, suffix)
+    if args.csv is not None and args.gif is not None and os.path.realpath(args.csv) == os.path.realpath(args.gif):
+        raise UsageError(f"--gif: names the same file as --csv: {args.gif!r}")
+    scenario = load_scenario(args.scenario)
+    _check_joint_scenario(scenario.for_whole_arm() if args.space == "joint" else scenario, args.space)
+    if args.space == "hand":
+        _warn_base(scenario)
+    from .online.simulate import simulate  # here: building the parser does not import the online code
+
+    t0 = time.perf_counter()
+    try:
+        episode = simulate(scenario, settings.rate_hz, space=args.space, n=args.n, k=args.k, seed=args.seed,
+                           settings=settings)
+    except NoFreeSpaceError as exc:
+        _error(f"sampling found no free configuration: {exc}")
+        return EXIT_NOT_FOUND
+    seconds = time.perf_counter() - t0
+    summary = episode.summary()
+    summary.update(moving_obstacles=len(scenario.moving), static_path_found=bool(episode.static.found), n=args.n,
+                   k=args.k, seed=args.seed, horizon_s=settings.horizon_s, max_time_s=settings.max_time_s,
+                   seconds=seconds)
+    if args.csv:
+        if not _save("--csv", args.csv, lambda: episode.log.to_csv(args.csv, index=False)):
+            return EXIT_WRITE_FAILED
+        summary["csv"] = args.csv
+    if args.gif:
+        from .online_plots import online_gif  # written beside this command; matplotlib only when a GIF is asked for
+
+        def write_gif():
+            online_gif(episode, args.gif)
+
+        if not _save("--gif", args.gif, write_gif):
+            return EXIT_WRITE_FAILED
+        summary["gif"] = args.gif
+    if summary["contacts_moving"]:
+        _warning(f"{summary['contacts_moving']} ticks with a contact while the arm was moving: passive safety "
+                 f"should rule that out (a bug)")
+    if not _emit(_json(summary) if args.json else _simulate_text(summary)):
+        return EXIT_WRITE_FAILED
+    return EXIT_FOUND if summary["reached_goal"] and not summary["contacts_moving"] else EXIT_NOT_FOUND
+
+
 def _save(flag: str, path: str, write) -> bool:
     """Run ``write`` (which writes ``path``); False, with one line on stderr, if the system refuses."""
     try:
@@ -784,6 +891,51 @@ def _trajectory_text(s: dict, args, n_rows: int) -> str:
     for key, unit in (("peak_qd_radps", "rad/s"), ("peak_qdd_radps2", "rad/s^2"), ("peak_tau_nm", "N m")):
         lines.append(f"{key}: joint 1 {s[key][0]:.4g}, joint 2 {s[key][1]:.4g} {unit}")
     for key in ("csv", "plot"):
+        if key in s:
+            lines.append(f"{key} written to {s[key]}")
+    return "\n".join(lines) + "\n"
+
+
+def _simulate_text(s: dict) -> str:
+    count = s["moving_obstacles"]
+    moving = (f"{count} moving obstacle{'s' if count > 1 else ''}, speed bound {s['speed_bound_mps']:.3g} m/s"
+              if count else "no moving obstacles ([[moving]]): the arm follows its plan on the fixed obstacles")
+    lines = [f"scenario {s['scenario']}, {s['space']} space: {moving}",
+             f"roadmap n = {s['n']}, k = {s['k']}, seed {s['seed']}: {s['roadmap_nodes']} nodes, {s['roadmap_edges']} "
+             f"edges; {s['ticks']} ticks at {s['rate_hz']:g} Hz, horizon {s['horizon_s']:g} s; "
+             f"built and run in {s['seconds']:.2f} s"]
+    if not s["static_path_found"]:
+        lines.append("the roadmap has no path from start to goal even on the fixed obstacles alone (there may be "
+                     "none; else try a larger --n or another --seed)")
+    if s["reached_goal"]:
+        lines.append(f"reached the goal at t = {s['time_to_goal_s']:.2f} s")
+    else:
+        lines.append(f"did not reach the goal within {s['max_time_s']:g} s")
+    dt = 1.0 / s["rate_hz"]
+    standing = s["contacts_standing"]
+    ok = "and is" if s["contacts_moving"] == 0 else "and is NOT: a bug"
+    lines.append(f"contacts while moving: {s['contacts_moving']} ticks (must be 0, {ok}: an edge is started only "
+                 f"when no obstacle can reach it before the arm is at rest at its end)")
+    lines.append(f"contacts while standing: {standing} ticks" + (
+        f" ({standing * dt:.2f} s: an obstacle ran into the arm at rest)" if standing else ""))
+    waits = [text for _, kind, text in s["events"] if kind == "wait"]
+    wait_t = [t for t, kind, _ in s["events"] if kind == "wait"]
+    if s["waited"] and waits:
+        reason = waits[0].removeprefix("waiting: ")
+        wait = f"waited {s['wait_time_s']:.2f} s in all, first at t = {wait_t[0]:.2f} s: {reason}"
+    else:
+        wait = "never waited"
+    lines.append(f"replans: {s['replans']}; evasions: {s['evasions']}; {wait}")
+    u, ph = s["update_ms"], s["phase_ms_median"]
+    searched = s["search_ms_when_searched"]
+    searched = "" if searched is None else f" (search {searched:.3f} ms when it ran)"
+    lines.append(f"update time per tick: p50 {u['p50']:.3f}, p99 {u['p99']:.3f}, max {u['max']:.3f} ms; median per "
+                 f"phase: lookup {ph['lookup']:.3f}, re-check {ph['recheck']:.3f}, search {ph['search']:.3f} ms"
+                 f"{searched}")
+    clearance = s["min_clearance_m"]
+    if math.isfinite(clearance):
+        lines.append(f"least clearance to any obstacle: {clearance:.4f} m")
+    for key in ("csv", "gif"):
         if key in s:
             lines.append(f"{key} written to {s[key]}")
     return "\n".join(lines) + "\n"
