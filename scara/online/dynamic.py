@@ -43,6 +43,8 @@ from itertools import count
 
 import networkx as nx
 import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components, dijkstra
 
 from ..geometry.links import capsules_blocker, link_points, segments_distance
 from ..geometry.obstacles import CONTACT_TOL_M
@@ -51,6 +53,13 @@ from ..planning.joint_edges import CertifiedJointEdges
 from ..planning.joint_validity import ArmValidity
 from ..planning.prm import PlanResult
 from .index import DEFAULT_CELL_M, EdgeIndex, arm_grid, hand_edge_index, hand_grid, joint_edge_index
+
+
+#: The joint-space re-check's floor [m]: an edge along which a link comes this near an obstacle grown by the
+#: margin is blocked (the certified check's own floor is 1e-5 m). Blocking a free edge is the only error a
+#: floor can make, and a conservative one; near the base, where the grown obstacle touches every edge, the
+#: default floor made one update take 0.6-0.9 s.
+RECHECK_FLOOR_M = 1e-3
 
 
 @dataclasses.dataclass
@@ -157,7 +166,7 @@ class DynamicRoadmap:
             return ok
         grown = dataclasses.replace(self.scenario, obstacles=tuple(obstacles),
                                     link_radius_m=self.scenario.link_radius_m + float(margin.max()))
-        return CertifiedJointEdges(self.space, ArmValidity(grown)).check(qa, qb).ok
+        return CertifiedJointEdges(self.space, ArmValidity(grown), floor_m=RECHECK_FLOOR_M).check(qa, qb).ok
 
     def update(self, obstacles, margin_m: float) -> UpdateTimes:
         """Re-check the edges under the ``obstacles``' footprints, grown by ``margin_m`` [m]; set :attr:`blocked`.
@@ -211,9 +220,6 @@ class DynamicRoadmap:
     def connected(self, source: int) -> bool:
         """Does a path of unblocked edges join ``source`` to a goal node? (Connected components in C: a search
         that finds nothing would visit every node it can reach, in Python.)"""
-        from scipy.sparse import coo_matrix
-        from scipy.sparse.csgraph import connected_components
-
         free = ~self.blocked
         n = len(self.states)
         graph = coo_matrix((np.ones(int(free.sum())), (self.edge_a[free], self.edge_b[free])), shape=(n, n))
@@ -226,6 +232,20 @@ class DynamicRoadmap:
             h = np.min([self.metric.distance(emb, emb[g]) for g in self.goal_nodes], axis=0)
             self._h_distance = h.tolist()
         return self._h_distance
+
+    def arm_points(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Base, elbow and hand [m] of every node's state (joint space; computed once)."""
+        if not hasattr(self, "_arm_points"):
+            self._arm_points = link_points(self.states, self.space.arm)
+        return self._arm_points
+
+    def nearest(self, source: int, wanted: np.ndarray) -> list[int] | None:
+        """The cheapest path of unblocked edges from ``source`` to a node where ``wanted`` (N,) bool holds, or None
+        (Dijkstra, stopped at the first such node; ``[source]`` if it holds at ``source``)."""
+        goals = set(np.flatnonzero(wanted).tolist())
+        if not goals:
+            return None
+        return _astar(self.graph._adj, source, goals, [0.0] * len(self.states), self.blocked)
 
     def near(self, node: int, count: int) -> list[int]:
         """Up to ``count`` nodes nearest to ``node`` whose straight edge from it the fixed map allows (roadmap edges
@@ -259,9 +279,6 @@ def _grown_box(obstacle, margin_m: float) -> tuple[float, float, float, float]:
 
 def _cost_to_go(n_nodes: int, a, b, weight, goals: list[int]) -> list[float]:
     """Each node's cheapest cost to any goal node over the edges ``a``-``b`` (inf where none): a backward Dijkstra."""
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import dijkstra
-
     # csgraph drops explicit zeros, and an edge of length 0 joins equal states: keep it with the smallest positive length.
     w = np.maximum(np.asarray(weight, dtype=float), np.finfo(float).tiny)
     graph = coo_matrix((w, (a, b)), shape=(n_nodes, n_nodes)).tocsr()

@@ -181,7 +181,7 @@ class Episode:
             "rate_hz": self.settings.rate_hz,
             "speed_bound_mps": self.speed_bound_mps,
             "update_ms": {f"p{p}": float(np.percentile(upd, p)) for p in (50, 90, 99)} | {"max": float(upd.max())},
-            "phase_ms_median": {ph: float(log[f"{ph}_ms"].median()) for ph in ("lookup", "recheck", "search")},
+            "phase_ms_median": {ph: float(log[f"{ph}_ms"].median()) for ph in ("lookup", "recheck", "search", "evade")},
             "search_ms_when_searched": (float(log.loc[log["replanned"], "search_ms"].median())
                                         if log["replanned"].any() else None),
             "roadmap_nodes": int(len(self.roadmap.states)),
@@ -276,7 +276,7 @@ def _run(scenario, space: str, settings: OnlineSettings, static, dyn: DynamicRoa
         return clearances(space, arm, radius, states, obstacles)
 
     cols = {name: [] for name in ("t_s", "state", "moving", "replanned", "update_ms", "lookup_ms", "recheck_ms",
-                                  "search_ms", "rechecked", "blocked")}
+                                  "search_ms", "evade_ms", "rechecked", "blocked")}
     qs = []
     moves: list[Move] = []
     events: list = []
@@ -306,7 +306,7 @@ def _run(scenario, space: str, settings: OnlineSettings, static, dyn: DynamicRoa
             node, move = move.b, None
         target = move.b if move is not None else node
         replanned = False
-        t_search = 0.0
+        t_search = t_evade = 0.0
         # Search again only if the plan is blocked, or there is none and an edge was freed since the last search
         # (with no edge freed, a search that found nothing would find nothing again).
         if (route is None and (freed or target != searched_from)) or (
@@ -329,7 +329,9 @@ def _run(scenario, space: str, settings: OnlineSettings, static, dyn: DynamicRoa
                 nxt = route[1] if route is not None and len(route) > 1 else None
                 # Threatened (an obstacle could reach the arm within threat_s): the plan's next node competes with
                 # every other place to move to, on where the obstacles are heading.
+                t0 = time.perf_counter()
                 evade = _evasion(dyn, node, now, velocity, v_bound, settings.threat_s, duration, arm_clearance)
+                t_evade = time.perf_counter() - t0
                 if evade is not None and evade[0] != nxt:
                     w, t_move, text = evade
                     move = Move(node, w, dyn.states[node], delta(node, w), t, t_move, "evade")
@@ -368,7 +370,8 @@ def _run(scenario, space: str, settings: OnlineSettings, static, dyn: DynamicRoa
         cols["lookup_ms"].append(lookup * 1e3)
         cols["recheck_ms"].append(recheck * 1e3)
         cols["search_ms"].append(t_search * 1e3)
-        cols["update_ms"].append((lookup + recheck + t_search) * 1e3)
+        cols["evade_ms"].append(t_evade * 1e3)
+        cols["update_ms"].append((lookup + recheck + t_search + t_evade) * 1e3)
         cols["rechecked"].append(times.n_rechecked if times else 0)
         if state == "at goal":
             events.append((t, "goal", f"reached the goal at t = {t:.2f} s"))
@@ -431,29 +434,39 @@ def _contacts(space, arm, radius, states, obstacles, clear) -> np.ndarray:
 
 
 def _evasion(dyn, node, now, velocity, v_bound, threat_s, duration, arm_clearance):
-    """``(node, duration, text)`` of the move away from a threatening obstacle, or None (no threat, or no safe move).
+    """``(node, duration, text)`` of a move away from a threatening obstacle, or None (no threat, or no safe move).
 
-    The candidates are the roadmap's :data:`EVADE_CANDIDATES` nodes nearest to
-    the arm, joined by straight edges that the roadmap's own (exact or
-    certified) check accepts against the fixed obstacles
-    (:meth:`DynamicRoadmap.near`), and that pass the moving obstacles' check
-    for their whole duration. Each is scored by its clearance from where the
-    obstacles are heading (their last two positions extrapolated) when the
-    move ends and :attr:`OnlineSettings.threat_s` later; the best one is taken
-    if it beats staying put.
+    An arm at rest is threatened if an obstacle, extrapolated from its last
+    two positions over ``threat_s``, comes within ``v_bound *``
+    :data:`REACTION_S` of it. It then moves, first choice, along the cheapest
+    path of unblocked edges to the nearest node that the extrapolated
+    obstacles stay at least ``v_bound * threat_s`` from over twice that time
+    (:meth:`DynamicRoadmap.nearest`); failing that, to whichever of the
+    :data:`EVADE_CANDIDATES` nearest nodes (straight edges accepted by the
+    roadmap's own check against the fixed map, :meth:`DynamicRoadmap.near`)
+    the obstacles will stay farthest from, if that beats staying put. Every
+    move must pass the moving obstacles' check for its whole duration.
     """
-    from ..world.moving import translated
-
     here = dyn.states[node]
     c = arm_clearance(here, now)[0]
     if np.all(c >= v_bound * (threat_s + REACTION_S)):
         return None  # no obstacle can come that near within threat_s, whatever it does
     window = np.linspace(0.0, threat_s, LOOKAHEAD_STEPS + 1)
-    heading = min(float(np.min(arm_clearance(here, [translated(ob, v * t_ahead) for ob, v in zip(now, velocity)])))
-                  for t_ahead in window)
+    heading = float(_outlook(dyn, [node], now, velocity, window)[0])
     if heading >= v_bound * REACTION_S:
         return None
     j = int(np.argmin(c))
+    # First choice: the nearest node, over edges not blocked, that the obstacles are not heading for.
+    long_window = np.linspace(0.0, LOOKAHEAD_THREATS * threat_s, LOOKAHEAD_STEPS + 1)
+    path = dyn.nearest(node, _outlook(dyn, None, now, velocity, long_window) >= v_bound * threat_s)
+    if path is not None and len(path) > 1:
+        w = path[1]
+        tm = duration(node, w)
+        if dyn.edges_clear(here, dyn.states[w], now, v_bound * tm)[0]:
+            return w, tm, (f"evading: moving{j} is {c[j]:.3f} m away and heading to within {max(heading, 0.0):.3f} m "
+                           f"of the arm within {threat_s:g} s; moving to node {w} ({tm:.2f} s), the first of "
+                           f"{len(path) - 1} edges to node {path[-1]}, which it is not heading for")
+    # Otherwise: the best single move among the nearest nodes.
     candidates = np.array(dyn.near(node, EVADE_CANDIDATES), dtype=np.int64)
     if not len(candidates):
         return None
@@ -462,21 +475,35 @@ def _evasion(dyn, node, now, velocity, v_bound, threat_s, duration, arm_clearanc
     candidates, t_move = candidates[ok], t_move[ok]
     if not len(candidates):
         return None
-    # The least clearance at each candidate and here over the look-ahead window (the obstacles extrapolated).
-    states = np.vstack([dyn.states[candidates], here[None]])
-    outlook = np.full(len(states), np.inf)
-    for t_ahead in np.linspace(0.0, LOOKAHEAD_THREATS * threat_s, LOOKAHEAD_STEPS + 1)[1:]:
-        ahead = [translated(ob, v * t_ahead) for ob, v in zip(now, velocity)]
-        outlook = np.minimum(outlook, arm_clearance(states, ahead).min(axis=1))
-    outlook = np.column_stack([outlook[:-1], np.full(len(candidates), outlook[-1])])
-    gain = outlook[:, 0] - outlook[:, 1]
+    outlook = _outlook(dyn, list(candidates) + [node], now, velocity, long_window)
+    gain = outlook[:-1] - outlook[-1]
     best = int(np.argmax(gain))
     if not gain[best] > 0:
         return None
     w, tm = int(candidates[best]), float(t_move[best])
     return w, tm, (f"evading: moving{j} is {c[j]:.3f} m away and heading to within {max(heading, 0.0):.3f} m of the "
-                   f"arm within {threat_s:g} s; "
-                   f"moving to node {w} ({tm:.2f} s), {gain[best]:.3f} m farther than staying from where it is heading")
+                   f"arm within {threat_s:g} s; moving to node {w} ({tm:.2f} s), {gain[best]:.3f} m farther than "
+                   f"staying from where it is heading")
+
+
+def _outlook(dyn, nodes, now, velocity, times_s) -> np.ndarray:
+    """The arm's least clearance at each node (all if None) to the obstacles moved on at their ``velocity`` over
+    ``times_s``: each obstacle stays put and the arm's points move back by ``v t`` (the same geometry)."""
+    space, sc = dyn.space.name, dyn.scenario
+    points = dyn.arm_points() if space == "joint" else dyn.states
+    if nodes is not None:
+        points = tuple(p[nodes] for p in points) if space == "joint" else points[nodes]
+    count = len(points[0]) if space == "joint" else len(points)
+    least = np.full(count, np.inf)
+    for ob, v in zip(now, velocity):
+        shift = np.asarray(times_s)[:, None, None] * v  # (T, 1, 2)
+        if space == "hand":
+            moved = (points[None] - shift).reshape(-1, 2)
+        else:
+            moved = tuple((p[None] - shift).reshape(-1, 2) for p in points)
+        c = clearances(space, sc.arm, sc.link_radius_m, moved, (ob,))[:, 0].reshape(len(times_s), count)
+        least = np.minimum(least, c.min(axis=0))
+    return least
 
 
 #: An arm at rest is threatened if an obstacle, extrapolated over ``threat_s``, comes within the distance the
