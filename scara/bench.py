@@ -19,13 +19,20 @@ The path length is the median over the repetitions that found a path
 ``python -m scara.bench [--n 100 1000 ...] [--reps 20] [--csv FILE] [--check]``;
 after the table it prints each of :data:`TARGETS` that the sizes run cover,
 measured and met or not (``--check``: exit code 1 if one is missed).
+
+The online section (``--online-only``, and part of the full run) times the
+online replanning's update per tick over real episodes, against whole plans
+from scratch measured in the same run (:func:`online_run`).
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
+import os
 import platform
+import re
 import time
 import tracemalloc
 
@@ -94,8 +101,6 @@ def floor_plan(scenario, n: int, k: int = DEFAULT_K, seed: int = 0) -> tuple[flo
 
 def machine_info() -> dict[str, str]:
     """The processor, core count and library versions, for stating beside timings."""
-    import os
-
     import networkx
     import scipy
 
@@ -424,6 +429,193 @@ def _timing_section(reps: int) -> bool:
     return bool(targets["met"].all())
 
 
+#: The online replanning (issue 14, section 6): roadmaps of this size, random crossing episodes per map in each space
+#: (a joint episode takes about 6 s on the 2-core machine), the circles' top speed [m/s], from-scratch plans after
+#: each episode, and the blocked states on which the warm A* is raced against the cold one.
+ONLINE_N = 1000
+ONLINE_EPISODES = {"hand": 10, "joint": 4}
+ONLINE_SPEED_MPS = 0.3
+ONLINE_SCRATCH_PER_EPISODE = 2
+ONLINE_SEARCH_SAMPLES = 30
+#: Targets of the online section: (what, space, column, limit, "max" if the value must not exceed it, else "min").
+ONLINE_TARGETS = (
+    ("update median [ms]", "hand", "update_p50_ms", 2.0, "max"),
+    ("update p99 [ms]", "hand", "update_p99_ms", 5.0, "max"),
+    ("from scratch / update median [-]", "hand", "scratch_over_update", 3.0, "min"),
+    ("update median [ms]", "joint", "update_p50_ms", 10.0, "max"),
+)
+#: The columns of :func:`online_run` printed as the update table, and as the same-run references' table.
+ONLINE_UPDATE_COLUMNS = ("map", "space", "n", "episodes", "ticks", "update_p50_ms", "update_p99_ms", "update_max_ms",
+                         "lookup_p50_ms", "recheck_p50_ms", "search_p50_ms", "searched_share",
+                         "search_searched_p50_ms", "update_searched_p50_ms", "rechecked_p50")
+ONLINE_REFERENCE_COLUMNS = ("map", "space", "scratch_ms", "scratch_found", "scratch_over_update",
+                            "scratch_over_update_searched", "found_share", "warm_ms", "cold_ms", "cold_over_warm",
+                            "connected_ms", "search_samples", "same_cost")
+
+
+def online_run(n: int = ONLINE_N, episodes=None, maps=("circles", "squares"), speed_mps: float = ONLINE_SPEED_MPS,
+               scratch_per_episode: int = ONLINE_SCRATCH_PER_EPISODE, search_samples: int = ONLINE_SEARCH_SAMPLES,
+               max_time_s: float | None = None) -> pd.DataFrame:
+    """The online update over real episodes, and two same-run references; one row per (map, space).
+
+    Per map and space: one roadmap of ``n`` nodes (:func:`scara.online.simulate.build_online`, seed 0), then
+    ``episodes[space]`` episodes of :func:`scara.online.episodes.random_crossings` (seeds 0, 1, ...; circles up to
+    ``speed_mps``) at the default :class:`~scara.online.simulate.OnlineSettings` (100 Hz; ``max_time_s`` if given).
+    The per-tick ``update_ms`` (index lookup + re-check + re-search where the tick searched) of every episode is
+    pooled: its median, 99th percentile and largest value, the phases' medians, and the share of ticks that
+    searched (with the search's and the whole update's median over those ticks).
+
+    References, in the same run:
+
+    * **from scratch**: after each episode, ``scratch_per_episode`` whole plans (:func:`scara.planning.prm.plan`,
+      ``n`` samples, seeds 1, 2, ..., wall time of the call) of the episode's busiest tick (the most edges blocked,
+      the arm not at the goal) frozen: its moving obstacles where they are then, as fixed ones, and the start where
+      the arm's hand is then. A tick whose ends are in an obstacle (:class:`~scara.planning.prm.EndError`) gives way
+      to the next busiest. ``scratch_over_update`` is their median over ``update_p50_ms``;
+      ``scratch_over_update_searched`` over the median update of the ticks that searched.
+    * **warm against cold A***: of the searches after tick 0, the share that found a path (``found_share``; the
+      others are mostly of an arm waiting with no path, searching again as edges are freed, and stop at the
+      connected-components guard). Up to ``search_samples`` of those that found one, evenly spread, are re-created
+      (:meth:`~scara.online.dynamic.DynamicRoadmap.update` with the episode's obstacles at that tick and its margin)
+      and searched again from the same node, with the static cost-to-go (``warm_ms``) and with the metric distance
+      (``cold_ms``), interleaved; ``connected_ms`` is the guard that both run first, timed alone. Both heuristics
+      are admissible: ``same_cost`` says whether every pair found paths of the same cost.
+    """
+    from .online.episodes import random_crossings
+    from .online.simulate import OnlineSettings, build_online, run_episode
+    from .planning.prm import EndError
+
+    episodes = dict(ONLINE_EPISODES if episodes is None else episodes)
+    settings = OnlineSettings() if max_time_s is None else OnlineSettings(max_time_s=max_time_s)
+    rows = []
+    jobs = [(m, s) for s in ("hand", "joint") for m in maps if episodes.get(s)]
+    for name, space in tqdm(jobs, desc="online", unit="case"):
+        base = load_scenario(name)
+        static, dyn = build_online(base, space, n)
+        plan(dyn.scenario, n, seed=0, space=space)  # warm-up of the from-scratch plan, not timed
+        logs, scratch, found, seed = [], [], 0, 0
+        for e in range(episodes[space]):
+            ep = run_episode(random_crossings(base, e, speed_mps), dyn, static, settings)
+            log = ep.log.assign(episode=e)
+            logs.append((ep, log))
+            busiest = log[log["state"] != "at goal"].sort_values("blocked", ascending=False, kind="stable")
+            for _ in range(scratch_per_episode):
+                seed += 1
+                for _, tick in busiest.iterrows():
+                    frozen = dataclasses.replace(ep.scenario, name=f"{ep.scenario.name}_frozen",
+                                                 start=(float(tick["x_m"]), float(tick["y_m"])),
+                                                 obstacles=ep.scenario.obstacles_at(float(tick["t_s"])), moving=())
+                    t0 = time.perf_counter()
+                    try:
+                        r = plan(frozen, n, seed=seed, space=space)
+                    except EndError:
+                        continue
+                    scratch.append(time.perf_counter() - t0)
+                    found += r.found
+                    del r
+                    break
+        pooled = pd.concat([log for _, log in logs], ignore_index=True)
+        searched = pooled[pooled["replanned"]]
+        race = _warm_and_cold(dyn, logs, search_samples)
+        later = int(np.count_nonzero(searched["t_s"] > 0))
+        update_p50 = float(pooled["update_ms"].median())
+        update_searched = float(searched["update_ms"].median())
+        scratch_ms = 1e3 * float(np.median(scratch)) if scratch else math.nan
+        rows.append({
+            "map": name, "space": space, "n": n, "episodes": len(logs), "ticks": len(pooled),
+            "update_p50_ms": update_p50, "update_p99_ms": float(np.percentile(pooled["update_ms"], 99)),
+            "update_max_ms": float(pooled["update_ms"].max()),
+            **{f"{p}_p50_ms": float(pooled[f"{p}_ms"].median()) for p in ("lookup", "recheck", "search")},
+            "searched_share": len(searched) / len(pooled),
+            "search_searched_p50_ms": float(searched["search_ms"].median()),
+            "update_searched_p50_ms": update_searched, "rechecked_p50": float(pooled["rechecked"].median()),
+            "scratch_ms": scratch_ms, "scratch_found": f"{found}/{len(scratch)}",
+            "scratch_over_update": scratch_ms / update_p50,
+            "scratch_over_update_searched": scratch_ms / update_searched,
+            "found_share": race["found"] / later if later else math.nan,
+            "warm_ms": race["warm_ms"], "cold_ms": race["cold_ms"],
+            "cold_over_warm": race["cold_ms"] / race["warm_ms"],
+            "connected_ms": race["connected_ms"], "search_samples": race["samples"], "same_cost": race["same_cost"],
+        })
+    return pd.DataFrame(rows)
+
+
+def _warm_and_cold(dyn, logs, samples: int) -> dict:
+    """Warm and cold A* on re-created blocked states of ``logs`` (see :func:`online_run`): medians [ms] and counts.
+
+    The states are the searches after tick 0 that found a path: each one's event (``"replan"``, its text naming
+    the node searched from) gives the tick and the source node. Up to ``samples`` of them, evenly spread, are
+    re-created and searched again, warm then cold; the connected-components guard that both run first
+    (:meth:`~scara.online.dynamic.DynamicRoadmap.connected`) is timed alone too.
+    """
+    found = [(ep, t, int(m.group(1))) for ep, _ in logs for t, kind, text in ep.events
+             if kind == "replan" and "found a path" in text and (m := _FROM_NODE.search(text))]
+    order = np.unique(np.linspace(0, len(found) - 1, min(len(found), samples)).astype(int)) if found else []
+    warm, cold, guard, same = [], [], [], True
+    for i in order:
+        ep, t, source = found[i]
+        dyn.update([m.at(t) for m in ep.scenario.moving], ep.speed_bound_mps * ep.settings.horizon_s)
+        if not warm:  # warm-up of both (the distance heuristic is computed once, on first use), not timed
+            dyn.search(source), dyn.search(source, heuristic="distance")
+        t0 = time.perf_counter()
+        path_w = dyn.search(source)
+        t1 = time.perf_counter()
+        path_c = dyn.search(source, heuristic="distance")
+        t2 = time.perf_counter()
+        dyn.connected(source)
+        t3 = time.perf_counter()
+        warm.append(t1 - t0)
+        cold.append(t2 - t1)
+        guard.append(t3 - t2)
+        same &= path_c is not None and path_w is not None and math.isclose(
+            _path_cost(dyn, path_w), _path_cost(dyn, path_c), rel_tol=1e-9, abs_tol=1e-12)
+    med = (lambda x: 1e3 * float(np.median(x)) if x else math.nan)
+    return {"found": len(found), "warm_ms": med(warm), "cold_ms": med(cold), "connected_ms": med(guard),
+            "samples": len(warm), "same_cost": bool(same)}
+
+
+#: The node a search started from, in the text of an episode's ``"replan"`` event.
+_FROM_NODE = re.compile(r"from node (\d+)")
+
+
+def _path_cost(dyn, nodes) -> float:
+    return sum(dyn.graph[u][v]["weight"] for u, v in zip(nodes[:-1], nodes[1:]))
+
+
+def check_online_targets(table: pd.DataFrame) -> pd.DataFrame:
+    """Each :data:`ONLINE_TARGETS` entry against every map's row of its space."""
+    rows = []
+    for what, space, column, limit, kind in ONLINE_TARGETS:
+        for _, row in table[table["space"] == space].iterrows():
+            value = float(row[column])
+            rows.append({"target": what, "map": row["map"], "space": space, "measured": value,
+                         "limit": f"{'<=' if kind == 'max' else '>='} {limit:g}",
+                         "met": bool(value <= limit if kind == "max" else value >= limit)})
+    return pd.DataFrame(rows, columns=["target", "map", "space", "measured", "limit", "met"])
+
+
+def _online_section() -> bool:
+    """Run, print and check the online update; True if every target was met."""
+    load = os.getloadavg()  # the p99 and the largest update are the first to suffer when others share the machine
+    t0 = time.perf_counter()
+    table = online_run()
+    took = time.perf_counter() - t0
+    eps = ", ".join(f"{e} per map in the {s} space" for s, e in ONLINE_EPISODES.items())
+    _print_section(f"online replanning: one update per tick (index lookup, re-check, re-search when the plan is "
+                   f"blocked) of a dynamic roadmap of n = {ONLINE_N}, pooled over the ticks (100 Hz) of random "
+                   f"crossing episodes ({eps}; circles up to {ONLINE_SPEED_MPS:g} m/s); times in ms:",
+                   table[list(ONLINE_UPDATE_COLUMNS)])
+    _print_section(f"same run: whole plans from scratch (n = {ONLINE_N}) of each episode's busiest tick frozen, "
+                   f"{ONLINE_SCRATCH_PER_EPISODE} per episode, against the update's median (all ticks, ticks that "
+                   f"searched); warm (static cost-to-go) and cold (metric distance) A* on re-created blocked states; "
+                   f"times in ms (medians):", table[list(ONLINE_REFERENCE_COLUMNS)])
+    print(f"online section: {took:.0f} s; load average (1 min) before and after: {load[0]:.1f}, "
+          f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
+    targets = check_online_targets(table)
+    _print_targets(targets)
+    return bool(targets["met"].all())
+
+
 #: The exact reference on many obstacles: circle counts, radius [m], seeds, and its limits (seconds, MB at 200).
 REFERENCE_COUNTS = (40, 100, 200)
 REFERENCE_RADIUS_M = 0.008
@@ -512,6 +704,8 @@ def main(argv=None) -> int:
                         help="only PRM, PRM* and lazy PRM* at n = 10 000, and the sweep's speed-up (issue 12's targets)")
     parser.add_argument("--timing-only", action="store_true",
                         help="only the time-optimal timing of plans at n = 1000 (issue 13's targets)")
+    parser.add_argument("--online-only", action="store_true",
+                        help="only the online replanning's update over random crossing episodes (issue 14's targets)")
     parser.add_argument("--collector", action="store_true",
                         help="only measure what the garbage collector costs (plans with it on and off, interleaved)")
     args = parser.parse_args(argv)
@@ -521,6 +715,8 @@ def main(argv=None) -> int:
     info = machine_info()
     if args.timing_only:
         return 1 if not _timing_section(args.reps) and args.check else 0
+    if args.online_only:
+        return 1 if not _online_section() and args.check else 0
     timing_met = _timing_section(args.reps)
     planners_met = _planners_section(args.reps)
     if args.planners_only:
@@ -528,6 +724,7 @@ def main(argv=None) -> int:
     joint_met = _joint_section(args.reps)
     if args.joint_only:
         return 1 if args.check and not joint_met else 0
+    online_met = _online_section()
     table = run(args.n, args.reps)
     print(f"\n{info['cpu']} ({info['cores']} cores); Python {info['python']}, numpy {info['numpy']}, "
           f"scipy {info['scipy']}, networkx {info['networkx']}; k = {DEFAULT_K}; medians of {args.reps} repetitions")
@@ -549,7 +746,7 @@ def main(argv=None) -> int:
     reference_met = all(big[column] <= limit for column, limit in REFERENCE_LIMITS.items())
     print(f"reference targets met: {'yes' if reference_met else 'NO'}")
     return 1 if args.check and not (targets["met"].all() and reference_met and joint_met and planners_met
-                                    and timing_met) else 0
+                                    and timing_met and online_met) else 0
 
 
 def _planners_section(reps: int) -> bool:

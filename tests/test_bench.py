@@ -95,6 +95,12 @@ def test_bench_check_flag_sets_the_exit_code(monkeypatch, capsys):
     timing = pd.DataFrame([{"map": "circles", "space": "hand", "gravity": g, "optimal_ms": 60.0} for g in
                            ("vertical", "horizontal")])
     monkeypatch.setattr(bench, "timing_run", lambda reps: timing)
+    # And the online section's (every target met), so that the full run's exit code is decided by the plan's table.
+    online = pd.DataFrame([{"map": "circles", "space": s, "update_p50_ms": 1.0, "update_p99_ms": 3.0,
+                            "scratch_over_update": 10.0} for s in ("hand", "joint")])
+    for column in bench.ONLINE_UPDATE_COLUMNS + bench.ONLINE_REFERENCE_COLUMNS:
+        online[column] = online.get(column, 1.0)
+    monkeypatch.setattr(bench, "online_run", lambda: online)
     # The exact reference's timing runs for real in `make bench`; here its table is given, within its limits.
     monkeypatch.setattr(bench, "reference_run", lambda: pd.DataFrame([{"circles": 200, "median_s": 0.5, "peak_mb": 58.0}]))
     assert bench.main(["--n", "1000"]) == 0
@@ -159,3 +165,45 @@ def test_sweep_speedup_gives_the_same_table_with_one_and_two_workers():
 
     row = sweep_speedup(runs=40).iloc[0]
     assert row["runs"] == 40 and row["same_table"] and row["jobs1_s"] > 0 and row["jobs2_s"] > 0
+
+
+def test_online_run_pools_the_ticks_and_takes_its_ratios_from_the_same_run():
+    from scara.bench import ONLINE_REFERENCE_COLUMNS, ONLINE_UPDATE_COLUMNS, check_online_targets, online_run
+
+    table = online_run(n=200, episodes={"hand": 1, "joint": 1}, maps=("squares",), max_time_s=8.0,
+                       scratch_per_episode=1, search_samples=2)
+    assert list(table.columns) == list(dict.fromkeys(ONLINE_UPDATE_COLUMNS + ONLINE_REFERENCE_COLUMNS))
+    assert list(table["space"]) == ["hand", "joint"]
+    for _, row in table.iterrows():
+        assert row["episodes"] == 1 and row["ticks"] > 1 and row["scratch_found"].endswith("/1")
+        assert 0 < row["searched_share"] <= 1 and row["update_p50_ms"] <= row["update_p99_ms"] <= row["update_max_ms"]
+        # The ratios are the quotients of the numbers measured in the same run, not constants of their own.
+        assert row["scratch_over_update"] == row["scratch_ms"] / row["update_p50_ms"]
+        assert row["scratch_over_update_searched"] == row["scratch_ms"] / row["update_searched_p50_ms"]
+        if row["search_samples"]:
+            assert row["cold_over_warm"] == row["cold_ms"] / row["warm_ms"]
+            assert row["same_cost"]  # both heuristics are admissible: paths of the same cost
+    assert table["search_samples"].sum() > 0  # the blocked states are re-created from the episodes' events
+    targets = check_online_targets(table)
+    assert list(targets["space"]) == ["hand", "hand", "hand", "joint"]  # the median, p99 and ratio; the joint median
+
+
+def test_online_targets_and_the_online_only_flag(monkeypatch, capsys):
+    import scara.bench as bench
+
+    fake = pd.DataFrame([{"map": m, "space": s, "update_p50_ms": 0.5 if s == "hand" else 6.0, "update_p99_ms": 4.0,
+                          "scratch_over_update": 20.0} for s in ("hand", "joint") for m in ("circles", "squares")])
+    for column in bench.ONLINE_UPDATE_COLUMNS + bench.ONLINE_REFERENCE_COLUMNS:
+        if column not in fake:
+            fake[column] = 1.0
+    assert bench.check_online_targets(fake)["met"].all()
+    monkeypatch.setattr(bench, "online_run", lambda: fake)
+    assert bench.main(["--online-only", "--check"]) == 0
+    fake.loc[(fake["space"] == "hand") & (fake["map"] == "squares"), "scratch_over_update"] = 2.9
+    fake.loc[(fake["space"] == "joint") & (fake["map"] == "circles"), "update_p50_ms"] = 10.5
+    met = {(r.target, r.map, r.space): r.met for r in bench.check_online_targets(fake).itertuples()}
+    assert not met[("from scratch / update median [-]", "squares", "hand")]
+    assert not met[("update median [ms]", "circles", "joint")] and met[("update median [ms]", "squares", "joint")]
+    assert bench.main(["--online-only"]) == 0  # without --check a miss is printed, not an exit code
+    assert bench.main(["--online-only", "--check"]) == 1
+    assert "NO" in capsys.readouterr().out
