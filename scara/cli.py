@@ -394,7 +394,8 @@ def _warn_moving(scenario) -> None:
     if scenario.moving:
         count = len(scenario.moving)
         _warning(f"scenario {scenario.name} has {count} moving obstacle{'s' if count > 1 else ''} ([[moving]]); "
-                 f"this command plans around the fixed obstacles only (online replanning is not built yet)")
+                 f"this command plans around the fixed obstacles only (`python -m scara simulate` replans around "
+                 f"the moving ones)")
 
 
 def _check_joint_scenario(scenario, space: str = "joint") -> None:
@@ -930,8 +931,8 @@ def _simulate_text(s: dict) -> str:
     searched = s["search_ms_when_searched"]
     searched = "" if searched is None else f" (search {searched:.3f} ms when it ran)"
     lines.append(f"update time per tick: p50 {u['p50']:.3f}, p99 {u['p99']:.3f}, max {u['max']:.3f} ms; median per "
-                 f"phase: lookup {ph['lookup']:.3f}, re-check {ph['recheck']:.3f}, search {ph['search']:.3f} ms"
-                 f"{searched}")
+                 f"phase: lookup {ph['lookup']:.3f}, re-check {ph['recheck']:.3f}, search {ph['search']:.3f}, "
+                 f"evasion {ph['evade']:.3f} ms{searched}")
     clearance = s["min_clearance_m"]
     if math.isfinite(clearance):
         lines.append(f"least clearance to any obstacle: {clearance:.4f} m")

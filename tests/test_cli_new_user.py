@@ -419,7 +419,7 @@ def test_the_bundled_bases_give_no_warning(capsys):
         # A map with moving obstacles says that the plan sees only the fixed ones.
         moving = ("" if not scara.load_scenario(name).moving else
                   f"python -m scara: warning: scenario {name} has 1 moving obstacle ([[moving]]); this command plans "
-                  f"around the fixed obstacles only (online replanning is not built yet)\n")
+                  f"around the fixed obstacles only (`python -m scara simulate` replans around the moving ones)\n")
         assert (code, err) == (1 if name == "narrow" else 0, moving)
 
 

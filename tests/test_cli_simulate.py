@@ -60,7 +60,7 @@ def test_json_summary_no_contact_while_moving(capsys, scenario, space):
     assert s["ticks"] == round(s["time_to_goal_s"] * 100) + 1
     u = s["update_ms"]
     assert 0 <= u["p50"] <= u["p90"] <= u["p99"] <= u["max"]
-    assert set(s["phase_ms_median"]) == {"lookup", "recheck", "search"}
+    assert set(s["phase_ms_median"]) == {"lookup", "recheck", "search", "evade"}
     assert s["events"][-1][1] == "goal"
     assert (s["n"], s["k"], s["seed"], s["rate_hz"]) == (300, 10, 0, 100.0)
 
@@ -73,7 +73,7 @@ def test_the_csv_has_one_row_per_tick_at_1_over_rate(capsys, tmp_path):
     log = pd.read_csv(csv)
     assert len(log) == s["ticks"]
     expected = ["t_s", "q1_rad", "q2_rad", "x_m", "y_m", "state", "moving", "replanned", "update_ms", "lookup_ms",
-                "recheck_ms", "search_ms", "rechecked", "blocked", "clearance_m", "contact", "clearance_fixed0_m",
+                "recheck_ms", "search_ms", "evade_ms", "rechecked", "blocked", "clearance_m", "contact", "clearance_fixed0_m",
                 "clearance_fixed1_m", "clearance_moving0_m"]
     assert list(log.columns) == expected
     np.testing.assert_allclose(np.diff(log["t_s"]), 0.01, atol=1e-12)

@@ -31,7 +31,7 @@ from scara.planning.prm import plan
 from scara.world.scenario import load_scenario
 from shapely_oracle import obstacle_shape
 
-TIMING = ["update_ms", "lookup_ms", "recheck_ms", "search_ms"]
+TIMING = ["update_ms", "lookup_ms", "recheck_ms", "search_ms", "evade_ms"]
 
 
 @pytest.fixture(scope="module")
