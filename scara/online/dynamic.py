@@ -315,7 +315,3 @@ def _astar(adj, source: int, goals: set[int], h, blocked: np.ndarray) -> list[in
                 heappush(queue, (ng + h[v], next(c), v, ng, cur))
     return None
 
-
-def arm_points(space, states: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Base, elbow and hand [m] of joint-space states (for the per-tick check and pictures)."""
-    return link_points(states, space.arm)

@@ -34,10 +34,14 @@ counted apart (``contacts_standing``).
 
 **When nothing is safe**, the arm waits where it is, and the events say why
 (no path in the updated roadmap, or the next edge could be reached by an
-obstacle in time). If an obstacle could reach the waiting arm within
-:attr:`OnlineSettings.threat_s`, the arm moves away instead: to the
-neighbouring node, along an edge that passes the same check, that is
-farthest from the obstacles where their last two positions say they will be.
+obstacle in time). An arm at rest that an obstacle is heading for (its last
+two positions extrapolated over :attr:`OnlineSettings.threat_s`) moves away
+instead, along edges that pass the same check (:func:`_evasion`). The
+extrapolation only chooses where to go; safety never rests on it.
+
+**Same seed, same bits.** Nothing here draws random numbers or reads a
+clock to decide: the roadmap comes from its seed, and the timings are only
+recorded. The record is the same bits on any machine, timing columns aside.
 """
 
 from __future__ import annotations
@@ -50,11 +54,11 @@ import numpy as np
 
 from ..geometry.links import link_points
 from ..geometry.obstacles import CONTACT_TOL_M
-from ..planning.prm import plan
-from ..motion.scaling import quintic, quintic_durations, quintic_durations_per_axis
 from ..model.arm import inverse_kinematics
-from ..world.moving import anchor
+from ..motion.scaling import quintic, quintic_durations, quintic_durations_per_axis
 from ..planning.joint_space import wrap
+from ..planning.prm import plan
+from ..world.moving import anchor
 from .clearance import clearances, in_contact
 from .dynamic import DynamicRoadmap
 
@@ -69,8 +73,8 @@ class OnlineSettings:
     ``speed_bound_mps``: what the planner assumes of the obstacles' speed
     (default: the fastest moving obstacle's top speed). ``horizon_s``: the
     planning horizon; edges within ``speed_bound_mps * horizon_s`` of an
-    obstacle are blocked for the search. ``threat_s``: a waiting arm moves
-    away from an obstacle that could reach it within this time.
+    obstacle are blocked for the search. ``threat_s``: an arm at rest moves
+    away from an obstacle heading for it within this time (:func:`_evasion`).
     ``max_time_s``: the episode stops there if the goal is not reached.
     """
 
