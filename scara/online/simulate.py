@@ -445,7 +445,8 @@ def _evasion(dyn, node, now, velocity, v_bound, threat_s, duration, arm_clearanc
     :data:`REACTION_S` of it. It then moves, first choice, along the cheapest
     path of unblocked edges to the nearest node that the extrapolated
     obstacles stay at least ``v_bound * threat_s`` from over twice that time
-    (:meth:`DynamicRoadmap.nearest`); failing that, to whichever of the
+    (:meth:`DynamicRoadmap.nearest`), or if there is none, at least
+    ``v_bound *`` :data:`REACTION_S`; failing that, to whichever of the
     :data:`EVADE_CANDIDATES` nearest nodes (straight edges accepted by the
     roadmap's own check against the fixed map, :meth:`DynamicRoadmap.near`)
     the obstacles will stay farthest from, if that beats staying put. Every
@@ -462,7 +463,10 @@ def _evasion(dyn, node, now, velocity, v_bound, threat_s, duration, arm_clearanc
     j = int(np.argmin(c))
     # First choice: the nearest node, over edges not blocked, that the obstacles are not heading for.
     long_window = np.linspace(0.0, LOOKAHEAD_THREATS * threat_s, LOOKAHEAD_STEPS + 1)
-    path = dyn.nearest(node, _outlook(dyn, None, now, velocity, long_window) >= v_bound * threat_s)
+    outlook = _outlook(dyn, None, now, velocity, long_window)
+    path = dyn.nearest(node, outlook >= v_bound * threat_s)
+    if path is None:  # nowhere stays that far: somewhere the obstacles do not reach
+        path = dyn.nearest(node, outlook >= v_bound * REACTION_S)
     if path is not None and len(path) > 1:
         w = path[1]
         tm = duration(node, w)
