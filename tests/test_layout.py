@@ -14,7 +14,7 @@ LAYERS = {
     "scara.world": 3,
     "scara.planning": 4, "scara.motion": 4,
     "scara.replication": 5, "scara.online": 5, "scara.plotting": 5, "scara.arm_plots": 5, "scara.animation": 5,
-    "scara.convergence_plots": 5, "scara.timing_plots": 5,
+    "scara.convergence_plots": 5, "scara.timing_plots": 5, "scara.online_plots": 5,
     "scara.cli": 6, "scara.bench": 6, "scara.study": 6, "scara": 6, "scara.__main__": 6, "scara.trajectory": 6, "scara.collision": 6,
 }
 #: Pairs on one layer that must not import each other either.

@@ -42,6 +42,18 @@ EXTRA = [
     ("beyond the paper, time-optimal motion: the plans timed by TOPP-RA under joint speed, acceleration and "
      "torque limits against the quintic timing; the joints against their limits, the phase plane, the ratios "
      "over 20 plans", "time_optimal_*", "09_time_optimal"),
+    ("beyond the paper, online replanning around moving obstacles (dynamic roadmap): the bundled moving scenarios "
+     "online and with the obstacle frozen, their clearances, update times and motion times",
+     "online_cases.*, online_clearance.png, online_update_times.png, online_motion_time.png", "10_online"),
+    ("animations of the online episodes: the roadmap, blocked edges (flashing red as they are blocked), the moving "
+     "obstacle, the plan and the arm", "anim_online_<scenario>.gif, anim_online_circles_crossing_joint.gif",
+     "10_online"),
+    ("online episode tables: 100 random crossing episodes per map and speed set, one row each (Parquet and CSV), "
+     "and the shares that reach the goal, wait and are run into", "online_episodes.*, online_shares.*", "10_online"),
+    ("online episodes with the offline timing's slower hand limits (0.25 m/s, 1 m/s^2): the arm cannot always "
+     "evade", "online_slow_arm.*", "10_online"),
+    ("a few online episodes of the whole arm in the joint space", "online_joint.*, online_joint_episodes.*",
+     "10_online"),
 ]
 
 
