@@ -214,13 +214,14 @@ summary[["case", *online.CASE_TIMING_COLUMNS]].round(4)
 # millisecond; a search adds about 0.4 ms. In the joint space the index
 # helps less against a 0.15 m circle grown by 0.15 m near the base: the
 # links of most edges pass near it, and in a quarter of the ticks the
-# index lists all 5755 edges, re-checked with the certified check, about
-# 1.5 ms per tick at the median. The worst tick is much slower: when the
+# index lists all 5755 edges, re-checked with the certified check, a few
+# milliseconds per tick at the median. The worst ticks are slower: when the
 # circle moves off and edges start to come free, certifying an edge
-# *clear* takes far more subdivision than refuting it, and one tick took
-# several hundred milliseconds (see the table's `update_max_ms`), many
-# ticks over budget. A real-time loop would need to spread that work over
-# ticks or bound it.
+# *clear* takes more subdivision than refuting it. The re-check therefore
+# blocks any edge that passes within 1 mm of the grown obstacle
+# (`scara.online.dynamic.RECHECK_FLOOR_M`, conservative); with the certified
+# check's own 0.01 mm floor one such tick took over half a second. The
+# slowest tick is in the table's `update_max_ms`.
 
 # %% [markdown]
 # ## Motion time, online and frozen
@@ -262,7 +263,7 @@ print(online.report(shares, "hand space, the online arm limits (1 m/s, 4 m/s^2):
 print(online.standing_requirement(shares, 0.3))
 assert (episodes["contacts_moving"] == 0).all()  # both speed sets: never in motion at a contact
 assert (shares["reached_goal"] == 1).all()
-assert (shares["episodes_standing_contact"] <= 2).all()  # rare, but not none: see below
+assert (shares["episodes_standing_contact"] <= 5).all()  # rare (at most 5 in 100), but not none: see below
 
 # %% [markdown]
 # The episodes in which a circle ran into the arm at rest:
@@ -275,16 +276,16 @@ online.standing_contacts(episodes).round(3)
 #
 # * **Every episode reaches the goal, and no contact happens while the arm
 #   moves**, in both speed sets: passive safety holds in all 400 episodes.
-# * **Waiting is common**: 73 % (circles) and 58 % (squares) of the
-#   episodes wait at least once at 0.3 m/s, 94 % and 83 % at 0.5 m/s. The
+# * **Waiting is common**: 74 % (circles) and 58 % (squares) of the
+#   episodes wait at least once at 0.3 m/s, 95 % and 83 % at 0.5 m/s. The
 #   planner allows for the fastest circle's speed over the whole horizon, so
 #   a circle blocks a band around itself up to 0.15 m (0.3 m/s) or 0.25 m
 #   (0.5 m/s) wide, and on these small maps that often cuts every path.
 # * **Contacts while standing are rare but not zero.** The requirement was
-#   none in the 0.3 m/s set; it does not hold: in one episode per map (of
-#   100) a circle ran into the waiting hand, 50 and 56 ticks (0.5 s) long,
-#   up to 17 mm deep. At 0.5 m/s, two episodes on circles and none on
-#   squares. In each of them the arm had evaded several times before: it was
+#   none in the 0.3 m/s set; it does not hold on circles: in 4 of its 100
+#   episodes a circle ran into the waiting hand (10 to 135 ticks, up to
+#   24 mm deep); on squares, in none. At 0.5 m/s, 2 episodes on each map.
+#   In each of them the arm had evaded 2 to 10 times before: it was
 #   cornered between the fixed obstacles and a circle, with no edge it could
 #   take in time.
 #
@@ -327,11 +328,12 @@ online.standing_contacts(slow).round(3)
 
 # %% [markdown]
 # **The slower arm waits in every episode**, takes about twice as long to
-# the goal (medians 19.0 s and 16.8 s, against 10.2 s and 7.2 s), and is
-# run into at rest in 2 of 20 episodes on each map (10 %), against 1 of 100
-# at the online limits: passive safety still holds (no contact while moving), but
-# an arm slower than the obstacles cannot always evade. How fast the arm
-# can move away decides how often it is hit, not the planner's cleverness.
+# the goal (medians 18.7 s and 16.8 s, against 10.3 s and 7.3 s), and is
+# run into at rest in 3 and 4 of 20 episodes (15 % and 20 %), against 4
+# and 0 of 100 at the online limits: passive safety still holds (no
+# contact while moving), but an arm slower than the obstacles cannot
+# always evade. How fast the arm can get away matters as much as the
+# planner.
 #
 # ## A glimpse of the whole arm
 #
@@ -360,7 +362,7 @@ online.standing_contacts(joint).round(3)
 
 # %% [markdown]
 # **The whole arm is run into at rest far more often** than the hand: in 3
-# of these 8 episodes (the hand: 2 of 200 at this speed), never while
+# of these 8 episodes (the hand: 4 of 200 at this speed), never while
 # moving. The links sweep a large part of the map, so a crossing circle
 # blocks every path more often and for longer (every episode here waits),
 # and an arm at rest with two links out is a large target that the
@@ -374,13 +376,14 @@ online.standing_contacts(joint).round(3)
 #   the plan follows the obstacles.
 # * Committing an edge only when nothing can reach it in time keeps the
 #   arm out of contacts while moving, in every episode here. It does not
-#   protect an arm at rest: about 1 % of the random hand-space episodes, and
+#   protect an arm at rest: 4 of the 200 random hand-space episodes at
+#   0.3 m/s (and 4 of 200 at 0.5 m/s), and
 #   the whole arm in `circles_crossing`, end with an obstacle running into
 #   the waiting arm. Avoiding that takes either an arm fast enough to get
-#   away (the slow arm is hit in 10 % of its episodes) or evasions that
+#   away (the slow arm is hit in 15-20 % of its episodes) or evasions that
 #   look further ahead than one edge.
 # * The whole arm fares worse: run into at rest in `circles_crossing` and
 #   in 3 of 8 random episodes. Its cell index lists most edges for a large
 #   obstacle near the base, and the certified re-check then costs
-#   milliseconds per tick, with rare ticks a hundred times longer than the
-#   tick.
+#   milliseconds per tick, with rare ticks several times longer than the
+#   10 ms tick.
