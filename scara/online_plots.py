@@ -1,35 +1,18 @@
 """Pictures of online episodes (notebook 10): an animation, clearances, update times, motion times.
 
 Every function takes :class:`scara.online.simulate.Episode` objects, already
-run; nothing here runs an episode (only :func:`replay` calls the roadmap's
-update and search again, to recover what the log leaves out). Like
-:mod:`scara.animation`, the GIF
+run; nothing here runs an episode. Like :mod:`scara.animation`, the GIF
 is drawn on a bare :class:`matplotlib.figure.Figure` (no pyplot, no backend
 chosen, no global settings changed); the figures follow
 :mod:`scara.plotting` (``pyplot=False``: a bare Figure, see
-:func:`scara.plotting.new_figure`).
-
-**What an episode does not record, replayed.** The log holds, per tick,
-where the arm is and how many edges are blocked, and ``flashes`` the edges
-that became blocked at each tick; it does not hold which edges are blocked
-nor the plan the arm follows. Both are functions of what it does record
-(:func:`replay`): the blocked set at tick ``i`` is what
-:meth:`~scara.online.dynamic.DynamicRoadmap.update` returns for the moving
-obstacles where they are at ``t_i``, grown by the speed bound times the
-horizon, exactly as the loop computed it; the plan is what
-:meth:`~scara.online.dynamic.DynamicRoadmap.search` returned at the last tick
-the loop searched (``replanned``), from the node the arm was at or moving to
-(read off the log: the next tick at which the arm is exactly at a node), cut
-to what the arm has not yet travelled, and dropped from an evasion on (the
-loop drops it too). :func:`replay` checks itself against the log (the
-blocked counts) and raises if they differ. It sets the roadmap's
-``blocked`` flags while it runs and puts them back: not for a roadmap in
-use by a running episode.
+:func:`scara.plotting.new_figure`). :func:`replay` reads off the episode's
+record which edges are blocked and which plan the arm follows at each frame.
 """
 
 from __future__ import annotations
 
 import math
+from bisect import bisect_right
 from collections.abc import Mapping
 
 import numpy as np
@@ -60,82 +43,39 @@ PALETTE_SAMPLES = 12
 # ---- what the log does not hold: the blocked edges and the plan, per tick --------------------------------
 
 
-def _node_ticks(episode) -> np.ndarray:
-    """(T,) the node the arm is exactly at at each tick, or -1 between nodes."""
-    dyn, log = episode.roadmap, episode.log
-    cols = ["x_m", "y_m"] if episode.space == "hand" else ["q1_rad", "q2_rad"]
-    q = log[cols].to_numpy()
-    where = {tuple(s): i for i, s in enumerate(dyn.states.tolist())}
-    return np.array([where.get(tuple(p), -1) for p in q.tolist()], dtype=np.int64)
-
-
-def _targets(episode) -> np.ndarray:
-    """(T,) the node the arm is at or moving to at each tick: the next node it is exactly at (-1 if none)."""
-    at = _node_ticks(episode)
-    out = np.full(len(at), -1, dtype=np.int64)
-    nxt = -1
-    for i in range(len(at) - 1, -1, -1):
-        if at[i] >= 0:
-            nxt = at[i]
-        out[i] = nxt
-    return out
-
-
-def _blocked_at(episode, t_s: float) -> np.ndarray:
-    """The ids of the edges the loop's update blocks at ``t_s`` (sets the roadmap's ``blocked``)."""
-    dyn = episode.roadmap
-    moving = episode.scenario.moving
-    if not moving:
-        dyn.blocked = np.zeros(dyn.n_edges, dtype=bool)
-    else:
-        dyn.update([m.at(t_s) for m in moving], episode.speed_bound_mps * episode.settings.horizon_s)
-    return np.flatnonzero(dyn.blocked)
-
-
 def replay(episode, ticks) -> tuple[list[np.ndarray], list[list[int] | None]]:
     """The blocked edges' ids and the plan (node ids, from the node the arm is at or moving to) at each of ``ticks``.
 
-    The module docstring says how. The roadmap's ``blocked`` flags are put
-    back as they were. ``RuntimeError`` if a replayed blocked set does not
-    have the size the log recorded.
+    Both come from the episode's record: the blocked set accumulates
+    ``flashes`` (edges newly blocked) and ``freed`` (edges newly free) up to
+    the tick, the plan is the last of ``routes`` at or before it.
+    ``RuntimeError`` if a blocked set does not have the size the log
+    recorded.
     """
-    dyn, log = episode.roadmap, episode.log
+    log = episode.log
     ticks = np.asarray(ticks, dtype=np.int64)
     if ticks.size and (ticks.min() < 0 or ticks.max() >= len(log)):
         raise ValueError(f"ticks must lie in 0 .. {len(log) - 1}")
-    t_s = log["t_s"].to_numpy()
     counts = log["blocked"].to_numpy()
-    rate = episode.settings.rate_hz
-    target = _targets(episode)
-    searched = np.flatnonzero(log["replanned"].to_numpy())
-    evasions = np.array(sorted(int(round(t * rate)) for t, kind, _ in episode.events if kind == "evade"),
-                        dtype=np.int64)
-    saved = dyn.blocked
-    try:
-        routes = {}
-        for i in searched:
-            _blocked_at(episode, float(t_s[i]))
-            routes[int(i)] = dyn.search(int(target[i])) if target[i] >= 0 else None
-        blocked, plans = [], []
-        for f in ticks.tolist():
-            ids = _blocked_at(episode, float(t_s[f]))
-            if len(ids) != counts[f]:
-                raise RuntimeError(f"replay at tick {f} (t = {t_s[f]:.3f} s) blocks {len(ids)} edges, the log says "
-                                   f"{counts[f]}: the episode was not run as replay() assumes")
-            blocked.append(ids)
-            k = np.searchsorted(searched, f, side="right") - 1
-            route = routes[int(searched[k])] if k >= 0 else None
-            # An evasion at or after that search (and by now) drops the plan.
-            if route is not None and np.any((evasions >= searched[k]) & (evasions <= f)):
-                route = None
-            if route is not None and target[f] in route:
-                route = route[route.index(int(target[f])):]
-            else:
-                route = None
-            plans.append(route)
-    finally:
-        dyn.blocked = saved
-    return blocked, plans
+    changes = sorted(set(episode.flashes) | set(episode.freed))
+    route_ticks = sorted(episode.routes)
+    flags = np.zeros(episode.roadmap.n_edges, dtype=bool)
+    blocked, plans = [], []
+    done = 0  # changes applied so far
+    for f in sorted(ticks.tolist()):
+        while done < len(changes) and changes[done] <= f:
+            k = changes[done]
+            flags[episode.freed.get(k, [])] = False
+            flags[episode.flashes.get(k, [])] = True
+            done += 1
+        ids = np.flatnonzero(flags)
+        if len(ids) != counts[f]:
+            raise RuntimeError(f"the record at tick {f} gives {len(ids)} blocked edges, the log says {counts[f]}")
+        blocked.append(ids)
+        k = bisect_right(route_ticks, f) - 1
+        plans.append(episode.routes[route_ticks[k]] if k >= 0 else None)
+    order = np.argsort(np.argsort(ticks, kind="stable"), kind="stable")
+    return [blocked[i] for i in order], [plans[i] for i in order]
 
 
 def flashed(episode, tick: int, window_s: float = FLASH_S) -> np.ndarray:

@@ -53,8 +53,9 @@ def test_gif_rejects_other_suffixes(crossing, tmp_path):
 
 @pytest.mark.parametrize("which", ["crossing", "crossing_joint"])
 def test_replay_follows_the_log(which, request):
-    """The replayed blocked sets have the log's sizes, the roadmap's flags are left alone, and whenever the arm
-    starts a plan edge, the replayed plan starts where the arm is and its next node is where the arm arrives."""
+    """The replayed blocked sets have the log's sizes and are what the roadmap's update gives at that tick, the
+    roadmap's flags are left alone, and whenever the arm starts a plan edge, the replayed plan starts at the node
+    it arrives at, joined by a roadmap edge to the node it leaves."""
     ep = request.getfixturevalue(which)
     before = ep.roadmap.blocked.copy()
     blocked, plans = replay(ep, np.arange(len(ep.log)))
@@ -66,11 +67,17 @@ def test_replay_follows_the_log(which, request):
     starts = [i for i in range(len(ep.log)) if state[i] == "moving" and not moving[i]]
     assert starts, "the episode should start at least one plan edge"
     for i in starts:
-        assert plans[i] is not None and len(plans[i]) >= 2
-        assert node[tuple(states[i])] == plans[i][0]
+        assert plans[i] is not None and len(plans[i]) >= 1
+        assert plans[i][0] in ep.roadmap.graph[node[tuple(states[i])]]
         arrival = next((j for j in range(i + 1, len(ep.log)) if tuple(states[j]) in node), None)
         if arrival is not None:  # None: the episode ended on the way
-            assert node[tuple(states[arrival])] == plans[i][1]
+            assert node[tuple(states[arrival])] == plans[i][0]
+    # The record's blocked sets against the update itself, run again where the obstacles were (a second derivation).
+    margin = ep.speed_bound_mps * ep.settings.horizon_s
+    for i in range(0, len(ep.log), 17):
+        ep.roadmap.update([m.at(float(ep.log["t_s"].iloc[i])) for m in ep.scenario.moving], margin)
+        assert np.array_equal(np.flatnonzero(ep.roadmap.blocked), blocked[i])
+    ep.roadmap.blocked = before
 
 
 def test_replay_rejects_ticks_outside_the_log(crossing):

@@ -141,7 +141,11 @@ class Episode:
     one ``clearance_<obstacle>_m`` per obstacle (``fixed0``, ..., ``moving0``,
     ...), ``contact``. ``events``: ``(t_s, kind, text)``, kinds ``"replan"``,
     ``"wait"``, ``"evade"``, ``"goal"``, ``"timeout"``. ``flashes``: tick
-    number -> ids of the edges that became blocked at that tick.
+    number -> ids of the edges that became blocked at that tick; ``freed``:
+    likewise, those that became free (together they give the blocked set at
+    every tick). ``routes``: tick number -> the plan from then on (node ids,
+    from the node the arm is at or moving to; None: no plan), at every tick
+    where it changed.
     """
 
     scenario: object
@@ -154,6 +158,8 @@ class Episode:
     static: object  # the PlanResult the roadmap came from
     speed_bound_mps: float
     moves: list = dataclasses.field(default_factory=list)  # every move started, in order (:class:`Move`)
+    freed: dict = dataclasses.field(default_factory=dict)
+    routes: dict = dataclasses.field(default_factory=dict)
 
     @property
     def reached_goal(self) -> bool:
@@ -285,6 +291,9 @@ def _run(scenario, space: str, settings: OnlineSettings, static, dyn: DynamicRoa
     moves: list[Move] = []
     events: list = []
     flashes: dict = {}
+    freed_at: dict = {}
+    routes: dict = {}
+    last_route = None
     node, move = start, None
     route = None  # node path from the node the arm is at (or moving to) to a goal
     waiting_why = None
@@ -303,7 +312,10 @@ def _run(scenario, space: str, settings: OnlineSettings, static, dyn: DynamicRoa
         newly = np.flatnonzero(dyn.blocked & ~prev_blocked)
         if len(newly):
             flashes[tick] = newly
-        freed = freed or bool(np.any(prev_blocked & ~dyn.blocked))
+        freed_now = np.flatnonzero(prev_blocked & ~dyn.blocked)
+        if len(freed_now):
+            freed_at[tick] = freed_now
+        freed = freed or bool(len(freed_now))
         prev_blocked = dyn.blocked
         # 3. the arm arrives, if its edge ends by now
         if move is not None and t >= move.end_s - 1e-12:
@@ -377,6 +389,9 @@ def _run(scenario, space: str, settings: OnlineSettings, static, dyn: DynamicRoa
         cols["evade_ms"].append(t_evade * 1e3)
         cols["update_ms"].append((lookup + recheck + t_search + t_evade) * 1e3)
         cols["rechecked"].append(times.n_rechecked if times else 0)
+        if route is not last_route:
+            routes[tick] = None if route is None else list(route)
+            last_route = route
         if state == "at goal":
             events.append((t, "goal", f"reached the goal at t = {t:.2f} s"))
             break
@@ -398,7 +413,7 @@ def _run(scenario, space: str, settings: OnlineSettings, static, dyn: DynamicRoa
     log["contact"] = contact
     for name, col in zip(names, clear.T):
         log[f"clearance_{name}_m"] = col
-    return Episode(scenario, space, settings, log, events, flashes, dyn, static, v_bound, moves)
+    return Episode(scenario, space, settings, log, events, flashes, dyn, static, v_bound, moves, freed_at, routes)
 
 
 def tick_check(scenario, space: str, states: np.ndarray, t_s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
