@@ -25,7 +25,9 @@ from scara.geometry.links import link_points
 from scara.geometry.obstacles import Circle, Rectangle
 from scara.online.dynamic import DynamicRoadmap
 from scara.online.episodes import RING_M, frozen, random_crossings
-from scara.online.simulate import ONLINE_LIMITS, OnlineSettings, build_online, run_episode, simulate
+from scara.motion.scaling import quintic
+from scara.online.simulate import ONLINE_LIMITS, OnlineSettings, build_online, passive_safe, run_episode, simulate
+from scara.world.moving import MovingObstacle
 from scara.online.study import TIMING_COLUMNS, episode_table
 from scara.planning.prm import plan
 from scara.world.scenario import load_scenario
@@ -114,6 +116,80 @@ def test_joint_recheck_never_accepts_what_dense_sampling_rejects(joint):
         accepted += int(ok.sum())
         rejected += int((~ok).sum())
     assert accepted > 100 and rejected > 10  # both verdicts exercised
+
+
+def _worst_case_clearance(dyn, qa, qb, duration_s, ob, v_bound, samples=401):
+    """The least of ``d(arm at t, ob's present shape) - v_bound * t`` over the quintic move, at dense instants
+    (shapely): positive means no obstacle that moves at most ``v_bound`` can meet the moving arm."""
+    tau = np.linspace(0.0, 1.0, samples)
+    s, _, _ = quintic(tau)
+    delta = qb - qa if dyn.space.name == "hand" else dyn.space.displacement(qa, qb)
+    q = qa + s[:, None] * delta
+    shape = obstacle_shape(ob)
+    if dyn.space.name == "hand":
+        pts = shapely.points(q)
+        d = np.where(shapely.contains(shape, pts), -1.0, shapely.distance(pts, shape))
+    else:
+        base, elbow, hand = link_points(q, dyn.scenario.arm)
+        links = [shapely.linestrings(np.stack([u, w], axis=1)) for u, w in ((base, elbow), (elbow, hand))]
+        d = np.minimum(*(shapely.distance(seg, shape) for seg in links)) - dyn.scenario.link_radius_m
+    return float(np.min(d - v_bound * duration_s * tau))
+
+
+@pytest.mark.parametrize("space", ["hand", "joint"])
+def test_passive_safety_never_accepts_what_the_worst_case_rejects(hand, joint, space):
+    """Every accepted move keeps the arm, at every instant t, farther from the obstacle's present shape than
+    v_bound * t (dense sampling, shapely); and the time-resolved test accepts moves the grown-edge test refuses."""
+    _, dyn = hand if space == "hand" else joint
+    rng = np.random.default_rng(11)
+    accepted = rejected = only_timed = 0
+    for _ in range(12):
+        node = int(rng.integers(0, 300))
+        here = dyn.states[node]
+        others = rng.choice(300, 40, replace=False)
+        targets = dyn.states[others]
+        if space == "hand":
+            centre = here + rng.uniform(-0.12, 0.12, 2)
+        else:
+            centre = link_points(here[None], dyn.scenario.arm)[2][0] + rng.uniform(-0.12, 0.12, 2)
+        ob = Circle(tuple(centre), float(rng.uniform(0.02, 0.06)))
+        v_bound = float(rng.uniform(0.1, 0.5))
+        t_move = rng.uniform(0.15, 0.8, len(targets))
+        ok = passive_safe(dyn, here, targets, t_move, [ob], v_bound)
+        grown = dyn.edges_clear(np.repeat(here[None], len(targets), axis=0), targets, [ob], v_bound * t_move)
+        assert np.all(ok[grown])  # the grown-edge test is sufficient on its own
+        for i in np.flatnonzero(ok):
+            assert _worst_case_clearance(dyn, here, targets[i], t_move[i], ob, v_bound) > -1e-4
+        accepted += int(ok.sum())
+        rejected += int((~ok).sum())
+        only_timed += int((ok & ~grown).sum())
+    assert accepted > 50 and rejected > 50 and only_timed > 10  # every verdict exercised
+
+
+def test_an_erratic_obstacle_at_the_speed_bound_never_meets_the_moving_arm(hand):
+    """Safety rests on the speed bound alone: a circle that turns at random every 0.25 s, at the bound, across
+    the arm's workspace, never meets the arm in motion (dense shapely check of every move)."""
+    static, dyn = hand
+    base = load_scenario("circles")
+    rng = np.random.default_rng(5)
+    v = 0.3
+    worst, moves = math.inf, 0
+    for trial in range(3):
+        points, times = [np.array([0.45, 0.45])], [0.0]
+        for _ in range(40):
+            angle = rng.uniform(0.0, 2.0 * np.pi)
+            step = points[-1] + v * 0.25 * np.array([np.cos(angle), np.sin(angle)])
+            points.append(np.clip(step, 0.0, 0.8))
+            times.append(times[-1] + 0.25)
+        # clipping only shortens a step: the speed stays at most v
+        m = MovingObstacle(Circle(tuple(points[0]), 0.05), "waypoints", times_s=tuple(times),
+                           anchors_m=tuple(map(tuple, points)))
+        ep = run_episode(dataclasses.replace(base, moving=(m,)), dyn, static,
+                         OnlineSettings(max_time_s=10.0, speed_bound_mps=v))
+        assert ep.summary()["contacts_moving"] == 0
+        least, n = _dense_check(ep, 40)
+        worst, moves = min(worst, least), moves + n
+    assert moves > 10 and worst > -1e-4
 
 
 def test_update_frees_edges_the_obstacle_has_left(hand):

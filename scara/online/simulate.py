@@ -356,13 +356,13 @@ def _run(scenario, space: str, settings: OnlineSettings, static, dyn: DynamicRoa
                     state, route, waiting_why = "evading", None, None
                 elif nxt is not None:
                     t_move = duration(node, nxt)
-                    if evade is not None or dyn.edges_clear(dyn.states[node], dyn.states[nxt], now, v_bound * t_move)[0]:
+                    if evade is not None or passive_safe(dyn, dyn.states[node], dyn.states[nxt], [t_move], now, v_bound)[0]:
                         move = Move(node, nxt, dyn.states[node], delta(node, nxt), t, t_move, "plan")
                         moves.append(move)
                         route = route[1:]
                         state, waiting_why = "moving", None
                     else:
-                        ok = [bool(dyn.edges_clear(dyn.states[node], dyn.states[nxt], [ob], v_bound * t_move)[0])
+                        ok = [bool(passive_safe(dyn, dyn.states[node], dyn.states[nxt], [t_move], [ob], v_bound)[0])
                               for ob in now]
                         why = (f"waiting: moving{ok.index(False)} could reach the next edge ({node} -> {nxt}) "
                                f"within its {t_move:.2f} s")
@@ -452,71 +452,134 @@ def _contacts(space, arm, radius, states, obstacles, clear) -> np.ndarray:
     return hit
 
 
+def passive_safe(dyn, here: np.ndarray, targets: np.ndarray, durations_s: np.ndarray, obstacles,
+                 v_bound: float) -> np.ndarray:
+    """(N,) bool: the rest-to-rest quintic moves ``here -> targets[i]`` of ``durations_s[i]`` are passively safe.
+
+    Passively safe: no obstacle that moves at most ``v_bound`` [m/s], in any
+    direction, can meet the arm while it is moving. The obstacles are where
+    they are now (``obstacles``); by time ``t`` into the move each can be
+    anywhere within ``v_bound * t`` of there. So the move is safe if, at
+    every instant, the arm's clearance to each obstacle's present shape,
+    ``f(t) = c(q(t)) - v_bound * t``, is positive.
+
+    Two tests, either of which suffices:
+
+    * **the whole move against obstacles grown by** ``v_bound * T`` (the
+      bound at the move's end, held throughout): exact in the hand space,
+      certified in the joint space (:meth:`DynamicRoadmap.edges_clear`);
+    * **the time-resolved bound**, certified by sampling: ``f`` changes no
+      faster than ``L = v_bound + `` the arm's peak speed (the hand's,
+      ``1.875 d / T`` for a quintic of length ``d``; in the joint space, a
+      bound on every point of both links, ``1.875 (l1 |dq1| + l2 |dq1 + dq2|)
+      / T``), so ``f >= (f_k + f_{k+1}) / 2 - L dt / 2`` between samples
+      ``dt`` apart, and the move is accepted if that is positive on every
+      interval of :data:`SAFE_SAMPLES`. It lets the arm move away from an
+      obstacle that is already near, which the first test forbids.
+    """
+    targets = np.atleast_2d(targets)
+    durations_s = np.asarray(durations_s, dtype=float)
+    ok = dyn.edges_clear(np.repeat(here[None], len(targets), axis=0), targets, obstacles, v_bound * durations_s)
+    rest = np.flatnonzero(~ok)
+    if not len(rest) or not len(obstacles):
+        return ok
+    sc, space = dyn.scenario, dyn.space.name
+    delta = targets[rest] - here if space == "hand" else dyn.space.displacement(
+        np.repeat(here[None], len(rest), axis=0), targets[rest])
+    T = durations_s[rest]
+    tau = np.linspace(0.0, 1.0, SAFE_SAMPLES + 1)
+    s, _, _ = quintic(tau)
+    states = here + s[None, :, None] * delta[:, None, :]  # (R, K+1, 2)
+    c = clearances(space, sc.arm, sc.link_radius_m, states.reshape(-1, 2), obstacles).min(axis=1)
+    f = c.reshape(len(rest), -1) - v_bound * T[:, None] * tau[None]
+    if space == "hand":
+        reach = np.hypot(delta[:, 0], delta[:, 1])
+    else:
+        arm = sc.arm
+        reach = arm.l1_m * np.abs(delta[:, 0]) + arm.l2_m * np.abs(delta[:, 0] + delta[:, 1])
+    lipschitz = v_bound + 1.875 * reach / T
+    slack = lipschitz * (T / SAFE_SAMPLES) / 2.0
+    ok[rest] = np.all((f[:, :-1] + f[:, 1:]) / 2.0 > slack[:, None], axis=1) & np.all(f > 0, axis=1)
+    return ok
+
+
 def _evasion(dyn, node, now, velocity, v_bound, threat_s, duration, arm_clearance):
     """``(node, duration, text)`` of a move away from a threatening obstacle, or None (no threat, or no safe move).
 
     An arm at rest is threatened if an obstacle, extrapolated from its last
     two positions over ``threat_s``, comes within ``v_bound *``
-    :data:`REACTION_S` of it. It then moves, first choice, along the cheapest
-    path of unblocked edges to the nearest node that the extrapolated
-    obstacles stay at least ``v_bound * threat_s`` from over twice that time
-    (:meth:`DynamicRoadmap.nearest`), or if there is none, at least
-    ``v_bound *`` :data:`REACTION_S`; failing that, to whichever of the
-    :data:`EVADE_CANDIDATES` nearest nodes (straight edges accepted by the
-    roadmap's own check against the fixed map, :meth:`DynamicRoadmap.near`)
-    the obstacles will stay farthest from, if that beats staying put. Every
-    move must pass the moving obstacles' check for its whole duration.
+    :data:`REACTION_S` of it. It then weighs one straight move to each of
+    the :data:`EVADE_CANDIDATES` nodes nearest to it (straight edges the
+    roadmap's own check accepts against the fixed map,
+    :meth:`DynamicRoadmap.near`) that is passively safe
+    (:func:`passive_safe`): each is scored by the arm's least clearance to
+    the extrapolated obstacles during the move and at rest at its end, up to
+    :data:`LOOKAHEAD_THREATS` ``* threat_s`` from now. Of the moves that
+    keep at least ``v_bound * threat_s`` (safe for a whole threat window even
+    if the extrapolation is wrong), the one whose end is nearest the goal
+    (the static cost-to-go) wins; if none does, the best scored, if it beats
+    staying put. The extrapolation only chooses; safety rests on the check.
     """
     here = dyn.states[node]
     c = arm_clearance(here, now)[0]
     if np.all(c >= v_bound * (threat_s + REACTION_S)):
         return None  # no obstacle can come that near within threat_s, whatever it does
     window = np.linspace(0.0, threat_s, LOOKAHEAD_STEPS + 1)
-    heading = float(_outlook(dyn, [node], now, velocity, window)[0])
+    heading = float(_outlook(dyn, here[None], now, velocity, window)[0])
     if heading >= v_bound * REACTION_S:
         return None
     j = int(np.argmin(c))
-    # First choice: the nearest node, over edges not blocked, that the obstacles are not heading for.
-    long_window = np.linspace(0.0, LOOKAHEAD_THREATS * threat_s, LOOKAHEAD_STEPS + 1)
-    outlook = _outlook(dyn, None, now, velocity, long_window)
-    path = dyn.nearest(node, outlook >= v_bound * threat_s)
-    if path is None:  # nowhere stays that far: somewhere the obstacles do not reach
-        path = dyn.nearest(node, outlook >= v_bound * REACTION_S)
-    if path is not None and len(path) > 1:
-        w = path[1]
-        tm = duration(node, w)
-        if dyn.edges_clear(here, dyn.states[w], now, v_bound * tm)[0]:
-            return w, tm, (f"evading: moving{j} is {c[j]:.3f} m away and heading to within {max(heading, 0.0):.3f} m "
-                           f"of the arm within {threat_s:g} s; moving to node {w} ({tm:.2f} s), the first of "
-                           f"{len(path) - 1} edges to node {path[-1]}, which it is not heading for")
-    # Otherwise: the best single move among the nearest nodes.
     candidates = np.array(dyn.near(node, EVADE_CANDIDATES), dtype=np.int64)
     if not len(candidates):
         return None
     t_move = np.array([duration(node, int(w)) for w in candidates])
-    ok = dyn.edges_clear(np.repeat(here[None], len(candidates), axis=0), dyn.states[candidates], now, v_bound * t_move)
+    ok = passive_safe(dyn, here, dyn.states[candidates], t_move, now, v_bound)
     candidates, t_move = candidates[ok], t_move[ok]
     if not len(candidates):
         return None
-    outlook = _outlook(dyn, list(candidates) + [node], now, velocity, long_window)
-    gain = outlook[:-1] - outlook[-1]
-    best = int(np.argmax(gain))
-    if not gain[best] > 0:
-        return None
+    horizon = LOOKAHEAD_THREATS * threat_s
+    stay = float(_outlook(dyn, here[None], now, velocity, np.linspace(0.0, horizon, 4 * LOOKAHEAD_STEPS + 1))[0])
+    score = _move_outlook(dyn, here, candidates, t_move, now, velocity, horizon)
+    safe = np.flatnonzero(score >= v_bound * threat_s)
+    if len(safe):
+        ctg = np.asarray(dyn.cost_to_go)[candidates[safe]]
+        best = int(safe[np.lexsort((-score[safe], ctg))[0]])
+    else:
+        best = int(np.argmax(score))
+        if not score[best] > stay:
+            return None
     w, tm = int(candidates[best]), float(t_move[best])
     return w, tm, (f"evading: moving{j} is {c[j]:.3f} m away and heading to within {max(heading, 0.0):.3f} m of the "
-                   f"arm within {threat_s:g} s; moving to node {w} ({tm:.2f} s), {gain[best]:.3f} m farther than "
-                   f"staying from where it is heading")
+                   f"arm within {threat_s:g} s; moving to node {w} ({tm:.2f} s), where the obstacles, moving on as "
+                   f"they do, stay {score[best]:.3f} m away over {horizon:g} s (staying: {max(stay, 0.0):.3f} m)")
 
 
-def _outlook(dyn, nodes, now, velocity, times_s) -> np.ndarray:
-    """The arm's least clearance at each node (all if None) to the obstacles moved on at their ``velocity`` over
+def _move_outlook(dyn, here, targets, durations_s, now, velocity, horizon_s) -> np.ndarray:
+    """(N,) the arm's least clearance to the obstacles moved on at their ``velocity``, over the move to each of
+    ``targets`` (node ids) and at rest there, until ``horizon_s`` (sampled)."""
+    space, sc = dyn.space.name, dyn.scenario
+    qb = dyn.states[targets]
+    delta = qb - here if space == "hand" else dyn.space.displacement(np.repeat(here[None], len(qb), axis=0), qb)
+    times = np.linspace(0.0, horizon_s, 4 * LOOKAHEAD_STEPS + 1)  # (K,)
+    s, _, _ = quintic(np.clip(times[None] / np.asarray(durations_s)[:, None], 0.0, 1.0))  # (N, K)
+    states = (here + s[..., None] * delta[:, None, :]).reshape(-1, 2)
+    least = np.full(len(targets), np.inf)
+    if space == "joint":
+        states = link_points(states, sc.arm)
+    for ob, v in zip(now, velocity):
+        shift = np.tile(times, len(targets))[:, None] * v
+        moved = states - shift if space == "hand" else tuple(p - shift for p in states)
+        c = clearances(space, sc.arm, sc.link_radius_m, moved, (ob,))[:, 0].reshape(len(targets), -1)
+        least = np.minimum(least, c.min(axis=1))
+    return least
+
+
+def _outlook(dyn, states, now, velocity, times_s) -> np.ndarray:
+    """The arm's least clearance at each of ``states`` (N, 2) to the obstacles moved on at their ``velocity`` over
     ``times_s``: each obstacle stays put and the arm's points move back by ``v t`` (the same geometry)."""
     space, sc = dyn.space.name, dyn.scenario
-    points = dyn.arm_points() if space == "joint" else dyn.states
-    if nodes is not None:
-        points = tuple(p[nodes] for p in points) if space == "joint" else points[nodes]
-    count = len(points[0]) if space == "joint" else len(points)
+    points = link_points(states, sc.arm) if space == "joint" else states
+    count = len(states)
     least = np.full(count, np.inf)
     for ob, v in zip(now, velocity):
         shift = np.asarray(times_s)[:, None, None] * v  # (T, 1, 2)
@@ -535,4 +598,6 @@ REACTION_S = 0.2
 #: The evasion's look-ahead window, in units of ``threat_s``, and the instants it is checked at.
 LOOKAHEAD_THREATS, LOOKAHEAD_STEPS = 2.0, 8
 #: Nodes tried as places to move away to (the nearest to the arm, straight edges checked against the fixed map).
-EVADE_CANDIDATES = 30
+EVADE_CANDIDATES = 200
+#: Intervals per move in the time-resolved passive-safety test (:func:`passive_safe`).
+SAFE_SAMPLES = 64
