@@ -356,11 +356,18 @@ def _run(scenario, space: str, settings: OnlineSettings, static, dyn: DynamicRoa
                     state, route, waiting_why = "evading", None, None
                 elif nxt is not None:
                     t_move = duration(node, nxt)
-                    if evade is not None or passive_safe(dyn, dyn.states[node], dyn.states[nxt], [t_move], now, v_bound)[0]:
+                    heads = None if evade is not None else _heads_for(dyn, node, nxt, t_move, now, velocity, v_bound,
+                                                                      settings.threat_s)
+                    if heads is None and (evade is not None or passive_safe(
+                            dyn, dyn.states[node], dyn.states[nxt], [t_move], now, v_bound)[0]):
                         move = Move(node, nxt, dyn.states[node], delta(node, nxt), t, t_move, "plan")
                         moves.append(move)
                         route = route[1:]
                         state, waiting_why = "moving", None
+                    elif heads is not None:
+                        why = (f"waiting: moving{heads} is heading for the next edge ({node} -> {nxt}) or its end "
+                               f"within {LOOKAHEAD_THREATS * settings.threat_s:g} s")
+                        state = "waiting"
                     else:
                         ok = [bool(passive_safe(dyn, dyn.states[node], dyn.states[nxt], [t_move], [ob], v_bound)[0])
                               for ob in now]
@@ -503,6 +510,23 @@ def passive_safe(dyn, here: np.ndarray, targets: np.ndarray, durations_s: np.nda
     return ok
 
 
+def _heads_for(dyn, node, nxt, t_move, now, velocity, v_bound, threat_s):
+    """The index of a moving obstacle that, moved on at its ``velocity``, comes within the threat distance
+    (``v_bound *`` :data:`REACTION_S`) of the arm on the edge ``node -> nxt`` or at rest at its end within
+    :data:`LOOKAHEAD_THREATS` ``* threat_s``, while it stays farther from the arm at rest here; else None. The
+    arm does not walk into an obstacle's way (the extrapolation only chooses; safety rests on
+    :func:`passive_safe`)."""
+    if not len(now):
+        return None
+    horizon, near = LOOKAHEAD_THREATS * threat_s, v_bound * REACTION_S
+    for j, (ob, v) in enumerate(zip(now, velocity)):
+        go, stay = _move_outlook(dyn, dyn.states[node], np.array([nxt, node]), np.array([t_move, 1.0]), [ob], [v],
+                                 horizon).min(axis=1)
+        if go < near <= stay:
+            return j
+    return None
+
+
 def _evasion(dyn, node, now, velocity, v_bound, threat_s, duration, arm_clearance):
     """``(node, duration, text)`` of a move away from a threatening obstacle, or None (no threat, or no safe move).
 
@@ -538,15 +562,20 @@ def _evasion(dyn, node, now, velocity, v_bound, threat_s, duration, arm_clearanc
     if not len(candidates):
         return None
     horizon = LOOKAHEAD_THREATS * threat_s
-    stay = float(_outlook(dyn, here[None], now, velocity, np.linspace(0.0, horizon, 4 * LOOKAHEAD_STEPS + 1))[0])
-    score = _move_outlook(dyn, here, candidates, t_move, now, velocity, horizon)
+    series = _move_outlook(dyn, here, np.append(candidates, node), np.append(t_move, 1.0), now, velocity, horizon)
+    score = series.min(axis=1)
+    # How long each choice keeps the extrapolated obstacles beyond the threat distance (inf: the whole horizon).
+    near_ = series < v_bound * REACTION_S
+    times = np.linspace(0.0, horizon, series.shape[1])
+    lasts = np.where(near_.any(axis=1), times[np.argmax(near_, axis=1)], math.inf)
+    (score, stay), (lasts, stay_lasts) = (score[:-1], score[-1]), (lasts[:-1], lasts[-1])
     safe = np.flatnonzero(score >= v_bound * threat_s)
     if len(safe):
         ctg = np.asarray(dyn.cost_to_go)[candidates[safe]]
         best = int(safe[np.lexsort((-score[safe], ctg))[0]])
     else:
-        best = int(np.argmax(score))
-        if not score[best] > stay:
+        best = int(np.lexsort((-score, -lasts))[0])  # the longest kept clear, then the farthest
+        if not (lasts[best] > stay_lasts or (lasts[best] == stay_lasts and score[best] > stay)):
             return None
     w, tm = int(candidates[best]), float(t_move[best])
     return w, tm, (f"evading: moving{j} is {c[j]:.3f} m away and heading to within {max(heading, 0.0):.3f} m of the "
@@ -555,22 +584,22 @@ def _evasion(dyn, node, now, velocity, v_bound, threat_s, duration, arm_clearanc
 
 
 def _move_outlook(dyn, here, targets, durations_s, now, velocity, horizon_s) -> np.ndarray:
-    """(N,) the arm's least clearance to the obstacles moved on at their ``velocity``, over the move to each of
-    ``targets`` (node ids) and at rest there, until ``horizon_s`` (sampled)."""
+    """(N, K) the arm's least clearance to the obstacles moved on at their ``velocity``, over the move to each of
+    ``targets`` (node ids) and at rest there, at K instants from now to ``horizon_s``."""
     space, sc = dyn.space.name, dyn.scenario
     qb = dyn.states[targets]
     delta = qb - here if space == "hand" else dyn.space.displacement(np.repeat(here[None], len(qb), axis=0), qb)
     times = np.linspace(0.0, horizon_s, 4 * LOOKAHEAD_STEPS + 1)  # (K,)
     s, _, _ = quintic(np.clip(times[None] / np.asarray(durations_s)[:, None], 0.0, 1.0))  # (N, K)
     states = (here + s[..., None] * delta[:, None, :]).reshape(-1, 2)
-    least = np.full(len(targets), np.inf)
+    least = np.full((len(targets), len(times)), np.inf)
     if space == "joint":
         states = link_points(states, sc.arm)
     for ob, v in zip(now, velocity):
         shift = np.tile(times, len(targets))[:, None] * v
         moved = states - shift if space == "hand" else tuple(p - shift for p in states)
         c = clearances(space, sc.arm, sc.link_radius_m, moved, (ob,))[:, 0].reshape(len(targets), -1)
-        least = np.minimum(least, c.min(axis=1))
+        least = np.minimum(least, c)
     return least
 
 
