@@ -24,7 +24,7 @@ from shapely.geometry import LineString, Point
 from scara.geometry.links import link_points
 from scara.geometry.obstacles import Circle, Rectangle
 from scara.online.dynamic import DynamicRoadmap
-from scara.online.episodes import RING_M, frozen, random_crossings
+from scara.online.episodes import RING_M, frozen, random_crossings, sweeps_base
 from scara.motion.scaling import quintic
 from scara.online.simulate import ONLINE_LIMITS, OnlineSettings, build_online, passive_safe, run_episode, simulate
 from scara.world.moving import MovingObstacle
@@ -190,6 +190,25 @@ def test_an_erratic_obstacle_at_the_speed_bound_never_meets_the_moving_arm(hand)
         least, n = _dense_check(ep, 40)
         worst, moves = min(worst, least), moves + n
     assert moves > 10 and worst > -1e-4
+
+
+def test_sweeps_base_agrees_with_dense_sampling_of_the_motion():
+    """A circle over the base (grown by the link radius) at some instant, sampled every 2 ms (shapely: the
+    base's distance to the circle's centre, less its radius), against the closed form; episodes within 1 mm of
+    the boundary are left out, and both verdicts must occur."""
+    whole = load_scenario("circles").for_whole_arm()
+    base = Point(whole.arm.base_xy_m)
+    t = np.arange(0.0, 60.0, 0.002)
+    verdicts = []
+    for seed in range(60):
+        sc = dataclasses.replace(whole, moving=random_crossings(load_scenario("circles"), seed, 0.3).moving)
+        least = min(float(np.min(shapely.distance(base, shapely.points(m.anchor_at(t))))) - m.obstacle.radius
+                    for m in sc.moving)
+        if abs(least - whole.link_radius_m) < 1e-3:
+            continue
+        assert sweeps_base(sc, 60.0) == (least < whole.link_radius_m)
+        verdicts.append(least < whole.link_radius_m)
+    assert 5 <= sum(verdicts) <= len(verdicts) - 5
 
 
 def test_update_frees_edges_the_obstacle_has_left(hand):

@@ -66,6 +66,32 @@ def random_crossings(scenario, seed: int, speed_max_mps: float, n_circles: int =
     return dataclasses.replace(scenario, name=f"{scenario.name}_random{seed}", moving=tuple(moving))
 
 
+def sweeps_base(scenario, t_max_s: float) -> bool:
+    """Does a moving obstacle of ``scenario`` cover the arm's base point within ``[0, t_max_s]``?
+
+    In the whole-arm model every configuration holds the base (link 1
+    starts there), so an obstacle that passes over it meets the arm whatever
+    the arm does: such a contact cannot be avoided, only counted. The base is
+    grown by the scenario's link radius. Exact for the piecewise linear
+    motions (:class:`~scara.world.moving.MovingObstacle`): the obstacle
+    translates, so it covers the base at ``t`` if the base, moved back by the
+    obstacle's displacement, lies in its shape at ``t = 0``; those points form
+    a polyline (its corners at the waypoints' times), checked against the
+    shape in closed form (:func:`scara.geometry.links.segments_distance`).
+    """
+    from ..geometry.links import segments_distance
+
+    base = np.asarray(scenario.arm.base_xy_m, dtype=float)
+    for m in scenario.moving:
+        times = np.unique(np.clip(np.concatenate([[0.0, t_max_s], np.asarray(m.times_s, dtype=float)]), 0.0, t_max_s))
+        back = base - (m.anchor_at(times) - m.anchor_at(0.0))
+        if len(back) == 1:
+            back = np.vstack([back, back])
+        if np.any(segments_distance(back[:-1], back[1:], m.obstacle) <= scenario.link_radius_m):
+            return True
+    return False
+
+
 def frozen(scenario):
     """``scenario`` with every moving obstacle held where it is at ``t = 0`` (the comparison without motion)."""
     held = tuple(MovingObstacle(m.at(0.0), "velocity", velocity_mps=(0.0, 0.0)) for m in scenario.moving)

@@ -2,7 +2,8 @@
 
 :func:`episode_table` builds one roadmap per map (:func:`scara.online.simulate.build_online`), runs the
 episodes of :func:`scara.online.episodes.random_crossings` on it for seeds ``0 .. episodes - 1``, and
-returns one row per episode: the outcome, contacts, waits, replans and update-time percentiles.
+returns one row per episode: the outcome, contacts, waits, replans and update-time percentiles, and whether
+a circle passes over the arm's base (:func:`scara.online.episodes.sweeps_base`: unavoidable for the whole arm).
 :func:`share_table` summarises it per map and speed set. The episodes run in chunks on
 :class:`joblib.Parallel` (loky, one thread per worker); each depends only on its seed, so the table,
 timing columns aside, is the same bits for any number of workers.
@@ -10,10 +11,12 @@ timing columns aside, is the same bits for any number of workers.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from ..world.scenario import load_scenario
-from .episodes import random_crossings
+from .episodes import random_crossings, sweeps_base
 from .simulate import OnlineSettings, build_online, run_episode
 
 #: The columns that hold timings (they differ from run to run; everything else is the same bits).
@@ -25,8 +28,10 @@ def _chunk(map_name: str, space: str, speed_max_mps: float, seeds, settings: Onl
     base = load_scenario(map_name)
     static, dyn = build_online(base, space, n, seed=seed)
     rows = []
+    whole = base.for_whole_arm()
     for s in seeds:
-        ep = run_episode(random_crossings(base, int(s), speed_max_mps), dyn, static, settings)
+        episode = random_crossings(base, int(s), speed_max_mps)
+        ep = run_episode(episode, dyn, static, settings)
         summary = ep.summary()
         log = ep.log
         searched = log.loc[log["replanned"], "search_ms"]
@@ -40,6 +45,8 @@ def _chunk(map_name: str, space: str, speed_max_mps: float, seeds, settings: Onl
             "update_max_ms": summary["update_ms"]["max"], "lookup_p50_ms": summary["phase_ms_median"]["lookup"],
             "recheck_p50_ms": summary["phase_ms_median"]["recheck"],
             "search_median_ms": float(searched.median()) if len(searched) else float("nan"),
+            # a circle passes over the base: the whole arm cannot avoid it (sweeps_base; no bearing on the hand)
+            "sweeps_base": sweeps_base(dataclasses.replace(whole, moving=episode.moving), ep.settings.max_time_s),
         })
     return rows
 
@@ -71,11 +78,16 @@ def episode_table(maps=("circles", "squares"), speeds_mps=(0.3, 0.5), episodes: 
 
 
 def share_table(table):
-    """Per map and speed set: episodes, the shares that reach the goal and that wait, contacts, update times."""
+    """Per map and speed set: episodes, the shares that reach the goal and that wait, contacts, update times;
+    how many episodes have a circle pass over the base, and how many of the standing contacts are among them."""
     g = table.groupby(["map", "speed_max_mps"], sort=False)
     out = g.agg(episodes=("episode", "size"), reached_goal=("reached_goal", "mean"), waited=("waited", "mean"),
                 contacts_moving=("contacts_moving", "sum"), contacts_standing=("contacts_standing", "sum"),
                 episodes_standing_contact=("contacts_standing", lambda c: int(np.count_nonzero(c))),
+                episodes_sweeping_base=("sweeps_base", "sum"),
                 time_to_goal_median_s=("time_to_goal_s", "median"), replans_median=("replans", "median"),
                 update_p50_ms=("update_p50_ms", "median"), update_p99_ms=("update_p99_ms", "median"))
+    hit = table.assign(hit=(table["contacts_standing"] > 0) & table["sweeps_base"]).groupby(
+        ["map", "speed_max_mps"], sort=False)["hit"].sum()
+    out.insert(out.columns.get_loc("episodes_sweeping_base") + 1, "standing_contact_sweeping_base", hit.astype(int))
     return out.reset_index()

@@ -28,7 +28,7 @@ CASES = (("circles_crossing", "hand"), ("circles_parked", "hand"), ("circles_cro
 ROADMAP_N, ROADMAP_SEED = 1000, 0
 #: The episode tables: episodes per map and speed set (hand space); the slow arm's; the joint space's (a glimpse:
 #: a joint episode takes about 6 s, and the notebook's budget is a few minutes).
-EPISODES, SLOW_EPISODES, JOINT_EPISODES = 100, 20, 4
+EPISODES, SLOW_EPISODES, JOINT_EPISODES = 100, 20, 10
 #: The offline timing's hand limits (notebooks 3-4: 0.25 m/s, 1 m/s^2), slower than the obstacles.
 SLOW_ARM = OnlineSettings(speed_max=0.25, accel_max=1.0)
 #: The columns of :func:`case_table` that hold timings (they differ from run to run).
@@ -179,7 +179,7 @@ def report(shares: pd.DataFrame, title: str) -> str:
 def standing_contacts(table: pd.DataFrame) -> pd.DataFrame:
     """The episodes of an episode table in which an obstacle ran into the arm at rest."""
     cols = ["map", "speed_max_mps", "episode", "reached_goal", "time_to_goal_s", "waited", "wait_time_s", "evasions",
-            "contacts_standing", "min_clearance_m"]
+            "contacts_standing", "min_clearance_m", "sweeps_base"]
     return table.loc[table["contacts_standing"] > 0, cols].reset_index(drop=True)
 
 
@@ -192,5 +192,6 @@ def standing_requirement(shares: pd.DataFrame, speed_mps: float = 0.3) -> str:
     if hit.empty:
         return f"requirement met: no contact at rest with obstacles up to {speed_mps:g} m/s"
     where = "; ".join(f"{r['map']}: {r['contacts_standing']} ticks in {r['episodes_standing_contact']} of "
-                      f"{r['episodes']} episodes" for _, r in hit.iterrows())
+                      f"{r['episodes']} episodes, {r['standing_contact_sweeping_base']} of them with a circle over "
+                      f"the base" for _, r in hit.iterrows())
     return f"requirement NOT met: an obstacle up to {speed_mps:g} m/s ran into the arm at rest ({where})"
