@@ -58,19 +58,30 @@
 # time.** The arm moves one roadmap edge at a time, each a rest-to-rest
 # quintic under speed and acceleration limits (the online limits: 1 m/s and
 # 4 m/s² for the hand, 3 rad/s and 20 rad/s² per joint). Before starting an
-# edge that lasts T seconds, the arm checks it against every moving obstacle
-# grown by v·T, v the speed bound: an obstacle no faster than v cannot reach
-# the edge before the arm is at rest at its end. So the arm is never moving
-# when a contact happens. That is the whole guarantee: an obstacle may still
-# run into an arm standing still, and those contacts are counted apart
-# ("standing").
+# edge, the arm checks that nothing can reach it in time: an obstacle no
+# faster than v, the speed bound, is at most v·t from where it is now by
+# time t into the edge, so the edge is safe if at every instant t of it the
+# arm is farther than v·t from every obstacle's present shape. Two tests
+# decide, either enough: the whole edge against each obstacle grown by v·T
+# (T the edge's duration), exact in the hand space and certified in the
+# joint space; or the instant-by-instant bound, sampled 64 times along the
+# edge with a margin for how fast the clearance can change between samples
+# (the arm's peak speed plus v), so that it is certified too. The second
+# lets the arm move away from an obstacle that is already near. So the arm
+# is never moving when a contact happens. That is the whole guarantee: an
+# obstacle may still run into an arm standing still, and those contacts are
+# counted apart ("standing").
 #
 # **Waiting and evading.** If no path avoids the blocked edges, or the next
-# edge could be reached in time, the arm waits at its node. If an obstacle
-# could reach the waiting arm within the threat time (1 s), the arm moves
-# instead to a nearby node, along an edge that passes the same check,
-# chosen to be farthest from where the obstacles are heading (their last two
-# positions extrapolated); staying put competes with the candidates.
+# edge could be reached in time, or an obstacle is heading for the next edge
+# (its last two positions extrapolated), the arm waits at its node. If an
+# obstacle is heading for the waiting arm within the threat time (1 s), the
+# arm weighs one straight move to each of the 200 nodes nearest to it (each
+# passing the check above, and the fixed map's) by how long the obstacles,
+# moving on as they do, would stay clear of it over the next 2 s, during
+# the move and at rest after it; among the moves that keep them far away
+# for all of it, the one nearest the goal wins. Staying put competes. The
+# extrapolation only chooses; safety rests on the check.
 #
 # **The check, independent of the planner.** At every tick the arm (the
 # hand point in the hand space, both links in the joint space) is tested
@@ -118,9 +129,7 @@ online.without_timings(summary).round(3)
 assert summary["reached_goal"].all() and summary["frozen_reached_goal"].all()
 assert (summary["contacts_moving"] == 0).all()  # passive safety: never in motion at a contact
 hand = summary.query("space == 'hand'")
-assert (hand["contacts_standing"] == 0).all() and (hand["min_clearance_moving_m"] > 0.05).all()
-# The whole arm is run into while it waits (see below).
-assert summary.query("space == 'joint'")["contacts_standing"].iloc[0] > 0
+assert (summary["contacts_standing"] == 0).all() and (hand["min_clearance_moving_m"] > 0.05).all()
 assert (summary["delay_s"] > 4).all()
 
 # %% [markdown]
@@ -263,7 +272,9 @@ print(online.report(shares, "hand space, the online arm limits (1 m/s, 4 m/s^2):
 print(online.standing_requirement(shares, 0.3))
 assert (episodes["contacts_moving"] == 0).all()  # both speed sets: never in motion at a contact
 assert (shares["reached_goal"] == 1).all()
-assert (shares["episodes_standing_contact"] <= 5).all()  # rare (at most 5 in 100), but not none: see below
+# the requirement: no contact even at rest with circles up to 0.3 m/s; at 0.5 m/s, rare at most
+assert (shares.query("speed_max_mps == 0.3")["contacts_standing"] == 0).all()
+assert (shares["episodes_standing_contact"] <= 5).all()
 
 # %% [markdown]
 # The episodes in which a circle ran into the arm at rest:

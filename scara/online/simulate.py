@@ -17,27 +17,29 @@ At each tick ``t``:
    rest-to-rest quintic in its own space (:func:`scara.motion.scaling.quintic`)
    under speed and acceleration limits: speed and acceleration are
    continuous, and a new plan starts where the arm comes to rest, so no
-   re-timing ever jumps. Before it starts an edge, the arm checks it against
-   every moving obstacle grown by the distance that obstacle can travel
-   during the edge's whole duration (exactly in the hand space, certified in
-   the joint space).
+   re-timing ever jumps. Before it starts an edge, the arm checks that no
+   obstacle moving at the speed bound could meet it before it is at rest
+   at the edge's end (:func:`passive_safe`).
 4. **The check**: the arm at ``t`` (the hand in the hand space, both links in
    the joint space) against the exact geometry of every obstacle at ``t``;
    the clearances and any contact go in the record.
 
-**Passive safety.** An edge is started only if no obstacle can reach it
-before the arm has come to rest at its end: the obstacle moves at most
-``v T`` during an edge of duration ``T``, and the edge was found clear of
-the obstacle grown by ``v T``. So the arm is never moving when a contact
-happens. An obstacle may still run into an arm at rest; such contacts are
-counted apart (``contacts_standing``).
+**Passive safety.** An edge is started only if no obstacle can reach the
+arm before it has come to rest at the edge's end: by time ``t`` into the
+move an obstacle has moved at most ``v t``, and the arm at ``t`` is farther
+than that from where the obstacle is now (:func:`passive_safe`; exact or
+certified). So the arm is never moving when a contact happens. An obstacle
+may still run into an arm at rest; such contacts are counted apart
+(``contacts_standing``).
 
 **When nothing is safe**, the arm waits where it is, and the events say why
-(no path in the updated roadmap, or the next edge could be reached by an
-obstacle in time). An arm at rest that an obstacle is heading for (its last
-two positions extrapolated over :attr:`OnlineSettings.threat_s`) moves away
-instead, along edges that pass the same check (:func:`_evasion`). The
-extrapolation only chooses where to go; safety never rests on it.
+(no path in the updated roadmap, the next edge could be reached by an
+obstacle in time, or an obstacle is heading for the next edge). An arm at
+rest that an obstacle is heading for (its last two positions extrapolated
+over :attr:`OnlineSettings.threat_s`) moves away instead, by one straight
+move to a nearby node chosen on the extrapolated motion (:func:`_evasion`)
+that passes the same check. The extrapolation only chooses where to go;
+safety never rests on it.
 
 **Same seed, same bits.** Nothing here draws random numbers or reads a
 clock to decide: the roadmap comes from its seed, and the timings are only
