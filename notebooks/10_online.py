@@ -145,24 +145,24 @@ for case in cases:
 # **What the table and the events say.**
 #
 # * **`circles_crossing`, hand space.** While the circle is still above the
-#   map, the arm twice steps aside (0.34 s and 0.72 s) from where the
-#   circle is heading; at 0.94 s the circle, grown by its 0.15 m horizon
-#   travel, cuts every path to the goal, and the arm waits 3.46 s, 0.089 m
-#   from the circle at the closest, until the corridor is open again. It
-#   arrives after 12.03 s, 4.89 s later than frozen (7.14 s).
+#   map, the arm steps aside once (0.34 s) from where the circle is heading;
+#   at 0.94 s the circle, grown by its 0.15 m horizon travel, cuts every
+#   path to the goal, and the arm waits 3.44 s, 0.134 m from the circle at
+#   the closest, until the corridor is open again. It arrives after 12.41 s,
+#   5.27 s later than frozen (7.14 s).
 # * **`circles_parked`, hand space.** The arm stops at 1.12 s when the
 #   circle's grown footprint covers every way into the goal, waits 4.22 s,
 #   and arrives 4.22 s later than frozen: the delay is the wait, nothing
 #   else.
-# * **`circles_crossing`, joint space.** The whole arm needs much more room:
-#   the circle first blocks its plan edge after edge, then every path; the
-#   arm waits from 0.63 s to 4.73 s, and **the circle runs into the waiting
-#   arm for 101 ticks (1.01 s)**. No evasion is made: the loop finds no move
-#   to a nearby node that both passes the passive-safety check and leaves
-#   the links farther from where the circle is heading, so the arm stays
-#   where it is.
-#   Passive safety holds (no contact while moving), but it is all the
-#   online loop guarantees, and here it is not enough.
+# * **`circles_crossing`, joint space.** The whole arm needs much more room.
+#   It steps aside at 0.18 s, then the circle cuts every path twice, and the
+#   arm waits 3.55 s in all (from 0.95 s to 1.89 s and from 2.12 s to
+#   4.73 s), its links 0.060 m from the circle at the closest. It arrives
+#   after 9.17 s, 4.36 s later than frozen (4.81 s), and **the circle never
+#   touches it**, at rest or moving. (An earlier version of this loop, whose
+#   safety test held the whole edge against the obstacle grown by v·T and
+#   whose evasion went one roadmap edge at a time, stood still here while
+#   the circle ran into the arm for 1.01 s.)
 
 # %% [markdown]
 # ## The animations
@@ -256,7 +256,7 @@ summary[["case", "online_s", "frozen_s", "delay_s", "wait_s", "evasions"]].round
 # roadmap per map; the planner assumes each episode's fastest circle's
 # speed. The whole table (Parquet and CSV, one row per episode) is
 # `results/online_episodes.*`; the shares per set, `results/online_shares.*`.
-# The episodes take about three minutes on two cores.
+# The episodes take a few minutes on two cores.
 
 # %% tags=["nbval-ignore-output"]
 episodes = episode_table(episodes=online.EPISODES, jobs=2, progress=True)
@@ -287,18 +287,27 @@ online.standing_contacts(episodes).round(3)
 #
 # * **Every episode reaches the goal, and no contact happens while the arm
 #   moves**, in both speed sets: passive safety holds in all 400 episodes.
-# * **Waiting is common**: 74 % (circles) and 58 % (squares) of the
-#   episodes wait at least once at 0.3 m/s, 95 % and 83 % at 0.5 m/s. The
+# * **Waiting is common**: 76 % (circles) and 59 % (squares) of the
+#   episodes wait at least once at 0.3 m/s, 94 % and 84 % at 0.5 m/s. The
 #   planner allows for the fastest circle's speed over the whole horizon, so
 #   a circle blocks a band around itself up to 0.15 m (0.3 m/s) or 0.25 m
 #   (0.5 m/s) wide, and on these small maps that often cuts every path.
-# * **Contacts while standing are rare but not zero.** The requirement was
-#   none in the 0.3 m/s set; it does not hold on circles: in 4 of its 100
-#   episodes a circle ran into the waiting hand (10 to 135 ticks, up to
-#   24 mm deep); on squares, in none. At 0.5 m/s, 2 episodes on each map.
-#   In each of them the arm had evaded 2 to 10 times before: it was
-#   cornered between the fixed obstacles and a circle, with no edge it could
-#   take in time.
+# * **No contact at rest at 0.3 m/s**, on either map: the requirement
+#   holds in these 200 episodes. At 0.5 m/s, one episode (circles, seed 69)
+#   ends with a circle running into the waiting hand, 51 ticks and 23 mm
+#   deep, after 4 evasions; on squares, none.
+# * **These seeds were looked at while the evasion was designed.** The
+#   loop's earlier version was run into at rest in 4 of these 100 circles
+#   episodes at 0.3 m/s; the time-resolved safety test and the straight,
+#   ranked evasion were built while looking at them. So the same table was
+#   run on 500 other episodes per map, seeds 1000-1499, seen only after:
+#   `episode_table(speeds_mps=(0.3,), episodes=500, first=1000, jobs=2)`
+#   (about 5 minutes, not part of this notebook). No contact while moving;
+#   at rest, none of 500 on circles and **one of 500 on squares** (seed 1092:
+#   the hand waits in the narrow slot between the two upper squares, and two
+#   circles come at the slot from both ends; 116 ticks). Zero at rest is
+#   therefore what these seeds show, not a guarantee: nothing in the loop
+#   promises it.
 #
 # Update times over the episodes (per set, the median over the episodes of
 # each episode's median and 99th percentile, the slowest tick of all, and
@@ -333,26 +342,30 @@ online.without_timings(slow_shares).round(3)
 print(online.report(slow_shares, "hand space, the offline hand limits (0.25 m/s, 1 m/s^2):"))
 print(online.standing_requirement(slow_shares, 0.3))
 assert (slow["contacts_moving"] == 0).all()
-assert (slow_shares["waited"] == 1).all()
-assert (slow_shares["episodes_standing_contact"] >= 2).all()
+assert (slow_shares["waited"] >= 0.9).all()
+# the slow arm is run into at rest where the fast one (0 of 200 at 0.3 m/s) is not
+assert slow_shares["episodes_standing_contact"].sum() >= 2
 online.standing_contacts(slow).round(3)
 
 # %% [markdown]
-# **The slower arm waits in every episode**, takes about twice as long to
-# the goal (medians 18.7 s and 16.8 s, against 10.3 s and 7.3 s), and is
-# run into at rest in 3 and 4 of 20 episodes (15 % and 20 %), against 4
-# and 0 of 100 at the online limits: passive safety still holds (no
-# contact while moving), but an arm slower than the obstacles cannot
-# always evade. How fast the arm can get away matters as much as the
-# planner.
+# **The slower arm waits in 100 % and 95 % of the episodes**, takes about
+# twice as long to the goal (medians 19.7 s and 16.9 s, against 10.4 s and
+# 7.4 s), and is run into at rest in 1 and 3 of 20 episodes (5 % and 15 %),
+# against none of 100 at the online limits: passive safety still holds (no
+# contact while moving), but an arm slower than the obstacles cannot always
+# evade. How fast the arm can get away matters as much as the planner.
 #
 # ## A glimpse of the whole arm
 #
 # The same random episodes for the whole arm in the joint space (certified
 # re-checks, both links checked every tick), 0.3 m/s, only
-# `online.JOINT_EPISODES` = 4 per map: each takes about 6 s, and the
-# notebook's budget is a few minutes. Four episodes give no share worth
-# quoting, only whether what `circles_crossing` showed happens again.
+# `online.JOINT_EPISODES` = 10 per map: each takes about 5 s, and the
+# notebook's budget is a few minutes. Ten episodes give only a rough share.
+# For the whole arm one more column matters: `sweeps_base`, whether a
+# circle's path passes over the arm's base
+# (`scara.online.episodes.sweeps_base`, exact). Every configuration of the
+# arm holds its base, so such a circle meets the arm whatever it does: that
+# contact cannot be avoided, only counted.
 # `results/online_joint.*` (the shares) and `results/online_joint_episodes.*`.
 
 # %% tags=["nbval-ignore-output"]
@@ -373,12 +386,14 @@ online.standing_contacts(joint).round(3)
 
 # %% [markdown]
 # **The whole arm is run into at rest far more often** than the hand: in 3
-# of these 8 episodes (the hand: 4 of 200 at this speed), never while
-# moving. The links sweep a large part of the map, so a crossing circle
-# blocks every path more often and for longer (every episode here waits),
-# and an arm at rest with two links out is a large target that the
-# one-edge evasion rarely finds a safe way out for. Online planning for
-# the whole arm needs more than this loop gives it.
+# of 10 episodes on circles and 6 of 10 on squares (the hand: none of 200 at
+# this speed), never while moving. **In 5 of those 9 a circle crosses the
+# base**, and no motion of the arm could have avoided it. The other 4
+# (circles seeds 1 and 7, squares 3 and 8) could be avoided in principle,
+# but in each a circle passes within 0.11 m of the base (0.000 m to
+# 0.108 m from it), where it sweeps across link 1 over a wide range of
+# angles, and the one-move evasion finds no move that keeps the links
+# clear of it.
 #
 # ## What this adds up to
 #
@@ -386,15 +401,15 @@ online.standing_contacts(joint).round(3)
 #   fraction of a millisecond at the median, far inside the 10 ms tick, and
 #   the plan follows the obstacles.
 # * Committing an edge only when nothing can reach it in time keeps the
-#   arm out of contacts while moving, in every episode here. It does not
-#   protect an arm at rest: 4 of the 200 random hand-space episodes at
-#   0.3 m/s (and 4 of 200 at 0.5 m/s), and
-#   the whole arm in `circles_crossing`, end with an obstacle running into
-#   the waiting arm. Avoiding that takes either an arm fast enough to get
-#   away (the slow arm is hit in 15-20 % of its episodes) or evasions that
-#   look further ahead than one edge.
-# * The whole arm fares worse: run into at rest in `circles_crossing` and
-#   in 3 of 8 random episodes. Its cell index lists most edges for a large
-#   obstacle near the base, and the certified re-check then costs
-#   milliseconds per tick, with rare ticks several times longer than the
-#   10 ms tick.
+#   arm out of contacts while moving, in every episode here, and with the
+#   time-resolved test it still lets the arm move away from an obstacle that
+#   is close. It does not by itself protect an arm at rest; the evasion
+#   does that in these episodes: no contact at rest in the 200 random
+#   hand-space episodes at 0.3 m/s, and 1 in the 1000 held-out ones; 1 of
+#   200 at 0.5 m/s. A slower arm is caught more often (4 of 40).
+# * The whole arm fares worse: run into at rest in 9 of 20 random
+#   episodes, 5 of them by a circle that crosses the base, which no motion
+#   avoids; it is not hit in `circles_crossing`. Its cell index lists most
+#   edges for a large obstacle near the base, and the certified re-check
+#   then costs milliseconds per tick, with rare ticks longer than the 10 ms
+#   tick.

@@ -386,6 +386,9 @@ def test_episode_table_does_not_depend_on_workers():
     one = episode_table(jobs=1, **kw).drop(columns=list(TIMING_COLUMNS))
     two = episode_table(jobs=2, **kw).drop(columns=list(TIMING_COLUMNS))
     assert len(one) == 4 and one.equals(two)
+    # another set of seeds: episodes 2 and 3 again, the same rows
+    later = episode_table(jobs=1, first=2, **(kw | {"episodes": 2})).drop(columns=list(TIMING_COLUMNS))
+    assert later["episode"].tolist() == [2, 3] and later.equals(one.iloc[2:].reset_index(drop=True))
 
 
 # ---- random episodes and settings ----------------------------------------------------------------------------------

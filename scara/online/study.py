@@ -52,18 +52,20 @@ def _chunk(map_name: str, space: str, speed_max_mps: float, seeds, settings: Onl
 
 
 def episode_table(maps=("circles", "squares"), speeds_mps=(0.3, 0.5), episodes: int = 100, *, space: str = "hand",
-                  settings: OnlineSettings | None = None, n: int = 1000, seed: int = 0, jobs: int = 1, progress=False):
+                  settings: OnlineSettings | None = None, n: int = 1000, seed: int = 0, first: int = 0, jobs: int = 1,
+                  progress=False):
     """One row per episode, maps x speed sets x episodes (the module docstring); a :class:`pandas.DataFrame`.
 
-    ``seed``: the roadmap's; episode ``e`` draws its circles from seed ``e``. ``jobs``: worker processes.
+    ``seed``: the roadmap's; episode ``e`` draws its circles from seed ``e``, for ``e`` in ``first ..
+    first + episodes - 1`` (a set of episodes other than the notebook's). ``jobs``: worker processes.
     ``progress``: a tqdm bar over the chunks.
     """
     import joblib
     import pandas as pd
 
     chunk = max(1, episodes // 10)
-    tasks = [(m, v, range(lo, min(lo + chunk, episodes))) for m in maps for v in speeds_mps
-             for lo in range(0, episodes, chunk)]
+    tasks = [(m, v, range(lo, min(lo + chunk, first + episodes))) for m in maps for v in speeds_mps
+             for lo in range(first, first + episodes, chunk)]
     calls = (joblib.delayed(_chunk)(m, space, v, seeds, settings, n, seed) for m, v, seeds in tasks)
     config = (joblib.parallel_config(backend="loky", n_jobs=jobs, inner_max_num_threads=1) if jobs > 1
               else joblib.parallel_config(backend="sequential"))
@@ -79,15 +81,19 @@ def episode_table(maps=("circles", "squares"), speeds_mps=(0.3, 0.5), episodes: 
 
 def share_table(table):
     """Per map and speed set: episodes, the shares that reach the goal and that wait, contacts, update times;
-    how many episodes have a circle pass over the base, and how many of the standing contacts are among them."""
+    in the joint space, how many episodes have a circle pass over the base, and how many of the episodes with a
+    standing contact are among them."""
     g = table.groupby(["map", "speed_max_mps"], sort=False)
     out = g.agg(episodes=("episode", "size"), reached_goal=("reached_goal", "mean"), waited=("waited", "mean"),
                 contacts_moving=("contacts_moving", "sum"), contacts_standing=("contacts_standing", "sum"),
                 episodes_standing_contact=("contacts_standing", lambda c: int(np.count_nonzero(c))),
-                episodes_sweeping_base=("sweeps_base", "sum"),
                 time_to_goal_median_s=("time_to_goal_s", "median"), replans_median=("replans", "median"),
                 update_p50_ms=("update_p50_ms", "median"), update_p99_ms=("update_p99_ms", "median"))
-    hit = table.assign(hit=(table["contacts_standing"] > 0) & table["sweeps_base"]).groupby(
-        ["map", "speed_max_mps"], sort=False)["hit"].sum()
-    out.insert(out.columns.get_loc("episodes_sweeping_base") + 1, "standing_contact_sweeping_base", hit.astype(int))
+    if (table["space"] == "joint").all():
+        hit = table.assign(hit=(table["contacts_standing"] > 0) & table["sweeps_base"]).groupby(
+            ["map", "speed_max_mps"], sort=False)["hit"].sum()
+        out.insert(out.columns.get_loc("episodes_standing_contact") + 1, "episodes_sweeping_base",
+                   g["sweeps_base"].sum().astype(int))
+        out.insert(out.columns.get_loc("episodes_sweeping_base") + 1, "standing_contact_sweeping_base",
+                   hit.astype(int))
     return out.reset_index()

@@ -179,7 +179,7 @@ def report(shares: pd.DataFrame, title: str) -> str:
 def standing_contacts(table: pd.DataFrame) -> pd.DataFrame:
     """The episodes of an episode table in which an obstacle ran into the arm at rest."""
     cols = ["map", "speed_max_mps", "episode", "reached_goal", "time_to_goal_s", "waited", "wait_time_s", "evasions",
-            "contacts_standing", "min_clearance_m", "sweeps_base"]
+            "contacts_standing", "min_clearance_m"] + (["sweeps_base"] if (table["space"] == "joint").all() else [])
     return table.loc[table["contacts_standing"] > 0, cols].reset_index(drop=True)
 
 
@@ -192,6 +192,7 @@ def standing_requirement(shares: pd.DataFrame, speed_mps: float = 0.3) -> str:
     if hit.empty:
         return f"requirement met: no contact at rest with obstacles up to {speed_mps:g} m/s"
     where = "; ".join(f"{r['map']}: {r['contacts_standing']} ticks in {r['episodes_standing_contact']} of "
-                      f"{r['episodes']} episodes, {r['standing_contact_sweeping_base']} of them with a circle over "
-                      f"the base" for _, r in hit.iterrows())
+                      f"{r['episodes']} episodes" + (f", {r['standing_contact_sweeping_base']} of them with a circle "
+                                                      f"over the base" if "standing_contact_sweeping_base" in r else "")
+                      for _, r in hit.iterrows())
     return f"requirement NOT met: an obstacle up to {speed_mps:g} m/s ran into the arm at rest ({where})"
