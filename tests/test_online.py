@@ -136,79 +136,151 @@ def _worst_case_clearance(dyn, qa, qb, duration_s, ob, v_bound, samples=401):
     return float(np.min(d - v_bound * duration_s * tau))
 
 
+def _worst_case_f(dyn, qa, qb, duration_s, obstacles, v_bound, samples=401):
+    return min(_worst_case_clearance(dyn, qa, qb, duration_s, ob, v_bound, samples) for ob in obstacles)
+
+
 @pytest.mark.parametrize("space", ["hand", "joint"])
 def test_passive_safety_never_accepts_what_the_worst_case_rejects(hand, joint, space):
-    """Every accepted move keeps the arm, at every instant t, farther from the obstacle's present shape than
-    v_bound * t (dense sampling, shapely); and the time-resolved test accepts moves the grown-edge test refuses."""
+    """Every accepted move keeps the arm, at every instant t, farther from each obstacle's present shape than
+    v_bound * t (dense sampling, shapely), with one to three circles and rotated rectangles near the arm; and the
+    time-resolved test accepts moves that the grown-edge test alone refuses."""
     _, dyn = hand if space == "hand" else joint
     rng = np.random.default_rng(11)
     accepted = rejected = only_timed = 0
     for _ in range(12):
         node = int(rng.integers(0, 300))
         here = dyn.states[node]
-        others = rng.choice(300, 40, replace=False)
-        targets = dyn.states[others]
-        if space == "hand":
-            centre = here + rng.uniform(-0.12, 0.12, 2)
-        else:
-            centre = link_points(here[None], dyn.scenario.arm)[2][0] + rng.uniform(-0.12, 0.12, 2)
-        ob = Circle(tuple(centre), float(rng.uniform(0.02, 0.06)))
+        targets = dyn.states[rng.choice(300, 40, replace=False)]
+        tip = here if space == "hand" else link_points(here[None], dyn.scenario.arm)[2][0]
+        spec = [(*(tip + rng.uniform(-0.12, 0.12, 2)), float(rng.uniform(0.02, 0.06)), bool(rng.integers(2)))
+                for _ in range(int(rng.integers(1, 4)))]
+        obstacles = _make(spec)
         v_bound = float(rng.uniform(0.1, 0.5))
         t_move = rng.uniform(0.15, 0.8, len(targets))
-        ok = passive_safe(dyn, here, targets, t_move, [ob], v_bound)
-        grown = dyn.edges_clear(np.repeat(here[None], len(targets), axis=0), targets, [ob], v_bound * t_move)
-        assert np.all(ok[grown])  # the grown-edge test is sufficient on its own
+        ok = passive_safe(dyn, here, targets, t_move, obstacles, v_bound)
+        grown = dyn.edges_clear(np.repeat(here[None], len(targets), axis=0), targets, obstacles, v_bound * t_move)
         for i in np.flatnonzero(ok):
-            assert _worst_case_clearance(dyn, here, targets[i], t_move[i], ob, v_bound) > -1e-4
+            assert _worst_case_f(dyn, here, targets[i], t_move[i], obstacles, v_bound) > -1e-4
         accepted += int(ok.sum())
         rejected += int((~ok).sum())
         only_timed += int((ok & ~grown).sum())
     assert accepted > 50 and rejected > 50 and only_timed > 10  # every verdict exercised
 
 
+@pytest.mark.parametrize("space", ["hand", "joint"])
+def test_passive_safety_is_certified_at_the_boundary(hand, joint, space):
+    """Moves that pass a small circle at the edge of what is allowed. The circle is put beside the hand's path,
+    at the distance (found by bisection) where the worst case f = clearance - v_bound t of the hand dips to
+    ``dip``: a third of the time just below 0 (within 0.1 mm, where only the test's margin between its samples
+    can refuse it), else up to 10 mm above. No accepted move may dip below 0 (4001 instants, shapely); and both
+    refusals below 0 and acceptances occur."""
+    _, dyn = hand if space == "hand" else joint
+    rng = np.random.default_rng(23)
+    tau = np.linspace(0.0, 1.0, 4001)
+    s, _, _ = quintic(tau)
+    accepted = refused_below = 0
+    for _ in range(200):
+        a, b = rng.choice(300, 2, replace=False)
+        qa, qb = dyn.states[a], dyn.states[b]
+        delta = qb - qa if space == "hand" else dyn.space.displacement(qa, qb)
+        q = qa + s[:, None] * delta
+        path = q if space == "hand" else link_points(q, dyn.scenario.arm)[2]
+        k = int(rng.integers(400, 3600))
+        velocity = np.gradient(path, axis=0)[k]
+        if np.hypot(*velocity) < 1e-9:
+            continue
+        normal = np.array([-velocity[1], velocity[0]]) / np.hypot(*velocity) * rng.choice([-1.0, 1.0])
+        duration, v_bound = float(rng.uniform(0.2, 0.8)), float(rng.uniform(0.1, 0.5))
+        radius = float(rng.uniform(0.002, 0.01))
+        dip = float(rng.uniform(-1e-4, 0.0) if rng.integers(3) == 0 else rng.uniform(0.0, 1e-2))
+
+        def worst(gap):  # the hand's f, its least over the move, with the circle ``gap`` off the path at k
+            centre = path[k] + normal * (radius + gap)
+            return float(np.min(np.hypot(*(path - centre).T) - radius - v_bound * duration * tau))
+
+        lo, hi = 0.0, 1.0
+        for _ in range(50):
+            mid = (lo + hi) / 2
+            lo, hi = (mid, hi) if worst(mid) < dip else (lo, mid)
+        ob = Circle(tuple(path[k] + normal * (radius + hi)), radius)
+        ok = bool(passive_safe(dyn, qa, qb[None], [duration], [ob], v_bound)[0])
+        if ok:
+            accepted += 1
+            assert _worst_case_clearance(dyn, qa, qb, duration, ob, v_bound, samples=4001) > -2e-6
+        elif dip < 0:
+            refused_below += 1
+    assert accepted > 10 and refused_below > 10
+
+
 def test_an_erratic_obstacle_at_the_speed_bound_never_meets_the_moving_arm(hand):
-    """Safety rests on the speed bound alone: a circle that turns at random every 0.25 s, at the bound, across
-    the arm's workspace, never meets the arm in motion (dense shapely check of every move)."""
+    """Safety rests on the speed bound alone: a circle that roams the arm's own route, heading at the bound for a
+    new random point near it every 0.25-0.5 s (so that it turns without warning and the extrapolation is wrong),
+    never meets the arm in motion (dense shapely check of every move), though the arm often sets off near it."""
     static, dyn = hand
     base = load_scenario("circles")
+    route = dyn.states[dyn.search(next(iter(dyn.start_names)))]
     rng = np.random.default_rng(5)
     v = 0.3
-    worst, moves = math.inf, 0
-    for trial in range(3):
-        points, times = [np.array([0.45, 0.45])], [0.0]
-        for _ in range(40):
-            angle = rng.uniform(0.0, 2.0 * np.pi)
-            step = points[-1] + v * 0.25 * np.array([np.cos(angle), np.sin(angle)])
-            points.append(np.clip(step, 0.0, 0.8))
-            times.append(times[-1] + 0.25)
-        # clipping only shortens a step: the speed stays at most v
-        m = MovingObstacle(Circle(tuple(points[0]), 0.05), "waypoints", times_s=tuple(times),
+    worst, moves, close = math.inf, 0, 0
+    for trial in range(4):
+        points, times = [route[len(route) // 2] + rng.uniform(-0.05, 0.05, 2)], [0.0]
+        while times[-1] < 12.0:
+            aim = route[int(rng.integers(len(route)))] + rng.uniform(-0.05, 0.05, 2)
+            step = aim - points[-1]
+            leg = float(rng.uniform(0.25, 0.5))
+            length = min(np.hypot(*step), v * leg)  # at most the bound
+            points.append(points[-1] + step / max(np.hypot(*step), 1e-12) * length)
+            times.append(times[-1] + leg)
+        m = MovingObstacle(Circle(tuple(points[0]), 0.06), "waypoints", times_s=tuple(times),
                            anchors_m=tuple(map(tuple, points)))
         ep = run_episode(dataclasses.replace(base, moving=(m,)), dyn, static,
-                         OnlineSettings(max_time_s=10.0, speed_bound_mps=v))
+                         OnlineSettings(max_time_s=12.0, speed_bound_mps=v))
         assert ep.summary()["contacts_moving"] == 0
         least, n = _dense_check(ep, 40)
         worst, moves = min(worst, least), moves + n
+        at_start = ep.log.set_index(np.round(ep.log["t_s"] * 100).astype(int))["clearance_moving0_m"]
+        close += sum(at_start[int(round(mv.t0_s * 100))] < 0.2 for mv in ep.moves)
     assert moves > 10 and worst > -1e-4
+    # the circle is near when the arm sets off, 0.2 m: less than it can cover in a move of 0.67 s (a version
+    # that accepts every move fails this test)
+    assert close >= 5
 
 
 def test_sweeps_base_agrees_with_dense_sampling_of_the_motion():
-    """A circle over the base (grown by the link radius) at some instant, sampled every 2 ms (shapely: the
-    base's distance to the circle's centre, less its radius), against the closed form; episodes within 1 mm of
-    the boundary are left out, and both verdicts must occur."""
+    """An obstacle over the base (grown by the link radius) at some instant in [0, t_max], sampled densely (shapely:
+    the base moved back by the obstacle's displacement, against its shape at t = 0), against the closed form: both
+    motion kinds, waypoints that start late or end after t_max, circles and rotated rectangles, a link radius.
+    Cases within 2 mm of the boundary are left out; both verdicts must occur."""
     whole = load_scenario("circles").for_whole_arm()
-    base = Point(whole.arm.base_xy_m)
-    t = np.arange(0.0, 60.0, 0.002)
+    base = np.array(whole.arm.base_xy_m)
+    rng = np.random.default_rng(17)
     verdicts = []
-    for seed in range(60):
-        sc = dataclasses.replace(whole, moving=random_crossings(load_scenario("circles"), seed, 0.3).moving)
-        least = min(float(np.min(shapely.distance(base, shapely.points(m.anchor_at(t))))) - m.obstacle.radius
-                    for m in sc.moving)
-        if abs(least - whole.link_radius_m) < 1e-3:
+    for _ in range(150):
+        radius = float(rng.uniform(0.0, 0.03))
+        sc0 = dataclasses.replace(whole, link_radius_m=radius)
+        t_max = float(rng.uniform(1.0, 20.0))
+        centre = base + rng.uniform(-0.6, 0.6, 2)
+        ob = Rectangle(tuple(centre), (0.08, 0.04), float(rng.uniform(0, 90))) if rng.integers(2) else \
+            Circle(tuple(centre), float(rng.uniform(0.02, 0.08)))
+        if rng.integers(2):
+            m = MovingObstacle(ob, "velocity", velocity_mps=tuple(rng.uniform(-0.3, 0.3, 2)))
+        else:
+            times = np.cumsum(rng.uniform(0.5, 8.0, int(rng.integers(2, 5))))
+            times = times - times[0] + float(rng.uniform(0.0, 3.0))
+            pts = centre + np.vstack([[0.0, 0.0], rng.uniform(-0.6, 0.6, (len(times) - 1, 2))])
+            m = MovingObstacle(ob, "waypoints", times_s=tuple(times), anchors_m=tuple(map(tuple, pts)))
+        t = np.linspace(0.0, t_max, 40001)
+        back = shapely.points(base - (m.anchor_at(t) - m.anchor_at(0.0)))
+        shape = obstacle_shape(ob)
+        d = np.where(shapely.contains(shape, back), -1.0, shapely.distance(back, shape))
+        least = float(d.min())
+        if abs(least - radius) < 2e-3:
             continue
-        assert sweeps_base(sc, 60.0) == (least < whole.link_radius_m)
-        verdicts.append(least < whole.link_radius_m)
-    assert 5 <= sum(verdicts) <= len(verdicts) - 5
+        sc = dataclasses.replace(sc0, moving=(m,))
+        assert sweeps_base(sc, t_max) == (least < radius)
+        verdicts.append(least < radius)
+    assert 10 <= sum(verdicts) <= len(verdicts) - 10
 
 
 def test_update_frees_edges_the_obstacle_has_left(hand):

@@ -472,7 +472,8 @@ def passive_safe(dyn, here: np.ndarray, targets: np.ndarray, durations_s: np.nda
     every instant, the arm's clearance to each obstacle's present shape,
     ``f(t) = c(q(t)) - v_bound * t``, is positive.
 
-    Two tests, either of which suffices:
+    Each obstacle is taken on its own, and for each, two tests, either of
+    which suffices:
 
     * **the whole move against obstacles grown by** ``v_bound * T`` (the
       bound at the move's end, held throughout): exact in the hand space,
@@ -488,19 +489,32 @@ def passive_safe(dyn, here: np.ndarray, targets: np.ndarray, durations_s: np.nda
     """
     targets = np.atleast_2d(targets)
     durations_s = np.asarray(durations_s, dtype=float)
-    ok = dyn.edges_clear(np.repeat(here[None], len(targets), axis=0), targets, obstacles, v_bound * durations_s)
-    rest = np.flatnonzero(~ok)
-    if not len(rest) or not len(obstacles):
-        return ok
+    starts = np.repeat(here[None], len(targets), axis=0)
+    ok = np.ones(len(targets), dtype=bool)
+    for ob in obstacles:  # each obstacle on its own: safe from every one is safe
+        live = np.flatnonzero(ok)
+        if not len(live):
+            break
+        good = dyn.edges_clear(starts[live], targets[live], [ob], v_bound * durations_s[live])
+        rest = live[~good]
+        if len(rest):
+            good[~good] = _timed_clear(dyn, here, targets[rest], durations_s[rest], ob, v_bound)
+        ok[live] = good
+    return ok
+
+
+def _timed_clear(dyn, here, targets, durations_s, obstacle, v_bound) -> np.ndarray:
+    """(N,) bool: the time-resolved bound of :func:`passive_safe` holds for the moves ``here -> targets[i]``
+    against one obstacle (sampled, with the Lipschitz margin between samples)."""
     sc, space = dyn.scenario, dyn.space.name
-    delta = targets[rest] - here if space == "hand" else dyn.space.displacement(
-        np.repeat(here[None], len(rest), axis=0), targets[rest])
-    T = durations_s[rest]
+    delta = targets - here if space == "hand" else dyn.space.displacement(
+        np.repeat(here[None], len(targets), axis=0), targets)
+    T = durations_s
     tau = np.linspace(0.0, 1.0, SAFE_SAMPLES + 1)
     s, _, _ = quintic(tau)
-    states = here + s[None, :, None] * delta[:, None, :]  # (R, K+1, 2)
-    c = clearances(space, sc.arm, sc.link_radius_m, states.reshape(-1, 2), obstacles).min(axis=1)
-    f = c.reshape(len(rest), -1) - v_bound * T[:, None] * tau[None]
+    states = here + s[None, :, None] * delta[:, None, :]  # (N, K+1, 2)
+    c = clearances(space, sc.arm, sc.link_radius_m, states.reshape(-1, 2), (obstacle,))[:, 0]
+    f = c.reshape(len(targets), -1) - v_bound * T[:, None] * tau[None]
     if space == "hand":
         reach = np.hypot(delta[:, 0], delta[:, 1])
     else:
@@ -508,8 +522,7 @@ def passive_safe(dyn, here: np.ndarray, targets: np.ndarray, durations_s: np.nda
         reach = arm.l1_m * np.abs(delta[:, 0]) + arm.l2_m * np.abs(delta[:, 0] + delta[:, 1])
     lipschitz = v_bound + 1.875 * reach / T
     slack = lipschitz * (T / SAFE_SAMPLES) / 2.0
-    ok[rest] = np.all((f[:, :-1] + f[:, 1:]) / 2.0 > slack[:, None], axis=1) & np.all(f > 0, axis=1)
-    return ok
+    return np.all((f[:, :-1] + f[:, 1:]) / 2.0 > slack[:, None], axis=1) & np.all(f > 0, axis=1)
 
 
 def _heads_for(dyn, node, nxt, t_move, now, velocity, v_bound, threat_s):

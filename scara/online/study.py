@@ -45,8 +45,9 @@ def _chunk(map_name: str, space: str, speed_max_mps: float, seeds, settings: Onl
             "update_max_ms": summary["update_ms"]["max"], "lookup_p50_ms": summary["phase_ms_median"]["lookup"],
             "recheck_p50_ms": summary["phase_ms_median"]["recheck"],
             "search_median_ms": float(searched.median()) if len(searched) else float("nan"),
-            # a circle passes over the base: the whole arm cannot avoid it (sweeps_base; no bearing on the hand)
-            "sweeps_base": sweeps_base(dataclasses.replace(whole, moving=episode.moving), ep.settings.max_time_s),
+            # a circle passes over the base before the episode ends: the whole arm cannot avoid it (no bearing on
+            # the hand)
+            "sweeps_base": sweeps_base(dataclasses.replace(whole, moving=episode.moving), float(log["t_s"].iloc[-1])),
         })
     return rows
 
