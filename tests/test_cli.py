@@ -13,6 +13,7 @@ import sys
 import pytest
 
 from scara.cli import main
+from cli_errors import assert_one_line_error
 
 
 def cli(capsys, *args):
@@ -120,12 +121,7 @@ def test_the_entry_point_and_its_exit_codes_through_the_shell(tmp_path):
 def test_bad_arguments_give_one_line_and_exit_code_2(capsys, args, fragment):
     code, out, err = cli(capsys, *args)
     assert code == 2
-    assert out == ""
-    lines = err.strip().splitlines()
-    assert len(lines) == 1, err
-    assert "Traceback" not in err
-    assert lines[0].startswith("python -m scara: error: ")
-    assert fragment in lines[0], lines[0]
+    assert_one_line_error(out, err, fragment)
 
 
 def test_main_returns_the_exit_code_in_process(capsys):

@@ -18,6 +18,7 @@ import scara
 from scara import cli
 from scara.cli import main
 from scara.online.simulate import OnlineSettings
+from cli_errors import assert_one_line_error
 
 CIRCLES_TEXT = (Path(scara.paths.SCENARIOS) / "circles.toml").read_text(encoding="utf-8")
 CIRCLE = '[[moving]]\ntype = "circle"\ncenter = [0.9, 0.1]\nradius = 0.1\n'
@@ -220,12 +221,7 @@ def test_bad_input_gives_one_line_and_exit_code_2(capsys, tmp_path, args, fragme
     args = [a.format(tmp=tmp_path, **files) for a in args]
     code, out, err = run(capsys, *args)
     assert code == 2
-    assert out == ""
-    lines = err.strip().splitlines()
-    assert len(lines) == 1, err
-    assert "Traceback" not in err
-    assert lines[0].startswith("python -m scara: error: ")
-    assert fragment in lines[0], lines[0]
+    assert_one_line_error(out, err, fragment)
     assert not list(tmp_path.glob("*.csv")) and not list(tmp_path.glob("*.gif"))  # nothing written
 
 

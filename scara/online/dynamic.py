@@ -239,14 +239,6 @@ class DynamicRoadmap:
             self._arm_points = link_points(self.states, self.space.arm)
         return self._arm_points
 
-    def nearest(self, source: int, wanted: np.ndarray) -> list[int] | None:
-        """The cheapest path of unblocked edges from ``source`` to a node where ``wanted`` (N,) bool holds, or None
-        (Dijkstra, stopped at the first such node; ``[source]`` if it holds at ``source``)."""
-        goals = set(np.flatnonzero(wanted).tolist())
-        if not goals:
-            return None
-        return _astar(self.graph._adj, source, goals, [0.0] * len(self.states), self.blocked)
-
     def near(self, node: int, count: int) -> list[int]:
         """Up to ``count`` nodes nearest to ``node`` whose straight edge from it the fixed map allows (roadmap edges
         first, then straight edges accepted by the roadmap's own exact or certified check, checked once and kept)."""

@@ -138,7 +138,8 @@ class Episode:
     ``q2_rad``, ``x_m``, ``y_m`` (the hand), ``state`` (``"moving"``,
     ``"evading"``, ``"waiting"``, ``"ready"``, ``"at goal"``), ``moving``
     (the arm is in motion), ``replanned``, ``update_ms`` and its phases
-    ``lookup_ms``, ``recheck_ms``, ``search_ms``, ``rechecked`` (edges),
+    ``lookup_ms``, ``recheck_ms``, ``search_ms``, ``evade_ms`` (the move decision at rest: the threat test,
+    the evasion and the checks before an edge starts), ``rechecked`` (edges),
     ``blocked`` (edges), ``clearance_m`` (the least over every obstacle) and
     one ``clearance_<obstacle>_m`` per obstacle (``fixed0``, ..., ``moving0``,
     ...), ``contact``. ``events``: ``(t_s, kind, text)``, kinds ``"replan"``,
@@ -280,8 +281,7 @@ def _run(scenario, space: str, settings: OnlineSettings, static, dyn: DynamicRoa
         return float(quintic_durations_per_axis(dyn.space.displacement(qa, qb)[None], speed_max, accel_max)[1])
 
     def delta(a: int, b: int) -> np.ndarray:
-        qa, qb = dyn.states[a], dyn.states[b]
-        return qb - qa if space == "hand" else dyn.space.displacement(qa, qb)
+        return _displacement(dyn, dyn.states[a], dyn.states[b][None])[0]
 
     def arm_clearance(states: np.ndarray, obstacles) -> np.ndarray:
         """(N, M) clearance [m] of the arm at each state to each obstacle."""
@@ -346,10 +346,9 @@ def _run(scenario, space: str, settings: OnlineSettings, static, dyn: DynamicRoa
             else:
                 nxt = route[1] if route is not None and len(route) > 1 else None
                 # Threatened (an obstacle could reach the arm within threat_s): the plan's next node competes with
-                # every other place to move to, on where the obstacles are heading.
+                # every other place to move to, on where the obstacles are heading. The whole decision is timed.
                 t0 = time.perf_counter()
                 evade = _evasion(dyn, node, now, velocity, v_bound, settings.threat_s, duration, arm_clearance)
-                t_evade = time.perf_counter() - t0
                 if evade is not None and evade[0] != nxt:
                     w, t_move, text = evade
                     move = Move(node, w, dyn.states[node], delta(node, w), t, t_move, "evade")
@@ -379,6 +378,7 @@ def _run(scenario, space: str, settings: OnlineSettings, static, dyn: DynamicRoa
                 else:
                     why = "waiting: no path to the goal avoids the moving obstacles' footprints"
                     state = "waiting"
+                t_evade = time.perf_counter() - t0
                 if state == "waiting" and why != waiting_why:
                     events.append((t, "wait", why))
                     waiting_why = why
@@ -507,8 +507,7 @@ def _timed_clear(dyn, here, targets, durations_s, obstacle, v_bound) -> np.ndarr
     """(N,) bool: the time-resolved bound of :func:`passive_safe` holds for the moves ``here -> targets[i]``
     against one obstacle (sampled, with the Lipschitz margin between samples)."""
     sc, space = dyn.scenario, dyn.space.name
-    delta = targets - here if space == "hand" else dyn.space.displacement(
-        np.repeat(here[None], len(targets), axis=0), targets)
+    delta = _displacement(dyn, here, targets)
     T = durations_s
     tau = np.linspace(0.0, 1.0, SAFE_SAMPLES + 1)
     s, _, _ = quintic(tau)
@@ -536,7 +535,7 @@ def _heads_for(dyn, node, nxt, t_move, now, velocity, v_bound, threat_s):
     horizon, near = LOOKAHEAD_THREATS * threat_s, v_bound * REACTION_S
     for j, (ob, v) in enumerate(zip(now, velocity)):
         go, stay = _move_outlook(dyn, dyn.states[node], np.array([nxt, node]), np.array([t_move, 1.0]), [ob], [v],
-                                 horizon).min(axis=1)
+                                 np.linspace(0.0, horizon, 4 * LOOKAHEAD_STEPS + 1)).min(axis=1)
         if go < near <= stay:
             return j
     return None
@@ -564,7 +563,7 @@ def _evasion(dyn, node, now, velocity, v_bound, threat_s, duration, arm_clearanc
     if np.all(c >= v_bound * (threat_s + REACTION_S)):
         return None  # no obstacle can come that near within threat_s, whatever it does
     window = np.linspace(0.0, threat_s, LOOKAHEAD_STEPS + 1)
-    heading = float(_outlook(dyn, here[None], now, velocity, window)[0])
+    heading = float(_move_outlook(dyn, here, [node], [1.0], now, velocity, window).min())
     if heading >= v_bound * REACTION_S:
         return None
     j = int(np.argmin(c))
@@ -577,7 +576,8 @@ def _evasion(dyn, node, now, velocity, v_bound, threat_s, duration, arm_clearanc
     if not len(candidates):
         return None
     horizon = LOOKAHEAD_THREATS * threat_s
-    series = _move_outlook(dyn, here, np.append(candidates, node), np.append(t_move, 1.0), now, velocity, horizon)
+    series = _move_outlook(dyn, here, np.append(candidates, node), np.append(t_move, 1.0), now, velocity,
+                           np.linspace(0.0, horizon, 4 * LOOKAHEAD_STEPS + 1))
     score = series.min(axis=1)
     # How long each choice keeps the extrapolated obstacles beyond the threat distance (inf: the whole horizon).
     near_ = series < v_bound * REACTION_S
@@ -598,13 +598,22 @@ def _evasion(dyn, node, now, velocity, v_bound, threat_s, duration, arm_clearanc
                    f"they do, stay {score[best]:.3f} m away over {horizon:g} s (staying: {max(stay, 0.0):.3f} m)")
 
 
-def _move_outlook(dyn, here, targets, durations_s, now, velocity, horizon_s) -> np.ndarray:
+def _displacement(dyn, here: np.ndarray, targets: np.ndarray) -> np.ndarray:
+    """(N, 2) the straight moves from ``here`` to each of ``targets`` (N, 2): the difference in the hand space,
+    the short way round the torus in the joint space."""
+    if dyn.space.name == "hand":
+        return targets - here
+    return dyn.space.displacement(np.repeat(here[None], len(targets), axis=0), targets)
+
+
+def _move_outlook(dyn, here, targets, durations_s, now, velocity, times_s) -> np.ndarray:
     """(N, K) the arm's least clearance to the obstacles moved on at their ``velocity``, over the move to each of
-    ``targets`` (node ids) and at rest there, at K instants from now to ``horizon_s``."""
+    ``targets`` (node ids) and at rest there, at the K instants ``times_s`` from now. A move of length 0 (a target
+    at ``here``) is the arm staying put. Each obstacle stays where it is and the arm's points move back by
+    ``v t`` (the same geometry)."""
     space, sc = dyn.space.name, dyn.scenario
-    qb = dyn.states[targets]
-    delta = qb - here if space == "hand" else dyn.space.displacement(np.repeat(here[None], len(qb), axis=0), qb)
-    times = np.linspace(0.0, horizon_s, 4 * LOOKAHEAD_STEPS + 1)  # (K,)
+    times = np.asarray(times_s, dtype=float)  # (K,)
+    delta = _displacement(dyn, here, dyn.states[targets])
     s, _, _ = quintic(np.clip(times[None] / np.asarray(durations_s)[:, None], 0.0, 1.0))  # (N, K)
     states = (here + s[..., None] * delta[:, None, :]).reshape(-1, 2)
     least = np.full((len(targets), len(times)), np.inf)
@@ -615,24 +624,6 @@ def _move_outlook(dyn, here, targets, durations_s, now, velocity, horizon_s) -> 
         moved = states - shift if space == "hand" else tuple(p - shift for p in states)
         c = clearances(space, sc.arm, sc.link_radius_m, moved, (ob,))[:, 0].reshape(len(targets), -1)
         least = np.minimum(least, c)
-    return least
-
-
-def _outlook(dyn, states, now, velocity, times_s) -> np.ndarray:
-    """The arm's least clearance at each of ``states`` (N, 2) to the obstacles moved on at their ``velocity`` over
-    ``times_s``: each obstacle stays put and the arm's points move back by ``v t`` (the same geometry)."""
-    space, sc = dyn.space.name, dyn.scenario
-    points = link_points(states, sc.arm) if space == "joint" else states
-    count = len(states)
-    least = np.full(count, np.inf)
-    for ob, v in zip(now, velocity):
-        shift = np.asarray(times_s)[:, None, None] * v  # (T, 1, 2)
-        if space == "hand":
-            moved = (points[None] - shift).reshape(-1, 2)
-        else:
-            moved = tuple((p[None] - shift).reshape(-1, 2) for p in points)
-        c = clearances(space, sc.arm, sc.link_radius_m, moved, (ob,))[:, 0].reshape(len(times_s), count)
-        least = np.minimum(least, c.min(axis=0))
     return least
 
 
