@@ -30,14 +30,27 @@ from .model.dynamics import (
     paper_printed_torques,
 )
 from .geometry.obstacles import Circle, Polygon, Rectangle
-from .planning.prm import PlanResult, PRMSettings, Roadmap, SettingsError, build_roadmap, plan, query
-from .planning.reference import ReferencePath, shortest_path
+from .planning.prm import (
+    PLANNERS,
+    PRM,
+    LazyPRM,
+    LazyPRMStar,
+    PlanResult,
+    PRMSettings,
+    PRMStar,
+    Roadmap,
+    SettingsError,
+    load_planner,
+    make_planner,
+    plan,
+)
+from .planning.problem import EndError, Problem, make_problem
+from .planning.hand.reference import ReferencePath, shortest_path
 from .world.scenario import Scenario, ScenarioError, bundled_scenarios, load_scenario
 from .planning.samplers import NoFreeSpaceError
-from .planning.spaces import CartesianSpace
-from .planning.joint_space import JointSpace
-from .planning.joint_validity import BaseInObstacleError
-from .planning.prm import EndError
+from .planning.hand.space import CartesianSpace
+from .planning.joint.space import JointSpace
+from .planning.joint.validity import BaseInObstacleError
 
 __all__ = [
     "collision",
@@ -66,12 +79,18 @@ __all__ = [
     "JointSpace",
     "BaseInObstacleError",
     "EndError",
-    "joint_reference",
     "PRMSettings",
+    "Problem",
+    "make_problem",
+    "PRM",
+    "PRMStar",
+    "LazyPRM",
+    "LazyPRMStar",
+    "PLANNERS",
+    "make_planner",
+    "load_planner",
     "Roadmap",
     "PlanResult",
-    "build_roadmap",
-    "query",
     "plan",
     "ReferencePath",
     "shortest_path",
@@ -86,8 +105,4 @@ def __getattr__(name: str):
         import importlib
 
         return importlib.import_module(".trajectory", __name__)
-    if name == "joint_reference":  # scipy.sparse loads with it
-        from .planning.joint_reference import joint_reference
-
-        return joint_reference
     raise AttributeError(f"module 'scara' has no attribute {name!r}")

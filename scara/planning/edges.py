@@ -5,9 +5,11 @@ a kind and, for the discrete check, a step; it owns its label (for tables)
 and its default step, and checks many edges at once, saying for each
 rejected edge which obstacle blocks it.
 
-* :class:`ExactHandEdges` (``"exact"``): closed-form segment tests against
-  every obstacle and the arm's reach (:mod:`scara.geometry.segments`);
-  never accepts a colliding edge.
+Each space has its own certified check (the hand's exact segment test,
+:class:`scara.planning.hand.edges.ExactHandEdges`; the joint space's
+conservative advancement, :class:`scara.planning.joint.edges.CertifiedJointEdges`)
+and shares these two:
+
 * :class:`DiscreteEdges` (``"discrete"``): states spaced at most ``step``
   apart along the edge, ends included, must all be valid; an edge can slip
   past an obstacle between two checked states.
@@ -24,63 +26,36 @@ import math
 
 import numpy as np
 
-from ..geometry.obstacles import CONTACT_TOL_M
-from ..geometry.segments import segments_blocker
-from ..world.scenario import Scenario
 from .interfaces import FREE, EdgeVerdict
 
-EDGE_CHECKS = ("exact", "discrete", "nodes-only")
-
-
-def check_edge_kind(kind: str) -> None:
-    if kind not in EDGE_CHECKS:
-        raise ValueError(f"unknown edge check {kind!r}; choose one of: {', '.join(EDGE_CHECKS)}")
-
-
-class ExactHandEdges:
-    """Exact straight hand edges: closed-form tests against the reach annulus and every obstacle."""
-
-    kind = "exact"
-    label = "exact"
-    step = None
-
-    def __init__(self, scenario: Scenario, tol_m: float = CONTACT_TOL_M):
-        self.scenario = scenario
-        self.tol_m = tol_m
-
-    def check(self, a: np.ndarray, b: np.ndarray) -> EdgeVerdict:
-        blocked = segments_blocker(a, b, self.scenario.obstacles, self.scenario.arm, self.tol_m)
-        return EdgeVerdict(blocked == FREE, blocked)
 
 
 class DiscreteEdges:
     """States at most ``step`` apart along each straight edge, ends included, must all be valid.
 
-    ``step`` is in the space's own units (metres in the hand space). The work
-    is done in chunks of at most :data:`CHUNK_STATES` states, so memory stays
-    bounded whatever the step; :data:`MIN_STEP` bounds the work.
+    ``step`` is in the space's own unit (:attr:`StateSpace.step_unit`: metres
+    in the hand space, radians in the joint space); None takes the space's
+    :attr:`~StateSpace.default_step`. The work is done in chunks of at most
+    :data:`CHUNK_STATES` states, so memory stays bounded whatever the step;
+    :data:`MIN_STEP` bounds the work.
     """
 
     kind = "discrete"
-    #: Default step [m]: 1 cm, a common choice.
-    DEFAULT_STEP = 0.01
-    #: Smallest step accepted [m]: 1 um. Below it an edge of the sampling box's
-    #: diagonal needs over a million states, and the exact check is the better tool.
+    #: Smallest step accepted [the space's unit]: 1e-6 (1 um, or 1 urad). Below it an edge of the sampling box's
+    #: diagonal needs over a million states, and the space's certified check is the better tool.
     MIN_STEP = 1e-6
     #: States checked at once (about 50 MB of work arrays).
     CHUNK_STATES = 1_000_000
 
-    #: The step's unit, and the space's certified check (for messages).
-    UNIT, CERTIFIED = "m", "exact"
-
     def __init__(self, space, validity, step: float | None = None):
-        step = self.DEFAULT_STEP if step is None else step
-        check_discrete_step(step, self.UNIT, self.CERTIFIED)
+        step = space.default_step if step is None else step
+        check_discrete_step(step, space.step_unit, space.edge_checks[0])
         self.space, self.validity, self.step = space, validity, float(step)
 
     @property
     def label(self) -> str:
-        return f"discrete {self.step * 100:g} cm"
+        """For tables and figures: ``"discrete 1 cm"``, ``"discrete 0.01 rad"`` (:meth:`StateSpace.step_text`)."""
+        return f"discrete {self.space.step_text(self.step)}"
 
     def check(self, a: np.ndarray, b: np.ndarray) -> EdgeVerdict:
         a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
@@ -95,6 +70,10 @@ class DiscreteEdges:
             blocked[lo:hi] = self._check_chunk(a[lo:hi], b[lo:hi], pieces[lo:hi])
             lo = hi
         return EdgeVerdict(blocked == FREE, blocked)
+
+    def check_indexed(self, points: np.ndarray, ia: np.ndarray, ib: np.ndarray) -> EdgeVerdict:
+        """:meth:`check` of the edges ``points[ia[i]] -> points[ib[i]]``."""
+        return self.check(points[ia], points[ib])
 
     def _check_chunk(self, a, b, pieces) -> np.ndarray:
         counts = pieces + 1
@@ -123,15 +102,21 @@ class NodesOnly:
         n = len(a)
         return EdgeVerdict(np.ones(n, dtype=bool), np.full(n, FREE, dtype=np.int16))
 
+    def check_indexed(self, points: np.ndarray, ia: np.ndarray, ib: np.ndarray) -> EdgeVerdict:
+        return self.check(ia, ib)
 
-def check_discrete_step(step, unit: str = "m", instead: str = "exact") -> None:
+
+#: Unit symbols and their words, for messages.
+UNIT_WORDS = {"m": "metres", "rad": "radians"}
+
+
+def check_discrete_step(step, unit: str, instead: str) -> None:
     """A ``ValueError`` unless ``step`` is a finite number of at least :data:`DiscreteEdges.MIN_STEP`.
 
-    ``unit``: the step's unit in messages (``"m"`` in the hand space, ``"rad"``
-    in the joint space); ``instead``: the space's certified check, advised
-    for finer steps.
+    ``unit``: the step's unit in messages (the space's :attr:`step_unit`);
+    ``instead``: the space's certified check, advised for finer steps.
     """
-    words = {"m": "metres", "rad": "radians"}.get(unit, unit)
+    words = UNIT_WORDS.get(unit, unit)
     if isinstance(step, bool) or not isinstance(step, (int, float, np.floating)) or not math.isfinite(step) or step <= 0:
         raise ValueError(f"the discrete edge check needs a positive step in {words}, got {step!r}")
     if step < DiscreteEdges.MIN_STEP:

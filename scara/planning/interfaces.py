@@ -56,6 +56,38 @@ class EdgeVerdict:
     blocked_by: np.ndarray
 
 
+@dataclasses.dataclass(frozen=True)
+class Optimum:
+    """The best plan a problem admits, found by an independent method, to measure plans against.
+
+    ``value``: the optimum in ``unit`` (None where the method finds that no
+    path exists); ``kind``: short (``"exact"``, ``"grid upper bound"``) and
+    ``description``: for reports. ``measure``: the :class:`PlanResult`
+    attribute that compares with it (``"length_m"``, ``"cost"``);
+    ``comparable``: False where a plan's cost is not in the optimum's terms
+    (a joint-space plan under another metric than the grid's). ``reference``:
+    the method's own result (its path, its grid).
+    """
+
+    value: float | None
+    unit: str
+    kind: str
+    description: str
+    measure: str
+    comparable: bool
+    reference: object
+
+    @property
+    def found(self) -> bool:
+        return self.value is not None
+
+    def ratio(self, result) -> float | None:
+        """The plan's measure over the optimum, or None (no plan, no optimum, not comparable)."""
+        if not (result.found and self.comparable and self.value is not None and self.value > 0):
+            return None
+        return float(getattr(result, self.measure)) / self.value
+
+
 @runtime_checkable
 class Metric(Protocol):
     """A distance on states, with the embedding in which a KD-tree answers its neighbour queries."""
@@ -98,6 +130,9 @@ class EdgeChecker(Protocol):
 
     def check(self, a: np.ndarray, b: np.ndarray) -> EdgeVerdict:
         """Verdicts on the straight edges ``a[i] -> b[i]`` (both (N, d), both ends valid)."""
+
+    def check_indexed(self, points: np.ndarray, ia: np.ndarray, ib: np.ndarray) -> EdgeVerdict:
+        """:meth:`check` of the edges ``points[ia[i]] -> points[ib[i]]`` (a checker may work per node once)."""
 
 
 @runtime_checkable

@@ -39,7 +39,8 @@ METRICS = ("euclidean", "chebyshev", "arm-sum", "arm-max")
 PARALLEL_QUERIES = 4_000
 
 
-def _workers(n_queries: int) -> int:
+def kdtree_workers(n_queries: int) -> int:
+    """The KD-tree's ``workers`` for ``n_queries`` neighbour queries: every core from :data:`PARALLEL_QUERIES` on."""
     return -1 if n_queries >= PARALLEL_QUERIES else 1
 
 
@@ -104,7 +105,7 @@ class MetricSpace:
         """
         k = min(k, tree.n)
         if self.metric != "arm-max":
-            dist, idx = tree.query(query, k=k, p=self._p, workers=_workers(len(query)))
+            dist, idx = tree.query(query, k=k, p=self._p, workers=kdtree_workers(len(query)))
             return dist.reshape(len(query), k), idx.reshape(len(query), k)
         return self._knn_arm_max(tree, query, k)
 
@@ -118,7 +119,7 @@ class MetricSpace:
         todo = np.arange(m_count)
         m = min(tree.n, 2 * k)
         while todo.size:
-            d10, idx = tree.query(query[todo], k=m, workers=_workers(len(todo)))
+            d10, idx = tree.query(query[todo], k=m, workers=kdtree_workers(len(todo)))
             d10, idx = d10.reshape(len(todo), m), idx.reshape(len(todo), m)
             d11 = self.distance(tree.data[idx], query[todo][:, None, :])
             order = np.lexsort((idx, d11), axis=-1)[:, :k]

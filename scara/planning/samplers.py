@@ -61,60 +61,89 @@ def check_sampler(sampler: str) -> None:
         raise ValueError(f"unknown sampler {sampler!r}; choose one of: {', '.join(SAMPLERS)}")
 
 
-class RejectionSampler:
+class Stream:
+    """A stream of draws that keeps some of them: the first ``n`` kept states, then the next ``n``, and so on.
+
+    Subclasses make ``count`` draws at a time (:meth:`batch`), returning the
+    states they keep and, for each, its draw's index in the batch. The
+    states a batch keeps beyond those asked for wait for the next call, so
+    that ``sample(n1)`` followed by ``sample(n2)`` gives exactly the states of
+    one ``sample(n1 + n2)``: the states a one-draw-at-a-time loop keeps, in
+    draw order, whatever the batch sizes. Batches are sized from the yield
+    seen so far, never beyond :data:`MAX_BATCH`.
+    """
+
+    name = "stream"
+    #: What :class:`NoFreeSpaceError` says when nothing is kept (``{drawn}``: the draws made).
+    barren = "no valid configuration in {drawn} draws: the free space seems empty"
+
+    def _start_stream(self) -> None:
+        #: Validity checks spent so far [-]: every state judged, including those kept for a later call.
+        self.validity_checks = 0
+        #: Draws made so far [-].
+        self.drawn = 0
+        self._kept = None  # states kept beyond the last call's, and their draws' indices in the stream
+        self._kept_index = np.empty(0, dtype=np.int64)
+        self._handed = 0
+
+    def batch(self, count: int) -> tuple[np.ndarray, np.ndarray]:
+        """Make the next ``count`` draws: the kept states (m, d) and the index (m,) of the draw that gave each, ascending."""
+        raise NotImplementedError
+
+    def sample(self, n: int) -> tuple[np.ndarray, np.ndarray]:
+        """The next ``n`` kept states (n, d) and their draws' indices in the stream (n,).
+
+        The number of draws up to the n-th state, the figure a roadmap
+        reports, is the last index plus one. Raises :class:`NoFreeSpaceError`
+        if the stream has kept nothing after :data:`MAX_BARREN_DRAWS` draws.
+        """
+        states: list[np.ndarray] = []
+        index: list[np.ndarray] = []
+        have = 0
+        if self._kept is not None and len(self._kept):
+            take = min(n, len(self._kept))
+            states.append(self._kept[:take])
+            index.append(self._kept_index[:take])
+            self._kept, self._kept_index = self._kept[take:], self._kept_index[take:]
+            have = take
+        drawn = 0  # this call's draws: they size the batches, as if the stream started here
+        rate = 0.5  # first guess of the yield per draw; then the yield seen so far
+        while have < n:
+            count = min(int(math.ceil((n - have) / rate * 1.1)) + 16, MAX_BATCH)
+            got, at = self.batch(count)
+            at = np.asarray(at, dtype=np.int64) + self.drawn
+            self.drawn += count
+            drawn += count
+            use = n - have
+            states.append(got[:use])
+            index.append(at[:use])
+            self._kept, self._kept_index = got[use:], at[use:]
+            have += min(use, len(at))
+            if self._handed + have == 0 and self.drawn >= MAX_BARREN_DRAWS:
+                raise NoFreeSpaceError(self.barren.format(drawn=self.drawn))
+            rate = max(have / drawn, 1e-3)
+        self._handed += n
+        return np.concatenate(states)[:n], np.concatenate(index)[:n]
+
+
+class RejectionSampler(Stream):
     """Draw candidates in batches (:meth:`draw`), keep the valid ones in draw order."""
 
     name = "rejection"
 
     def __init__(self, space, validity, rng: np.random.Generator):
         self.space, self.validity, self.rng = space, validity, rng
-        #: Validity checks spent so far [-]: every candidate judged, including those of a last batch beyond the n-th valid one.
-        self.validity_checks = 0
+        self._start_stream()
 
     def draw(self, count: int) -> np.ndarray:
         """The next ``count`` candidates of the sequence, shape (count, d)."""
         raise NotImplementedError
 
-    def sample(self, n: int) -> tuple[np.ndarray, int]:
-        """``n`` valid states (n, d) and the number of candidates drawn up to the n-th valid one.
-
-        Raises :class:`NoFreeSpaceError` if :data:`MAX_BARREN_DRAWS` candidates
-        give no valid state.
-        """
-        def batch(count: int) -> tuple[np.ndarray, np.ndarray]:
-            cand = self.draw(count)
-            self.validity_checks += len(cand)
-            valid = np.flatnonzero(self.validity.valid(cand))
-            return cand[valid], valid
-
-        return collect(n, batch, "no valid configuration in {drawn} draws: the free space seems empty")
-
-
-def collect(n: int, batch, barren: str) -> tuple[np.ndarray, int]:
-    """The first ``n`` states a stream of draws keeps, in draw order, and the draws used up to the n-th one.
-
-    ``batch(count)`` makes the next ``count`` draws and returns the states
-    they keep and, for each, its draw's index in the batch (ascending).
-    Batches are sized from the yield seen so far, never beyond
-    :data:`MAX_BATCH`; the states kept are those a one-draw-at-a-time loop
-    would keep. :class:`NoFreeSpaceError` with ``barren`` (``{drawn}``
-    filled in) once :data:`MAX_BARREN_DRAWS` draws kept nothing.
-    """
-    kept: list[np.ndarray] = []
-    have = drawn = 0
-    rate = 0.5  # first guess of the yield per draw; then the yield seen so far
-    while have < n:
-        count = min(int(math.ceil((n - have) / rate * 1.1)) + 16, MAX_BATCH)
-        states, index = batch(count)
-        states, index = states[: n - have], index[: n - have]
-        # Count the draws up to the n-th kept state only.
-        drawn += count if have + len(index) < n else int(index[-1]) + 1
-        kept.append(states)
-        have += len(index)
-        if have == 0 and drawn >= MAX_BARREN_DRAWS:
-            raise NoFreeSpaceError(barren.format(drawn=drawn))
-        rate = max(have / drawn, 1e-3)
-    return np.concatenate(kept)[:n], drawn
+    def batch(self, count: int) -> tuple[np.ndarray, np.ndarray]:
+        cand = self.draw(count)
+        self.validity_checks += len(cand)
+        valid = np.flatnonzero(self.validity.valid(cand))
+        return cand[valid], valid
 
 
 @register_sampler("uniform")
@@ -158,18 +187,18 @@ def space_extent(space) -> float:
 def _periodic_box(space, q: np.ndarray) -> np.ndarray:
     """``q`` wrapped into the sampling box ``[lower, upper)`` on a periodic space (the joint torus), else unchanged.
 
-    On the torus ``[-pi, pi)^2`` this is :func:`scara.planning.joint_space.wrap`
+    On the torus ``[-pi, pi)^2`` this is :func:`scara.planning.joint.space.wrap`
     to the bit (``(q + pi) % 2 pi - pi``). A box (the hand's bounds, joint
     limits) is not wrapped: a state beyond it is left for the validity checker
     to refuse.
     """
-    if not getattr(space, "periodic", False):
+    if not space.periodic:
         return q
     lower, upper = np.asarray(space.lower, dtype=float), np.asarray(space.upper, dtype=float)
     return (q - lower) % (upper - lower) + lower
 
 
-class PairSampler:
+class PairSampler(Stream):
     """Shared machinery of the Gaussian and bridge samplers: two seeded streams, batches, exact counts.
 
     ``rng`` spawns two child generators (:meth:`numpy.random.Generator.spawn`):
@@ -190,9 +219,8 @@ class PairSampler:
         self.uniform_rng, self.normal_rng = rng.spawn(2)
         #: Standard deviation of the second state's offset, in the space's units ([m] or [rad]).
         self.sigma = GAUSSIAN_SIGMA_FRACTION * space_extent(space)
-        #: Validity checks spent so far [-]: every state passed to ``validity.valid``, including those of a last
-        #: batch beyond the n-th kept state.
-        self.validity_checks = 0
+        self._start_stream()
+        self.barren = f"no {self.name} sample in {{drawn}} draws: {self.barren_reason}"
 
     def _valid(self, states: np.ndarray) -> np.ndarray:
         """The validity checker on ``states``, counted; no call for an empty array."""
@@ -204,18 +232,6 @@ class PairSampler:
     def _near(self, q1: np.ndarray) -> np.ndarray:
         """Second states ``q1 + N(0, sigma^2 I)``, one normal row per row of ``q1``, wrapped on the torus."""
         return _periodic_box(self.space, q1 + self.sigma * self.normal_rng.standard_normal(q1.shape))
-
-    def batch(self, count: int) -> tuple[np.ndarray, np.ndarray]:
-        """Run ``count`` pairs: the kept states (m, d) and the index (m,) of the pair that gave each, ascending."""
-        raise NotImplementedError
-
-    def sample(self, n: int) -> tuple[np.ndarray, int]:
-        """``n`` kept states (n, d) and the number of pairs used up to the n-th kept one.
-
-        Raises :class:`NoFreeSpaceError` if :data:`MAX_BARREN_DRAWS` pairs give
-        no state at all.
-        """
-        return collect(n, self.batch, f"no {self.name} sample in {{drawn}} draws: {self.barren}")
 
 
 @register_sampler("gaussian")
@@ -231,7 +247,7 @@ class GaussianSampler(PairSampler):
     is (invalid), as in the paper, where leaving the workspace is a collision.
     """
 
-    barren = "no pair has exactly one valid state (the free space seems empty, or the whole box is free)"
+    barren_reason = "no pair has exactly one valid state (the free space seems empty, or the whole box is free)"
 
     def batch(self, count: int) -> tuple[np.ndarray, np.ndarray]:
         q1 = self.space.sample_uniform(self.uniform_rng, count)
@@ -256,7 +272,7 @@ class BridgeSampler(PairSampler):
     is narrow between obstacles (a short bridge across it).
     """
 
-    barren = "no bridge has a valid midpoint (the free space seems empty, or has no narrow part at this sigma)"
+    barren_reason = "no bridge has a valid midpoint (the free space seems empty, or has no narrow part at this sigma)"
 
     def batch(self, count: int) -> tuple[np.ndarray, np.ndarray]:
         q1 = self.space.sample_uniform(self.uniform_rng, count)
@@ -276,5 +292,7 @@ def make_sampler(name: str, space, validity, rng: np.random.Generator):
 
 
 def sample_free(space, n: int, rng: np.random.Generator, sampler: str = "uniform", validity=None) -> tuple[np.ndarray, int]:
-    """``n`` valid states (n, d) and the candidates drawn: the named sampler with the space's validity checker."""
-    return make_sampler(sampler, space, space.validity() if validity is None else validity, rng).sample(n)
+    """``n`` valid states (n, d) and the candidates drawn up to the n-th: the named sampler with the space's validity
+    checker."""
+    states, index = make_sampler(sampler, space, space.validity() if validity is None else validity, rng).sample(n)
+    return states, int(index[-1]) + 1 if len(index) else 0

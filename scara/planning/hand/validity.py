@@ -10,9 +10,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..model.arm import distance_from_base, is_reachable
-from ..world.scenario import Scenario
-from .interfaces import FREE, OUTSIDE
+from ...model.arm import distance_from_base, is_reachable
+from ...world.scenario import Scenario
+from ..interfaces import FREE, OUTSIDE
 
 
 class HandValidity:

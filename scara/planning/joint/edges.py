@@ -44,7 +44,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .interfaces import FREE, EdgeVerdict
+from ..interfaces import FREE, EdgeVerdict
 
 #: The floor [m]: an edge on which a checked configuration has a link this close to an obstacle is rejected.
 MIN_ADVANCE_M = 1e-5

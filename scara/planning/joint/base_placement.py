@@ -74,10 +74,10 @@ import math
 import numpy as np
 import pandas as pd
 
-from ..model.arm import is_reachable
-from .base_placement import CLEARANCE_M, CLEARANCE_TOL_M
-from .joint_reference import JointReference, joint_reference, move_factor
-from .joint_validity import BaseInObstacleError, check_base_clear
+from ...model.arm import is_reachable
+from ..hand.base_placement import CLEARANCE_M, CLEARANCE_TOL_M
+from .reference import JointReference, joint_reference, move_factor
+from .validity import BaseInObstacleError, check_base_clear
 
 #: Base grid points per metre: bases ``(i / GRID_PER_M, j / GRID_PER_M)`` [m], a 2.5 cm grid.
 GRID_PER_M = 40

@@ -133,7 +133,7 @@ from collections.abc import Iterator, Sequence
 
 import numpy as np
 
-from ..geometry.arcs import (
+from ...geometry.arcs import (
     BOUNDS_TOL_M,
     TWO_PI,
     Arc,
@@ -151,10 +151,10 @@ from ..geometry.arcs import (
     arcs_max_distance,
     arcs_min_distance,
 )
-from ..geometry.obstacles import CONTACT_TOL_M, Circle
-from ..geometry.segments import segments_hit_obstacle, segments_in_reach
-from ..model.arm import REACH_TOL_M, is_reachable
-from ..world.scenario import Scenario
+from ...geometry.obstacles import CONTACT_TOL_M, Circle
+from ...geometry.segments import segments_hit_obstacle, segments_in_reach
+from ...model.arm import REACH_TOL_M, is_reachable
+from ...world.scenario import Scenario
 
 __all__ = [
     "ON_CIRCLE_TOL_M",

@@ -111,10 +111,7 @@ from numbers import Integral
 
 import numpy as np
 
-from ..world.scenario import Scenario
-from .joint_edges import motion_bounds
-from .joint_space import JointSpace
-from .joint_validity import check_base_clear
+from .edges import motion_bounds
 
 #: The 16 moves of the grid, in cells (q1, q2).
 MOVES = np.array([(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1),
@@ -300,13 +297,14 @@ def _near(a: np.ndarray, b: np.ndarray, n: int, periodic: bool) -> bool:
     return bool(np.all(d <= END_REACH_CELLS))
 
 
-def joint_reference(scenario: Scenario, cells: int = DEFAULT_CELLS) -> JointReference:
-    """The shortest certified path on a ``cells x cells`` grid of the joint space (module docstring).
+def joint_reference(space, cells: int = DEFAULT_CELLS) -> JointReference:
+    """The shortest certified path on a ``cells x cells`` grid of the joint ``space`` (module docstring).
 
-    Raises ``ValueError`` if ``cells`` is not an int ``>= MIN_CELLS``,
-    :class:`~scara.planning.joint_validity.BaseInObstacleError` if the base
-    stands in an obstacle, and :class:`scara.model.arm.UnreachableError` if
-    the start or goal is out of the arm's reach. If no start or no goal
+    ``space`` is a :class:`~scara.planning.joint.space.JointSpace`, whose
+    scenario gives the start and the goal. Raises ``ValueError`` if
+    ``cells`` is not an int ``>= MIN_CELLS``, and
+    :class:`scara.model.arm.UnreachableError` if the start or goal is out of
+    the arm's reach (a base in an obstacle was refused when the space was made). If no start or no goal
     configuration is valid, or the grid joins none of them, it returns
     ``found=False`` with the ``reason``.
 
@@ -320,8 +318,7 @@ def joint_reference(scenario: Scenario, cells: int = DEFAULT_CELLS) -> JointRefe
     from scipy.sparse.csgraph import connected_components, dijkstra
 
     n = _check_cells(cells)
-    check_base_clear(scenario)
-    space = JointSpace(scenario)
+    scenario = space.scenario
     validity = space.validity()
     arm = scenario.arm
     periodic = space.periodic

@@ -20,9 +20,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..geometry.links import capsules_blocker, link_points, segments_clearance
-from ..world.scenario import Scenario
-from .interfaces import FREE, OUTSIDE
+from ...geometry.links import capsules_blocker, link_points, segments_clearance
+from ...world.scenario import Scenario
+from ..interfaces import FREE, OUTSIDE
 
 
 class BaseInObstacleError(ValueError):

@@ -63,8 +63,8 @@ from typing import NamedTuple
 import numpy as np
 import pandas as pd
 
-from ..geometry.polyline import project_onto_segments
-from ..model.arm import REACH_TOL_M
+from ...geometry.polyline import project_onto_segments
+from ...model.arm import REACH_TOL_M
 from .reference import Arc, ReferencePath, Segment, arc_max_distance, arc_min_distance, shortest_path
 
 #: Grid points per metre: candidates are ``(i / GRID_PER_M, j / GRID_PER_M)`` [m], a 5 cm grid.

@@ -1,8 +1,12 @@
-"""The joint space of the whole arm: configurations ``q = (q1, q2)`` [rad] (a :class:`~scara.planning.interfaces.StateSpace`).
+"""The joint space of the whole arm, registered as ``"joint"``: configurations ``q = (q1, q2)`` [rad].
 
 The paper plans for the hand alone (a point); this space plans for the arm,
 so that neither link enters an obstacle
-(:class:`~scara.planning.joint_validity.ArmValidity`).
+(:class:`~scara.planning.joint.validity.ArmValidity`). The arm stands at the
+scenario's whole-arm base (``[base.whole_arm]``, where the file names one:
+:meth:`scara.world.scenario.Scenario.for_whole_arm`); a base inside an
+obstacle leaves no valid configuration and is refused
+(:class:`~scara.planning.joint.validity.BaseInObstacleError`).
 
 * **Topology.** Without joint limits both joints turn freely, and the space
   is a torus: angles live in ``[-pi, pi)``, and distances and straight edges
@@ -17,13 +21,19 @@ so that neither link enters an obstacle
   (:class:`~scara.planning.metrics.MetricSpace` on the 4-D embedding of
   their positions, which forward kinematics gives without any elbow branch).
 * **Edge checks.** ``"certified"`` (the default:
-  :class:`~scara.planning.joint_edges.CertifiedJointEdges`, never accepts a
+  :class:`~scara.planning.joint.edges.CertifiedJointEdges`, never accepts a
   colliding move); ``"discrete"``, configurations at most ``step`` [rad]
   apart along the edge (OMPL's and MATLAB's way; certifies nothing);
   ``"nodes-only"``.
 * **Query ends.** A hand position has up to two inverse-kinematics
   configurations (elbow up and elbow down); :meth:`JointSpace.end_states`
   gives both, with their branch names, and the query joins every valid one.
+* **Optimum.** The shortest certified path on a 1024 x 1024 grid
+  (:func:`scara.planning.joint.reference.joint_reference`), an upper bound
+  within the grid's resolution, compared with a plan's cost under the
+  joint-space Euclidean metric only.
+* **Geometric path.** The arm straight in joint space between the
+  configurations, on the space's topology (:class:`scara.motion.path.JointPath`).
 """
 
 from __future__ import annotations
@@ -32,19 +42,23 @@ import math
 
 import numpy as np
 
-from .._arrays import as_pairs
-from ..geometry.links import link_points
-from ..model.arm import inverse_kinematics
-from ..world.scenario import Scenario
-from .edges import DiscreteEdges, NodesOnly
-from .joint_edges import CertifiedJointEdges
-from .joint_validity import ArmValidity, check_base_clear
-from .metrics import METRICS, MetricSpace, _workers
+from ..._arrays import as_pairs
+from ...geometry.links import link_points
+from ...model.arm import inverse_kinematics
+from ...motion.path import JointPath
+from ...world.scenario import Scenario
+from ..edges import DiscreteEdges, NodesOnly
+from ..interfaces import Optimum
+from ..metrics import METRICS, MetricSpace, kdtree_workers
+from ..registry import register_space
+from .edges import CertifiedJointEdges
+from .reference import DEFAULT_CELLS, joint_reference
+from .validity import ArmValidity, check_base_clear
 
 TWO_PI = 2.0 * math.pi
-JOINT_EDGE_CHECKS = ("certified", "discrete", "nodes-only")
-#: Default step of the discrete joint-space check [rad]: 0.01 rad (0.57 deg).
-DEFAULT_STEP_RAD = 0.01
+#: Joint-space edges are traced for the hand's length at this spacing [rad]: the chords then fall short of the
+#: hand's arc length by a few parts in a million (3e-6 measured on edges through q2 = 0).
+HAND_TRACE_STEP_RAD = 0.002
 
 
 def wrap(q: np.ndarray) -> np.ndarray:
@@ -80,7 +94,7 @@ class JointMetric:
 
     def knn(self, tree, query: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
         k = min(k, tree.n)
-        dist, idx = tree.query(query, k=k, p=self._p, workers=_workers(len(query)))
+        dist, idx = tree.query(query, k=k, p=self._p, workers=kdtree_workers(len(query)))
         return dist.reshape(len(query), k), idx.reshape(len(query), k)
 
 
@@ -92,26 +106,19 @@ class ArmPointsMetric(MetricSpace):
         return np.concatenate([elbow, hand], axis=-1)
 
 
-class DiscreteJointEdges(DiscreteEdges):
-    """:class:`~scara.planning.edges.DiscreteEdges` with its step in radians (joint-space length)."""
-
-    DEFAULT_STEP = DEFAULT_STEP_RAD
-    UNIT, CERTIFIED = "rad", "certified"
-
-    @property
-    def label(self) -> str:
-        return f"discrete {self.step:g} rad"
-
-
+@register_space("joint")
 class JointSpace:
-    """Joint angles [rad] of the scenario's arm; a torus without limits, the limits' box with them."""
+    """Joint angles [rad] of the scenario's arm at its whole-arm base; a torus without limits, the limits' box with them."""
 
-    name = "joint"
     dim = 2
     metrics = METRICS
-    edge_checks = JOINT_EDGE_CHECKS
+    edge_checks = ("certified", "discrete", "nodes-only")
+    step_unit = "rad"
+    #: Default step of the discrete edge check [rad]: 0.01 rad (0.57 deg).
+    default_step = 0.01
 
     def __init__(self, scenario: Scenario):
+        scenario = scenario.for_whole_arm()
         check_base_clear(scenario)  # BaseInObstacleError: no configuration could be valid
         self.scenario = scenario
         self.arm = scenario.arm
@@ -121,8 +128,6 @@ class JointSpace:
         lim = np.array([[-math.pi, math.pi]] * 2) if limits is None else np.asarray(limits, dtype=float)
         self.lower, self.upper = lim[:, 0].copy(), lim[:, 1].copy()
         self._validity = ArmValidity(scenario)
-
-    # ---- the protocol --------------------------------------------------------------------
 
     def sample_uniform(self, rng: np.random.Generator, count: int) -> np.ndarray:
         return self.from_unit(rng.random((count, self.dim)))
@@ -158,18 +163,32 @@ class JointSpace:
         """The hand's positions [m] at the configurations (forward kinematics)."""
         return link_points(states, self.arm)[2]
 
+    def hand_curve(self, path: np.ndarray) -> np.ndarray:
+        """The hand's positions [m] along a path, traced along each joint edge at :data:`HAND_TRACE_STEP_RAD`."""
+        if len(path) < 2:
+            return self.hand_path(path)
+        pieces = np.maximum(np.ceil(self.edge_length(path[:-1], path[1:]) / HAND_TRACE_STEP_RAD).astype(int), 1)
+        edge = np.repeat(np.arange(len(pieces)), pieces)
+        t = (np.arange(edge.size) - np.repeat(np.cumsum(pieces) - pieces, pieces)) / np.repeat(pieces, pieces)
+        states = np.vstack([self.interpolate(path[edge], path[edge + 1], t), path[-1:]])
+        return self.hand_path(states)
+
     def validity(self) -> ArmValidity:
         return self._validity
 
     def edge_checker(self, kind: str = "certified", step: float | None = None):
-        """``"certified"``, ``"discrete"`` (``step`` [rad], default :data:`DEFAULT_STEP_RAD`) or ``"nodes-only"``."""
-        if kind not in JOINT_EDGE_CHECKS:
-            raise ValueError(f"unknown edge check {kind!r} for the joint space; choose one of: {', '.join(JOINT_EDGE_CHECKS)}")
+        """``"certified"``, ``"discrete"`` (``step`` [rad], default :attr:`default_step`) or ``"nodes-only"``."""
         if kind == "certified":
             return CertifiedJointEdges(self, self._validity)
         if kind == "discrete":
-            return DiscreteJointEdges(self, self._validity, step)
-        return NodesOnly()
+            return DiscreteEdges(self, self._validity, step)
+        if kind == "nodes-only":
+            return NodesOnly()
+        raise ValueError(f"unknown edge check {kind!r} for the joint space; choose one of: {', '.join(self.edge_checks)}")
+
+    def step_text(self, step: float) -> str:
+        """A discrete step [rad] for labels: ``"0.01 rad"``."""
+        return f"{step:g} rad"
 
     def _into_box(self, q: np.ndarray) -> np.ndarray:
         """In a box, each angle moved by a whole turn where that brings it within the limits (an end on the
@@ -182,8 +201,6 @@ class JointSpace:
                 if not self.lower[j] <= q[j] <= self.upper[j] and self.lower[j] <= shifted <= self.upper[j]:
                     q[j] = shifted
         return q
-
-    # ---- the query's ends ----------------------------------------------------------------
 
     def end_states(self, value, name: str) -> tuple[np.ndarray, tuple[str, ...]]:
         """The inverse-kinematics configurations of the hand position ``value`` [m], and their branches.
@@ -204,3 +221,30 @@ class JointSpace:
                 qs.append(q)
                 names.append(f"elbow {branch}")
         return np.array(qs), tuple(names)
+
+    def no_end_message(self, name: str, point: tuple, branches: tuple[str, ...], whys: list[str]) -> str:
+        """Why the query end ``name`` at ``point`` [m] has no valid configuration: the reason for each branch."""
+        reasons = "; ".join(f"{branch}: {why}" for branch, why in zip(branches, whys))
+        return f"the {name} {point} m has no collision-free configuration of the whole arm ({reasons})"
+
+    def configurations(self, path: np.ndarray, elbow: str = "down") -> np.ndarray:
+        """The joint angles [rad] along a path: its configurations themselves (``elbow`` is not needed)."""
+        return np.asarray(path, dtype=float)
+
+    def reference(self, cells: int = DEFAULT_CELLS):
+        """The grid reference of this space's query (:func:`~scara.planning.joint.reference.joint_reference`)."""
+        return joint_reference(self, cells)
+
+    def optimum(self, metric: str) -> Optimum:
+        """The :data:`~scara.planning.joint.reference.DEFAULT_CELLS` grid reference [rad], an upper bound within the
+        grid's resolution; comparable with a plan's cost under the joint-space Euclidean metric only."""
+        ref = self.reference()
+        description = (f"joint-space grid {ref.cells} x {ref.cells}, 16-connected: an upper bound up to a factor "
+                       f"{ref.factor:.4f}")
+        return Optimum(ref.cost_rad if ref.found else None, "rad", "grid upper bound", description, "cost",
+                       metric == "euclidean", ref)
+
+    def geometric_path(self, path: np.ndarray) -> JointPath:
+        """The arm straight in joint space through the configurations ``path`` [rad], on this space's topology
+        (:class:`~scara.motion.path.JointPath`)."""
+        return JointPath.through(np.asarray(path, dtype=float), self.topology)
