@@ -1,55 +1,115 @@
-"""The package's layering: every import runs downward (README, "Layout")."""
+"""The package's layering: the import graph, function-level imports counted, has no cycle and runs downward.
+
+The graph is built by parsing every module of the package (every ``import``
+and ``from ... import`` anywhere in a file, functions included, and every
+``importlib.import_module`` of a literal name). An import of ``a.b.c`` also
+runs the packages ``a.b`` on the way, except a module's own packages, which
+are being imported already when it runs; the root ``scara/__init__.py`` is
+the package's public face, which imports what it exports, and is left out of
+the cycle test (every module runs it first, by Python's rules).
+"""
 
 from pathlib import Path
 
+import networkx as nx
 import pytest
 
-from scara.replication.notebook_deps import ROOT, imported_names, module_name
+from scara.replication.notebook_deps import ROOT, imported_names, module_file, module_name
 
-#: Lower layers may be imported by higher ones, never the reverse; a layer may import itself.
-LAYERS = {
-    "scara._arrays": 0, "scara.paths": 0,
-    "scara.model": 1,
-    "scara.geometry": 2,
-    "scara.world": 3,
-    "scara.planning": 4, "scara.motion": 4,
-    "scara.replication": 5, "scara.online": 5, "scara.plotting": 5, "scara.arm_plots": 5, "scara.animation": 5,
-    "scara.convergence_plots": 5, "scara.timing_plots": 5, "scara.online_plots": 5,
-    "scara.cli": 6, "scara.bench": 6, "scara.study": 6, "scara": 6, "scara.__main__": 6, "scara.trajectory": 6, "scara.collision": 6,
-}
-#: Pairs on one layer that must not import each other either.
-APART = {("scara.motion", "scara.planning"), ("scara.planning", "scara.motion")}
-
+#: The layers, lowest first, written once: a module may import its own layer and the layers below it, never
+#: those above. An entry is a subpackage or a top-level module of ``scara`` (with everything under it).
+LAYERS = (
+    ("scara._arrays", "scara.paths"),
+    ("scara.model",),
+    ("scara.geometry",),
+    ("scara.world",),
+    ("scara.motion",),
+    ("scara.planning",),
+    ("scara.plotting", "scara.arm_plots", "scara.animation", "scara.convergence_plots", "scara.timing_plots",
+     "scara.online_plots"),
+    ("scara.online",),
+    ("scara.study",),
+    ("scara.replication",),
+    ("scara.cli",),
+    ("scara.bench",),
+    ("scara", "scara.__main__", "scara.trajectory", "scara.collision"),
+)
+LEVEL = {name: i for i, names in enumerate(LAYERS) for name in names}
 FILES = sorted((ROOT / "scara").rglob("*.py"))
 
 
-def group(name: str) -> str:
-    """The layer a module belongs to: its longest prefix in LAYERS."""
+def layer(name: str) -> int:
+    """The layer of a module: that of its longest prefix in :data:`LAYERS`."""
     parts = name.split(".")
     for i in range(len(parts), 0, -1):
-        if ".".join(parts[:i]) in LAYERS:
-            return ".".join(parts[:i])
-    raise KeyError(name)
+        if ".".join(parts[:i]) in LEVEL:
+            return LEVEL[".".join(parts[:i])]
+    raise KeyError(f"{name} has no layer: add it to LAYERS")
+
+
+def imports_of(path: Path) -> set[str]:
+    """The package modules that the module at ``path`` imports (anywhere in it), and the packages on the way."""
+    me = module_name(path)
+    ancestors = {".".join(me.split(".")[:i]) for i in range(1, me.count(".") + 1)}
+    found = set()
+    for name in imported_names(path.read_text(encoding="utf-8"), me, path.name == "__init__.py", attribute_paths=False):
+        parts = name.split(".")
+        for i in range(2, len(parts) + 1):  # "scara" itself: see the module docstring
+            target = ".".join(parts[:i])
+            # A module's own packages are being imported already when it runs (Python's rule): no edge to them.
+            if module_file(target) is not None and target != me and target not in ancestors:
+                found.add(target)
+    return found
+
+
+def import_graph() -> nx.DiGraph:
+    graph = nx.DiGraph()
+    for path in FILES:
+        me = module_name(path)
+        graph.add_node(me)
+        graph.add_edges_from((me, other) for other in imports_of(path))
+    return graph
 
 
 def test_every_module_has_a_layer():
     for f in FILES:
-        group(module_name(f))
+        layer(module_name(f))
 
 
-@pytest.mark.parametrize("path", FILES, ids=[str(f.relative_to(ROOT)) for f in FILES])
-def test_imports_run_downward(path: Path):
-    me = module_name(path)
-    mine = group(me)
-    for name in imported_names(path.read_text(encoding="utf-8"), me, path.name == "__init__.py", attribute_paths=False):
-        if not name.startswith("scara"):
-            continue
-        theirs = group(name)
-        assert LAYERS[theirs] <= LAYERS[mine], f"{me} imports {name}, a higher layer"
-        assert (mine, theirs) not in APART, f"{me} imports {name}"
+def test_the_import_graph_has_no_cycle():
+    graph = import_graph()
+    graph.remove_node("scara")
+    cycles = list(nx.simple_cycles(graph, length_bound=6))
+    assert not cycles, f"import cycles (function-level imports counted): {cycles[:5]}"
 
 
-def test_the_check_sees_a_violation():
-    """The rule is not vacuous: an upward import in a lower layer is caught."""
-    names = imported_names("from ..planning.prm import plan\n", "scara.geometry.segments", False, attribute_paths=False)
-    assert any(LAYERS[group(n)] > LAYERS["scara.geometry"] for n in names if n.startswith("scara."))
+def test_imports_run_downward():
+    upward = [(a, b) for a, b in import_graph().edges if layer(b) > layer(a)]
+    assert not upward, f"imports of a higher layer: {upward}"
+
+
+def test_only_the_notebooks_back_ends_import_them():
+    """Nothing outside ``scara.replication`` imports ``scara.replication`` (its helpers for make aside)."""
+    outside = [(a, b) for a, b in import_graph().edges
+               if b.startswith("scara.replication") and not a.startswith("scara.replication")
+               and b != "scara.replication.notebook_deps"]
+    assert not outside, outside
+
+
+def test_the_checks_see_a_violation(tmp_path):
+    """The rules are not vacuous: an upward import, and a cycle through a function-level import, are caught."""
+    names = imported_names("def f():\n    from ..planning.prm import plan\n", "scara.geometry.segments", False,
+                           attribute_paths=False)
+    assert any(layer(n) > layer("scara.geometry") for n in names if n.startswith("scara."))
+    graph = nx.DiGraph([("scara.motion.a", "scara.motion.b"), ("scara.motion.b", "scara.motion.a")])
+    assert list(nx.simple_cycles(graph))
+
+
+@pytest.mark.parametrize("name", ["pandas", "matplotlib", "scipy", "sympy", "toppra", "networkx"])
+def test_import_scara_loads_none_of_the_heavy_libraries(name):
+    import subprocess
+    import sys
+
+    code = f"import sys, scara; print({name!r} in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "False"

@@ -15,7 +15,7 @@ networkx graph built from the same edge list. Arc weights are a separate
 array (``inf`` for an arc that may not be used), so a search can run with
 edges blocked without rebuilding the adjacency.
 
-**A\*** (:func:`astar`; Hart, Nilsson and Raphael, "A formal basis for the
+**A*** (:func:`astar`; Hart, Nilsson and Raphael, "A formal basis for the
 heuristic determination of minimum cost paths", IEEE Trans. Systems Science
 and Cybernetics 4(2), 1968, doi:10.1109/TSSC.1968.300136). The query's
 start and goal are two virtual nodes, ids ``n`` and ``n + 1``, joined to the
