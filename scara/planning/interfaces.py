@@ -64,9 +64,9 @@ class Optimum:
     path exists); ``kind``: short (``"exact"``, ``"grid upper bound"``) and
     ``description``: for reports. ``measure``: the :class:`PlanResult`
     attribute that compares with it (``"length_m"``, ``"cost"``);
-    ``comparable``: False where a plan's cost is not in the optimum's terms
-    (a joint-space plan under another metric than the grid's). ``reference``:
-    the method's own result (its path, its grid).
+    ``metrics``: the metrics under which a plan's measure is in the optimum's
+    terms (the joint grid's cost is a Euclidean joint-space length).
+    ``reference``: the method's own result (its path, its grid).
     """
 
     value: float | None
@@ -74,16 +74,21 @@ class Optimum:
     kind: str
     description: str
     measure: str
-    comparable: bool
+    metrics: tuple[str, ...]
     reference: object
 
     @property
     def found(self) -> bool:
         return self.value is not None
 
+    def comparable(self, metric: str) -> bool:
+        """Whether a plan under ``metric`` compares with this optimum."""
+        return metric in self.metrics
+
     def ratio(self, result) -> float | None:
         """The plan's measure over the optimum, or None (no plan, no optimum, not comparable)."""
-        if not (result.found and self.comparable and self.value is not None and self.value > 0):
+        if not (result.found and self.comparable(result.problem.metric_name) and self.value is not None
+                and self.value > 0):
             return None
         return float(getattr(result, self.measure)) / self.value
 

@@ -102,7 +102,7 @@ class Problem:
     @functools.cached_property
     def optimum(self) -> Optimum:
         """The space's optimum oracle for the scenario's query (computed once per problem)."""
-        return self.space.optimum(self.metric_name)
+        return self.space.optimum()
 
     def geometric_path(self, path: np.ndarray):
         """The :class:`~scara.motion.path.PathGeometry` a time scaling takes for a planned ``path``."""

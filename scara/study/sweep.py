@@ -110,7 +110,10 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..planning.metrics import METRICS
-from ..planning.prm import DEFAULT_K, PLANNERS, SPACES, PRMSettings, SettingsError, check_ends, hand_curve, make_space
+from ..planning.problem import make_problem
+from ..planning.prm import DEFAULT_K, PLANNERS, PRMSettings, SettingsError, plan
+from ..planning.samplers import SAMPLERS, NoFreeSpaceError
+from ..planning.spaces import space_class, space_names
 from ..world.scenario import ScenarioError, load_scenario
 
 if TYPE_CHECKING:
@@ -180,7 +183,7 @@ class SweepSpec:
                 for planner in self.planners:
                     for l, sampler in enumerate(self.samplers):
                         for m, n in enumerate(self.n):
-                            k = PRMSettings(n, self.k, self.metric, sampler, planner=planner).k_for(n)
+                            k = PRMSettings(n, self.k, sampler, planner=planner).k_for(n, space_class(space).dim)
                             for r in range(self.seeds):
                                 out.append(Run(map_name, space, planner, sampler, self.metric, n, k, r,
                                                run_seed(root, grid + (i, j, l, m, r)), self.k, map_offset + i))
@@ -303,10 +306,8 @@ def _parse_grid(table: dict, source: str, base_dir, prefix: str) -> SweepSpec:
             fail(field, f"repeats an entry: {value!r}")
         return tuple(value)
 
-    from ..planning.samplers import SAMPLERS  # the registry as it is now (samplers may be registered later)
-
     maps = names("maps", None)
-    spaces = names("spaces", ["hand"], SPACES)
+    spaces = names("spaces", ["hand"], space_names())
     planners = names("planners", ["prm"], PLANNERS)
     samplers = names("samplers", ["uniform"], tuple(SAMPLERS))
     metric = table.get("metric", "euclidean")
@@ -318,10 +319,11 @@ def _parse_grid(table: dict, source: str, base_dir, prefix: str) -> SweepSpec:
     n = _sample_counts(table["n"], lambda m: fail("n", m))
     for planner in planners:
         for n_i in n:
-            try:
-                PRMSettings(n_i, k, metric, samplers[0], planner=planner)
-            except SettingsError as exc:
-                fail(exc.field if exc.field in ("n", "k") else "planners", f"{exc} (planner {planner})")
+            for space in spaces:
+                try:
+                    PRMSettings(n_i, k, samplers[0], planner=planner).check_size(space_class(space).dim)
+                except SettingsError as exc:
+                    fail(exc.field if exc.field in ("n", "k") else "planners", f"{exc} (planner {planner})")
     scenarios = []
     for i, name in enumerate(maps):
         where = Path(base_dir) / name if name.endswith(".toml") else name
@@ -329,11 +331,11 @@ def _parse_grid(table: dict, source: str, base_dir, prefix: str) -> SweepSpec:
             scenario = load_scenario(where)
         except ScenarioError as exc:
             fail(f"maps[{i}]", str(exc))
-        if "joint" in spaces:
+        for space in spaces:
             try:
-                check_ends(make_space(scenario.for_whole_arm(), "joint"), scenario.start, scenario.goal)
-            except ValueError as exc:  # BaseInObstacleError, EndError
-                fail(f"maps[{i}]", f"{name} cannot be planned for the whole arm (spaces has \"joint\"): {exc}")
+                make_problem(scenario, space, metric=metric).check_ends()
+            except ValueError as exc:  # the space cannot stand there (a base in an obstacle), or an end has no state
+                fail(f"maps[{i}]", f"{name} cannot be planned in the {space} space (spaces has {space!r}): {exc}")
         scenarios.append(scenario)
     return SweepSpec(maps, n, seeds, spaces, planners, samplers, k, metric, seed, tuple(scenarios), source)
 
@@ -374,37 +376,25 @@ def _sample_counts(value, fail) -> tuple[int, ...]:
 # ---- one run -------------------------------------------------------------------------------
 
 
-def optimum(scenario, space: str) -> tuple[float, str, str]:
-    """``(value, unit, kind)``: the exact shortest hand path [m], or in the joint space the grid reference [rad].
-
-    ``value`` is NaN if no collision-free path exists. ``scenario`` is the map as
-    loaded (the whole-arm base is taken here for the joint space).
-    """
-    if space == "joint":
-        from ..planning.joint_reference import DEFAULT_CELLS, joint_reference
-
-        ref = joint_reference(scenario.for_whole_arm(), DEFAULT_CELLS)
-        return (ref.cost_rad if ref.found else math.nan), "rad", "grid upper bound"
-    from ..planning.reference import shortest_path
-
-    ref = shortest_path(scenario)
-    return (ref.length_m if ref.found else math.nan), "m", "exact"
+def optimum(scenario, space: str) -> tuple[float, str, str, str, tuple[str, ...]]:
+    """``(value, unit, kind, measure, metrics)`` of the space's optimum oracle
+    (:attr:`scara.planning.problem.Problem.optimum`, :class:`scara.planning.interfaces.Optimum`): the exact shortest
+    hand path [m], or in the joint space the grid reference [rad]; ``value`` is NaN if no collision-free path exists.
+    ``scenario`` is the map as loaded."""
+    best = make_problem(scenario, space).optimum
+    return (best.value if best.found else math.nan), best.unit, best.kind, best.measure, best.metrics
 
 
-def run_one(run: Run, scenario, best: tuple[float, str, str]) -> dict:
+def run_one(run: Run, scenario, best: tuple) -> dict:
     """Plan one run on ``scenario`` (the map as loaded) and return its row (module docstring).
 
     ``best`` is :func:`optimum` of the map and the run's space.
     """
-    from ..planning.prm import plan
-    from ..planning.samplers import NoFreeSpaceError
-
-    world = scenario.for_whole_arm() if run.space == "joint" else scenario
     row = {c: getattr(run, c) for c in KEY_COLUMNS}
-    value, unit, kind = best
+    value, unit, kind, measure, metrics = best
     row.update(optimum=value, optimum_unit=unit, optimum_kind=kind)
     try:
-        result = plan(world, run.n, run.k_spec, seed=run.seed, metric=run.metric, sampler=run.sampler,
+        result = plan(scenario, run.n, run.k_spec, seed=run.seed, metric=run.metric, sampler=run.sampler,
                       planner=run.planner, space=run.space)
     except NoFreeSpaceError:
         row.update(found=False, length_m=math.nan, cost=math.nan, ratio=math.nan, uses_passage=None,
@@ -413,12 +403,9 @@ def run_one(run: Run, scenario, best: tuple[float, str, str]) -> dict:
     found = bool(result.found)
     length = result.length_m if found else math.nan
     cost = result.cost if found else math.nan
-    if run.space == "hand":
-        ratio = length / value
-    else:
-        ratio = cost / value if run.metric == "euclidean" else math.nan
-    passage = getattr(world, "passage", None)
-    uses = None if passage is None or not found else bool(passage.crosses(hand_curve(result.roadmap.space, result.path)))
+    ratio = {"length_m": length, "cost": cost}[measure] / value if run.metric in metrics else math.nan
+    passage = result.problem.scenario.passage
+    uses = None if passage is None or not found else bool(passage.crosses(result.problem.hand_curve(result.path)))
     row.update(found=found, length_m=length, cost=cost, ratio=ratio, uses_passage=uses,
                edges_checked=int(result.edges_checked), validity_checks=int(result.roadmap.validity_checks),
                searches=int(result.searches), n_edges=int(result.n_edges), seconds=float(result.seconds["total"]))

@@ -121,11 +121,11 @@ class CartesianSpace:
         """The joint angles [rad] along a hand path: inverse kinematics (eqs. (1)-(2)) on ``elbow``'s branch."""
         return inverse_kinematics(path, self.arm, elbow)
 
-    def optimum(self, metric: str) -> Optimum:
+    def optimum(self) -> Optimum:
         """The exact shortest collision-free hand path [m] (:func:`~scara.planning.hand.reference.shortest_path`),
         compared with a plan's hand length whatever the metric."""
         ref = shortest_path(self.scenario)
-        return Optimum(ref.length_m if ref.found else None, "m", "exact", "exact", "length_m", True, ref)
+        return Optimum(ref.length_m if ref.found else None, "m", "exact", "exact", "length_m", self.metrics, ref)
 
     def geometric_path(self, path: np.ndarray) -> HandPath:
         """The hand on the polyline ``path`` [m] (:class:`~scara.motion.path.HandPath`); an

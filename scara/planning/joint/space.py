@@ -235,14 +235,14 @@ class JointSpace:
         """The grid reference of this space's query (:func:`~scara.planning.joint.reference.joint_reference`)."""
         return joint_reference(self, cells)
 
-    def optimum(self, metric: str) -> Optimum:
+    def optimum(self) -> Optimum:
         """The :data:`~scara.planning.joint.reference.DEFAULT_CELLS` grid reference [rad], an upper bound within the
         grid's resolution; comparable with a plan's cost under the joint-space Euclidean metric only."""
         ref = self.reference()
         description = (f"joint-space grid {ref.cells} x {ref.cells}, 16-connected: an upper bound up to a factor "
                        f"{ref.factor:.4f}")
         return Optimum(ref.cost_rad if ref.found else None, "rad", "grid upper bound", description, "cost",
-                       metric == "euclidean", ref)
+                       ("euclidean",), ref)
 
     def geometric_path(self, path: np.ndarray) -> JointPath:
         """The arm straight in joint space through the configurations ``path`` [rad], on this space's topology
