@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import pandas as pd
 
+from .planning.spaces import space_class
 from .plotting import new_figure
 
 SAMPLER_COLORS = {"uniform": "tab:blue", "halton": "tab:orange", "gaussian": "tab:green", "bridge": "tab:red"}
@@ -29,7 +30,7 @@ def convergence_figure(table: pd.DataFrame, space: str = "hand", *, pyplot: bool
     PRM path can beat, so the excess is drawn in per cent on a linear axis,
     with the reference as a dashed line at 0.
     """
-    log = space == "hand"
+    log = space_class(space).optimum_kind == "exact"  # an upper bound can be beaten: the excess on a linear axis
     part = table[table["space"] == space]
     maps = _order(part["map"], ("circles", "squares", "narrow"))
     planners = _order(part["planner"], tuple(PLANNER_STYLES))

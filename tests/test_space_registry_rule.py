@@ -50,9 +50,11 @@ def branches(source: str, names: set[str], classes: set[str]) -> list[str]:
                 hits |= _names(side) & names
             if any(isinstance(op, (ast.Is, ast.IsNot)) for op in node.ops):
                 hits |= {_refers(side) for side in [node.left, *node.comparators]} & classes
-        elif isinstance(node, ast.Dict):
-            for key in node.keys:
-                hits |= _names(key) & names if key is not None else set()
+        elif isinstance(node, ast.Dict):  # a table keyed by space: all its keys, or two or more, are space names
+            keys = [_names(key) & names if key is not None else set() for key in node.keys]
+            named = set().union(*keys) if keys else set()
+            if named and (len(named) >= 2 or all(keys)):
+                hits |= named
         elif isinstance(node, ast.match_case):
             hits |= {n.value.value for n in ast.walk(node.pattern)
                      if isinstance(n, ast.MatchValue) and isinstance(n.value, ast.Constant)} & names
@@ -83,7 +85,8 @@ def test_no_module_branches_on_a_space(path: Path, registered):
     'if space == "joint":\n    pass',
     'x = 1 if problem.name != "hand" else 2',
     'ok = kind in ("hand", "other")',
-    'LIMITS = {"hand": (1.0, 4.0)}',
+    'LIMITS = {"hand": (1.0, 4.0), "joint": (3.0, 20.0)}',
+    'LIMITS = {"joint": (3.0, 20.0)}',
     'match s:\n    case "joint":\n        pass',
     'isinstance(space, JointSpace)',
     'isinstance(space, (CartesianSpace, int))',
@@ -95,4 +98,5 @@ def test_the_rule_sees_a_branch(snippet, registered):
 
 
 def test_names_as_data_are_allowed(registered):
-    assert not branches('def f(space="hand"):\n    return [("circles", "joint")]\nname = "anim_joint.gif"', *registered)
+    assert not branches('def f(space="hand"):\n    return [("circles", "joint")]\nname = "anim_joint.gif"\n'
+                        'row = {"map": "circles", "joint": 1}', *registered)

@@ -30,6 +30,7 @@ import numpy as np
 import pandas as pd
 
 from ..paths import ROOT, results_dir
+from ..planning.spaces import space_class
 
 #: The spec notebook 08 runs: ``make reproduce``'s size; ``SCARA_SWEEP_SPEC`` names another (the full study).
 DEFAULT_SPEC = ROOT / "data" / "sweeps" / "convergence.toml"
@@ -110,7 +111,7 @@ def paper_claim(runs: pd.DataFrame, small: int = 100, large: int = 1000, sampler
     rows = []
     picked = runs[(runs["sampler"] == sampler) & runs["n"].isin([small, large])]
     for (name, space, planner), part in picked.groupby(["map", "space", "planner"], sort=True):
-        value = np.where(part["found"], np.where(part["space"] == "joint", part["cost"], part["length_m"]), np.inf)
+        value = np.where(part["found"], part[space_class(space).measure], np.inf)
         a, b = value[part["n"].to_numpy() == large], value[part["n"].to_numpy() == small]
         if len(a) == 0 or len(b) == 0:
             continue

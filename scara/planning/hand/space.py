@@ -48,6 +48,11 @@ class CartesianSpace:
     step_unit = "m"
     #: Default step of the discrete edge check [m]: 1 cm, a common choice.
     default_step = 0.01
+    #: What a plan is measured by (a :class:`~scara.planning.query.PlanResult` attribute): the hand's length [m],
+    #: whatever the metric, as the exact optimum is.
+    measure = "length_m"
+    #: The optimum oracle's kind: exact (:func:`~scara.planning.hand.reference.shortest_path`).
+    optimum_kind = "exact"
 
     def __init__(self, scenario: Scenario):
         self.scenario = scenario
@@ -125,7 +130,8 @@ class CartesianSpace:
         """The exact shortest collision-free hand path [m] (:func:`~scara.planning.hand.reference.shortest_path`),
         compared with a plan's hand length whatever the metric."""
         ref = shortest_path(self.scenario)
-        return Optimum(ref.length_m if ref.found else None, "m", "exact", "exact", "length_m", self.metrics, ref)
+        return Optimum(ref.length_m if ref.found else None, "m", self.optimum_kind, "exact", self.measure,
+                       self.metrics, ref)
 
     def geometric_path(self, path: np.ndarray) -> HandPath:
         """The hand on the polyline ``path`` [m] (:class:`~scara.motion.path.HandPath`); an

@@ -116,6 +116,11 @@ class JointSpace:
     step_unit = "rad"
     #: Default step of the discrete edge check [rad]: 0.01 rad (0.57 deg).
     default_step = 0.01
+    #: What a plan is measured by (a :class:`~scara.planning.query.PlanResult` attribute): its cost under the
+    #: metric, what the planner minimises (the grid reference's is the joint-space Euclidean length [rad]).
+    measure = "cost"
+    #: The optimum oracle's kind: the grid reference, an upper bound within its resolution (a plan may beat it).
+    optimum_kind = "grid upper bound"
 
     def __init__(self, scenario: Scenario):
         scenario = scenario.for_whole_arm()
@@ -241,7 +246,7 @@ class JointSpace:
         ref = self.reference()
         description = (f"joint-space grid {ref.cells} x {ref.cells}, 16-connected: an upper bound up to a factor "
                        f"{ref.factor:.4f}")
-        return Optimum(ref.cost_rad if ref.found else None, "rad", "grid upper bound", description, "cost",
+        return Optimum(ref.cost_rad if ref.found else None, "rad", self.optimum_kind, description, self.measure,
                        ("euclidean",), ref)
 
     def geometric_path(self, path: np.ndarray) -> JointPath:
