@@ -575,7 +575,7 @@ def _no_free_space(args, scenario, exc: NoFreeSpaceError, reference) -> int:
 
 
 def _trajectory(args, scenario, settings: PRMSettings) -> int:
-    from .motion.trajectory import report, shortcut, time_path  # imported here: only this command needs it
+    from .motion import JointPath, report, shortcut, time_path  # imported here: only this command needs it
 
     try:
         result = plan(scenario, settings.n, settings.k, **_plan_kwargs(args, settings))
@@ -588,10 +588,9 @@ def _trajectory(args, scenario, settings: PRMSettings) -> int:
     path = shortcut(result.path, scenario) if args.shortcut else result.path
     timing = dict(elbow=args.elbow, gravity=args.gravity, duration_s=args.duration, timing=args.timing,
                   limits=args.limits)
-    if args.space == "joint":
-        timing.update(space="joint", topology=result.roadmap.space.topology)
+    geometry = JointPath.through(path, result.roadmap.space.topology) if args.space == "joint" else path
     try:
-        traj = time_path(path, scenario.arm, **timing)
+        traj = time_path(geometry, scenario.arm, **timing)
     except ValueError as exc:  # e.g. a nodes-only path that crosses the unreachable disc
         _error(f"cannot time the path: {exc}")
         return EXIT_USAGE

@@ -80,7 +80,7 @@ def phase_plane_figure(cases, *, title: str | None = None, pyplot: bool = True):
     fig, axes = new_figure((5.0 * len(cases), 3.6), 1, len(cases), pyplot=pyplot, squeeze=False)
     for ax, case in zip(axes[0], cases):
         scaling = case.phase
-        unit = "m" if case.optimal.path.space == "hand" else "rad"
+        unit = case.optimal.path.unit
         start = np.concatenate([[0.0], np.cumsum(scaling.lengths)])
         for i, (s, sd, limit) in enumerate(scaling.phase_plane()):
             ax.plot(start[i] + s, sd, color="tab:blue", linewidth=1.0, label="time-optimal s'" if i == 0 else None)

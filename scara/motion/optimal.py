@@ -13,9 +13,9 @@ here.
 piece (edge) ``i`` the path coordinate is the arc length ``s in [0, L_i]``
 within the piece (in m for a hand path, rad for a joint path), and the
 joint geometry ``q(s)``, ``dq/ds``, ``d2q/ds2`` is evaluated exactly at
-each grid point (inverse kinematics and its rates for a hand path,
-:func:`scara.motion.trajectory.joint_geometry`; the straight joint edge for
-a joint path). No spline is fitted through the waypoints (a cubic spline
+each grid point (the path's own
+:meth:`~scara.motion.path.PathGeometry.joint_geometry`: inverse kinematics
+and its rates for a hand path, the straight joint edge for a joint path). No spline is fitted through the waypoints (a cubic spline
 overshoots the checked edges, toppra issues 9 and 13). With
 ``q' = q_s s'`` and ``q'' = q_s s'' + q_ss s'^2``, eq. (3) becomes
 ``tau = a(s) s'' + b(s) s'^2 + c(s)`` with ``a = M q_s``,
@@ -182,8 +182,6 @@ def optimal_scaling(path, arm: Arm, elbow: Elbow, gravity: Gravity, limits: Limi
     import toppra.algorithm
     import toppra.constraint as tc
 
-    from .trajectory import joint_geometry  # the trajectory module imports this one
-
     if limits.qdd_max is None and limits.tau_max is None:
         raise ValueError("limits must include qdd_max or tau_max: with neither, nothing bounds how fast the motion "
                          "can start")
@@ -195,7 +193,7 @@ def optimal_scaling(path, arm: Arm, elbow: Elbow, gravity: Gravity, limits: Limi
     sizes = grid_sizes(path, arm, elbow, grid_intervals)
     pieces = np.repeat(np.arange(n_pieces), sizes + 1)
     u = np.concatenate([np.linspace(0.0, 1.0, k + 1) for k in sizes])
-    q, q_u, q_uu = joint_geometry(path, arm, elbow, pieces, u)
+    q, q_u, q_uu = path.joint_geometry(arm, elbow, pieces, u)
     length = path.lengths[pieces][:, None]
     q_s, q_ss = q_u / length, q_uu / length**2
     if not (np.all(np.isfinite(q_s)) and np.all(np.isfinite(q_ss))):
@@ -262,12 +260,10 @@ def grid_sizes(path, arm: Arm, elbow: Elbow, min_intervals: int = GRID_INTERVALS
     """Grid intervals per piece: at least ``min_intervals``, and enough that within one interval the joints move
     by at most :data:`GRID_STEP_RAD` and ``dq/du`` turns or stretches by at most :data:`GRID_TURN` of its length
     (the sums of ``|dq|`` and of ``|d(dq/du)| / |dq/du|`` over a probe grid of :data:`GRID_PROBE_INTERVALS`)."""
-    from .trajectory import joint_geometry
-
     if not (isinstance(min_intervals, (int, np.integer)) and min_intervals >= 1):
         raise ValueError(f"grid_intervals must be a positive integer, got {min_intervals!r}")
     m, k = len(path.lengths), GRID_PROBE_INTERVALS + 1
-    q, q_u, _ = joint_geometry(path, arm, elbow, np.repeat(np.arange(m), k), np.tile(np.linspace(0.0, 1.0, k), m))
+    q, q_u, _ = path.joint_geometry(arm, elbow, np.repeat(np.arange(m), k), np.tile(np.linspace(0.0, 1.0, k), m))
     q, q_u = q.reshape(m, k, 2), q_u.reshape(m, k, 2)
     joint_length = np.sum(np.linalg.norm(np.diff(q, axis=1), axis=2), axis=1)
     rate = np.linalg.norm(q_u, axis=2)
@@ -299,7 +295,7 @@ def _check_static_torque(static, q, pieces, u, arm, limits, path) -> None:
     row, joint = np.unravel_index(int(np.argmax(over)), over.shape)
     i = int(pieces[row])
     hand = forward_kinematics(q[row], arm)
-    unit = "m" if path.space == "hand" else "rad"
+    unit = path.unit
     raise InfeasibleLimitsError(
         f"tau_max for joint {joint + 1} is {limits.tau_max[joint]:g} N m, but holding the arm still on piece {i} "
         f"of {len(path.lengths)} at s = {u[row] * path.lengths[i]:.6g} {unit} of {path.lengths[i]:.6g} (hand at "

@@ -18,6 +18,12 @@ Two implementations:
   forward kinematics and leaves the straight chords between its waypoints:
   this is what the hand path avoids (module :mod:`scara.motion.trajectory`).
 
+What differs between the two is theirs to say, through the protocol: how the
+hand and the joints follow from the path's own coordinates
+(:mod:`scara.motion.rates`), the joint geometry a time-optimal scaling needs,
+which limits bound a quintic timing and the knot times under them, what the
+arm must satisfy to follow the path, and the length of the hand's path.
+
 The trajectory evaluates a piece through ``(i, u)`` rather than through
 ``s``: the chain rule ``p' = (dp/du) u'`` then multiplies the same two
 numbers as the original one-class implementation did, so the figures'
@@ -28,33 +34,38 @@ arc-length form ``x(s), dx/ds, d2x/ds2`` for everything else.
 from __future__ import annotations
 
 import dataclasses
-from typing import Literal, Protocol, runtime_checkable
+from typing import ClassVar, Literal, Protocol, runtime_checkable
 
 import numpy as np
 
 from ..geometry.polyline import polyline_length
 from ..geometry.segments import segments_free
-from ..model.arm import Arm, UnreachableError, inverse_kinematics, is_reachable
-from ._checks import points
+from ..model.arm import Arm, Elbow, UnreachableError, forward_kinematics, inverse_kinematics, is_reachable
+from ._checks import points, positive_number
+from .limits import limit_pair
+from .rates import hand_from_joints, joints_from_hand
+from .scaling import quintic_durations, quintic_durations_per_axis
 
-#: What a path prescribes: hand positions [m] (the joints follow from inverse
-#: kinematics) or joint angles [rad] (the hand follows from forward kinematics).
-Space = Literal["hand", "joints"]
 Topology = Literal["box", "torus"]
+Motion = tuple[np.ndarray, np.ndarray, np.ndarray]
 
 
 @runtime_checkable
 class PathGeometry(Protocol):
     """A path made of pieces that meet at corners (see the module docstring).
 
-    ``vertices`` (m, 2): the ends of the pieces, in the path's space (m >= 1;
-    a single vertex is a path of zero length, a point). ``lengths`` (m - 1,):
-    each piece's length in the path's unit (m for the hand, rad for the
-    joints), all > 0.
+    ``vertices`` (m, 2): the ends of the pieces, in the path's own
+    coordinates (m >= 1; a single vertex is a path of zero length, a point).
+    ``lengths`` (m - 1,): each piece's length in the path's ``unit`` (``"m"``
+    for the hand, ``"rad"`` for the joints), all > 0.
+
+    A *motion* of the path's coordinates is ``(p, p', p'')``, arrays of equal
+    shape ``S + (2,)`` (``p'`` and ``p''`` the first two derivatives with
+    respect to time, or to any parameter such as ``u``).
     """
 
     @property
-    def space(self) -> Space: ...
+    def unit(self) -> str: ...
 
     @property
     def vertices(self) -> np.ndarray: ...
@@ -62,8 +73,45 @@ class PathGeometry(Protocol):
     @property
     def lengths(self) -> np.ndarray: ...
 
-    def piece(self, i: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def piece(self, i: np.ndarray, u: np.ndarray) -> Motion:
         """``p``, ``dp/du`` and ``d2p/du2`` on pieces ``i`` at fractions ``u`` (equal shapes ``S``), shape ``S + (2,)``."""
+        ...
+
+    def hand_motion(self, p, pd, pdd, arm: Arm) -> Motion:
+        """Hand position [m], velocity and acceleration for a motion ``p, p', p''`` of the path's coordinates."""
+        ...
+
+    def joint_motion(self, p, pd, pdd, arm: Arm, elbow: Elbow) -> Motion:
+        """Joint angles [rad], their velocity and acceleration for a motion ``p, p', p''`` of the path's coordinates
+        (``elbow``: the inverse-kinematics branch, where the path needs one)."""
+        ...
+
+    def joint_geometry(self, arm: Arm, elbow: Elbow, i, u) -> Motion:
+        """``q``, ``dq/du`` and ``d2q/du2`` [rad] on pieces ``i`` at fractions ``u``: what a time-optimal scaling
+        needs (``q' = (dq/du) u'``, ``q'' = (dq/du) u'' + (d2q/du2) u'^2``)."""
+        ...
+
+    def hand_vertices(self, arm: Arm) -> np.ndarray:
+        """The hand at each vertex [m], (m, 2)."""
+        ...
+
+    def hand_length_m(self, hand: np.ndarray) -> float:
+        """The length [m] of the hand's path, given the hand's positions ``hand`` (N, 2) [m] along the motion."""
+        ...
+
+    def quintic_limits(self, *, v_max_mps, a_max_mps2, qd_max_radps, qdd_max_radps2) -> dict:
+        """The limits that bound this path's quintic timing, checked (``ValueError`` naming a bad one), keyed by
+        their argument names; the others are not used."""
+        ...
+
+    def quintic_knot_times(self, limits: dict, duration_s: float | None = None) -> np.ndarray:
+        """Knot times [s] of the quickest rest-to-rest quintic timing within ``limits`` (of :meth:`quintic_limits`);
+        with ``duration_s``, every piece's time scaled by one factor to make it so."""
+        ...
+
+    def check_arm(self, arm: Arm) -> None:
+        """Raise unless ``arm`` can follow the whole path (``ValueError`` for non-finite vertices,
+        :class:`scara.UnreachableError` for a point out of its reach)."""
         ...
 
 
@@ -120,12 +168,14 @@ class HandPath:
     """The hand on a polyline [m] (map frame), parameterized by arc length [m].
 
     Build it with :meth:`through`, which drops repeated points. ``vertices``
-    (m, 2) [m]: the corners and both ends; ``lengths`` (m - 1,) [m].
+    (m, 2) [m]: the corners and both ends; ``lengths`` (m - 1,) [m]. The
+    joints follow by inverse kinematics on an elbow branch (eqs. (1)-(2),
+    corrected) and their rates from the Jacobian (:mod:`scara.motion.rates`).
     """
 
     vertices: np.ndarray
     lengths: np.ndarray
-    space: Space = dataclasses.field(default="hand", init=False)
+    unit: ClassVar[str] = "m"
 
     @classmethod
     def through(cls, path) -> "HandPath":
@@ -152,6 +202,44 @@ class HandPath:
         """Hand position ``x(s)`` [m], ``dx/ds`` (unit direction) and ``d2x/ds2`` [1/m] (0) at arc lengths ``s`` [m]."""
         return at_arc_length(self, s)
 
+    def hand_motion(self, p, pd, pdd, arm: Arm) -> Motion:
+        """The motion itself: the path's coordinates are the hand's [m]."""
+        return p, pd, pdd
+
+    def joint_motion(self, p, pd, pdd, arm: Arm, elbow: Elbow) -> Motion:
+        """Inverse kinematics on ``elbow``, ``q' = J^-1 x'``, ``q'' = J^-1 (x'' - J' q')``, least squares where
+        the arm is singular (:func:`scara.motion.rates.joints_from_hand`); ``q1`` unwrapped along the first axis."""
+        return joints_from_hand(p, pd, pdd, arm, elbow)
+
+    def joint_geometry(self, arm: Arm, elbow: Elbow, i, u) -> Motion:
+        """:meth:`joint_motion` of :meth:`piece`: the joint rates of the motion with ``u' = 1``, ``u'' = 0``. At the
+        singular arm ``dq/du`` is unbounded (``q2`` goes like the square root of the distance from the reach
+        circle)."""
+        return self.joint_motion(*self.piece(i, u), arm, elbow)
+
+    def hand_vertices(self, arm: Arm) -> np.ndarray:
+        """The polyline's vertices [m]."""
+        return self.vertices
+
+    def hand_length_m(self, hand: np.ndarray) -> float:
+        """The polyline's length [m] (:attr:`length_m`): the hand moves along it, whatever ``hand`` samples."""
+        return self.length_m
+
+    def quintic_limits(self, *, v_max_mps, a_max_mps2, qd_max_radps=None, qdd_max_radps2=None) -> dict:
+        """The hand's peak speed ``v_max_mps`` [m/s] and acceleration ``a_max_mps2`` [m/s^2] along the path, each a
+        positive number (``ValueError`` naming it otherwise); the joint limits do not apply to a hand path."""
+        return {"v_max_mps": positive_number("v_max_mps", v_max_mps),
+                "a_max_mps2": positive_number("a_max_mps2", a_max_mps2)}
+
+    def quintic_knot_times(self, limits: dict, duration_s: float | None = None) -> np.ndarray:
+        """Each edge of length ``L`` in ``T = max(1.875 L / v_max, sqrt(5.7735 L / a_max))``
+        (:func:`scara.motion.scaling.quintic_durations`)."""
+        return quintic_durations(self.lengths, limits["v_max_mps"], limits["a_max_mps2"], duration_s)
+
+    def check_arm(self, arm: Arm) -> None:
+        """Every point of every edge must be reachable (:func:`check_in_reach`), not only the vertices."""
+        check_in_reach(points("path.vertices", self.vertices, min_points=1), arm)
+
 
 def wrap_angle(a) -> np.ndarray:
     """Angles [rad] mapped to ``[-pi, pi)``."""
@@ -165,13 +253,15 @@ class JointPath:
     Build it with :meth:`through`. On ``"torus"`` each joint turns the short
     way round (by at most pi per piece) and ``vertices`` are the configurations
     lifted to a continuous chain (they may leave ``(-pi, pi]``); on ``"box"``
-    the angles are taken as given.
+    the angles are taken as given. The hand follows by forward kinematics,
+    ``x' = J q'``, ``x'' = J q'' + J' q'`` (:mod:`scara.motion.rates`); no
+    Jacobian is inverted, so the singular arm is no special case.
     """
 
     vertices: np.ndarray
     lengths: np.ndarray
     topology: Topology = "box"
-    space: Space = dataclasses.field(default="joints", init=False)
+    unit: ClassVar[str] = "rad"
 
     @classmethod
     def through(cls, configurations, topology: Topology = "box") -> "JointPath":
@@ -187,6 +277,60 @@ class JointPath:
     def piece(self, i, u):
         """Joint angles [rad], ``dq/du`` [rad] and ``d2q/du2`` (= 0) on pieces ``i`` at fractions ``u``."""
         return _straight_pieces(self.vertices, i, u)
+
+    def hand_motion(self, p, pd, pdd, arm: Arm) -> Motion:
+        """Forward kinematics and its rates (:func:`scara.motion.rates.hand_from_joints`)."""
+        return hand_from_joints(p, pd, pdd, arm)
+
+    def joint_motion(self, p, pd, pdd, arm: Arm, elbow: Elbow) -> Motion:
+        """The motion itself: the path's coordinates are the joints' [rad] (``elbow`` is not used: the
+        configurations fix the branch)."""
+        return p, pd, pdd
+
+    def joint_geometry(self, arm: Arm, elbow: Elbow, i, u) -> Motion:
+        """:meth:`piece`: the straight joint edge, exact."""
+        return self.piece(i, u)
+
+    def hand_vertices(self, arm: Arm) -> np.ndarray:
+        """Forward kinematics of the vertices [m]."""
+        return forward_kinematics(self.vertices, arm)
+
+    def hand_length_m(self, hand: np.ndarray) -> float:
+        """The length [m] of the polyline through ``hand``: the hand moves along curves, not along the chords
+        between :meth:`hand_vertices`, so its length is traced through the samples given."""
+        return polyline_length(hand)
+
+    def quintic_limits(self, *, qd_max_radps, qdd_max_radps2, v_max_mps=None, a_max_mps2=None) -> dict:
+        """Each joint's peak speed ``qd_max_radps`` [rad/s] and acceleration ``qdd_max_radps2`` [rad/s^2], one
+        positive finite number for both joints or a pair (joint 1, joint 2), as pairs of floats
+        (``ValueError`` naming one that is neither); the hand limits do not apply to a joint path."""
+        return {"qd_max_radps": _joint_limit("qd_max_radps", qd_max_radps, "rad/s"),
+                "qdd_max_radps2": _joint_limit("qdd_max_radps2", qdd_max_radps2, "rad/s^2")}
+
+    def quintic_knot_times(self, limits: dict, duration_s: float | None = None) -> np.ndarray:
+        """Both joints on the same quintic, so each edge in the shortest time that keeps both within their limits,
+        ``T = max_j max(1.875 |dq_j| / qd_max_j, sqrt(5.7735 |dq_j| / qdd_max_j))``
+        (:func:`scara.motion.scaling.quintic_durations_per_axis`)."""
+        return quintic_durations_per_axis(np.diff(self.vertices, axis=0), limits["qd_max_radps"],
+                                          limits["qdd_max_radps2"], duration_s)
+
+    def check_arm(self, arm: Arm) -> None:
+        """Finite vertices; any configuration is a pose of the arm, so nothing else."""
+        points("path.vertices", self.vertices, min_points=1, unit="rad")
+
+
+def _joint_limit(name: str, value, unit: str) -> tuple[float, float]:
+    """A joint limit as two positive finite floats (joint 1, joint 2); ``ValueError`` naming ``name``."""
+    pair = None
+    if value is not None:
+        try:
+            pair = limit_pair(name, value)
+        except ValueError:
+            pass
+    if pair is None:
+        raise ValueError(f"{name} must be one positive finite number [{unit}] or a pair (joint 1, joint 2) of them, "
+                         f"got {value!r}")
+    return pair
 
 
 def check_in_reach(pts: np.ndarray, arm: Arm) -> None:

@@ -8,14 +8,14 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..geometry.polyline import distance_to_polyline, polyline_length
+from ..geometry.polyline import distance_to_polyline
 from ..model.arm import distance_from_base, forward_kinematics
 from ._checks import table_columns
+from .link_intrusion import link_intrusion
+from .trajectory import Trajectory
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
-
-    from .trajectory import Trajectory
 
 
 @dataclasses.dataclass(frozen=True)
@@ -47,7 +47,7 @@ class MotionReport:
                           for k, v in self.as_dict().items()})
 
 
-def report(traj: "Trajectory", table, scenario=None) -> MotionReport:
+def report(traj: Trajectory, table, scenario=None) -> MotionReport:
     """Summary figures of a sampled trajectory ``table`` (:meth:`Trajectory.table` of ``traj``).
 
     The hand is recomputed from the table's joint angles by forward
@@ -69,8 +69,6 @@ def report(traj: "Trajectory", table, scenario=None) -> MotionReport:
     waypoints = traj.waypoints
     inside = (math.nan, math.nan)
     if scenario is not None:
-        from .link_intrusion import link_intrusion  # imports the trajectory module, which imports this one
-
         li = link_intrusion(table, scenario)
         inside = (li.fraction_of_time, li.max_inside_length_m)
     return MotionReport(
@@ -81,8 +79,7 @@ def report(traj: "Trajectory", table, scenario=None) -> MotionReport:
         peak_qdd_radps2=peak(["q1dd", "q2dd"]),
         peak_tau_nm=peak(["tau1", "tau2"]),
         duration_s=traj.duration_s,
-        # A joint path moves the hand along curves, not along the chords between its waypoints.
-        path_length_m=polyline_length(hand if traj.path.space == "joints" else waypoints),
+        path_length_m=traj.path.hand_length_m(hand),
         link_inside_fraction_of_time=inside[0],
         link_inside_max_length_m=inside[1],
     )

@@ -28,21 +28,23 @@ Joint rates come from the Jacobian: ``q' = J^-1 x'`` and
 ``q'' = J^-1 (x'' - J' q')`` (:mod:`scara.motion.rates`). Torques come from
 :func:`scara.inverse_dynamics` (eqs. (3)-(5)) under either gravity choice.
 
-**Joint-space paths** (``time_path(..., space="joint")``). A planner in the
-arm's joint space (:mod:`scara.planning.joint_space`) certifies straight
-edges in joint space, so there the arm follows those edges exactly:
-``q = q_i + u (q_{i+1} - q_i)`` on edge ``i`` (on the torus the difference
-is the short way round, each joint by at most pi), with the same
-conventions as the hand: at rest at every corner and a quintic ``u(tau)``
-per edge. Both joints then follow the same profile, joint ``j`` moving by
-``|dq_j|``, so an edge takes
+**Joint-space paths** (``time_path(JointPath.through(q, topology), arm)``).
+A planner in the arm's joint space (:mod:`scara.planning.joint_space`)
+certifies straight edges in joint space, so there the arm follows those
+edges exactly: ``q = q_i + u (q_{i+1} - q_i)`` on edge ``i`` (on the torus
+the difference is the short way round, each joint by at most pi), with the
+same conventions as the hand: at rest at every corner and a quintic
+``u(tau)`` per edge. Both joints then follow the same profile, joint ``j``
+moving by ``|dq_j|``, so an edge takes
 ``T = max_j max(1.875 |dq_j| / qd_max_j, sqrt(5.7735 |dq_j| / qdd_max_j))``,
 the shortest time that keeps both joints within their speed and
 acceleration limits (one of the four is reached on every edge);
 ``duration_s`` scales all edges by one factor as for the hand. ``q'`` and
 ``q''`` are exact (no Jacobian is inverted, so the singular arm is no
 special case), the hand follows by forward kinematics and leaves the
-straight chords between its waypoints.
+straight chords between its waypoints. What differs between the two kinds
+of path is said by the path (:class:`~scara.motion.path.PathGeometry`):
+this module times any of them the same way.
 
 The default joint limits, :data:`JOINT_SPEED_MAX_RADPS` = 1 rad/s and
 :data:`JOINT_ACCEL_MAX_RADPS2` = 5 rad/s^2, are round numbers of the order
@@ -65,13 +67,13 @@ by the acceleration (an edge moving a joint by less than
 ``5.7735 qd_max^2 / (1.875^2 qdd_max)`` = 0.33 rad is).
 
 **Time-optimal timing** (``time_path(..., timing="optimal", limits=...)``,
-either space): the same rest at every corner, but each edge as fast as
+either kind of path): the same rest at every corner, but each edge as fast as
 joint speed, acceleration and torque limits allow, by TOPP-RA on the edge's
 exact joint geometry (:mod:`scara.motion.optimal`, which gives the default
 limits and the reasons for them).
 
 The pieces: a :class:`Trajectory` is a path geometry (:mod:`scara.motion.path`,
-where the hand goes, by arc length) and a time scaling
+where the hand or the joints go, by arc length) and a time scaling
 (:mod:`scara.motion.scaling`, when it is where) on an arm. A start or goal on
 a reach circle (the arm stretched or folded, ``det J = 0``) is allowed; there
 ``q''`` is unbounded near the instant of rest (see :mod:`scara.motion.rates`).
@@ -84,19 +86,14 @@ import math
 
 import numpy as np
 
-from ..geometry.polyline import distance_to_polyline  # noqa: F401  (kept importable from here)
-from ..model.arm import Arm, Elbow, forward_kinematics, jacobian, jacobian_dot_qd  # noqa: F401
+from ..model.arm import Arm, Elbow
 from ..model.dynamics import GRAVITY_CHOICES, Gravity, inverse_dynamics
 from ._checks import points, positive_number
-from .limits import Limits, LimitViolation, check_limits, limit_pair  # noqa: F401
-from .optimal import DEFAULT_LIMITS, InfeasibleLimitsError, OptimalScaling, optimal_scaling  # noqa: F401
-from .path import HandPath, JointPath, PathGeometry, Topology, check_in_reach, knots  # noqa: F401
-from .rates import SINGULAR_SIN_Q2, hand_from_joints, joints_from_hand  # noqa: F401
-from .report import MotionReport, report  # noqa: F401
-from .scaling import (HAND_ACCEL_MAX_MPS2, HAND_SPEED_MAX_MPS, JOINT_ACCEL_MAX_RADPS2,  # noqa: F401
-                      JOINT_SPEED_MAX_RADPS, TIMINGS, QuinticScaling, Timing, TimeScaling, quintic,
-                      quintic_durations, quintic_durations_per_axis)
-from .shortcut import shortcut  # noqa: F401
+from .limits import Limits, check_limits  # noqa: F401  (check_limits: kept importable from here)
+from .optimal import DEFAULT_LIMITS, optimal_scaling
+from .path import HandPath, PathGeometry, knots
+from .scaling import (HAND_ACCEL_MAX_MPS2, HAND_SPEED_MAX_MPS, JOINT_ACCEL_MAX_RADPS2, JOINT_SPEED_MAX_RADPS,
+                      TIMINGS, QuinticScaling, Timing, TimeScaling)
 
 #: Default sampling rate of the trajectory table [Hz].
 SAMPLE_RATE_HZ = 1000.0
@@ -112,10 +109,6 @@ MIN_SAMPLES_PER_EDGE = 4
 #: the Jacobians and intermediate arrays take several times that.
 MAX_TABLE_SAMPLES = 10_000_000
 
-#: What :func:`time_path` times: a hand path, or a joint-space one ("joints" as :attr:`PathGeometry.space` spells it).
-SPACES = ("hand", "joint", "joints")
-TOPOLOGIES = ("torus", "box")
-
 COLUMNS = ["t", "x", "y", "q1", "q2", "q1d", "q2d", "q1dd", "q2dd", "tau1", "tau2"]
 
 
@@ -126,8 +119,8 @@ class Trajectory:
     ``path`` (:class:`~scara.motion.path.PathGeometry`) says where, ``scaling``
     (:class:`~scara.motion.scaling.TimeScaling`) when: the motion is at
     vertex ``j`` of the path at time ``scaling.knot_times_s[j]``. ``elbow``
-    chooses the inverse-kinematics branch for a hand path (unused for a
-    joint-space path); ``gravity`` the torque model.
+    chooses the inverse-kinematics branch where the path needs one (a hand
+    path; a joint-space path fixes it); ``gravity`` the torque model.
     """
 
     path: PathGeometry
@@ -138,8 +131,9 @@ class Trajectory:
 
     def __post_init__(self) -> None:
         _check_model(self.arm, self.elbow, self.gravity)
-        if self.path.space not in ("hand", "joints"):
-            raise ValueError(f"path.space must be 'hand' or 'joints', got {self.path.space!r}")
+        if not isinstance(self.path, PathGeometry):
+            raise ValueError(f"path must be a scara.motion.PathGeometry (HandPath or JointPath), "
+                             f"got {type(self.path).__name__}")
         if len(self.scaling.knot_times_s) != len(self.path.vertices):
             raise ValueError(f"the scaling has {len(self.scaling.knot_times_s)} knot times for a path of "
                              f"{len(self.path.vertices)} vertices")
@@ -155,13 +149,12 @@ class Trajectory:
 
     @property
     def waypoints(self) -> np.ndarray:
-        """The hand at each vertex [m], (m, 2): the polyline's vertices for a hand path."""
-        if self.path.space == "hand":
-            return self.path.vertices
-        return forward_kinematics(self.path.vertices, self.arm)
+        """The hand at each vertex [m], (m, 2) (:meth:`~scara.motion.path.PathGeometry.hand_vertices`)."""
+        return self.path.hand_vertices(self.arm)
 
     def arc_length(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Path coordinate ``s(t)``, ``s'`` and ``s''`` at times ``t`` [s] (in m, m/s, m/s^2 for a hand path)."""
+        """Path coordinate ``s(t)``, ``s'`` and ``s''`` at times ``t`` [s], in the path's unit (``path.unit``:
+        m, m/s, m/s^2 for a hand path; rad, rad/s, rad/s^2 for a joint path)."""
         i, u, ud, udd = self.scaling.at(_times(t))
         if len(self.path.lengths) == 0:
             return u, ud, udd
@@ -179,22 +172,20 @@ class Trajectory:
         return p, pd, pdd
 
     def hand(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Hand position [m], velocity [m/s] and acceleration [m/s^2] at times ``t`` [s]."""
-        if self.path.space == "hand":
-            return self._path_motion(t)
-        return hand_from_joints(*self._path_motion(t), self.arm)
+        """Hand position [m], velocity [m/s] and acceleration [m/s^2] at times ``t`` [s]
+        (:meth:`~scara.motion.path.PathGeometry.hand_motion`: forward kinematics for a joint path)."""
+        return self.path.hand_motion(*self._path_motion(t), self.arm)
 
     def joints(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Joint angles [rad], rates [rad/s] and accelerations [rad/s^2] at times ``t`` [s].
+        """Joint angles [rad], rates [rad/s] and accelerations [rad/s^2] at times ``t`` [s]
+        (:meth:`~scara.motion.path.PathGeometry.joint_motion`).
 
         For a hand path: inverse kinematics (eqs. (1)-(2)), ``q' = J^-1 x'``,
         ``q'' = J^-1 (x'' - J' q')``, least squares where the arm is singular
         (:mod:`scara.motion.rates`); ``q1`` is unwrapped along ``t`` (when
         ``t`` is increasing), so it has no jumps of 2 pi.
         """
-        if self.path.space == "hand":
-            return joints_from_hand(*self._path_motion(t), self.arm, self.elbow)
-        return self._path_motion(t)
+        return self.path.joint_motion(*self._path_motion(t), self.arm, self.elbow)
 
     def torques(self, t) -> np.ndarray:
         """Joint torques [N m] at times ``t`` [s] (eqs. (3)-(5))."""
@@ -243,149 +234,76 @@ class Trajectory:
         return pd.DataFrame(cols, columns=COLUMNS)
 
 
-def joint_geometry(path: PathGeometry, arm: Arm, elbow: Elbow, i, u) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The path in joint space on pieces ``i`` at fractions ``u``: ``q``, ``dq/du`` and ``d2q/du2`` [rad].
-
-    What a time-optimal scaling needs (``q' = (dq/du) u'``,
-    ``q'' = (dq/du) u'' + (d2q/du2) u'^2``). For a hand path these are the
-    joint rates of the motion with ``u' = 1``, ``u'' = 0``; at the singular
-    arm ``dq/du`` is unbounded (``q2`` goes like the square root of the
-    distance from the reach circle).
-    """
-    p, p_u, p_uu = path.piece(i, u)
-    if path.space == "joints":
-        return p, p_u, p_uu
-    return joints_from_hand(p, p_u, p_uu, arm, elbow)
-
-
 def time_path(path, arm: Arm, *, elbow: Elbow = "down", gravity: Gravity = "vertical",
               duration_s: float | None = None, v_max_mps: float = HAND_SPEED_MAX_MPS,
-              a_max_mps2: float = HAND_ACCEL_MAX_MPS2, timing: Timing = "quintic", space: str = "hand",
-              topology: Topology | None = None, qd_max_radps=JOINT_SPEED_MAX_RADPS,
-              qdd_max_radps2=JOINT_ACCEL_MAX_RADPS2, limits: Limits | None = None) -> Trajectory:
-    """Time a polyline path (the module docstring says how) and return the :class:`Trajectory`.
+              a_max_mps2: float = HAND_ACCEL_MAX_MPS2, timing: Timing = "quintic",
+              qd_max_radps=JOINT_SPEED_MAX_RADPS, qdd_max_radps2=JOINT_ACCEL_MAX_RADPS2,
+              limits: Limits | None = None) -> Trajectory:
+    """Time a path (the module docstring says how) and return the :class:`Trajectory`.
 
-    ``space="hand"`` (the default): ``path`` (m, 2) [m], m >= 2, in the map
-    frame; repeated consecutive points are dropped. A path whose points all
-    coincide (start equals goal) gives a trajectory of zero duration, at rest
-    at that point (then ``duration_s`` must be left unset). With the default
-    ``timing="quintic"``, ``v_max_mps`` and ``a_max_mps2`` limit the hand;
-    ``topology``, ``qd_max_radps`` and ``qdd_max_radps2`` are not used.
+    ``path`` is a :class:`~scara.motion.path.PathGeometry`, or an array
+    (m, 2) of hand positions [m], m >= 2, in the map frame (the default
+    reading), made a :class:`~scara.motion.path.HandPath`: repeated
+    consecutive points are dropped. A path whose points all coincide (start
+    equals goal) gives a trajectory of zero duration, at rest at that point
+    (then ``duration_s`` must be left unset).
 
-    ``timing="optimal"`` (either space): the shortest rest-to-rest motion of
-    each edge within the joint ``limits`` (a :class:`Limits`, default
-    :data:`scara.motion.optimal.DEFAULT_LIMITS`: 3 rad/s, 20 rad/s^2, 60 and
-    20 N m), by TOPP-RA (:mod:`scara.motion.optimal`); ``duration_s``,
-    ``v_max_mps``, ``a_max_mps2``, ``qd_max_radps`` and ``qdd_max_radps2``
-    are not used (``duration_s`` must be left unset), and ``limits`` is used
-    by this timing only. It raises
+    A hand path: with the default ``timing="quintic"``, ``v_max_mps`` and
+    ``a_max_mps2`` limit the hand; ``qd_max_radps`` and ``qdd_max_radps2``
+    are not used.
+
+    A joint-space path, ``JointPath.through(configurations, topology)``
+    (:class:`~scara.motion.path.JointPath`; configurations (m, 2) [rad]
+    joined straight in joint space). Its topology says which straight edges
+    are meant, and must be the planner's (the certified edges of a
+    joint-space planner depend on it, and neither reading is safe for the
+    other's paths): ``"torus"``, each joint the short way round (by at most
+    pi per edge; the joint angles of the motion are then continuous and may
+    leave ``[-pi, pi)``), or ``"box"``, the angles as given. Each edge takes
+    the shortest quintic time within the joint limits ``qd_max_radps``
+    [rad/s] and ``qdd_max_radps2`` [rad/s^2] (one number for both joints or a
+    pair, defaults :data:`JOINT_SPEED_MAX_RADPS` and
+    :data:`JOINT_ACCEL_MAX_RADPS2`; the module docstring gives the rule and
+    the reason for the defaults); ``v_max_mps`` and ``a_max_mps2`` are not
+    used, nor is ``elbow`` (the configurations fix the branch), though it is
+    still checked.
+
+    ``timing="optimal"`` (either kind of path): the shortest rest-to-rest
+    motion of each edge within the joint ``limits`` (a :class:`Limits`,
+    default :data:`scara.motion.optimal.DEFAULT_LIMITS`: 3 rad/s,
+    20 rad/s^2, 60 and 20 N m), by TOPP-RA (:mod:`scara.motion.optimal`);
+    ``duration_s``, ``v_max_mps``, ``a_max_mps2``, ``qd_max_radps`` and
+    ``qdd_max_radps2`` are not used (``duration_s`` must be left unset), and
+    ``limits`` is used by this timing only. It raises
     :class:`~scara.motion.optimal.InfeasibleLimitsError` (a ``ValueError``)
     where holding the arm still takes more torque than ``tau_max``.
 
-    ``space="joint"`` (or ``"joints"``, the name :attr:`PathGeometry.space`
-    gives): ``path`` is (m, 2) configurations [rad], m >= 2, joined straight
-    in joint space, or a :class:`~scara.motion.path.JointPath`. ``topology``
-    says which straight edges are meant and must be given with an array (the
-    certified edges of a joint-space planner depend on it, and neither
-    reading is safe for the other's paths): ``"torus"``, each joint the short
-    way round (by at most pi per edge; the joint angles of the motion are then
-    continuous and may leave ``[-pi, pi)``), or ``"box"``, the angles as
-    given. A ``JointPath`` carries its own topology (``topology`` may be left
-    unset or must equal it). Each edge takes the shortest quintic time within
-    the joint limits ``qd_max_radps`` [rad/s] and ``qdd_max_radps2``
-    [rad/s^2] (one number for both joints or a pair, defaults
-    :data:`JOINT_SPEED_MAX_RADPS` and :data:`JOINT_ACCEL_MAX_RADPS2`; the
-    module docstring gives the rule and the reason for the defaults);
-    ``v_max_mps`` and ``a_max_mps2`` are not used, nor is ``elbow`` (the
-    configurations fix the branch), though it is still checked.
-
     Raises ``ValueError`` naming the argument for fewer than two points,
     non-finite points or a wrong shape, a non-positive, non-finite or boolean
-    duration or limit, an unknown ``elbow``, ``gravity``, ``timing``,
-    ``space`` or ``topology`` (or one given for a hand path, or missing for a
-    joint-space array), and :class:`scara.UnreachableError` if any point of a
-    hand path (not only a waypoint) is out of the arm's reach.
+    duration or limit of the path's kind, an unknown ``elbow``, ``gravity``
+    or ``timing``, and :class:`scara.UnreachableError` if any point of a hand
+    path (not only a waypoint) is out of the arm's reach.
     """
-    if space not in SPACES:
-        raise ValueError(f"space must be 'hand' or 'joint', got {space!r}")
     _check_timing(timing)
     limits = _optimal_limits(timing, limits, duration_s)
-    if space != "hand":
-        return _time_joint_path(path, arm, elbow, gravity, duration_s, timing, topology, qd_max_radps,
-                                qdd_max_radps2, limits)
-    if topology is not None:
-        raise ValueError(f"topology applies to a joint-space path (space='joint') only; a hand path is straight "
-                         f"in the map, so leave topology unset, got {topology!r}")
-    if isinstance(path, JointPath):
-        raise ValueError("path is a JointPath (configurations [rad]): pass space='joint' to time it")
-    pts = points("path", path)
+    geometry = path if isinstance(path, PathGeometry) else HandPath.through(points("path", path))
     _check_model(arm, elbow, gravity)
-    v_max_mps = positive_number("v_max_mps", v_max_mps)
-    a_max_mps2 = positive_number("a_max_mps2", a_max_mps2)
+    quintic_limits = geometry.quintic_limits(v_max_mps=v_max_mps, a_max_mps2=a_max_mps2, qd_max_radps=qd_max_radps,
+                                             qdd_max_radps2=qdd_max_radps2)
     if duration_s is not None:
         duration_s = positive_number("duration_s", duration_s, "a positive number of seconds")
-    check_in_reach(pts, arm)
-    hand_path = HandPath.through(pts)
-    if len(hand_path.lengths) == 0 and duration_s is not None:
-        raise ValueError(f"duration_s={duration_s!r} cannot be met: the path has no length (all its points coincide), "
-                         f"so its trajectory has zero duration; leave duration_s unset")
-    if timing == "optimal":
-        return Trajectory(hand_path, optimal_scaling(hand_path, arm, elbow, gravity, limits), arm, elbow, gravity)
-    times = quintic_durations(hand_path.lengths, v_max_mps, a_max_mps2, duration_s)
-    if not (np.all(np.isfinite(times)) and np.all(np.diff(times) > 0)):
-        raise ValueError(f"the timing gives an edge of zero or non-finite duration (duration_s={duration_s!r}, "
-                         f"v_max_mps={v_max_mps!r}, a_max_mps2={a_max_mps2!r}): choose a longer duration_s")
-    return Trajectory(hand_path, QuinticScaling(times), arm, elbow, gravity)
-
-
-def _time_joint_path(path, arm, elbow, gravity, duration_s, timing, topology, qd_max_radps,
-                     qdd_max_radps2, limits) -> Trajectory:
-    """:func:`time_path` with ``space="joint"``: rest-to-rest per straight joint-space edge, quintic or optimal."""
-    _check_model(arm, elbow, gravity)
-    if topology is not None and topology not in TOPOLOGIES:
-        raise ValueError(f"topology must be 'torus' or 'box', got {topology!r}")
-    qd_max = _joint_limit("qd_max_radps", qd_max_radps, "rad/s")
-    qdd_max = _joint_limit("qdd_max_radps2", qdd_max_radps2, "rad/s^2")
-    if duration_s is not None:
-        duration_s = positive_number("duration_s", duration_s, "a positive number of seconds")
-    if isinstance(path, JointPath):
-        if topology is not None and topology != path.topology:
-            raise ValueError(f"topology={topology!r} contradicts the JointPath's own topology {path.topology!r}: "
-                             f"leave topology unset for a JointPath")
-        points("path.vertices", path.vertices, min_points=1, unit="rad")
-        joint_path = path
-    else:
-        q = points("path", path, unit="rad")
-        if topology is None:
-            raise ValueError("topology must be given for a joint-space path: 'torus' (each joint the short way "
-                             "round, as a planner without joint limits joins configurations) or 'box' (the angles "
-                             "as given)")
-        joint_path = JointPath.through(q, topology)
-    if len(joint_path.lengths) == 0 and duration_s is not None:
-        raise ValueError(f"duration_s={duration_s!r} cannot be met: the path has no length (all its configurations "
+    geometry.check_arm(arm)
+    if len(geometry.lengths) == 0 and duration_s is not None:
+        raise ValueError(f"duration_s={duration_s!r} cannot be met: the path has no length (all its vertices "
                          f"coincide), so its trajectory has zero duration; leave duration_s unset")
     if timing == "optimal":
-        return Trajectory(joint_path, optimal_scaling(joint_path, arm, elbow, gravity, limits), arm, elbow, gravity)
-    times = quintic_durations_per_axis(np.diff(joint_path.vertices, axis=0), qd_max, qdd_max, duration_s)
+        return Trajectory(geometry, optimal_scaling(geometry, arm, elbow, gravity, limits), arm, elbow, gravity)
+    times = geometry.quintic_knot_times(quintic_limits, duration_s)
     if not (np.all(np.isfinite(times)) and np.all(np.diff(times) > 0)):
+        given = ", ".join(f"{name}={value!r}" for name, value in quintic_limits.items())
         raise ValueError(f"the timing gives an edge of zero or non-finite duration (duration_s={duration_s!r}, "
-                         f"qd_max_radps={qd_max_radps!r}, qdd_max_radps2={qdd_max_radps2!r}): "
-                         f"choose a longer duration_s")
-    return Trajectory(joint_path, QuinticScaling(times), arm, elbow, gravity)
-
-
-def _joint_limit(name: str, value, unit: str) -> np.ndarray:
-    """A joint limit as an array of two positive finite floats (joint 1, joint 2); ``ValueError`` naming ``name``."""
-    pair = None
-    if value is not None:
-        try:
-            pair = limit_pair(name, value)
-        except ValueError:
-            pass
-    if pair is None:
-        raise ValueError(f"{name} must be one positive finite number [{unit}] or a pair (joint 1, joint 2) of them, "
-                         f"got {value!r}")
-    return np.array(pair)
+                         f"{given}): choose a longer duration_s")
+    return Trajectory(geometry, QuinticScaling(times), arm, elbow, gravity)
 
 
 def _check_timing(timing) -> None:

@@ -16,6 +16,7 @@ import dataclasses
 import numpy as np
 
 from ..motion.link_intrusion import link_intrusion
+from ..motion.path import JointPath
 from ..motion.trajectory import time_path
 from ..planning.prm import PlanResult, plan
 
@@ -38,7 +39,7 @@ def time_result(result: PlanResult, scenario, *, elbow: str = "down", gravity: s
         raise ValueError("no path was found, so there is no motion to time")
     if result.space == "hand":
         return time_path(result.path, scenario.arm, elbow=elbow, gravity=gravity, timing=timing)
-    return time_path(result.path, scenario.arm, space="joint", topology=result.roadmap.space.topology, gravity=gravity,
+    return time_path(JointPath.through(result.path, result.roadmap.space.topology), scenario.arm, gravity=gravity,
                      timing=timing)
 
 
