@@ -1,6 +1,6 @@
-"""Joint-space motion and the links inside obstacles (issue 11, section 6).
+"""Joint-space motion and the links inside obstacles.
 
-* ``time_path(..., space="joint")``: the joint limits hold and one is reached
+* ``time_path`` of a ``JointPath``: the joint limits hold and one is reached
   on every edge, the arm is on the straight joint-space edges (the short way
   on the torus, across q1 = +-pi and q2 = +-pi), the torques reproduce the
   motion under the forward dynamics (the approach of
@@ -22,7 +22,7 @@ from scipy.optimize import brentq
 import scara
 from scara.geometry.links import link_points, segments_clearance
 from scara.geometry.obstacles import Circle, Polygon
-from scara.motion import JOINT_ACCEL_MAX_RADPS2, JOINT_SPEED_MAX_RADPS, JointPath, check_limits
+from scara.motion import JOINT_ACCEL_MAX_RADPS2, JOINT_SPEED_MAX_RADPS, HandPath, JointPath, check_limits
 from scara.motion.link_intrusion import inside_intervals, link_contacts, link_intrusion, merged_length
 from scara.motion.path import wrap_angle
 from scara.motion.scaling import quintic
@@ -48,13 +48,13 @@ def piece_of(traj, t):
     return np.clip(np.searchsorted(traj.times_s, t, side="right") - 1, 0, len(traj.times_s) - 2)
 
 
-# --- time_path(space="joint") ----------------------------------------------------------------------------------
+# --- time_path of a JointPath ----------------------------------------------------------------------------------
 
 
 @pytest.mark.parametrize("qd_max, qdd_max", LIMITS, ids=["defaults", "pairs"])
 def test_joint_limits_hold_and_one_is_reached_on_every_edge(qd_max, qdd_max):
     kw = {} if qd_max is JOINT_SPEED_MAX_RADPS else {"qd_max_radps": qd_max, "qdd_max_radps2": qdd_max}
-    traj = time_path(Q, ARM, space="joint", topology="torus", **kw)
+    traj = time_path(JointPath.through(Q, "torus"), ARM, **kw)
     t = traj.sample_times(10_000.0)  # 10 kHz
     _, qd, qdd = traj.joints(t)
     qd_lim, qdd_lim = pair(qd_max), pair(qdd_max)
@@ -71,14 +71,14 @@ def test_joint_limits_hold_and_one_is_reached_on_every_edge(qd_max, qdd_max):
 
 
 def test_duration_scales_every_edge_by_one_factor():
-    natural = time_path(Q, ARM, space="joint", topology="torus")
-    slow = time_path(Q, ARM, space="joint", topology="torus", duration_s=2.5 * natural.duration_s)
+    natural = time_path(JointPath.through(Q, "torus"), ARM)
+    slow = time_path(JointPath.through(Q, "torus"), ARM, duration_s=2.5 * natural.duration_s)
     np.testing.assert_allclose(np.diff(slow.times_s) / np.diff(natural.times_s), 2.5, rtol=1e-12)
     assert slow.duration_s == 2.5 * natural.duration_s
 
 
 def test_the_arm_is_on_the_straight_joint_space_edges_the_short_way():
-    traj = time_path(Q, ARM, space="joint", topology="torus")
+    traj = time_path(JointPath.through(Q, "torus"), ARM)
     q_knots = traj.joints(traj.times_s)[0]
     np.testing.assert_allclose(wrap_angle(q_knots - Q), 0.0, atol=1e-12)  # the vertices, modulo 2 pi
     short = wrap_angle(np.diff(Q, axis=0))
@@ -97,17 +97,14 @@ def test_the_arm_is_on_the_straight_joint_space_edges_the_short_way():
     on0, on2 = piece == 0, piece == 2
     assert np.ptp(q[on0, 0]) == pytest.approx(abs(short[0, 0]), abs=1e-6) and np.max(q[on0, 0]) > np.pi
     assert np.max(q[on2, 1]) > np.pi
-    box = time_path(Q, ARM, space="joint", topology="box")
+    box = time_path(JointPath.through(Q, "box"), ARM)
     q_box = box.joints(box.sample_times(2000.0))[0]
     assert np.min(q_box[:, 0]) < 0 < np.max(q_box[:, 0]) < np.pi  # the long way, through q1 = 0
-    # A JointPath gives the same motion; its topology is its own.
-    same = time_path(JointPath.through(Q, "torus"), ARM, space="joints")
-    np.testing.assert_array_equal(same.times_s, traj.times_s)
 
 
 @pytest.mark.parametrize("gravity", ["vertical", "horizontal"])
 def test_table_has_the_columns_the_hand_by_forward_kinematics_and_check_limits_reads_it(gravity):
-    traj = time_path(Q, ARM, space="joint", topology="torus", gravity=gravity)
+    traj = time_path(JointPath.through(Q, "torus"), ARM, gravity=gravity)
     tab = traj.table()
     assert list(tab.columns) == COLUMNS and np.all(np.isfinite(tab.to_numpy()))
     q = tab[["q1", "q2"]].to_numpy()
@@ -137,67 +134,74 @@ def _integrate(traj, gravity, t0, t1, ts):
 
 def test_forward_dynamics_under_the_torques_reproduces_the_motion_vertical():
     """The vertical arm is an unstable double pendulum: per edge, from the planned state at rest at each corner."""
-    traj = time_path(Q, ARM, space="joint", topology="torus", gravity="vertical")
+    traj = time_path(JointPath.through(Q, "torus"), ARM, gravity="vertical")
     worst = max(_integrate(traj, "vertical", t0, t1, np.linspace(t0, t1, 40))
                 for t0, t1 in zip(traj.times_s[:-1], traj.times_s[1:]))
     assert worst < 1e-6
 
 
 def test_forward_dynamics_under_the_torques_reproduces_the_motion_horizontal():
-    traj = time_path(Q, ARM, space="joint", topology="torus", gravity="horizontal")
+    traj = time_path(JointPath.through(Q, "torus"), ARM, gravity="horizontal")
     assert _integrate(traj, "horizontal", 0.0, traj.duration_s, np.linspace(0.0, traj.duration_s, 300)) < 1e-7
 
 
-def test_hand_paths_are_unchanged_by_the_new_keywords():
+def test_a_hand_path_object_and_its_points_give_the_same_motion():
     path = np.array([SQUARES.start, [0.34841, 0.7], [0.366255, 0.45], [0.54671, 0.3], SQUARES.goal])
-    a, b = time_path(path, SQUARES.arm), time_path(path, SQUARES.arm, space="hand")
+    a, b = time_path(path, SQUARES.arm), time_path(HandPath.through(path), SQUARES.arm)
     np.testing.assert_array_equal(a.table().to_numpy(), b.table().to_numpy())
+    with pytest.raises(scara.UnreachableError, match=r"out of reach"):  # a HandPath is checked for reach too
+        time_path(HandPath.through([[0.3, 0.4], [0.9, 0.4]]), ARM)
+
+
+def test_the_limits_of_the_other_kind_of_path_are_not_used():
+    """As documented: the hand limits do not time a joint path, nor the joint limits a hand path."""
+    joint = time_path(JointPath.through(Q, "torus"), ARM)
+    np.testing.assert_array_equal(time_path(JointPath.through(Q, "torus"), ARM, v_max_mps=1e-3, a_max_mps2=-1.0).times_s,
+                                  joint.times_s)
+    path = np.array([CIRCLES.start, [0.0, 0.6]])
+    hand = time_path(path, ARM)
+    np.testing.assert_array_equal(time_path(path, ARM, qd_max_radps=1e-3, qdd_max_radps2=None).times_s, hand.times_s)
 
 
 @pytest.mark.parametrize("kwargs, match", [
-    ({"space": "cartesian"}, r"space must be 'hand' or 'joint'"),
-    ({"space": "joint"}, r"topology must be given"),
-    ({"space": "joint", "topology": "sphere"}, r"topology must be 'torus' or 'box'"),
-    ({"topology": "torus"}, r"topology applies to a joint-space path"),
-    ({"space": "joint", "topology": "torus", "qd_max_radps": 0.0}, r"qd_max_radps must be one positive"),
-    ({"space": "joint", "topology": "torus", "qd_max_radps": -1.0}, r"qd_max_radps must be one positive"),
-    ({"space": "joint", "topology": "torus", "qd_max_radps": math.nan}, r"qd_max_radps must be one positive"),
-    ({"space": "joint", "topology": "torus", "qd_max_radps": None}, r"qd_max_radps must be one positive"),
-    ({"space": "joint", "topology": "torus", "qd_max_radps": True}, r"qd_max_radps must be one positive"),
-    ({"space": "joint", "topology": "torus", "qd_max_radps": (1, 2, 3)}, r"qd_max_radps must be one positive"),
-    ({"space": "joint", "topology": "torus", "qdd_max_radps2": math.inf}, r"qdd_max_radps2 must be one positive"),
-    ({"space": "joint", "topology": "torus", "qdd_max_radps2": "fast"}, r"qdd_max_radps2 must be one positive"),
-    ({"space": "joint", "topology": "torus", "duration_s": 0}, r"duration_s must be a positive number"),
-    ({"space": "joint", "topology": "torus", "elbow": "sideways"}, r"elbow must be"),
-    ({"space": "joint", "topology": "torus", "timing": "topp"}, r"timing must be one of"),
+    ({"qd_max_radps": 0.0}, r"qd_max_radps must be one positive"),
+    ({"qd_max_radps": -1.0}, r"qd_max_radps must be one positive"),
+    ({"qd_max_radps": math.nan}, r"qd_max_radps must be one positive"),
+    ({"qd_max_radps": None}, r"qd_max_radps must be one positive"),
+    ({"qd_max_radps": True}, r"qd_max_radps must be one positive"),
+    ({"qd_max_radps": (1, 2, 3)}, r"qd_max_radps must be one positive"),
+    ({"qdd_max_radps2": math.inf}, r"qdd_max_radps2 must be one positive"),
+    ({"qdd_max_radps2": "fast"}, r"qdd_max_radps2 must be one positive"),
+    ({"duration_s": 0}, r"duration_s must be a positive number"),
+    ({"elbow": "sideways"}, r"elbow must be"),
+    ({"timing": "topp"}, r"timing must be one of"),
 ])
 def test_bad_joint_space_input_is_refused_by_name(kwargs, match):
     with pytest.raises(ValueError, match=match):
-        time_path(Q if kwargs.get("space") else np.array([CIRCLES.start, [0.0, 0.6]]), ARM, **kwargs)
+        time_path(JointPath.through(Q, "torus"), ARM, **kwargs)
 
 
-@pytest.mark.parametrize("path, match", [
-    (np.array([[0.0, 1.0], [np.nan, 1.0]]), r"path contains non-finite points: row 1"),
-    (np.array([[0.0, 1.0], [0.5, np.inf], [1.0, 1.0]]), r"path contains non-finite points: row 1"),
-    (np.zeros((3, 3)), r"path must have shape \(m, 2\)"),
-    (np.zeros((1, 2)), r"path needs at least two points"),
-    ([[0.0, 1.0], [0.5]], r"path must be an array of shape \(m, 2\) of numbers \[rad\]"),
+@pytest.mark.parametrize("path, topology, match", [
+    (np.array([[0.0, 1.0], [np.nan, 1.0]]), "box", r"configurations contains non-finite points: row 1"),
+    (np.array([[0.0, 1.0], [0.5, np.inf], [1.0, 1.0]]), "box", r"configurations contains non-finite points: row 1"),
+    (np.zeros((3, 3)), "box", r"configurations must have shape \(m, 2\)"),
+    (np.zeros((0, 2)), "box", r"configurations needs at least one point"),
+    ([[0.0, 1.0], [0.5]], "box", r"configurations must be an array of shape \(m, 2\) of numbers \[rad\]"),
+    (Q, None, r"topology must be given for a joint-space path"),
+    (Q, "sphere", r"topology must be 'box' or 'torus'"),
 ])
-def test_bad_configurations_are_refused_by_name(path, match):
+def test_bad_configurations_are_refused_by_name(path, topology, match):
     with pytest.raises(ValueError, match=match):
-        time_path(path, ARM, space="joint", topology="box")
+        JointPath.through(path, topology)
 
 
-def test_a_joint_path_object_keeps_its_topology_and_is_not_a_hand_path():
-    jp = JointPath.through(Q, "box")
-    with pytest.raises(ValueError, match=r"contradicts the JointPath's own topology 'box'"):
-        time_path(jp, ARM, space="joint", topology="torus")
-    with pytest.raises(ValueError, match=r"pass space='joint'"):
-        time_path(jp, ARM)
+def test_a_joint_path_of_zero_length_is_at_rest():
+    still = JointPath.through([[0.3, 0.2], [0.3, 0.2]], "box")
     with pytest.raises(ValueError, match=r"duration_s=1.0 cannot be met"):
-        time_path([[0.3, 0.2], [0.3, 0.2]], ARM, space="joint", topology="box", duration_s=1.0)
-    rest = time_path([[0.3, 0.2], [0.3, 0.2]], ARM, space="joint", topology="box")
+        time_path(still, ARM, duration_s=1.0)
+    rest = time_path(still, ARM)
     assert rest.duration_s == 0.0
+    np.testing.assert_array_equal(rest.joints(np.array([0.0, 1.0]))[0], [[0.3, 0.2], [0.3, 0.2]])
 
 
 # --- link intrusion: the oracle ----------------------------------------------------------------------------------
@@ -345,7 +349,7 @@ def test_a_link_swept_through_a_disc_is_inside_for_the_time_the_quintic_says():
     centre = np.asarray(ARM.base_xy_m) + dist * np.array([np.cos(phi), np.sin(phi)])
     disc = dataclasses.replace(CIRCLES, obstacles=(Circle(tuple(centre), rad),))
     q_a, q_b = -0.4, 1.1
-    traj = time_path([[q_a, np.pi], [q_b, np.pi]], ARM, space="joint", topology="box")
+    traj = time_path(JointPath.through([[q_a, np.pi], [q_b, np.pi]], "box"), ARM)
     half = math.asin(rad / dist)
     tau = [brentq(lambda x, q=q: q_a + (q_b - q_a) * quintic(np.array(x))[0] - q, 0.0, 1.0, xtol=1e-15)
            for q in (phi - half, phi + half)]

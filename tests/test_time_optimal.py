@@ -1,4 +1,4 @@
-"""Time-optimal timing under joint limits (issue 13): ``time_path(..., timing="optimal")``.
+"""Time-optimal timing under joint limits: ``time_path(..., timing="optimal")``.
 
 Each claim against a reference of its own:
 
@@ -135,7 +135,7 @@ def test_straight_joint_edges_take_the_closed_form_optimal_time(qd_max, qdd_max)
     ``s' <= min_j qd_j L / |dq_j|`` and ``|s''| <= min_j qdd_j L / |dq_j|``: the optimum is a trapezoid."""
     q = np.array([[0.1, 0.2], [1.9, -0.4], [1.85, -0.35], [-0.6, 2.4]])
     limits = Limits(qd_max=qd_max, qdd_max=qdd_max)
-    traj = time_path(q, ARM, space="joint", topology="box", timing="optimal", limits=limits)
+    traj = time_path(JointPath.through(q, "box"), ARM, timing="optimal", limits=limits)
     qd, qdd = np.broadcast_to(qd_max, 2), np.broadcast_to(qdd_max, 2)
     for (a, b), t0, t1 in zip(zip(q[:-1], q[1:]), traj.times_s[:-1], traj.times_s[1:]):
         d = np.abs(b - a)
@@ -158,7 +158,7 @@ def test_random_joint_paths_keep_their_limits_or_are_refused(q, qd, qdd, tau1, t
         return  # a repeated configuration: nothing to time on that edge
     limits = Limits(qd_max=qd, qdd_max=qdd, tau_max=(tau1, tau2))
     try:
-        traj = time_path(q, ARM, space="joint", topology="box", gravity=gravity, timing="optimal", limits=limits)
+        traj = time_path(JointPath.through(q, "box"), ARM, gravity=gravity, timing="optimal", limits=limits)
     except InfeasibleLimitsError as exc:
         assert gravity == "vertical" and "against gravity" in str(exc)
         qs = np.concatenate([a + np.linspace(0, 1, 200)[:, None] * (b - a) for a, b in zip(q[:-1], q[1:])])
@@ -168,7 +168,7 @@ def test_random_joint_paths_keep_their_limits_or_are_refused(q, qd, qdd, tau1, t
     rate = max(2000.0, 5.0 / float(np.min(np.diff(traj.times_s))))
     table = traj.table(rate)
     assert check_limits(table, 1.01 * qd, 1.01 * qdd, (1.01 * tau1, 1.01 * tau2)) == []
-    unbounded_torque = time_path(q, ARM, space="joint", topology="box", gravity=gravity, timing="optimal",
+    unbounded_torque = time_path(JointPath.through(q, "box"), ARM, gravity=gravity, timing="optimal",
                                  limits=Limits(qd_max=qd, qdd_max=qdd))
     assert traj.duration_s >= unbounded_torque.duration_s * (1 - 1e-9)
     for (a, b), t0, t1 in zip(zip(q[:-1], q[1:]), unbounded_torque.times_s[:-1], unbounded_torque.times_s[1:]):
@@ -204,13 +204,12 @@ def test_random_hand_paths_keep_their_limits(polar, tau1, gravity, elbow):
         assert traj.duration_s < quintic.duration_s
 
 
-def _bisected_uniform_quintic(path, arm, gravity, limits, space, topology=None, rate_hz=20_000.0):
+def _bisected_uniform_quintic(path, arm, gravity, limits, rate_hz=20_000.0):
     """The shortest total time T of the quintic timing scaled uniformly (every edge by one factor), found by
     bisection, at which a dense check (``rate_hz``) finds no limit exceeded: an upper bound on the optimum."""
 
     def feasible(duration_s):
-        kw = dict(space=space, topology=topology) if space == "joint" else {}
-        traj = time_path(path, arm, gravity=gravity, duration_s=duration_s, **kw)
+        traj = time_path(path, arm, gravity=gravity, duration_s=duration_s)
         return check_limits(traj.table(rate_hz), *_limits_tuple(limits)) == []
 
     lo, hi = 0.01, 1.0
@@ -226,7 +225,7 @@ def _bisected_uniform_quintic(path, arm, gravity, limits, space, topology=None, 
 def test_optimal_hand_motion_is_no_slower_than_the_best_uniformly_scaled_quintic(gravity):
     path = np.array([[0.25, 0.55], [0.42, 0.62], [0.50, 0.48]])
     limits = Limits(qd_max=3.0, qdd_max=20.0, tau_max=(60.0, 16.0))
-    bound = _bisected_uniform_quintic(path, ARM, gravity, limits, "hand")
+    bound = _bisected_uniform_quintic(path, ARM, gravity, limits)
     optimal = time_path(path, ARM, gravity=gravity, timing="optimal", limits=limits)
     assert optimal.duration_s <= bound
     # Not a vacuous bound: the rest-to-rest optimum is well below it.
@@ -237,8 +236,8 @@ def test_optimal_hand_motion_is_no_slower_than_the_best_uniformly_scaled_quintic
 def test_optimal_joint_motion_is_no_slower_than_the_best_uniformly_scaled_quintic(gravity):
     q = np.array([[0.3, 1.0], [1.2, 0.4], [1.5, 1.4]])
     limits = Limits(qd_max=2.0, qdd_max=15.0, tau_max=(58.0, 18.0))
-    bound = _bisected_uniform_quintic(q, ARM, gravity, limits, "joint", "box")
-    optimal = time_path(q, ARM, gravity=gravity, space="joint", topology="box", timing="optimal", limits=limits)
+    bound = _bisected_uniform_quintic(JointPath.through(q, "box"), ARM, gravity, limits)
+    optimal = time_path(JointPath.through(q, "box"), ARM, gravity=gravity, timing="optimal", limits=limits)
     assert optimal.duration_s <= bound
     assert optimal.duration_s < 0.9 * bound
 
@@ -291,7 +290,7 @@ def test_the_motion_agrees_with_toppras_constant_acceleration_parametrizer():
     import toppra
 
     q0, q1 = np.array([0.2, 0.5]), np.array([1.4, -0.3])
-    traj = time_path([q0, q1], ARM, space="joint", topology="box", timing="optimal", gravity="vertical")
+    traj = time_path(JointPath.through([q0, q1], "box"), ARM, timing="optimal", gravity="vertical")
     scaling = traj.scaling
     s, sd, _ = scaling.phase_plane()[0]
     reference = toppra.ParametrizeConstAccel(_StraightJointEdge(q0, q1), s, sd)
@@ -413,7 +412,7 @@ def test_a_path_of_zero_length_is_at_rest():
 
 def test_a_joint_path_object_and_a_trajectory_built_by_hand_agree():
     q = np.array([[0.3, 1.0], [1.2, 0.4]])
-    a = time_path(JointPath.through(q, "box"), ARM, space="joints", timing="optimal")
+    a = time_path(JointPath.through(q, "box"), ARM, timing="optimal")
     path = JointPath.through(q, "box")
     b = Trajectory(path, optimal_scaling(path, ARM, "down", "vertical", DEFAULT_LIMITS), ARM)
     np.testing.assert_array_equal(a.table().to_numpy(), b.table().to_numpy())

@@ -10,16 +10,10 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import scara
-from scara.motion.trajectory import (
-    COLUMNS,
-    check_limits,
-    distance_to_polyline,
-    jacobian,
-    quintic,
-    report,
-    shortcut,
-    time_path,
-)
+from scara.geometry.polyline import distance_to_polyline
+from scara.model.arm import jacobian
+from scara.motion import COLUMNS, check_limits, report, shortcut, time_path
+from scara.motion.scaling import quintic
 
 CIRCLES = scara.load_scenario("circles")
 SQUARES = scara.load_scenario("squares")

@@ -250,7 +250,7 @@ def wrap_angle(a) -> np.ndarray:
 class JointPath:
     """The arm straight in joint space: ``q`` linear in each piece [rad], arc length in rad.
 
-    Build it with :meth:`through`. On ``"torus"`` each joint turns the short
+    Build it with :meth:`through` and a topology. On ``"torus"`` each joint turns the short
     way round (by at most pi per piece) and ``vertices`` are the configurations
     lifted to a continuous chain (they may leave ``(-pi, pi]``); on ``"box"``
     the angles are taken as given. The hand follows by forward kinematics,
@@ -264,8 +264,17 @@ class JointPath:
     unit: ClassVar[str] = "rad"
 
     @classmethod
-    def through(cls, configurations, topology: Topology = "box") -> "JointPath":
-        """The joint-space polyline through ``configurations`` (m, 2) [rad]; consecutive repeats dropped."""
+    def through(cls, configurations, topology: Topology | None = None) -> "JointPath":
+        """The joint-space polyline through ``configurations`` (m, 2) [rad], m >= 1; consecutive repeats dropped.
+
+        ``topology`` must be given: the certified edges of a joint-space
+        planner depend on it, and neither reading is safe for the other's
+        paths (``ValueError`` without it).
+        """
+        if topology is None:
+            raise ValueError("topology must be given for a joint-space path: 'torus' (each joint the short way "
+                             "round, as a planner without joint limits joins configurations) or 'box' (the angles "
+                             "as given)")
         if topology not in ("box", "torus"):
             raise ValueError(f"topology must be 'box' or 'torus', got {topology!r}")
         q = points("configurations", configurations, min_points=1, unit="rad")
