@@ -20,7 +20,8 @@ from tqdm import tqdm
 
 from ..geometry.polyline import densify
 from ..model.arm import PAPER_ARM, distance_from_base, is_reachable
-from ..motion.trajectory import report, time_path
+from ..motion.report import report
+from ..motion.trajectory import time_path
 from ..paths import results_dir
 from ..planning.base_placement import path_distance_range
 from ..planning.prm import DEFAULT_K, plan
