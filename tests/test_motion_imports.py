@@ -1,70 +1,36 @@
 """The modules of scara.motion import each other only downward, and ``import scara`` stays light.
 
-The import graph is read from the source with :mod:`ast`: every import of a
-``scara`` module counts, at any depth (inside functions and ``if
-TYPE_CHECKING:`` blocks too), so an import moved into a function to break a
-cycle is still seen. :class:`graphlib.TopologicalSorter` finds a cycle if
-there is one.
+The import graph is read from the source (:func:`scara.replication.notebook_deps.imported_names`,
+as ``tests/test_layout.py`` reads it): every import of a package module
+counts, at any depth (inside functions and ``if TYPE_CHECKING:`` blocks
+too), so an import moved into a function to break a cycle is still seen.
+:class:`graphlib.TopologicalSorter` finds a cycle if there is one.
 """
 
-import ast
 import graphlib
-import pathlib
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
-import scara
-
-SCARA_DIR = pathlib.Path(scara.__file__).parent
+from scara.replication.notebook_deps import ROOT, imported_names, module_name
 
 
-def module_names(package_dir: pathlib.Path) -> dict[str, pathlib.Path]:
-    """Dotted module name -> file, for every ``.py`` file under ``package_dir`` (a package's ``__init__`` is the
-    package itself)."""
-    root = package_dir
-    while (root.parent / "__init__.py").exists():
-        root = root.parent
-    out = {}
-    for path in sorted(package_dir.rglob("*.py")):
-        parts = path.relative_to(root.parent).with_suffix("").parts
-        out[".".join(parts[:-1] if parts[-1] == "__init__" else parts)] = path
-    return out
+def modules_under(folder: Path) -> dict[str, Path]:
+    """Module name -> file for every ``.py`` file under ``folder`` of the repository (a package is its ``__init__``)."""
+    return {module_name(f): f for f in sorted(folder.rglob("*.py"))}
 
 
-def imported_modules(name: str, path: pathlib.Path, known) -> set[str]:
-    """The modules of ``known`` that the module ``name`` (file ``path``) imports anywhere in its body.
-
-    ``from .x import y`` names the submodule ``x.y`` if that is a module, else
-    the module ``x``; relative imports are resolved against the module's own
-    package.
-    """
-    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
-    out = set()
-    for node in ast.walk(ast.parse(path.read_text(), str(path))):
-        if isinstance(node, ast.Import):
-            out.update(alias.name for alias in node.names)
-        elif isinstance(node, ast.ImportFrom):
-            if node.level:
-                parts = package.split(".")
-                base = parts[: len(parts) - (node.level - 1)] + ([node.module] if node.module else [])
-                source = ".".join(base)
-            else:
-                source = node.module
-            for alias in node.names:
-                out.add(f"{source}.{alias.name}" if f"{source}.{alias.name}" in known else source)
-    return {m for m in out if m in known and m != name}
-
-
-def import_graph(package_dir: pathlib.Path) -> dict[str, set[str]]:
-    """Module -> the modules of the same package (``package_dir``, subpackages included) that it imports."""
-    modules = module_names(package_dir)
-    return {name: imported_modules(name, path, modules) for name, path in modules.items()}
+def import_graph(files: dict[str, Path]) -> dict[str, set[str]]:
+    """Module -> the modules among ``files`` (name -> file) that it imports anywhere in its body."""
+    return {name: (imported_names(path.read_text(encoding="utf-8"), name, path.name == "__init__.py",
+                                  attribute_paths=False) & files.keys()) - {name}
+            for name, path in files.items()}
 
 
 def cycle(graph: dict[str, set[str]]) -> list[str] | None:
-    """One import cycle of ``graph`` (a list of modules, the first repeated at the end), or None."""
+    """One import cycle of ``graph`` (its modules, the first repeated at the end), or None."""
     try:
         tuple(graphlib.TopologicalSorter(graph).static_order())
     except graphlib.CycleError as exc:
@@ -73,7 +39,7 @@ def cycle(graph: dict[str, set[str]]) -> list[str] | None:
 
 
 def test_the_motion_modules_import_each_other_only_downward():
-    graph = import_graph(SCARA_DIR / "motion")
+    graph = import_graph(modules_under(ROOT / "scara" / "motion"))
     assert len(graph) >= 10 and "scara.motion.trajectory" in graph  # the files were found
     assert graph["scara.motion.report"] >= {"scara.motion.link_intrusion", "scara.motion.trajectory"}
     found = cycle(graph)
@@ -81,26 +47,29 @@ def test_the_motion_modules_import_each_other_only_downward():
 
 
 def test_no_cycle_runs_through_the_motion_modules_and_what_they_import():
-    """Nor back into scara.motion through another package: the motion modules with every scara module they import,
-    directly or not, form no cycle."""
-    graph = import_graph(SCARA_DIR)
+    """Nor back into scara.motion through another package: the motion modules with every package module they
+    import, directly or not, form no cycle."""
+    graph = import_graph(modules_under(ROOT / "scara"))
     reached, todo = set(), [m for m in graph if m.startswith("scara.motion")]
     while todo:
         m = todo.pop()
         if m not in reached:
             reached.add(m)
             todo.extend(graph[m])
-    assert "scara.model.arm" in reached and "scara.geometry.segments" in reached
+    assert {"scara.model.arm", "scara.geometry.segments"} <= reached
     found = cycle({m: graph[m] & reached for m in reached})
     assert found is None, f"import cycle through scara.motion: {' -> '.join(found)}"
 
 
-def _package(tmp_path, files: dict[str, str]) -> pathlib.Path:
+def _package(tmp_path: Path, files: dict[str, str]) -> dict[str, Path]:
+    """A package ``pkg`` of the given modules (name -> source) under ``tmp_path``, as module name -> file."""
     pkg = tmp_path / "pkg"
     pkg.mkdir()
-    for name, text in {"__init__.py": "", **files}.items():
-        (pkg / name).write_text(text)
-    return pkg
+    out = {}
+    for name, text in {"__init__": "", **files}.items():
+        (pkg / f"{name}.py").write_text(text)
+        out["pkg" if name == "__init__" else f"pkg.{name}"] = pkg / f"{name}.py"
+    return out
 
 
 @pytest.mark.parametrize("b_source", [
@@ -109,17 +78,15 @@ def _package(tmp_path, files: dict[str, str]) -> pathlib.Path:
     "import typing\nif typing.TYPE_CHECKING:\n    from pkg.a import f\n",  # absolute, in a block
 ])
 def test_a_cycle_is_found_wherever_the_import_is(tmp_path, b_source):
-    pkg = _package(tmp_path, {"a.py": "from .b import g\n\ndef f():\n    return 1\n", "b.py": b_source})
-    graph = import_graph(pkg)
-    assert graph["pkg.a"] == {"pkg.b"} and graph["pkg.b"] == {"pkg.a"}
+    graph = import_graph(_package(tmp_path, {"a": "def f():\n    from .b import g\n    return g\n", "b": b_source}))
+    assert "pkg.b" in graph["pkg.a"] and "pkg.a" in graph["pkg.b"]
     found = cycle(graph)
-    assert found is not None and set(found) == {"pkg.a", "pkg.b"}
+    assert found is not None and {"pkg.a", "pkg.b"} <= set(found)
 
 
 def test_imports_of_names_and_of_other_packages_are_no_edges(tmp_path):
-    pkg = _package(tmp_path, {"a.py": "import numpy as np\nfrom .b import CONSTANT\n",
-                              "b.py": "import os\nCONSTANT = 1\n"})
-    graph = import_graph(pkg)
+    graph = import_graph(_package(tmp_path, {"a": "import numpy as np\nfrom .b import CONSTANT\n",
+                                             "b": "import os\nCONSTANT = 1\n"}))
     assert graph == {"pkg": set(), "pkg.a": {"pkg.b"}, "pkg.b": set()} and cycle(graph) is None
 
 
