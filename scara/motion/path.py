@@ -25,10 +25,11 @@ which limits bound a quintic timing and the knot times under them, what the
 arm must satisfy to follow the path, and the length of the hand's path.
 
 The trajectory evaluates a piece through ``(i, u)`` rather than through
-``s``: the chain rule ``p' = (dp/du) u'`` then multiplies the same two
-numbers as the original one-class implementation did, so the figures'
-numbers stay identical to the bit. :meth:`HandPath.at` gives the
-arc-length form ``x(s), dx/ds, d2x/ds2`` for everything else.
+``s``: the chain rule ``p' = (dp/du) u'`` is then one product, with no
+division by ``L_i`` and multiplication back, so no rounding enters between
+the scaling and the path (the published figures depend on it to the bit).
+:meth:`HandPath.at` gives the arc-length form ``x(s), dx/ds, d2x/ds2`` for
+everything else.
 """
 
 from __future__ import annotations

@@ -89,7 +89,7 @@ import numpy as np
 from ..model.arm import Arm, Elbow
 from ..model.dynamics import GRAVITY_CHOICES, Gravity, inverse_dynamics
 from ._checks import points, positive_number
-from .limits import Limits, check_limits  # noqa: F401  (check_limits: kept importable from here)
+from .limits import Limits, check_limits  # noqa: F401  (check_limits: the discussion table names it here)
 from .optimal import DEFAULT_LIMITS, optimal_scaling
 from .path import HandPath, PathGeometry, knots
 from .scaling import (HAND_ACCEL_MAX_MPS2, HAND_SPEED_MAX_MPS, JOINT_ACCEL_MAX_RADPS2, JOINT_SPEED_MAX_RADPS,
