@@ -20,6 +20,25 @@ from .plotting import draw_path, draw_scenario
 
 #: Default cap on the number of frames (see :func:`frame_times`).
 MAX_FRAMES = 400
+#: Samples per second of the motions handed to the animation and the snapshot figures [Hz].
+PANEL_RATE_HZ = 200.0
+
+
+def samples(trajectory, rate_hz: float = PANEL_RATE_HZ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Times [s], configurations [rad] and hand positions [m] of a motion at ``rate_hz``, both ends included."""
+    n = max(int(np.ceil(trajectory.duration_s * rate_hz)), 1) + 1
+    t = np.linspace(0.0, trajectory.duration_s, n)
+    q = trajectory.joints(t)[0]
+    return t, q, trajectory.hand(t)[0]
+
+
+def motion_panel(label: str, trajectory, intrusion, scenario, rate_hz: float = PANEL_RATE_HZ) -> tuple:
+    """A panel of :func:`animate_arms` for one motion: its title (``label``, the duration and the share of the
+    time a link is inside an obstacle, from ``intrusion``, a :class:`scara.motion.LinkIntrusion`), its samples
+    (:func:`samples`) and the scenario it stands in."""
+    t, q, hand = samples(trajectory, rate_hz)
+    title = f"{label}: {trajectory.duration_s:.2f} s, links inside {100 * intrusion.fraction_of_time:.0f} %"
+    return title, t, q, hand, scenario
 
 
 def frame_times(duration_s: float, fps: float, max_frames: int = MAX_FRAMES) -> np.ndarray:

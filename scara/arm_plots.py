@@ -33,7 +33,7 @@ from .geometry.segments import FREE
 from .model.arm import Arm
 from .motion.link_intrusion import inside_intervals as link_inside_intervals
 from .motion.link_intrusion import merged_intervals
-from .plotting import JOINT_QUANTITIES, draw_obstacles, draw_path, draw_reach, draw_scenario, new_figure
+from .plotting import JOINT_QUANTITIES, draw_obstacles, draw_path, draw_reach, draw_scenario, new_figure, plan_figure
 
 #: Colours of a link outside and inside obstacles, and of the C-obstacles.
 LINK_COLOR = "0.2"
@@ -460,3 +460,43 @@ def base_heatmap_figure(df, scenario, *, chosen_xy_m=None, chosen_label: str = "
 __all__ = ["INSIDE_COLOR", "LINK_COLOR", "MOTION_COLUMNS", "arm_segments", "arm_snapshots_figure", "base_heatmap_figure",
            "cspace_centres", "cspace_figure", "cspace_free_grid", "draw_arm", "fit_limits", "inside_intervals",
            "joint_motion_figure", "snapshot_indices", "split_segment", "torus_segments"]
+
+
+# ---- the figure of a plan, in any space ------------------------------------------------------------------------
+
+#: Configurations drawn along each edge of a plan before the snapshots are picked.
+PLAN_EDGE_SAMPLES = 25
+
+
+def arm_plan_figure(result, optimum=None, title: str | None = None, *, pyplot: bool = True):
+    """Snapshots of the arm along a found plan (its edges sampled through the plan's space, the joint angles from
+    :meth:`scara.planning.problem.Problem.configurations`), or the bare map if none was found. ``optimum`` is not
+    drawn."""
+    problem = result.problem
+    scenario = problem.scenario
+    if not result.found:
+        fig, ax = new_figure((6.4, 6.4), pyplot=pyplot)
+        draw_scenario(ax, scenario, title=f"{title}: no path found")
+        return fig
+    space, path = problem.space, result.path
+    t = np.linspace(0.0, 1.0, PLAN_EDGE_SAMPLES)
+    dense = np.vstack([space.interpolate(np.repeat(a[None], t.size, 0), np.repeat(b[None], t.size, 0), t)
+                       for a, b in zip(path[:-1], path[1:])] or [path])
+    return arm_snapshots_figure(scenario, problem.configurations(dense), title=title, n_snapshots=10, pyplot=pyplot)
+
+
+def paper_plan_figure(result, optimum=None, title: str | None = None, *, pyplot: bool = True):
+    """The paper's figure of a hand plan (:func:`scara.plotting.plan_figure`): the roadmap, the path and the exact
+    shortest path (``optimum``'s, if given)."""
+    return plan_figure(result.problem.scenario, result, None if optimum is None else optimum.reference, title,
+                       pyplot=pyplot)
+
+
+#: A space's own figure of a plan, by the space's registered name; a space without one gets :func:`arm_plan_figure`.
+PLAN_FIGURES = {}
+PLAN_FIGURES["hand"] = paper_plan_figure
+
+
+def plan_figure_of(result, optimum=None, title: str | None = None, *, pyplot: bool = True):
+    """The figure of a plan in its space (:data:`PLAN_FIGURES`, else :func:`arm_plan_figure`)."""
+    return PLAN_FIGURES.get(result.space, arm_plan_figure)(result, optimum, title, pyplot=pyplot)

@@ -1,10 +1,15 @@
 """Command line: ``python -m scara plan|trajectory|animate|simulate SCENARIO [options]``, ``... sweep SPEC.toml``.
 
-``--space hand`` (the default, the paper's) plans for the hand as a point;
-``--space joint`` plans for the whole arm in joint space, with the
-scenario's whole-arm base (``[base.whole_arm]``) where the file names one.
+``--space`` takes any registered space (:mod:`scara.planning.spaces`):
+``hand`` (the default, the paper's) plans for the hand as a point; ``joint``
+plans for the whole arm in joint space, with the scenario's whole-arm base
+(``[base.whole_arm]``) where the file names one. ``plan`` and
+``trajectory`` take ``--save-roadmap FILE.npz`` (write the roadmap after the
+query) and ``--roadmap FILE.npz`` (query a saved roadmap instead of building
+one; it must have been built on the same map, arm, space, metric and edge
+check, and sets n, k, the planner, the sampler and the seed itself).
 ``animate SCENARIO --gif FILE.gif`` plans, times and draws the motion (the
-hand-only and the whole-arm plans side by side by default).
+plans of every space side by side by default).
 ``simulate SCENARIO`` runs one online episode (:func:`scara.online.simulate.simulate`):
 the scenario's moving obstacles ([[moving]]) move, the roadmap is updated and
 the arm replans, waits or moves away at every tick; plan, trajectory and
@@ -45,10 +50,11 @@ import time
 from pathlib import Path
 
 from .model.dynamics import GRAVITY_CHOICES
-from .planning.edges import EDGE_CHECKS, DiscreteEdges
 from .planning.metrics import METRICS
-from .planning.prm import DEFAULT_K, PLANNERS, SPACES, PRMSettings, SettingsError, check_ends, make_space, plan
+from .planning.problem import make_problem
+from .planning.prm import DEFAULT_K, PLANNERS, PRMSettings, SettingsError, load_planner, make_planner
 from .planning.samplers import SAMPLERS, NoFreeSpaceError
+from .planning.spaces import SPACES, space_names
 from .world.scenario import ScenarioError, load_scenario
 
 PROG = "python -m scara"
@@ -67,10 +73,16 @@ LIMIT_FLAGS = (("--qd-max", "speed limits [rad/s]", (3.0, 3.0)),
                ("--qdd-max", "acceleration limits [rad/s^2]", (20.0, 20.0)),
                ("--tau-max", "torque limits [N m]", (60.0, 20.0)))
 
-#: The command-line flag of each :class:`PRMSettings` field (``SettingsError.field``).
+#: The command-line flag of each setting of :class:`PRMSettings` and of the problem (``SettingsError.field``).
 SETTING_FLAGS = {"n": "--n", "k": "--k", "planner": "--planner", "metric": "--metric", "sampler": "--sampler",
-                 "edge_check": "--edge-check", "step_m": "--step", "step_rad": "--step", "elbow": "--elbow",
-                 "space": "--space"}
+                 "edge_check": "--edge-check", "step": "--step", "elbow": "--elbow", "space": "--space",
+                 "seed": "--seed"}
+#: Every registered space's edge checks, each once, in registration order: ``--edge-check``'s choices.
+EDGE_CHECK_CHOICES = tuple(dict.fromkeys(kind for cls in SPACES.values() for kind in cls.edge_checks))
+#: The roadmap's own settings: with ``--roadmap`` the file sets them, and these flags are refused.
+ROADMAP_FLAGS = ("--n", "--k", "--seed", "--sampler", "--planner")
+#: Their defaults (the flags default to None, so that a flag given can be told from one left out).
+PLAN_DEFAULTS = {"n": 100, "k": DEFAULT_K, "seed": 0, "sampler": "uniform", "planner": "prm"}
 #: ``simulate``'s flag of each :class:`scara.online.simulate.OnlineSettings` field it sets, and its default (the
 #: field's default: tests/test_cli_simulate.py checks that they agree).
 ONLINE_FLAGS = (("--rate", "rate_hz", 100.0, "ticks per second [Hz]"),
@@ -79,8 +91,6 @@ ONLINE_FLAGS = (("--rate", "rate_hz", 100.0, "ticks per second [Hz]"),
                 ("--max-time", "max_time_s", 60.0, "the episode stops here if the goal is not reached [s]"))
 #: At most this many ticks (``--max-time`` times ``--rate``) per episode: the log holds one row per tick.
 MAX_TICKS = 1_000_000
-#: The local planner each space uses unless ``--edge-check`` says otherwise.
-DEFAULT_EDGE_CHECK = {"hand": "exact", "joint": "certified"}
 
 
 class UsageError(Exception):
@@ -142,23 +152,34 @@ def _positive_float(text: str) -> float:
     return value
 
 
+def _space_help(what: str) -> str:
+    """The registered spaces, each with ``what(cls)``."""
+    return "; ".join(f"{name}: {what(cls)}" for name, cls in SPACES.items())
+
+
 def _add_plan_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("scenario", help="a bundled scenario name (circles, squares) or a path to a .toml file")
-    p.add_argument("--n", type=_positive_int, default=100, help="number of roadmap samples (default 100)")
-    p.add_argument("--k", type=_positive_int, default=DEFAULT_K, help=f"neighbours per sample (default {DEFAULT_K})")
-    p.add_argument("--seed", type=_seed, default=0, help="random seed, an integer >= 0 (default 0)")
+    p.add_argument("--n", type=_positive_int, default=None, help=f"number of roadmap samples (default {PLAN_DEFAULTS['n']})")
+    p.add_argument("--k", type=_positive_int, default=None, help=f"neighbours per sample (default {DEFAULT_K})")
+    p.add_argument("--seed", type=_seed, default=None, help="random seed, an integer >= 0 (default 0)")
     p.add_argument("--metric", choices=METRICS, default="euclidean", help="distance, eqs. (8)-(11) (default euclidean)")
-    p.add_argument("--sampler", choices=SAMPLERS, default="uniform", help="sample sequence (default uniform)")
-    p.add_argument("--planner", choices=PLANNERS, default="prm",
+    p.add_argument("--sampler", choices=SAMPLERS, default=None, help="sample sequence (default uniform)")
+    p.add_argument("--planner", choices=PLANNERS, default=None,
                    help="prm (the paper's, k fixed), prm* (k = ceil(e (1 + 1/d) ln n)), or their lazy forms, which "
                         "check an edge only when a shortest path uses it (default prm)")
-    p.add_argument("--space", choices=SPACES, default="hand",
+    p.add_argument("--space", choices=space_names(), default="hand",
                    help="hand: the hand as a point, as in the paper (default); joint: the whole arm, in joint space")
-    p.add_argument("--edge-check", choices=EDGE_CHECKS + ("certified",), default=None,
-                   help="local planner (default: exact in the hand space, certified in the joint space)")
+    p.add_argument("--edge-check", choices=EDGE_CHECK_CHOICES, default=None,
+                   help=f"local planner (default: the space's certified one: {_space_help(lambda c: c.edge_checks[0])})")
     p.add_argument("--step", type=_positive_float, default=None,
-                   help=f"step of the discrete edge check: [m] in the hand space (default {DiscreteEdges.DEFAULT_STEP}), "
-                        f"[rad] in the joint space (default 0.01)")
+                   help="step of the discrete edge check, in the space's unit (" +
+                        _space_help(lambda c: f"[{c.step_unit}], default {c.default_step:g}") + ")")
+    p.add_argument("--roadmap", metavar="FILE.npz", default=None,
+                   help="query this saved roadmap (--save-roadmap) instead of building one; it sets n, k, the "
+                        "planner, the sampler and the seed, and must have been built on the same map, arm, space, "
+                        "metric and edge check")
+    p.add_argument("--save-roadmap", metavar="FILE.npz", default=None,
+                   help="write the roadmap to this file after the query (what a lazy planner learned included)")
     p.add_argument("--no-direct", action="store_true",
                    help="do not try the straight start-goal edge first (the paper's setting: start and goal join "
                         "the roadmap only)")
@@ -194,8 +215,8 @@ def _parser() -> _Parser:
     a = sub.add_parser("animate", help="plan and time the motion, then write a GIF of the arm moving "
                                           "(hand-only plan and whole-arm plan side by side by default)")
     a.add_argument("scenario", help="a bundled scenario name (circles, squares) or a path to a .toml file")
-    a.add_argument("--space", choices=SPACES + ("both",), default="both",
-                   help="hand: the hand-only plan; joint: the whole-arm plan; both side by side (default)")
+    a.add_argument("--space", choices=space_names() + ("all",), default="all",
+                   help="hand: the hand-only plan; joint: the whole-arm plan; all: every space's side by side (default)")
     a.add_argument("--gif", metavar="FILE.gif", required=True, help="the GIF file to write")
     a.add_argument("--fps", type=_positive_float, default=20.0, help="frames per second (default 20)")
     a.add_argument("--n", type=_positive_int, default=1000, help="number of roadmap samples (default 1000)")
@@ -208,7 +229,7 @@ def _parser() -> _Parser:
                                          "the arm replans, waits or moves away at every tick")
     s.add_argument("scenario", help="a bundled scenario name (circles_crossing, circles_parked, ...) or a path to a "
                                     ".toml file; one without moving obstacles is allowed (the arm follows its plan)")
-    s.add_argument("--space", choices=SPACES, default="hand",
+    s.add_argument("--space", choices=space_names(), default="hand",
                    help="hand: the hand as a point (default); joint: the whole arm, in joint space")
     s.add_argument("--n", type=_positive_int, default=1000, help="number of roadmap samples (default 1000)")
     s.add_argument("--k", type=_positive_int, default=DEFAULT_K, help=f"neighbours per sample (default {DEFAULT_K})")
@@ -248,10 +269,9 @@ def main(argv: list[str] | None = None) -> int:
             args.limits = _limits(args)
         _check_outputs(args)
         scenario = load_scenario(args.scenario)
-        if args.space == "joint":
-            scenario = scenario.for_whole_arm()
-            _check_joint_scenario(scenario)
-        _check_against_scenario(args, scenario)
+        problem = _problem(args, scenario)
+        _check_size(settings, problem)
+        _check_against_problem(args, problem)
     except _Exit as done:
         return done.status
     except (UsageError, ScenarioError) as exc:
@@ -259,11 +279,10 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_USAGE
     if args.step is not None and args.edge_check != "discrete":
         _warning(f"--step applies to --edge-check discrete only; ignored with --edge-check {args.edge_check}")
-    if args.space == "hand":
-        _warn_base(scenario)
+    _warn_base(problem)
     _warn_moving(scenario)
     run_command = _plan if args.command == "plan" else _trajectory
-    return run_command(args, scenario, settings)
+    return run_command(args, problem, settings)
 
 
 def run() -> int:
@@ -333,22 +352,54 @@ def _emit(text: str) -> bool:
 # ---- checks before any work -------------------------------------------------------------
 
 
-def _settings(args) -> PRMSettings:
-    """The planner's settings, validated (limits of the machine included); a bad one names its flag."""
-    if args.edge_check is None:
-        args.edge_check = DEFAULT_EDGE_CHECK[args.space]
-    wrong = {"hand": "certified", "joint": "exact"}[args.space]
-    if args.edge_check == wrong:
-        right = DEFAULT_EDGE_CHECK[args.space]
-        raise UsageError(f"--edge-check: {wrong} is the {'joint' if wrong == 'certified' else 'hand'} space's check; "
-                         f"with --space {args.space} use {right}, discrete or nodes-only")
-    step_m, step_rad = (args.step, None) if args.space == "hand" else (None, args.step)
+def _settings(args) -> PRMSettings | None:
+    """The planner's settings, validated (limits of the machine included); a bad one names its flag. With
+    ``--roadmap`` the file sets them (None here), and a flag that would set them is refused."""
+    given = [flag for flag in ROADMAP_FLAGS if getattr(args, _dest(flag)) is not None]
+    if args.roadmap is not None:
+        if given:
+            raise UsageError(f"{given[0]}: the roadmap file ({args.roadmap}) sets n, k, the planner, the sampler and "
+                             f"the seed; leave {given[0]} out with --roadmap")
+        return None
+    for name, default in PLAN_DEFAULTS.items():
+        if getattr(args, name) is None:
+            setattr(args, name, default)
     try:
-        return PRMSettings(args.n, args.k, args.metric, args.sampler, args.edge_check, step_m,
-                           getattr(args, "elbow", "down"), try_direct=not args.no_direct, step_rad=step_rad,
-                           planner=args.planner)
+        return PRMSettings(args.n, args.k, args.sampler, try_direct=not args.no_direct, planner=args.planner)
     except SettingsError as exc:
         raise UsageError(f"{SETTING_FLAGS.get(exc.field, exc.field)}: {exc}") from None
+
+
+def _check_size(settings: PRMSettings | None, problem) -> None:
+    """The machine's limit on n k(n) in the problem's space (its dimension sets PRM*'s k), before any work."""
+    if settings is not None:
+        try:
+            settings.check_size(problem.space.dim)
+        except SettingsError as exc:
+            raise UsageError(f"{SETTING_FLAGS.get(exc.field, exc.field)}: {exc}") from None
+
+
+def _problem(args, scenario, space: str | None = None):
+    """The planning problem of ``scenario`` in ``--space`` (or ``space``) with the flags' metric, edge check, step and
+    elbow, both ends checked; a bad flag, a space that cannot stand there or an end with no valid state is one line
+    naming the flag or the file (exit 2)."""
+    space = args.space if space is None else space
+    edge_check = getattr(args, "edge_check", None)
+    step = getattr(args, "step", None) if edge_check == "discrete" else None
+    try:
+        problem = make_problem(scenario, space, metric=getattr(args, "metric", "euclidean"), edge_check=edge_check, step=step,
+                               elbow=getattr(args, "elbow", "down"))
+    except SettingsError as exc:
+        raise UsageError(f"{SETTING_FLAGS.get(exc.field, exc.field)}: {exc}") from None
+    except ValueError as exc:  # the space cannot stand in the scenario (BaseInObstacleError)
+        raise UsageError(f"{scenario.source or scenario.name}: {exc}") from None
+    if edge_check is None and hasattr(args, "edge_check"):
+        args.edge_check = problem.edge_check
+    try:
+        problem.check_ends()
+    except ValueError as exc:  # EndError
+        raise UsageError(f"{scenario.source or scenario.name}: {exc}") from None
+    return problem
 
 
 def _limits(args):
@@ -380,13 +431,15 @@ def _dest(flag: str) -> str:
     return flag.lstrip("-").replace("-", "_")
 
 
-def _warn_base(scenario) -> None:
-    """The hand-only plan goes on with the base inside an obstacle: say so."""
+def _warn_base(problem) -> None:
+    """A problem whose space plans without the links (the hand's) goes on with the base inside an obstacle: say so.
+    (A space that checks the links refuses such a base when the problem is made.)"""
+    scenario = problem.scenario
     if scenario.base_obstacle is not None:
         i = scenario.base_obstacle
         _warning(f"the base {scenario.arm.base_xy_m} of scenario {scenario.name} stands inside obstacles[{i}] "
-                 f"({type(scenario.obstacles[i]).__name__.lower()}); the hand alone is planned (the paper's point "
-                 f"model), so planning goes on, but a real arm could not stand there")
+                 f"({type(scenario.obstacles[i]).__name__.lower()}); the {problem.name} space plans without the "
+                 f"links, so planning goes on, but a real arm could not stand there")
 
 
 def _warn_moving(scenario) -> None:
@@ -398,17 +451,13 @@ def _warn_moving(scenario) -> None:
                  f"the moving ones)")
 
 
-def _check_joint_scenario(scenario, space: str = "joint") -> None:
-    """For the whole arm: the base must stand clear, and start and goal need a collision-free configuration
-    (in ``space``: the hand space's check, with ``space="hand"``)."""
-    try:
-        check_ends(make_space(scenario, space), scenario.start, scenario.goal)
-    except ValueError as exc:  # BaseInObstacleError, EndError
-        raise UsageError(f"{scenario.source or scenario.name}: {exc}") from None
-
-
 def _check_outputs(args) -> None:
-    """``--plot`` and ``--csv`` must name files that can be written, in directories that exist."""
+    """``--plot``, ``--csv`` and ``--save-roadmap`` must name files that can be written, in directories that exist;
+    ``--roadmap`` one that can be read."""
+    if args.roadmap is not None and not os.path.isfile(args.roadmap):
+        raise UsageError(f"--roadmap: no such file: {args.roadmap!r}")
+    if args.save_roadmap is not None:
+        _check_output("--save-roadmap", args.save_roadmap, ".npz")
     outputs = [("--plot", args.plot, ".png"), ("--csv", getattr(args, "csv", None), None)]
     given = [(flag, value) for flag, value, _ in outputs if value is not None]
     for flag, value, suffix in outputs:
@@ -447,13 +496,17 @@ def _check_output(flag: str, value: str, suffix: str | None) -> None:
             raise UsageError(f"{flag}: cannot write {value!r}: {exc.strerror}") from None
 
 
-def _check_against_scenario(args, scenario) -> None:
-    if args.command == "trajectory" and args.space == "joint":
-        if args.shortcut:
-            raise UsageError("--shortcut: shortcutting is exact for hand-space paths only; leave it out with --space joint")
-        if args.elbow != "down":
-            raise UsageError("--elbow: a joint-space path fixes the elbow at every configuration; leave --elbow out "
-                             "with --space joint")
+def _check_against_problem(args, problem) -> None:
+    """What the problem's space cannot do with the flags given: a shortcut, an elbow branch; a ``--duration`` for a
+    path that has no length."""
+    space, scenario = problem.space, problem.scenario
+    if args.command == "trajectory":
+        if args.shortcut and not space.shortcuts:
+            raise UsageError(f"--shortcut: shortcutting is exact for straight hand edges only; leave it out with "
+                             f"--space {space.name}")
+        if args.elbow != "down" and not space.uses_elbow:
+            raise UsageError(f"--elbow: a path in the {space.name} space fixes the elbow at every configuration; "
+                             f"leave --elbow out with --space {space.name}")
     if args.command == "trajectory" and args.duration is not None and tuple(scenario.start) == tuple(scenario.goal):
         raise UsageError(f"--duration: the start equals the goal in scenario {scenario.name}, so the path has no "
                          f"length and its trajectory lasts zero seconds; leave --duration unset")
@@ -462,135 +515,135 @@ def _check_against_scenario(args, scenario) -> None:
 # ---- the commands -----------------------------------------------------------------------
 
 
-def _plan_kwargs(args, settings: PRMSettings) -> dict:
-    return dict(seed=args.seed, metric=settings.metric, sampler=settings.sampler, edge_check=settings.edge_check,
-                step_m=settings.step_m, elbow=settings.elbow, try_direct=settings.try_direct, space=args.space,
-                step_rad=settings.step_rad, planner=settings.planner)
+def _planner(args, problem, settings):
+    """The planner: loaded from ``--roadmap``, or built on the problem to the settings' size. A roadmap file that does
+    not fit the problem, or is not one, is a usage error naming the file."""
+    if args.roadmap is None:
+        return make_planner(problem, settings, args.seed)
+    try:
+        planner = load_planner(args.roadmap, problem)
+    except ValueError as exc:
+        raise UsageError(f"--roadmap: {exc}") from None
+    rm = planner.roadmap
+    args.n, args.k, args.seed = rm.n_nodes, planner.k, planner.seed
+    args.sampler, args.planner = planner.sampler, planner.name
+    return planner
 
 
-def _optimum(args, scenario):
-    """The exact shortest hand path, or in the joint space the grid reference; None with ``--no-optimum``."""
-    if args.no_optimum:
-        return None
-    if args.space == "joint":
-        from .planning.joint_reference import DEFAULT_CELLS, joint_reference
-
-        return joint_reference(scenario, DEFAULT_CELLS)
-    from .planning.reference import shortest_path  # imported here: only this branch needs it
-
-    return shortest_path(scenario)
+def _solve(args, problem, settings):
+    """Build (or load) the roadmap and query it; write ``--save-roadmap``. Returns the result, or an exit code."""
+    planner = _planner(args, problem, settings)
+    result = planner.solve()
+    if args.save_roadmap is not None and not _save("--save-roadmap", args.save_roadmap,
+                                                   lambda: planner.save(args.save_roadmap)):
+        return EXIT_WRITE_FAILED
+    return result
 
 
-def _optimum_fields(reference, length_m: float | None, joint_cost: float | None = None, metric: str = "euclidean") -> dict:
-    """The optimum's fields. Hand space: the exact shortest hand path [m]. Joint space: the grid reference's joint
-    length [rad], an upper bound within its resolution, compared with the plan's cost under the joint metric only."""
-    if reference is not None and hasattr(reference, "cost_rad"):
-        optimal = reference.cost_rad if reference.found else None
-        comparable = joint_cost is not None and optimal is not None and optimal > 0 and metric == "euclidean"
-        return {"optimal_length": optimal, "optimal_unit": "rad", "ratio_to_optimal": joint_cost / optimal if comparable else None,
-                "optimum_kind": f"joint-space grid {reference.cells} x {reference.cells}, 16-connected: an upper bound "
-                                f"up to a factor {reference.factor:.4f}",
-                "optimum_skipped": False}
-    optimal = reference.length_m if reference is not None and reference.found else None
-    ratio = length_m / optimal if length_m is not None and optimal is not None and optimal > 0 else None
-    return {"optimal_length": optimal, "optimal_unit": "m", "ratio_to_optimal": ratio,
-            "optimum_kind": None if reference is None else "exact", "optimum_skipped": reference is None}
+def _optimum(args, problem):
+    """The problem's optimum (its space's oracle), or None with ``--no-optimum``."""
+    return None if args.no_optimum else problem.optimum
+
+
+def _optimum_fields(problem, optimum, *, length_m: float | None = None, cost: float | None = None) -> dict:
+    """The optimum's fields (:class:`~scara.planning.interfaces.Optimum`): its value and unit, what it is (``"exact"``,
+    or the grid reference's description), and a path's measure over it where that compares."""
+    unit = problem.space.optimum_unit
+    if optimum is None:
+        return {"optimal_length": None, "optimal_unit": unit, "ratio_to_optimal": None, "optimum_kind": None,
+                "optimum_skipped": True}
+    ratio = None if length_m is None else optimum.ratio_of(length_m=length_m, cost=cost, metric=problem.metric_name)
+    return {"optimal_length": optimum.value, "optimal_unit": unit, "ratio_to_optimal": ratio,
+            "optimum_kind": optimum.description, "optimum_skipped": False}
 
 
 def _optimum_text(s: dict) -> str:
     if s["optimum_skipped"]:
         return "shortest possible: not computed (--no-optimum)"
+    exact = s["optimum_kind"] == "exact"
     if s["optimal_length"] is None:
-        return "no collision-free path exists" + (" (joint-space grid reference)" if s["optimal_unit"] == "rad" else "")
-    if s["optimal_unit"] == "rad":
-        return f"grid reference {s['optimal_length']:.6f} rad in joint space ({s['optimum_kind']})"
-    return f"shortest possible {s['optimal_length']:.6f} m"
+        return "no collision-free path exists" + ("" if exact else f" ({s['optimum_kind']})")
+    if exact:
+        return f"shortest possible {s['optimal_length']:.6f} {s['optimal_unit']}"
+    return f"reference {s['optimal_length']:.6f} {s['optimal_unit']} ({s['optimum_kind']})"
 
 
-def _plan(args, scenario, settings: PRMSettings) -> int:
+def _plan(args, problem, settings: PRMSettings) -> int:
+    scenario = problem.scenario
     try:
-        result = plan(scenario, settings.n, settings.k, **_plan_kwargs(args, settings))
+        result = _solve(args, problem, settings)
     except NoFreeSpaceError as exc:
-        return _no_free_space(args, scenario, exc, _optimum(args, scenario))
-    reference = _optimum(args, scenario)
+        return _no_free_space(args, problem, exc, _optimum(args, problem))
+    except UsageError as exc:
+        _error(str(exc))
+        return EXIT_USAGE
+    if isinstance(result, int):
+        return result
+    optimum = _optimum(args, problem)
     summary = result.summary()
     summary["scenario"] = scenario.name
     summary["base"] = list(scenario.arm.base_xy_m)
-    summary["configurations"] = _configurations(result, scenario, settings.elbow)
-    summary.update(_optimum_fields(reference, result.length_m if result.found else None,
-                                   result.cost if result.found else None, settings.metric))
+    summary["configurations"] = problem.configurations(result.path).tolist() if result.found else []
+    summary.update(_optimum_fields(problem, optimum, length_m=result.length_m if result.found else None,
+                                   cost=result.cost))
+    if args.roadmap is not None:
+        summary["roadmap"] = args.roadmap
+    if args.save_roadmap is not None:
+        summary["saved_roadmap"] = args.save_roadmap
     if args.plot:
         title = f"{scenario.name}: n = {args.n}, k = {args.k}, seed {args.seed}, {args.edge_check}"
-        if args.space == "joint":
-            draw = lambda: _joint_plan_figure(scenario, result, title)  # noqa: E731
-        else:
-            draw = lambda: _figure().plan_figure(scenario, result, reference, title, pyplot=False)  # noqa: E731
+
+        def draw():
+            from .arm_plots import plan_figure_of  # matplotlib only when a figure is asked for
+
+            return plan_figure_of(result, optimum, title, pyplot=False)
+
         if not _save("--plot", args.plot, draw):
             return EXIT_WRITE_FAILED
         summary["plot"] = args.plot
-    if not _emit(_json(summary) if args.json else _plan_text(summary)):
+    if not _emit(_json(summary) if args.json else _plan_text(summary, problem)):
         return EXIT_WRITE_FAILED
     return EXIT_FOUND if result.found else EXIT_NOT_FOUND
 
 
-def _joint_plan_figure(scenario, result, title: str):
-    """Snapshots of the arm along a found joint-space path (or the bare map if none was found)."""
-    import numpy as np
-
-    from .arm_plots import arm_snapshots_figure
-
-    if not result.found:
-        fig, ax = _figure().new_figure((6.4, 6.4), pyplot=False)
-        _figure().draw_scenario(ax, scenario, title=f"{title}: no path found")
-        return fig
-    space, path = result.roadmap.space, result.path
-    t = np.linspace(0.0, 1.0, 25)
-    dense = np.vstack([space.interpolate(np.repeat(a[None], t.size, 0), np.repeat(b[None], t.size, 0), t)
-                       for a, b in zip(path[:-1], path[1:])] or [path])
-    return arm_snapshots_figure(scenario, dense, title=title, n_snapshots=10, pyplot=False)
-
-
-def _configurations(result, scenario, elbow: str) -> list:
-    """The joint path [rad]: the path itself in the joint space, its inverse kinematics on ``elbow`` in the hand space."""
-    if not result.found or result.space == "joint":
-        return result.path.tolist()
-    from .model.arm import inverse_kinematics
-
-    return inverse_kinematics(result.path, scenario.arm, elbow).tolist()
-
-
-def _no_free_space(args, scenario, exc: NoFreeSpaceError, reference) -> int:
+def _no_free_space(args, problem, exc: NoFreeSpaceError, optimum) -> int:
     """Sampling found no valid point: no roadmap, no path (exit 1), in one line or one JSON object."""
+    scenario = problem.scenario
     reason = f"sampling found no free point: {exc}"
     if args.json:
         summary = {"found": False, "scenario": scenario.name, "reason": reason, "path": [], "length": None,
                    "n_nodes": 0, "n_edges": 0, "seed": args.seed}
         if args.command == "plan":
-            summary.update(_optimum_fields(reference, None))
+            summary.update(_optimum_fields(problem, optimum))
         text = _json(summary)
     else:
-        optimum = "" if args.command != "plan" else f"; {_optimum_text(_optimum_fields(reference, None))}"
-        text = f"scenario {scenario.name}: no path found ({reason}){optimum}\n"
+        detail = "" if args.command != "plan" else f"; {_optimum_text(_optimum_fields(problem, optimum))}"
+        text = f"scenario {scenario.name}: no path found ({reason}){detail}\n"
     return EXIT_NOT_FOUND if _emit(text) else EXIT_WRITE_FAILED
 
 
-def _trajectory(args, scenario, settings: PRMSettings) -> int:
-    from .motion import JointPath, report, shortcut, time_path  # imported here: only this command needs it
+def _trajectory(args, problem, settings: PRMSettings) -> int:
+    from .motion import report, time_path  # imported here: only this command needs it
 
+    scenario = problem.scenario
     try:
-        result = plan(scenario, settings.n, settings.k, **_plan_kwargs(args, settings))
+        result = _solve(args, problem, settings)
     except NoFreeSpaceError as exc:
-        return _no_free_space(args, scenario, exc, None)
+        return _no_free_space(args, problem, exc, None)
+    except UsageError as exc:
+        _error(str(exc))
+        return EXIT_USAGE
+    if isinstance(result, int):
+        return result
     if not result.found:
         msg = {"found": False, "scenario": scenario.name, "n_nodes": result.n_nodes, "n_edges": result.n_edges}
         text = _json(msg) if args.json else f"scenario {scenario.name}: no path found\n"
         return EXIT_NOT_FOUND if _emit(text) else EXIT_WRITE_FAILED
-    path = shortcut(result.path, scenario) if args.shortcut else result.path
+    path = problem.space.shortcut(result.path) if args.shortcut else result.path
     timing = dict(elbow=args.elbow, gravity=args.gravity, duration_s=args.duration, timing=args.timing,
                   limits=args.limits)
-    geometry = JointPath.through(path, result.roadmap.space.topology) if args.space == "joint" else path
     try:
-        traj = time_path(geometry, scenario.arm, **timing)
+        traj = time_path(problem.geometric_path(path), scenario.arm, **timing)
     except ValueError as exc:  # e.g. a nodes-only path that crosses the unreachable disc
         _error(f"cannot time the path: {exc}")
         return EXIT_USAGE
@@ -599,17 +652,21 @@ def _trajectory(args, scenario, settings: PRMSettings) -> int:
     except ValueError as exc:  # too few samples on the shortest edge, or too many rows
         _error(f"--rate: {exc}")
         return EXIT_USAGE
-    reference = _optimum(args, scenario)
     figures = report(traj, table, scenario).as_dict()  # with link_inside_fraction_of_time, link_inside_max_length_m
-    summary = {"found": True, "scenario": scenario.name, "space": args.space, "base": list(scenario.arm.base_xy_m),
+    summary = {"found": True, "scenario": scenario.name, "space": problem.name, "base": list(scenario.arm.base_xy_m),
                "start_branch": result.start_branch, "goal_branch": result.goal_branch, "shortcut": args.shortcut,
-               "gravity": args.gravity, "elbow": args.elbow if args.space == "hand" else None,
+               "gravity": args.gravity, "elbow": args.elbow if problem.space.uses_elbow else None,
                "planned_length_m": result.length_m, "planned_points": len(result.path),
-               **figures, "points": len(path), **_optimum_fields(reference, figures["path_length_m"], result.cost, settings.metric),
-               "configurations": _configurations(result, scenario, args.elbow), **_timing_fields(traj, table)}
+               **figures, "points": len(path),
+               **_optimum_fields(problem, _optimum(args, problem), length_m=figures["path_length_m"], cost=result.cost),
+               "configurations": problem.configurations(result.path).tolist(), **_timing_fields(traj, table)}
+    if args.roadmap is not None:
+        summary["roadmap"] = args.roadmap
+    if args.save_roadmap is not None:
+        summary["saved_roadmap"] = args.save_roadmap
     if args.shortcut:  # what the shortcut saved: time the planned path the same way
         try:
-            summary["planned_duration_s"] = time_path(result.path, scenario.arm, **timing).duration_s
+            summary["planned_duration_s"] = result.trajectory(**timing).duration_s
         except ValueError:  # the planned path itself cannot be timed (a nodes-only path out of reach)
             summary["planned_duration_s"] = None
     if args.csv:
@@ -653,37 +710,42 @@ def _timing_fields(traj, table) -> dict:
 
 
 def _animate(args) -> int:
-    """``animate``: plan in the chosen space(s), time the motion(s), write the GIF (side by side for ``both``)."""
+    """``animate``: plan in the chosen space (every space's, side by side, for ``all``), time the motions, write the GIF."""
     _check_output("--gif", args.gif, ".gif")
     try:  # the machine's limits, before any work
-        PRMSettings(args.n, args.k, args.metric)
+        settings = PRMSettings(args.n, args.k)
     except SettingsError as exc:
         raise UsageError(f"{SETTING_FLAGS.get(exc.field, exc.field)}: {exc}") from None
     scenario = load_scenario(args.scenario)
     _warn_moving(scenario)
-    spaces = ("hand", "joint") if args.space == "both" else (args.space,)
-    if "joint" in spaces:
-        _check_joint_scenario(scenario.for_whole_arm())
-    from .animation import animate_arms
-    from .replication.whole_arm import animation_panels, plan_in_space
+    spaces = space_names() if args.space == "all" else (args.space,)
+    problems = [_problem(args, scenario, space) for space in spaces]
+    for problem in problems:
+        _check_size(settings, problem)
+    from .animation import animate_arms, motion_panel  # here: building the parser does not import matplotlib
+    from .motion import link_intrusion
 
     try:
-        plans = [plan_in_space(scenario, space, args.n, seed=args.seed, k=args.k, metric=args.metric, elbow=args.elbow)
-                 for space in spaces]
+        results = [make_planner(problem, settings, args.seed).solve() for problem in problems]
     except NoFreeSpaceError as exc:
         _error(f"sampling found no free configuration: {exc}")
         return EXIT_NOT_FOUND
-    missing = [p.space for p in plans if not p.result.found]
+    missing = [r.space for r in results if not r.found]
     if missing:
         text = f"scenario {scenario.name}: no path found in the {' and '.join(missing)} space (n = {args.n}, seed {args.seed})\n"
         return EXIT_NOT_FOUND if _emit(text) else EXIT_WRITE_FAILED
+    motions = []
+    for r in results:
+        trajectory = r.trajectory(elbow=args.elbow)
+        motions.append((r.problem, trajectory, link_intrusion(trajectory, r.problem.scenario)))
+    panels = [motion_panel(p.space.label, traj, intrusion, p.scenario) for p, traj, intrusion in motions]
     try:
-        path, frames = animate_arms(scenario, animation_panels(plans), args.gif, fps=args.fps)
+        path, frames = animate_arms(scenario, panels, args.gif, fps=args.fps)
     except OSError as exc:
         _error(f"--gif: cannot write {args.gif!r}: {exc.strerror or exc}")
         return EXIT_WRITE_FAILED
-    lines = [f"{p.label}: {p.trajectory.duration_s:.3f} s, a link inside an obstacle for "
-             f"{100 * p.intrusion.fraction_of_time:.1f} % of the time" for p in plans]
+    lines = [f"{p.space.label}: {traj.duration_s:.3f} s, a link inside an obstacle for "
+             f"{100 * intrusion.fraction_of_time:.1f} % of the time" for p, traj, intrusion in motions]
     return EXIT_FOUND if _emit("\n".join(lines + [f"{frames} frames written to {path}"]) + "\n") else EXIT_WRITE_FAILED
 
 
@@ -764,9 +826,7 @@ def _simulate(args) -> int:
     if args.csv is not None and args.gif is not None and os.path.realpath(args.csv) == os.path.realpath(args.gif):
         raise UsageError(f"--gif: names the same file as --csv: {args.gif!r}")
     scenario = load_scenario(args.scenario)
-    _check_joint_scenario(scenario.for_whole_arm() if args.space == "joint" else scenario, args.space)
-    if args.space == "hand":
-        _warn_base(scenario)
+    _warn_base(_problem(args, scenario))
     from .online.simulate import simulate  # here: building the parser does not import the online code
 
     t0 = time.perf_counter()
@@ -840,7 +900,7 @@ def _json(summary: dict) -> str:
     return json.dumps(_finite(summary), allow_nan=False) + "\n"
 
 
-def _plan_text(s: dict) -> str:
+def _plan_text(s: dict, problem) -> str:
     st = s["settings"]
     lines = [f"scenario {s['scenario']}: n = {st['n']}, k = {st['k']}, seed {s['seed']}, metric {st['metric']}, "
              f"sampler {st['sampler']}, edge check {st['edge_check']}",
@@ -850,12 +910,10 @@ def _plan_text(s: dict) -> str:
     if s["found"]:
         ratio = "" if s["ratio_to_optimal"] is None else f" (ratio {s['ratio_to_optimal']:.4f})"
         direct = " (the direct edge from start to goal)" if s["direct"] else ""
-        if s["space"] == "joint":
-            lines.append(f"path: {len(s['path'])} configurations{direct}, {s['start_branch']} to {s['goal_branch']}, "
-                         f"cost {s['cost']:.6f} (metric {st['metric']}), hand length {s['length']:.6f} m; "
-                         f"{optimum}{ratio}")
-        else:
-            lines.append(f"path: {len(s['path'])} points{direct}, length {s['length']:.6f} m; {optimum}{ratio}")
+        space = problem.space
+        branches = f", {s['start_branch']} to {s['goal_branch']}" if space.branched else ""
+        lines.append(f"path: {len(s['path'])} {space.state_word}s{direct}{branches}, cost {s['cost']:.6f} "
+                     f"(metric {st['metric']}), hand length {s['length']:.6f} m; {optimum}{ratio}")
     else:
         lines.append(f"no path found; {optimum}")
     phases = ", ".join(f"{k} {1e3 * v:.2f}" for k, v in s["seconds_by_phase"].items())

@@ -17,7 +17,7 @@ import pytest
 
 import scara
 import scara.cli
-import scara.planning.reference
+import scara.planning.hand.space
 from scara.cli import main
 from scara.paths import SCENARIOS
 
@@ -100,7 +100,7 @@ def no_reference(monkeypatch):
     """Make the exact reference fail loudly if it is computed at all."""
     def refuse(*a, **k):
         raise AssertionError("shortest_path was called")
-    monkeypatch.setattr(scara.planning.reference, "shortest_path", refuse)
+    monkeypatch.setattr(scara.planning.hand.space, "shortest_path", refuse)  # where the hand space's oracle reads it
 
 
 def test_no_optimum_skips_the_reference_in_plan(capsys, no_reference):
@@ -146,8 +146,8 @@ def test_start_equal_to_goal_plans_a_zero_length_path(capsys, same):
     assert s["optimal_length"] == 0.0 and s["ratio_to_optimal"] is None
     code, out, err = cli(capsys, "plan", same)
     assert code == 0
-    assert ("path: 2 points (the direct edge from start to goal), length 0.000000 m; shortest possible 0.000000 m\n"
-            in out)
+    assert ("path: 2 points (the direct edge from start to goal), cost 0.000000 (metric euclidean), hand length "
+            "0.000000 m; shortest possible 0.000000 m\n" in out)
 
 
 @pytest.mark.parametrize("extra", [[], ["--shortcut"]])
@@ -166,7 +166,7 @@ def test_start_equal_to_goal_gives_a_trajectory_of_zero_duration(capsys, tmp_pat
 
 
 def test_start_equal_to_goal_refuses_a_duration_before_planning(capsys, monkeypatch, same):
-    monkeypatch.setattr(scara.cli, "plan", lambda *a, **k: pytest.fail("planning started"))
+    monkeypatch.setattr(scara.cli, "make_planner", lambda *a, **k: pytest.fail("planning started"))
     msg = one_error_line(*cli(capsys, "trajectory", same, "--duration", "2"))
     assert msg == ("--duration: the start equals the goal in scenario circles, so the path has no length and its "
                    "trajectory lasts zero seconds; leave --duration unset")
@@ -178,7 +178,7 @@ def test_start_equal_to_goal_refuses_a_duration_before_planning(capsys, monkeypa
 @pytest.fixture
 def no_work(monkeypatch):
     """Planning must not start."""
-    monkeypatch.setattr(scara.cli, "plan", lambda *a, **k: pytest.fail("planning started"))
+    monkeypatch.setattr(scara.cli, "make_planner", lambda *a, **k: pytest.fail("planning started"))
 
 
 @pytest.mark.parametrize("args, message", [
@@ -408,8 +408,8 @@ def test_a_base_inside_an_obstacle_is_planned_with_a_warning(capsys, tmp_path):
     assert code == 0
     assert strict(out)["found"] is True
     assert err == ("python -m scara: warning: the base (-0.05, 0.4) of scenario circles stands inside obstacles[2] "
-                   "(circle); the hand alone is planned (the paper's point model), so planning goes on, but a real "
-                   "arm could not stand there\n")
+                   "(circle); the hand space plans without the links, so planning goes on, but a real arm could "
+                   "not stand there\n")
 
 
 def test_the_bundled_bases_give_no_warning(capsys):

@@ -38,7 +38,6 @@ from scara.motion import (DEFAULT_LIMITS, InfeasibleLimitsError, JointPath, Limi
 from scara.motion.optimal import GRID_INTERVALS_PER_EDGE, optimal_scaling
 from scara.motion.path import HandPath, wrap_angle
 from scara.motion.trajectory import Trajectory, time_path
-from scara.replication.whole_arm import time_result
 
 CIRCLES = scara.load_scenario("circles")
 SQUARES = scara.load_scenario("squares")
@@ -56,8 +55,8 @@ def plans():
     out = {}
     for sc in (CIRCLES, SQUARES):
         out[(sc.name, "hand")] = (sc, scara.plan(sc, 1000, seed=0))
-        whole = sc.for_whole_arm()
-        out[(sc.name, "joint")] = (whole, scara.plan(whole, 1000, seed=0, space="joint"))
+        joint = scara.plan(sc, 1000, seed=0, space="joint")
+        out[(sc.name, "joint")] = (joint.problem.scenario, joint)
     assert all(r.found for _, r in out.values())
     return out
 
@@ -70,7 +69,7 @@ def plans():
 @pytest.mark.parametrize("name", ["circles", "squares"])
 def test_no_limit_is_exceeded_by_more_than_1_percent_at_1_khz(plans, name, space, gravity):
     sc, result = plans[(name, space)]
-    traj = time_result(result, sc, gravity=gravity, timing="optimal")
+    traj = result.trajectory(gravity=gravity, timing="optimal")
     table = traj.table(1000.0)
     # The table's torques are the model's inverse dynamics of its own q, q', q''.
     q, qd, qdd = (table[c].to_numpy() for c in (["q1", "q2"], ["q1d", "q2d"], ["q1dd", "q2dd"]))
@@ -82,7 +81,7 @@ def test_no_limit_is_exceeded_by_more_than_1_percent_at_1_khz(plans, name, space
     _, qd_knots, _ = traj.joints(traj.times_s)
     assert np.max(np.abs(qd_knots)) < 1e-12
     # Faster than the quintic timing of the same path.
-    assert traj.duration_s < time_result(result, sc, gravity=gravity).duration_s
+    assert traj.duration_s < result.trajectory(gravity=gravity).duration_s
 
 
 @pytest.mark.parametrize("gravity", GRAVITIES)
@@ -91,7 +90,7 @@ def test_a_limit_is_active_at_almost_every_instant(plans, name, gravity):
     """Measured at n = 1000, seed 0: no limit within 2 % for 1.0-1.4 % of the time (hand) and 0.4-1.0 % (joint)."""
     for space in ("hand", "joint"):
         sc, result = plans[(name, space)]
-        table = time_result(result, sc, gravity=gravity, timing="optimal").table(1000.0)
+        table = result.trajectory(gravity=gravity, timing="optimal").table(1000.0)
         assert share_none_active(table, DEFAULT_LIMITS) < 0.03
         labels = active_limits(table, DEFAULT_LIMITS)
         assert set(labels) <= {"", "qd1", "qd2", "qdd1", "qdd2", "tau1", "tau2"}

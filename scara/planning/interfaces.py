@@ -87,10 +87,16 @@ class Optimum:
 
     def ratio(self, result) -> float | None:
         """The plan's measure over the optimum, or None (no plan, no optimum, not comparable)."""
-        if not (result.found and self.comparable(result.problem.metric_name) and self.value is not None
-                and self.value > 0):
+        if not result.found:
             return None
-        return float(getattr(result, self.measure)) / self.value
+        return self.ratio_of(length_m=result.length_m, cost=result.cost, metric=result.problem.metric_name)
+
+    def ratio_of(self, *, length_m: float, cost: float, metric: str) -> float | None:
+        """A path's measure (its hand length [m] or its cost, whichever :attr:`measure` names) over the optimum, or
+        None (no optimum, or ``metric`` not comparable)."""
+        if not (self.comparable(metric) and self.value is not None and self.value > 0):
+            return None
+        return float({"length_m": length_m, "cost": cost}[self.measure]) / self.value
 
 
 @runtime_checkable
@@ -142,13 +148,32 @@ class EdgeChecker(Protocol):
 
 @runtime_checkable
 class StateSpace(Protocol):
-    """Where the planner's configurations live."""
+    """Where the planner's configurations live, and everything else in which spaces differ.
 
-    name: str  # "hand" or "joint"
+    A space is registered under its :attr:`name`
+    (:func:`scara.planning.registry.register_space`) and built on a scenario
+    by the factory (:func:`scara.planning.problem.make_problem`), which asks
+    the class where the arm stands (:meth:`placed`). The rest of the package
+    asks the space, never its name.
+    """
+
+    name: str  # the registered name
     dim: int
     lower: np.ndarray  # (d,) the sampling box
     upper: np.ndarray  # (d,)
+    periodic: bool  # the box wraps round (a torus): samplers wrap offsets into it
+    topology: str  # "plane", "torus", "box": how straight edges are meant
     metrics: tuple[str, ...]  # the names :meth:`metric` accepts
+    edge_checks: tuple[str, ...]  # the kinds :meth:`edge_checker` builds, the certified default first
+    step_unit: str  # the discrete check's unit ("m", "rad")
+    default_step: float  # and its default step
+    measure: str  # the PlanResult attribute a plan is measured by ("length_m", "cost")
+    optimum_kind: str  # what the optimum oracle gives ("exact", "grid upper bound")
+    scenario: object  # the scenario, the arm standing where this space's problems stand it
+
+    @staticmethod
+    def placed(scenario):
+        """The scenario with the arm where this space's problems stand it (the factory builds the space on it)."""
 
     def sample_uniform(self, rng: np.random.Generator, count: int) -> np.ndarray:
         """``count`` states drawn uniformly from the sampling box (not checked for validity)."""
@@ -162,6 +187,9 @@ class StateSpace(Protocol):
     def metric(self, name: str, elbow: str = "down") -> Metric:
         """The named metric on this space (``elbow``: the branch for arm metrics, where one is needed)."""
 
+    def displacement(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """The straight edges' displacements ``b - a`` (the short way round on a torus)."""
+
     def edge_length(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """Length of the straight edges ``a[i] -> b[i]`` in the space's own units (for discrete steps)."""
 
@@ -171,11 +199,32 @@ class StateSpace(Protocol):
     def hand_path(self, states: np.ndarray) -> np.ndarray:
         """The hand's positions [m] (N, 2) at the given states."""
 
+    def hand_curve(self, path: np.ndarray) -> np.ndarray:
+        """The hand's positions [m] along a path of states, fine enough for its length."""
+
     def validity(self) -> ValidityChecker:
         """The space's state validity checker."""
 
     def edge_checker(self, kind: str, step: float | None = None) -> EdgeChecker:
         """The local planner of the given kind (``step``: the discrete check's spacing, or None for its default)."""
+
+    def step_text(self, step: float) -> str:
+        """A discrete step for labels, with its unit."""
+
+    def end_states(self, value, name: str) -> tuple[np.ndarray, tuple[str, ...]]:
+        """A query end (a hand position [m]): its states (k, d) and their branch names."""
+
+    def no_end_message(self, name: str, point: tuple, branches: tuple[str, ...], whys: list[str]) -> str:
+        """Why a query end has no valid state, from the reason for each branch."""
+
+    def configurations(self, path: np.ndarray, elbow: str = "down") -> np.ndarray:
+        """The joint angles [rad] along a path of states."""
+
+    def optimum(self) -> "Optimum":
+        """The optimum oracle's answer for the scenario's query."""
+
+    def geometric_path(self, path: np.ndarray):
+        """The :class:`scara.motion.path.PathGeometry` that a time scaling takes for a path of states."""
 
 
 @runtime_checkable

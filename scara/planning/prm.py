@@ -40,6 +40,7 @@ from .problem import EndError, Problem, make_problem  # noqa: F401  (EndError: p
 from .query import PlanResult, link_search, query  # noqa: F401  (PlanResult: public here too)
 from .roadmap import Candidates, Roadmap, build  # noqa: F401  (Candidates: public here too)
 from .samplers import make_sampler
+from .search import load_compiled
 from .settings import DEFAULT_K, PRMSettings, SettingsError  # noqa: F401  (public here too)
 from .storage import read_roadmap, seed_state, sampler_generator, write_roadmap
 
@@ -65,6 +66,7 @@ class PRM:
             check_seed(seed)
         except ValueError as exc:
             raise SettingsError("seed", str(exc)) from None
+        load_compiled()  # the searches' compiled code, before any phase is timed
         self.problem = problem
         self.k, self.sampler, self.try_direct = k, sampler, try_direct
         self.seed = int(seed) if isinstance(seed, (int, np.integer)) else None

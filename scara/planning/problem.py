@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-import hashlib
 import json
 
 import numpy as np
@@ -124,6 +123,8 @@ class Problem:
     @functools.cached_property
     def fingerprint(self) -> str:
         """A digest of everything that determines a roadmap on this problem (:meth:`identity`)."""
+        import hashlib  # OpenSSL's, loaded when a roadmap is saved or loaded
+
         return hashlib.sha256(json.dumps(self.identity(), sort_keys=True).encode()).hexdigest()
 
     def identity(self) -> dict:
@@ -176,7 +177,7 @@ def make_problem(scenario, space: str = "hand", *, metric: str = "euclidean", ed
         raise SettingsError("edge_check", f"{whose}with space {space!r} choose one of: {', '.join(cls.edge_checks)}")
     if step is not None and kind != "discrete":
         raise SettingsError("step", f"step applies to the discrete edge check only, not to {kind!r}")
-    state_space = cls(scenario)
+    state_space = cls(cls.placed(scenario))
     try:
         edges = state_space.edge_checker(kind, step)
     except ValueError as exc:

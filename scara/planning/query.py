@@ -61,6 +61,21 @@ class PlanResult:
         """The name of the space the path's states live in."""
         return self.roadmap.problem.name
 
+    def geometric_path(self):
+        """The found path as its space gives it to a time scaling (:meth:`~scara.planning.problem.Problem.geometric_path`:
+        the hand on its polyline, or the arm straight in joint space on the space's topology)."""
+        if not self.found:
+            raise ValueError("no path was found, so there is no motion to time")
+        return self.problem.geometric_path(self.path)
+
+    def trajectory(self, **timing):
+        """The motion along the found path (a :class:`scara.motion.trajectory.Trajectory`):
+        :func:`scara.motion.trajectory.time_path` of :meth:`geometric_path` on the problem's arm, with ``timing``'s
+        options (``elbow``, ``gravity``, ``timing``, ``limits``, ...)."""
+        from ..motion.trajectory import time_path  # the motion code loads when a motion is asked for
+
+        return time_path(self.geometric_path(), self.problem.scenario.arm, **timing)
+
     def summary(self) -> dict:
         """A JSON-ready dict of the result (without the roadmap)."""
         return {

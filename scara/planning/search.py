@@ -110,6 +110,11 @@ class Adjacency:
         return csr_array((arc_weight, self.indices, self.indptr), shape=(n, n))
 
 
+def load_compiled() -> None:
+    """Import scipy's sparse graphs now (0.1 s the first time), so that no timed phase of a plan pays for it."""
+    import scipy.sparse.csgraph  # noqa: F401
+
+
 def adjacency(n_nodes: int, a: np.ndarray, b: np.ndarray) -> Adjacency:
     """The edges ``a[e] - b[e]`` (``e`` in order) as an :class:`Adjacency` of ``n_nodes`` nodes.
 

@@ -98,11 +98,16 @@ def _differences(saved: dict, here: dict) -> str:
     """Which parts of two problem identities differ, in words."""
     keys = sorted(set(saved) | set(here))
     diff = [key for key in keys if saved.get(key) != here.get(key)]
-    words = []
+    parts = [key for key in diff if isinstance(saved.get(key), (list, dict)) or isinstance(here.get(key), (list, dict))]
+    words = [f"its {' and '.join(k.replace('_', ' ') for k in parts)} differ"] if parts else []
     for key in diff:
-        a, b = saved.get(key), here.get(key)
-        if isinstance(a, (list, dict)) or isinstance(b, (list, dict)):
-            words.append(f"{key} differ")
-        else:
-            words.append(f"{key} {a!r} in the file, {b!r} here")
+        if key not in parts:
+            words.append(f"{key} {_readable(saved.get(key))!r} in the file, {_readable(here.get(key))!r} here")
     return "; ".join(words)
+
+
+def _readable(value):
+    """A float written as ``float.hex`` (:meth:`Problem.identity`) as a float again."""
+    if isinstance(value, str) and value.startswith(("0x", "-0x")):
+        return float.fromhex(value)
+    return value

@@ -25,6 +25,7 @@ from ..model.dynamics import (PAPER_PRINTED_COEFFICIENTS, gravity_torque, model_
                               torques_from_coefficients)
 from ..motion.trajectory import time_path
 from ..planning.base_placement import reach_margin_m
+from ..planning.problem import make_problem
 from ..planning.prm import PRMSettings
 from ..planning.reference import shortest_path
 from .experiments import EDGE_CHECKS, FIGURE_SEED, PAPER_TABLES, TABLE_SEEDS, collision_rates
@@ -489,12 +490,14 @@ def gap_usage_table(runs: pd.DataFrame, gap: Gap, name: str = "squares", n_value
 def open_choices_table(circles, squares) -> pd.DataFrame:
     """What the paper leaves open, our choice (read from the code) and the module that sets it."""
     prm_defaults = {f.name: f.default for f in dataclasses.fields(PRMSettings) if f.name != "n"}
+    problem = inspect.signature(make_problem).parameters
+    edge_check = make_problem(circles).edge_check  # the hand problem's default: its space's certified check
     timing = inspect.signature(time_path).parameters
     return pd.DataFrame([
         ("base position", f"circles {circles.arm.base_xy_m}, squares {squares.arm.base_xy_m} m",
          "data/scenarios/*.toml [base] position and reason"),
-        ("elbow branch", f"{prm_defaults['elbow']!r}: q2 >= 0, the arccos branch of eq. (2)",
-         "scara.model.arm.inverse_kinematics, PRMSettings.elbow, time_path(elbow=)"),
+        ("elbow branch", f"{problem['elbow'].default!r}: q2 >= 0, the arccos branch of eq. (2)",
+         "scara.model.arm.inverse_kinematics, make_problem(elbow=), time_path(elbow=)"),
         ("joint limits", "none; reported, not enforced", "scara.motion.trajectory.check_limits"),
         ("timing of the path", f"rest at every corner, quintic edges, v <= {timing['v_max_mps'].default} m/s, "
          f"a <= {timing['a_max_mps2'].default} m/s^2 at the hand", "scara.motion.trajectory (module docstring), time_path"),
@@ -502,10 +505,10 @@ def open_choices_table(circles, squares) -> pd.DataFrame:
          "scara.model.arm.Arm, scara.model.dynamics"),
         ("gravity", "'vertical' (as published) by default; 'horizontal' beside it",
          "scara.model.dynamics, time_path(gravity=)"),
-        ("metric", f"{prm_defaults['metric']!r}: eq. (8); eqs. (9)-(11) available",
-         "scara.planning.metrics, PRMSettings.metric"),
+        ("metric", f"{problem['metric'].default!r}: eq. (8); eqs. (9)-(11) available",
+         "scara.planning.metrics, make_problem(metric=)"),
         ("neighbours k", f"{prm_defaults['k']}", "scara.planning.prm.DEFAULT_K"),
-        ("edge check", f"{prm_defaults['edge_check']!r} (closed form)", "scara.planning.spaces, PRMSettings.edge_check"),
+        ("edge check", f"{edge_check!r} (closed form)", "scara.planning.hand.edges, make_problem(edge_check=)"),
         ("sampler", f"{prm_defaults['sampler']!r}", "scara.planning.samplers, PRMSettings.sampler"),
         ("path length in our tables", f"mean over {len(TABLE_SEEDS)} seeds, and the figure run (seed {FIGURE_SEED})",
          "scara.replication.experiments.TABLE_SEEDS, FIGURE_SEED, summarize_timings"),

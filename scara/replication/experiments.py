@@ -85,7 +85,7 @@ def replication_plan(scenario, n: int, k: int = DEFAULT_K, *, seed: int = FIGURE
     would accept the straight line through the obstacles, which is not the
     collision the paper reports.
     """
-    return plan(scenario, n, k, seed=seed, edge_check=edge_check, step_m=step_m, try_direct=edge_check == "exact")
+    return plan(scenario, n, k, seed=seed, edge_check=edge_check, step=step_m, try_direct=edge_check == "exact")
 
 
 #: The three local planners compared: exact closed-form checks, points 5 cm apart, nodes only.

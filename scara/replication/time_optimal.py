@@ -20,7 +20,6 @@ from ..motion.limits import active_limits, check_limits, share_none_active
 from ..motion.optimal import DEFAULT_LIMITS, optimal_scaling
 from ..planning.prm import plan
 from ..world.scenario import load_scenario
-from .whole_arm import time_result
 
 MAPS = ("circles", "squares")
 SPACES = ("hand", "joint")
@@ -52,19 +51,18 @@ class TimingCase:
 
 def timing_cases(n: int = FIGURE_N, seed: int = 0, maps=MAPS, spaces=SPACES, gravities=GRAVITIES,
                  limits=DEFAULT_LIMITS) -> list[TimingCase]:
-    """The plan of each map and space (``plan(scenario, n, seed=seed, space=...)``, the joint space at the
-    whole-arm base) timed both ways under each gravity choice."""
+    """The plan of each map and space (``plan(scenario, n, seed=seed, space=...)``, the arm where the space stands
+    it: the whole-arm base for the joint space) timed both ways under each gravity choice."""
     cases = []
     for name in maps:
         for space in spaces:
-            sc = load_scenario(name)
-            sc = sc.for_whole_arm() if space == "joint" else sc
-            result = plan(sc, n, seed=seed, space=space)
+            result = plan(load_scenario(name), n, seed=seed, space=space)
             if not result.found:
                 raise ValueError(f"no path on {name} in the {space} space at n = {n}, seed {seed}")
+            sc = result.problem.scenario  # the arm where the space stands it
             for gravity in gravities:
-                quintic = time_result(result, sc, gravity=gravity)
-                optimal = time_result(result, sc, gravity=gravity, timing="optimal")
+                quintic = result.trajectory(gravity=gravity)
+                optimal = result.trajectory(gravity=gravity, timing="optimal")
                 scaling = optimal_scaling(optimal.path, sc.arm, optimal.elbow, gravity, limits, speed_limit=True)
                 cases.append(TimingCase(name, space, gravity, sc, result, quintic, optimal, scaling))
     return cases
@@ -104,11 +102,10 @@ def ratio_table(n: int = FIGURE_N, seeds=RATIO_SEEDS, maps=MAPS, spaces=SPACES, 
     for name in maps:
         for space in spaces:
             sc = load_scenario(name)
-            sc = sc.for_whole_arm() if space == "joint" else sc
             results = [r for r in (plan(sc, n, seed=s, space=space) for s in seeds) if r.found]
             for gravity in gravities:
-                ratios = [time_result(r, sc, gravity=gravity).duration_s
-                          / time_result(r, sc, gravity=gravity, timing="optimal").duration_s for r in results]
+                ratios = [r.trajectory(gravity=gravity).duration_s
+                          / r.trajectory(gravity=gravity, timing="optimal").duration_s for r in results]
                 rows.append({"map": name, "space": space, "gravity": gravity, "plans": len(ratios),
                              "ratio_median": float(np.median(ratios)), "ratio_min": float(np.min(ratios)),
                              "ratio_max": float(np.max(ratios))})

@@ -4,9 +4,10 @@ The paper plans for the hand as a point (:func:`scara.plan` with
 ``space="hand"``); its links then cross the obstacles for much of the
 motion. The whole-arm plan (``space="joint"``) keeps both links clear, with
 certified joint-space edges, from the scenario's whole-arm base
-(``[base.whole_arm]``). This module times either plan the way it was
-checked (the hand on its straight hand edges, or the arm on its straight
-joint edges), and gathers what the notebook shows.
+(``[base.whole_arm]``). Either plan is timed the way it was checked
+(:meth:`scara.planning.query.PlanResult.trajectory`: the hand on its
+straight hand edges, or the arm on its straight joint edges); this module
+gathers what the notebook shows.
 """
 
 from __future__ import annotations
@@ -15,40 +16,12 @@ import dataclasses
 
 import numpy as np
 
+from ..animation import PANEL_RATE_HZ, motion_panel, samples
 from ..motion.link_intrusion import link_intrusion
-from ..motion.path import JointPath
-from ..motion.trajectory import time_path
+from ..planning.joint.base_placement import base_study, place_whole_arm_base
+from ..planning.joint.space import JointSpace
 from ..planning.prm import PlanResult, plan
 
-#: Samples per second of the motions handed to the animation and the snapshot figures [Hz].
-PANEL_RATE_HZ = 200.0
-
-
-def time_result(result: PlanResult, scenario, *, elbow: str = "down", gravity: str = "vertical",
-                timing: str = "quintic"):
-    """The :class:`~scara.motion.trajectory.Trajectory` of a found plan, timed in the space it was planned in.
-
-    Hand space: the hand on the checked polyline, joints by inverse
-    kinematics on ``elbow``. Joint space: the arm straight along the
-    certified joint edges (the space's topology: the short way round on the
-    torus). Rest-to-rest on every edge: ``timing="quintic"`` under the
-    default hand or joint limits, or ``"optimal"`` (TOPP-RA under
-    :data:`scara.motion.optimal.DEFAULT_LIMITS`).
-    """
-    if not result.found:
-        raise ValueError("no path was found, so there is no motion to time")
-    if result.space == "hand":
-        return time_path(result.path, scenario.arm, elbow=elbow, gravity=gravity, timing=timing)
-    return time_path(JointPath.through(result.path, result.roadmap.space.topology), scenario.arm, gravity=gravity,
-                     timing=timing)
-
-
-def samples(trajectory, rate_hz: float = PANEL_RATE_HZ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Times [s], configurations [rad] and hand positions [m] of a motion at ``rate_hz``, both ends included."""
-    n = max(int(np.ceil(trajectory.duration_s * rate_hz)), 1) + 1
-    t = np.linspace(0.0, trajectory.duration_s, n)
-    q = trajectory.joints(t)[0]
-    return t, q, trajectory.hand(t)[0]
 
 
 @dataclasses.dataclass
@@ -63,30 +36,25 @@ class SpacePlan:
 
     @property
     def label(self) -> str:
-        return "hand only (the paper)" if self.space == "hand" else "whole arm (joint space)"
+        """What the plan is, in a figure's words (the space's :attr:`label`)."""
+        return self.result.problem.space.label
 
 
 def plan_in_space(scenario, space: str, n: int, *, seed: int = 0, k: int = 10, metric: str = "euclidean",
                   elbow: str = "down", gravity: str = "vertical") -> SpacePlan:
-    """Plan on ``scenario`` in ``space`` (the joint space at the whole-arm base), time it, measure the links' intrusion."""
-    sc = scenario.for_whole_arm() if space == "joint" else scenario
-    result = plan(sc, n, k, seed=seed, metric=metric, space=space)
+    """Plan on ``scenario`` in ``space`` (where the space stands the arm), time it, measure the links' intrusion."""
+    result = plan(scenario, n, k, seed=seed, metric=metric, space=space)
+    sc = result.problem.scenario
     if not result.found:
         return SpacePlan(space, sc, result, None, None)
-    trajectory = time_result(result, sc, elbow=elbow, gravity=gravity)
+    trajectory = result.trajectory(elbow=elbow, gravity=gravity)
     return SpacePlan(space, sc, result, trajectory, link_intrusion(trajectory, sc))
 
 
 def animation_panels(plans, rate_hz: float = PANEL_RATE_HZ) -> list[tuple]:
     """The panels of :func:`scara.animation.animate_arms`: one per found plan, each with its own scenario (base)."""
-    panels = []
-    for p in plans:
-        if p.trajectory is None:
-            continue
-        t, q, hand = samples(p.trajectory, rate_hz)
-        title = f"{p.label}: {p.trajectory.duration_s:.2f} s, links inside {100 * p.intrusion.fraction_of_time:.0f} %"
-        panels.append((title, t, q, hand, p.scenario))
-    return panels
+    return [motion_panel(p.label, p.trajectory, p.intrusion, p.scenario, rate_hz) for p in plans
+            if p.trajectory is not None]
 
 
 # ---- notebook 07's tables ------------------------------------------------------------------------------------
@@ -111,7 +79,7 @@ def intrusion_table(pages) -> "pd.DataFrame":
     for page in pages:
         p = page.hand
         for elbow in ("down", "up"):
-            traj = p.trajectory if elbow == p.trajectory.elbow else time_result(p.result, p.scenario, elbow=elbow)
+            traj = p.trajectory if elbow == p.trajectory.elbow else p.result.trajectory(elbow=elbow)
             li = p.intrusion if elbow == p.trajectory.elbow else link_intrusion(traj, p.scenario)
             rows.append({"map": page.name, "elbow": elbow, "duration_s": traj.duration_s,
                          "time_inside_s": li.time_inside_s, "fraction_of_time": li.fraction_of_time,
@@ -291,13 +259,11 @@ class WholeArmPage:
 
 def whole_arm_page(scenario, n: int = FIGURE_N, seed: int = 0, cells: int = REFERENCE_CELLS) -> WholeArmPage:
     """Plan ``scenario`` in both spaces (:func:`plan_in_space`) and compute the grid references of the C-space figures."""
-    from ..planning.joint_reference import joint_reference
-
     hand = plan_in_space(scenario, "hand", n, seed=seed)
     joint = plan_in_space(scenario, "joint", n, seed=seed)
-    whole = scenario.for_whole_arm()
-    reference = joint_reference(whole, cells)
-    at_hand = None if whole.arm.base_xy_m == scenario.arm.base_xy_m else joint_reference(scenario, cells)
+    whole = joint.scenario
+    reference = JointSpace(whole).reference(cells)
+    at_hand = None if whole.arm.base_xy_m == scenario.arm.base_xy_m else JointSpace(scenario).reference(cells)
     return WholeArmPage(scenario.name, scenario, hand, joint, reference, at_hand)
 
 
@@ -306,8 +272,8 @@ class BasePage:
     """(e) One map's base study, the rule's choice, and what the notebook prints and draws."""
 
     scenario: object
-    table: object  # pandas.DataFrame, scara.planning.whole_arm_base.base_study
-    chosen: object  # scara.planning.whole_arm_base.WholeArmBase
+    table: object  # pandas.DataFrame, scara.planning.joint.base_placement.base_study
+    chosen: object  # scara.planning.joint.base_placement.WholeArmBase
 
     def summary(self) -> str:
         t, c = self.table, self.chosen
@@ -336,8 +302,6 @@ class BasePage:
 
 
 def base_page(scenario) -> BasePage:
-    """The base study of ``scenario`` (:func:`~scara.planning.whole_arm_base.base_study`) and the rule's choice."""
-    from ..planning.whole_arm_base import base_study, place_whole_arm_base
-
+    """The base study of ``scenario`` (:func:`~scara.planning.joint.base_placement.base_study`) and the rule's choice."""
     table = base_study(scenario)
     return BasePage(scenario, table, place_whole_arm_base(scenario, table=table))

@@ -15,8 +15,7 @@ stands where the scenario's ``[base]`` puts it.
   (:func:`scara.planning.hand.reference.shortest_path`), compared with a
   plan's hand length under every metric.
 * **Geometric path**: the hand on the polyline
-  (:class:`scara.motion.path.HandPath`), after checking that every point of
-  it is in reach.
+  (:class:`scara.motion.path.HandPath`).
 """
 
 from __future__ import annotations
@@ -25,7 +24,6 @@ import numpy as np
 
 from ..._arrays import as_pairs
 from ...model.arm import inverse_kinematics
-from ...motion.path import HandPath, check_in_reach
 from ...world.scenario import Scenario
 from ..edges import DiscreteEdges, NodesOnly
 from ..interfaces import Optimum
@@ -41,6 +39,11 @@ class CartesianSpace:
     """The hand's position in the map plane [m]; the sampling box is the scenario's bounds."""
 
     dim = 2
+    #: What one state is called, in reports; and whether a query end has several states, named by branch
+    #: (one state, the hand position itself).
+    state_word, branched = "point", False
+    #: What a plan in this space is, in a figure's words.
+    label = "hand only (the paper)"
     metrics = METRICS
     edge_checks = ("exact", "discrete", "nodes-only")
     periodic = False
@@ -51,8 +54,17 @@ class CartesianSpace:
     #: What a plan is measured by (a :class:`~scara.planning.query.PlanResult` attribute): the hand's length [m],
     #: whatever the metric, as the exact optimum is.
     measure = "length_m"
-    #: The optimum oracle's kind: exact (:func:`~scara.planning.hand.reference.shortest_path`).
-    optimum_kind = "exact"
+    #: The optimum oracle's kind: exact (:func:`~scara.planning.hand.reference.shortest_path`), and its unit.
+    optimum_kind, optimum_unit = "exact", "m"
+    #: The elbow branch matters: the joints follow the hand by inverse kinematics on it (and eqs. (10)-(11) use it).
+    uses_elbow = True
+    #: A path can be shortcut exactly (:meth:`shortcut`).
+    shortcuts = True
+
+    @staticmethod
+    def placed(scenario: Scenario) -> Scenario:
+        """The scenario with the arm where hand plans stand it: at ``[base]``, as loaded."""
+        return scenario
 
     def __init__(self, scenario: Scenario):
         self.scenario = scenario
@@ -130,12 +142,18 @@ class CartesianSpace:
         """The exact shortest collision-free hand path [m] (:func:`~scara.planning.hand.reference.shortest_path`),
         compared with a plan's hand length whatever the metric."""
         ref = shortest_path(self.scenario)
-        return Optimum(ref.length_m if ref.found else None, "m", self.optimum_kind, "exact", self.measure,
+        return Optimum(ref.length_m if ref.found else None, self.optimum_unit, self.optimum_kind, "exact", self.measure,
                        self.metrics, ref)
 
-    def geometric_path(self, path: np.ndarray) -> HandPath:
-        """The hand on the polyline ``path`` [m] (:class:`~scara.motion.path.HandPath`); an
-        :class:`scara.model.arm.UnreachableError` if any point of it is out of reach."""
-        pts = np.asarray(path, dtype=float)
-        check_in_reach(pts, self.arm)
-        return HandPath.through(pts)
+    def shortcut(self, path: np.ndarray) -> np.ndarray:
+        """The path with every corner cut that the exact edge check allows (:func:`scara.motion.shortcut.shortcut`)."""
+        from ...motion.shortcut import shortcut  # the motion code loads when a motion is asked for
+
+        return shortcut(path, self.scenario)
+
+    def geometric_path(self, path: np.ndarray):
+        """The hand on the polyline ``path`` [m] (:class:`~scara.motion.path.HandPath`; its timing checks that every
+        point of it is in the arm's reach)."""
+        from ...motion.path import HandPath  # the motion code loads when a motion is asked for
+
+        return HandPath.through(path)

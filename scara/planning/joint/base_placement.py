@@ -76,7 +76,8 @@ import pandas as pd
 
 from ...model.arm import is_reachable
 from ..hand.base_placement import CLEARANCE_M, CLEARANCE_TOL_M
-from .reference import JointReference, joint_reference, move_factor
+from .reference import JointReference, move_factor
+from .space import JointSpace
 from .validity import BaseInObstacleError, check_base_clear
 
 #: Base grid points per metre: bases ``(i / GRID_PER_M, j / GRID_PER_M)`` [m], a 2.5 cm grid.
@@ -140,7 +141,7 @@ def evaluate_base(scenario, base_xy_m, cells: int = COARSE_CELLS, clearance_m: f
     if not (row["reachable"] and row["clear"]):
         return row
     try:
-        ref = joint_reference(dataclasses.replace(scenario, arm=scenario.arm.at(base)), cells)
+        ref = JointSpace(dataclasses.replace(scenario, arm=scenario.arm.at(base))).reference(cells)
     except BaseInObstacleError:  # a link radius of 5 cm or more: the base is not clear for the links
         row["cost_rad"] = math.inf
         return row
@@ -238,7 +239,7 @@ def place_whole_arm_base(scenario, *, coarse_cells: int = COARSE_CELLS, full_cel
             f"take the next if that finds none.")
     counts = (f"Of the {n_reach} bases in reach of start and goal, {n_clear} are clear and from {n_found} the "
               f"{coarse_cells}-cell reference finds a motion")
-    at_hand = joint_reference(scenario, full_cells) if _clear_of_obstacles(scenario) else None
+    at_hand = JointSpace(scenario).reference(full_cells) if _clear_of_obstacles(scenario) else None
     if at_hand is None:
         hand_note = f"The hand-space base ({hand_base[0]:g}, {hand_base[1]:g}) m stands in an obstacle."
     elif at_hand.found:
@@ -256,7 +257,7 @@ def place_whole_arm_base(scenario, *, coarse_cells: int = COARSE_CELLS, full_cel
     for label in order:
         row = table.loc[label]
         base = (float(row["x_m"]), float(row["y_m"]))
-        ref = joint_reference(dataclasses.replace(scenario, arm=scenario.arm.at(base)), full_cells)
+        ref = JointSpace(dataclasses.replace(scenario, arm=scenario.arm.at(base))).reference(full_cells)
         if ref.found:
             break
         rejected.append(base)

@@ -2,10 +2,10 @@
 
 The paper plans for the hand alone (a point); this space plans for the arm,
 so that neither link enters an obstacle
-(:class:`~scara.planning.joint.validity.ArmValidity`). The arm stands at the
-scenario's whole-arm base (``[base.whole_arm]``, where the file names one:
-:meth:`scara.world.scenario.Scenario.for_whole_arm`); a base inside an
-obstacle leaves no valid configuration and is refused
+(:class:`~scara.planning.joint.validity.ArmValidity`). Whole-arm problems
+stand the arm at the scenario's whole-arm base (``[base.whole_arm]``, where
+the file names one: :meth:`JointSpace.placed`); a base inside an obstacle
+leaves no valid configuration and is refused
 (:class:`~scara.planning.joint.validity.BaseInObstacleError`).
 
 * **Topology.** Without joint limits both joints turn freely, and the space
@@ -45,7 +45,6 @@ import numpy as np
 from ..._arrays import as_pairs
 from ...geometry.links import link_points
 from ...model.arm import inverse_kinematics
-from ...motion.path import JointPath
 from ...world.scenario import Scenario
 from ..edges import DiscreteEdges, NodesOnly
 from ..interfaces import Optimum
@@ -108,9 +107,14 @@ class ArmPointsMetric(MetricSpace):
 
 @register_space("joint")
 class JointSpace:
-    """Joint angles [rad] of the scenario's arm at its whole-arm base; a torus without limits, the limits' box with them."""
+    """Joint angles [rad] of the scenario's arm; a torus without joint limits, the limits' box with them."""
 
     dim = 2
+    #: What one state is called, in reports; and whether a query end has several states, named by branch
+    #: (its inverse-kinematics configurations (elbow down, elbow up)).
+    state_word, branched = "configuration", True
+    #: What a plan in this space is, in a figure's words.
+    label = "whole arm (joint space)"
     metrics = METRICS
     edge_checks = ("certified", "discrete", "nodes-only")
     step_unit = "rad"
@@ -119,11 +123,22 @@ class JointSpace:
     #: What a plan is measured by (a :class:`~scara.planning.query.PlanResult` attribute): its cost under the
     #: metric, what the planner minimises (the grid reference's is the joint-space Euclidean length [rad]).
     measure = "cost"
-    #: The optimum oracle's kind: the grid reference, an upper bound within its resolution (a plan may beat it).
-    optimum_kind = "grid upper bound"
+    #: The optimum oracle's kind: the grid reference, an upper bound within its resolution (a plan may beat it),
+    #: and its unit.
+    optimum_kind, optimum_unit = "grid upper bound", "rad"
+    #: The configurations fix the elbow at every instant: no branch to choose.
+    uses_elbow = False
+    #: No exact shortcut of a joint-space path is built (:meth:`shortcut` refuses).
+    shortcuts = False
+
+    @staticmethod
+    def placed(scenario: Scenario) -> Scenario:
+        """The scenario with the arm where whole-arm plans stand it: at ``[base.whole_arm]`` where the file names
+        one (:meth:`~scara.world.scenario.Scenario.for_whole_arm`). The factory builds the space on it; the space
+        itself takes the arm where its scenario puts it (a base study moves it)."""
+        return scenario.for_whole_arm()
 
     def __init__(self, scenario: Scenario):
-        scenario = scenario.for_whole_arm()
         check_base_clear(scenario)  # BaseInObstacleError: no configuration could be valid
         self.scenario = scenario
         self.arm = scenario.arm
@@ -246,10 +261,17 @@ class JointSpace:
         ref = self.reference()
         description = (f"joint-space grid {ref.cells} x {ref.cells}, 16-connected: an upper bound up to a factor "
                        f"{ref.factor:.4f}")
-        return Optimum(ref.cost_rad if ref.found else None, "rad", self.optimum_kind, description, self.measure,
+        return Optimum(ref.cost_rad if ref.found else None, self.optimum_unit, self.optimum_kind, description,
+                       self.measure,
                        ("euclidean",), ref)
 
-    def geometric_path(self, path: np.ndarray) -> JointPath:
+    def shortcut(self, path: np.ndarray) -> np.ndarray:
+        """Refused: shortcutting is exact for straight hand edges only (:attr:`shortcuts` is False)."""
+        raise ValueError("shortcutting is exact for straight hand edges only; a joint-space path is timed as planned")
+
+    def geometric_path(self, path: np.ndarray):
         """The arm straight in joint space through the configurations ``path`` [rad], on this space's topology
         (:class:`~scara.motion.path.JointPath`)."""
+        from ...motion.path import JointPath  # the motion code loads when a motion is asked for
+
         return JointPath.through(np.asarray(path, dtype=float), self.topology)
