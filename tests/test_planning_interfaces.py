@@ -14,15 +14,20 @@ import shapely
 import scara
 from scara.geometry.segments import segments_free
 from scara.planning import interfaces
-from scara.planning.edges import DiscreteEdges, ExactHandEdges, NodesOnly
+from scara.planning.edges import DiscreteEdges, NodesOnly
+from scara.planning.hand.edges import ExactHandEdges
+from scara.planning.hand.space import CartesianSpace
+from scara.planning.hand.validity import HandValidity
 from scara.planning.interfaces import FREE, OUTSIDE
+from scara.planning.joint.space import JointSpace
 from scara.planning.neighbours import FixedK, unique_pairs
-from scara.planning.prm import MAX_NEIGHBOUR_PAIRS, MAX_NODES, PRMSettings, SettingsError, plan, query
-from scara.planning.roadmap import build_roadmap
+from scara.planning.prm import PRM, plan
+from scara.planning.problem import make_problem
 from scara.planning.samplers import SAMPLERS, NoFreeSpaceError, RejectionSampler, register_sampler, sample_free
-from scara.planning.spaces import CartesianSpace
-from scara.planning.validity import HandValidity
+from scara.planning.settings import MAX_NEIGHBOUR_PAIRS, MAX_NODES, PRMSettings, SettingsError
 from scara.world.scenario import Bounds, Scenario
+
+from planning_helpers import grown, registered_space, roadmap_of
 
 CIRCLES = scara.load_scenario("circles")
 SQUARES = scara.load_scenario("squares")
@@ -51,11 +56,21 @@ def test_edge_checkers_own_their_labels_and_default_step():
     space = CartesianSpace(CIRCLES)
     assert space.edge_checker("exact").label == "exact"
     assert space.edge_checker("nodes-only").label == "nodes-only"
-    assert space.edge_checker("discrete").step == DiscreteEdges.DEFAULT_STEP == 0.01
+    assert space.edge_checker("discrete").step == space.default_step == 0.01 and space.step_unit == "m"
     assert space.edge_checker("discrete", 0.05).label == "discrete 5 cm"
     assert space.edge_checker("discrete", 0.0025).label == "discrete 0.25 cm"
-    r = plan(CIRCLES, 100, edge_check="discrete", step_m=0.05)
+    r = plan(CIRCLES, 100, edge_check="discrete", step=0.05)
     assert r.roadmap.edges.label == "discrete 5 cm" and r.summary()["settings"]["edge_label"] == "discrete 5 cm"
+    assert r.summary()["settings"]["step_m"] == 0.05
+    joint = JointSpace(CIRCLES)
+    assert joint.edge_checker("discrete").step == joint.default_step == 0.01 and joint.step_unit == "rad"
+    assert joint.edge_checker("discrete", 0.05).label == "discrete 0.05 rad"
+    r = plan(CIRCLES, 100, space="joint", edge_check="discrete", step=0.05)
+    assert r.summary()["settings"]["edge_label"] == "discrete 0.05 rad" and r.summary()["settings"]["step_rad"] == 0.05
+    # The problem's step is in the space's unit, and the check's default where none is given.
+    assert make_problem(CIRCLES, edge_check="discrete").step == 0.01
+    assert make_problem(CIRCLES, "joint", edge_check="discrete").step == 0.01
+    assert make_problem(CIRCLES).step is None and make_problem(CIRCLES, "joint").step is None
 
 
 def test_the_planner_reads_no_arm_from_the_space():
@@ -67,18 +82,18 @@ def test_the_planner_reads_no_arm_from_the_space():
                 raise AttributeError("the planner must not reach past the protocol")
             return super().__getattribute__(name)
 
-    for metric in ("euclidean", "arm-max"):
-        settings = PRMSettings(300, metric=metric)
-        a = query(build_roadmap(NoArm(SQUARES), settings, rng=3), SQUARES.start, SQUARES.goal)
-        b = query(build_roadmap(CartesianSpace(SQUARES), settings, rng=3), SQUARES.start, SQUARES.goal)
-        assert a.found and np.array_equal(a.path, b.path)
+    with registered_space("no-arm-test", NoArm):
+        for metric in ("euclidean", "arm-max"):
+            a = grown(SQUARES, 300, seed=3, space="no-arm-test", metric=metric).solve()
+            b = grown(SQUARES, 300, seed=3, metric=metric).solve()
+            assert a.found and np.array_equal(a.path, b.path) and a.cost == b.cost
 
 
 # ---- staged building: every candidate kept, with its verdict and blocker -----------------------
 
 @pytest.mark.parametrize("scenario", [CIRCLES, SQUARES], ids=["circles", "squares"])
 def test_candidates_are_every_k_nearest_pair_with_an_exact_verdict(scenario):
-    rm = build_roadmap(CartesianSpace(scenario), PRMSettings(400, k=12), rng=1)
+    rm = roadmap_of(scenario, 400, k=12, seed=1)
     c = rm.candidates
     # Every k-nearest pair, by brute force, is a candidate, once.
     d = np.linalg.norm(rm.points[:, None] - rm.points[None], axis=-1)
@@ -161,30 +176,44 @@ def test_validity_blockers_and_reasons():
 
 # ---- queries ----------------------------------------------------------------------------------------
 
-def _snapshot(graph):
-    return (list(graph.nodes), [(u, list(nbrs.items())) for u, nbrs in graph.adj.items()],
-            [(u, d["pos"].tobytes()) for u, d in graph.nodes(data=True)], graph.graph.copy())
+def _snapshot(rm):
+    """Everything a roadmap holds, as bytes: its arrays and its networkx view."""
+    graph = rm.graph
+    c = rm.candidates
+    arrays = [rm.points, rm.draw_index, rm.embedding, rm.weight, rm.arc_weight, rm.adjacency.indptr,
+              rm.adjacency.indices, rm.adjacency.arc_edge, c.a, c.b, c.ok, c.blocked_by, c.checked]
+    return ([x.tobytes() for x in arrays], list(graph.nodes), [(u, list(nbrs.items())) for u, nbrs in graph.adj.items()],
+            [(u, d["pos"].tobytes()) for u, d in graph.nodes(data=True)], graph.graph.copy(), rm.edges_checked)
 
 
 def test_a_query_leaves_the_roadmap_as_it_found_it_even_when_it_fails():
-    rm = build_roadmap(CartesianSpace(CIRCLES), PRMSettings(400), rng=0)
-    before = _snapshot(rm.graph)
-    query(rm, CIRCLES.start, CIRCLES.goal)
+    prm = grown(CIRCLES, 400, seed=0)
+    before = _snapshot(prm.roadmap)
+    prm.solve(CIRCLES.start, CIRCLES.goal)
     with pytest.raises(ValueError, match="goal"):
-        query(rm, CIRCLES.start, (0.3, 0.4))  # inside a circle
-    assert _snapshot(rm.graph) == before
+        prm.solve(CIRCLES.start, (0.3, 0.4))  # inside a circle
+    assert _snapshot(prm.roadmap) == before
+
+
+def test_a_planner_without_a_roadmap_says_grow_it_first(tmp_path):
+    prm = PRM(make_problem(CIRCLES))
+    assert prm.roadmap is None
+    with pytest.raises(RuntimeError, match="grow it first"):
+        prm.solve()
+    with pytest.raises(RuntimeError, match="grow it first"):
+        prm.save(tmp_path / "none.npz")
 
 
 def test_interleaved_queries_return_what_sequential_ones_return():
-    rm = build_roadmap(CartesianSpace(SQUARES), PRMSettings(3000), rng=4)
+    prm = grown(SQUARES, 3000, seed=4)
     rng = np.random.default_rng(1)
     cand = rng.uniform(0, 0.8, (400, 2))
     ends = cand[SQUARES.is_free(cand)][:40].reshape(20, 2, 2)
-    sequential = [query(rm, s, g) for s, g in ends]
+    sequential = [prm.solve(s, g) for s, g in ends]
     results = [None] * len(ends)
 
     def run(i):
-        results[i] = query(rm, *ends[i])
+        results[i] = prm.solve(*ends[i])
 
     threads = [threading.Thread(target=run, args=(i,)) for i in range(len(ends))]
     for t in threads:
@@ -230,14 +259,43 @@ def test_an_invalid_end_says_why_before_any_work():
 
 @pytest.mark.parametrize("kwargs, field, fragment", [
     ({"n": MAX_NODES + 1}, "n", "at most"), ({"n": 10**12}, "n", "about 5 GB"),
-    ({"n": 100_000, "k": MAX_NEIGHBOUR_PAIRS}, "k", "n k must be at most"),
-    ({"edge_check": "discrete", "step_m": 1e-9}, "step_m", "at least 1e-06 m"),
-    ({"edge_check": "discrete", "step_m": True}, "step_m", "positive step"),
     ({"try_direct": 1}, "try_direct", "True or False"), ({"n": True}, "n", "positive integer"),
 ])
 def test_settings_beyond_the_machine_are_refused_up_front(kwargs, field, fragment):
     with pytest.raises(SettingsError, match=fragment) as exc:
         PRMSettings(**({"n": 100} | kwargs))
+    assert exc.value.field == field
+
+
+def test_the_neighbour_pair_limit_is_checked_for_the_space_and_before_any_work():
+    settings = PRMSettings(100_000, k=MAX_NEIGHBOUR_PAIRS)  # the limit depends on the space: checked with it
+    with pytest.raises(SettingsError, match="n k must be at most") as exc:
+        settings.check_size(2)
+    assert exc.value.field == "k"
+    PRMSettings(100, k=MAX_NEIGHBOUR_PAIRS).check_size(2)  # n k counts min(k, n) neighbours
+    with pytest.raises(SettingsError, match="n k must be at most") as exc:
+        PRMSettings(MAX_NODES, planner="prm*").check_size(2)
+    assert exc.value.field == "n" and "prm*'s k(n)" in str(exc.value)
+    with pytest.raises(SettingsError, match="n k must be at most") as exc:
+        plan(CIRCLES, 100_000, k=MAX_NEIGHBOUR_PAIRS)  # a hundred thousand samples would take seconds
+    assert exc.value.field == "k"
+
+
+@pytest.mark.parametrize("kwargs, field, fragment", [
+    ({"edge_check": "discrete", "step": 1e-9}, "step", "at least 1e-06 m"),
+    ({"edge_check": "discrete", "step": True}, "step", "positive step in metres"),
+    ({"space": "joint", "edge_check": "discrete", "step": 1e-9}, "step", "at least 1e-06 rad"),
+    ({"space": "joint", "edge_check": "discrete", "step": -1.0}, "step", "positive step in radians"),
+    ({"step": 0.01}, "step", "discrete edge check only"), ({"metric": "manhattan"}, "metric", "manhattan"),
+    ({"elbow": "left"}, "elbow", "'up' or 'down'"), ({"space": "cartesian"}, "space", "hand, joint"),
+    ({"edge_check": "certified"}, "edge_check", "check of the joint space"),
+    ({"space": "joint", "edge_check": "exact"}, "edge_check", "check of the hand space"),
+    ({"edge_check": "fuzzy"}, "edge_check", "unknown edge check 'fuzzy'"),
+])
+def test_problem_choices_are_refused_naming_the_field(kwargs, field, fragment):
+    kwargs = dict(kwargs)
+    with pytest.raises(SettingsError, match=fragment) as exc:
+        make_problem(CIRCLES, kwargs.pop("space", "hand"), **kwargs)
     assert exc.value.field == field
 
 
@@ -248,9 +306,10 @@ def test_a_negative_seed_is_named():
 
 def test_a_map_with_no_free_point_raises_no_free_space():
     full = open_map(obstacles=(scara.Rectangle((0.4, 0.4), (2.0, 2.0)),), start=(0.4, 0.7), goal=(0.4, 0.1))
-    space = CartesianSpace(full)
+    prm = PRM(make_problem(full))
     with pytest.raises(NoFreeSpaceError, match="no valid configuration in 1"):
-        build_roadmap(space, PRMSettings(10), rng=0)
+        prm.grow(10)
+    assert prm.roadmap is None
 
 
 def test_batches_are_bounded_and_change_nothing(monkeypatch):
