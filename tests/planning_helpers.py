@@ -37,3 +37,20 @@ def registered_space(name: str, cls):
         else:
             with contextlib.suppress(AttributeError):
                 del cls.name
+
+
+def path_collides(scenario, path, step_m: float = 1e-4) -> bool:
+    """Independent of the segment tests: points at most ``step_m`` apart along the hand's polyline, tested by
+    signed distance to each obstacle and distance from the base; True if any lies deeper than 1e-9 m inside an
+    obstacle or out of reach."""
+    import numpy as np
+
+    from scara.geometry.polyline import densify
+
+    pts = densify(np.asarray(path, dtype=float), step_m)
+    depth = 0.0
+    if scenario.obstacles:
+        depth = max(depth, float(-np.min(scenario.clearance(pts))))
+    r = np.hypot(*(pts - np.asarray(scenario.arm.base_xy_m)).T)
+    depth = max(depth, float(np.max(scenario.arm.r_min_m - r)), float(np.max(r - scenario.arm.r_max_m)))
+    return depth > 1e-9

@@ -15,20 +15,19 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import scara
-import scara.planning.reference
-from scara.replication.experiments import collides
+from scara.geometry.segments import segments_free
+from scara.planning.hand.reference import shortest_path
+from scara.planning.hand.space import CartesianSpace
 from scara.planning.metrics import METRICS, MetricSpace
-from scara.planning.prm import PRMSettings, build_roadmap, plan, query
-from scara.planning.roadmap import graph_from_edges
+from scara.planning.prm import plan
 from scara.planning.samplers import sample_free
+from scara.planning.search import adjacency, astar
 from scara.world.scenario import Bounds, Scenario
-from scara.planning.spaces import CartesianSpace
+
+from planning_helpers import grown, path_collides, roadmap_of
 
 CIRCLES = scara.load_scenario("circles")
 SQUARES = scara.load_scenario("squares")
-def path_collides(scenario, path) -> bool:
-    """Independent of the segment tests: dense points (0.1 mm) against point containment and reach."""
-    return collides(scenario, path)
 
 
 def test_same_seed_same_path_to_the_bit_in_another_process():
@@ -55,7 +54,7 @@ def test_samples_are_valid_and_exactly_n(sampler):
     space = CartesianSpace(SQUARES)
     pts, drawn = sample_free(space, 500, np.random.default_rng(0), sampler)
     assert pts.shape == (500, 2) and drawn >= 500
-    assert np.all(space.valid_points(pts))
+    assert np.all(SQUARES.is_free(pts))
     again, _ = sample_free(space, 500, np.random.default_rng(0), sampler)
     assert np.array_equal(pts, again)
 
@@ -67,20 +66,21 @@ def test_batched_sampling_equals_one_at_a_time_rejection():
     rng = np.random.default_rng(11)
     # The sampler draws batches from the same stream; replay it draw by draw.
     stream = space.lower + (space.upper - space.lower) * rng.random((drawn + 10_000, 2))
-    valid = stream[space.valid_points(stream)]
+    valid = stream[CIRCLES.is_free(stream)]
     np.testing.assert_array_equal(pts, valid[:50])
 
 
 @pytest.mark.parametrize("metric", ["euclidean", "arm-max"])
 def test_nodes_are_the_samples_renumbered_so_that_neighbours_have_nearby_ids(metric):
     space = CartesianSpace(CIRCLES)
-    rm = build_roadmap(space, PRMSettings(2000, metric=metric), rng=4)
+    rm = roadmap_of(CIRCLES, 2000, metric=metric, seed=4)
     drawn, _ = sample_free(space, 2000, np.random.default_rng(4))
     # The same point set, each point once: a permutation of the draws.
     draw_index = {p: i for i, p in enumerate(map(tuple, drawn.tolist()))}
     draw_id = np.array([draw_index[p] for p in map(tuple, rm.points.tolist())])
     assert np.array_equal(np.sort(draw_id), np.arange(2000))
     np.testing.assert_array_equal(drawn[draw_id], rm.points)
+    assert np.array_equal(rm.draw_index, draw_id)  # the roadmap knows each node's place in the stream
     # Leaf order is for locality only: edges join far closer ids than in draw order.
     a, b = np.array(list(rm.graph.edges())).T
     assert 10 * np.median(np.abs(a - b)) < np.median(np.abs(draw_id[a] - draw_id[b]))
@@ -99,35 +99,164 @@ def test_roadmap_graph_structure():
         assert w == pytest.approx(math.dist(g.nodes[u]["pos"], g.nodes[v]["pos"]), abs=1e-15)
 
 
-def test_fast_graph_equals_the_public_networkx_construction():
+def _public_graph(rm):
+    """The roadmap's graph as networkx's public API builds it: the nodes, then the accepted candidates in order."""
+    c = rm.candidates
+    ref = nx.Graph()
+    ref.add_nodes_from(range(rm.n_nodes))
+    ref.add_weighted_edges_from(zip(c.a[c.ok].tolist(), c.b[c.ok].tolist(), rm.weight[c.ok].tolist()))
+    return ref
+
+
+def _assert_same_graph(graph, ref, points):
+    assert list(graph) == list(ref)
+    assert {u: dict(nbrs) for u, nbrs in graph.adj.items()} == {u: dict(nbrs) for u, nbrs in ref.adj.items()}
+    # The same neighbour order, so searches on either break ties identically.
+    assert [list(graph.adj[u]) for u in graph] == [list(ref.adj[u]) for u in ref]
+    assert np.array_equal(np.array([p for _, p in graph.nodes(data="pos")]).reshape(points.shape), points)
+
+
+@pytest.mark.parametrize("planner", ["prm", "lazy-prm"])
+@pytest.mark.parametrize("metric", METRICS)
+def test_the_roadmap_graph_equals_the_public_networkx_construction(metric, planner):
+    prm = grown(SQUARES, 600, seed=5, metric=metric, planner=planner)  # more than CPython's 257 shared small ints
+    rm = prm.roadmap
+    _assert_same_graph(rm.graph, _public_graph(rm), rm.points)
+    c = rm.candidates
+    assert np.all(c.a < c.b) and np.all(np.diff(c.keys) > 0)  # each pair once, sorted
+    # The weights are the metric's distances between the nodes.
+    emb = rm.metric.embed(rm.points)
+    np.testing.assert_array_equal(rm.weight, rm.metric.distance(emb[c.a], emb[c.b]))
+    if planner == "lazy-prm":
+        assert rm.graph.number_of_edges() == len(c)  # nothing is known blocked before a query
+        before = rm.graph
+        prm.solve()
+        assert np.any(c.checked) and not np.all(c.checked)
+        assert rm.graph is not before  # built again: the query found edges blocked
+        _assert_same_graph(rm.graph, _public_graph(rm), rm.points)
+        assert rm.n_edges == rm.graph.number_of_edges() < len(c)
+    else:
+        assert np.all(c.checked) and rm.graph is rm.graph  # built once
+
+
+def test_the_adjacency_lists_each_nodes_arcs_in_networkxs_order():
+    """CSR arcs in the order networkx's add_edges_from fills each node's adjacency, for any edge order."""
     rng = np.random.default_rng(5)
-    n = 600  # more than the 257 small ints that CPython shares anyway
-    pts = rng.uniform(size=(n, 2))
+    n = 600
     a = rng.integers(0, n, 3000)
     b = rng.integers(0, n, 3000)
-    keep = a < b
-    key = np.unique(a[keep] * n + b[keep])
+    keep = a != b
+    key = np.unique(np.minimum(a, b)[keep] * n + np.maximum(a, b)[keep])
     a, b = key // n, key % n
     shuffle = rng.permutation(len(a))  # any edge order, not only sorted
-    a, b = a[shuffle], b[shuffle]
-    w = rng.uniform(size=len(a))
-    fast = graph_from_edges(pts, a, b, w)
+    flip = rng.random(len(a)) < 0.5  # either end first
+    a, b = np.where(flip, b, a)[shuffle], np.where(flip, a, b)[shuffle]
+    adj = adjacency(n, a, b)
     ref = nx.Graph()
-    ref.add_nodes_from(range(len(pts)))
-    ref.add_weighted_edges_from(zip(a.tolist(), b.tolist(), w.tolist()))
-    assert list(fast) == list(ref)
-    assert {u: dict(nbrs) for u, nbrs in fast.adj.items()} == {u: dict(nbrs) for u, nbrs in ref.adj.items()}
-    assert np.array_equal([p for _, p in fast.nodes(data="pos")], pts)
-    # The same adjacency order, so searches break ties identically.
-    assert [list(fast.adj[u]) for u in fast] == [list(ref.adj[u]) for u in ref]
-    # Both directions of an edge share one attribute dict, as in networkx.
-    u, v = a[0], b[0]
-    assert fast.adj[u][v] is fast.adj[v][u]
-    # One int object per node id, however many entries name it.
-    keys = {id(k) for k in fast._node} | {id(k) for nbrs in fast._adj.values() for k in nbrs}
-    assert len(keys) == len(pts)
-    fast.add_edge(0, n - 1, weight=1.0)  # still a working graph
-    assert fast.has_edge(n - 1, 0)
+    ref.add_nodes_from(range(n))
+    ref.add_edges_from(zip(a.tolist(), b.tolist()))
+    for u in range(n):
+        arcs = slice(adj.indptr[u], adj.indptr[u + 1])
+        assert adj.indices[arcs].tolist() == list(ref.adj[u])
+        e = adj.arc_edge[arcs]
+        assert np.all((a[e] == u) | (b[e] == u)) and np.array_equal(np.where(a[e] == u, b[e], a[e]), adj.indices[arcs])
+    assert adj.n_nodes == n and adj.n_edges == len(a)
+    pos = adj.edge_arcs()
+    assert np.all(adj.arc_edge[pos] == np.arange(len(a))[:, None])
+
+
+def _nx_astar(n, graph, start_links, goal_links, h):
+    """networkx's astar_path on the public graph with a virtual start (id n) and goal (id n + 1).
+
+    A directed copy, so that the virtual start is no node's neighbour and the goal comes after each node's roadmap
+    neighbours, as the links are tried by the roadmap's search."""
+    d = graph.to_directed()
+    d.add_weighted_edges_from((n, v, w) for v, w in start_links)
+    d.add_weighted_edges_from((v, n + 1, w) for v, w in goal_links)
+    h_of = dict(enumerate(h.tolist())) | {n + 1: 0.0}
+    try:
+        return nx.astar_path(d, n, n + 1, heuristic=lambda u, _: h_of[u], weight="weight")
+    except nx.NetworkXNoPath:
+        return None
+
+
+def _links(rm, end, goal):
+    """An end's links as the eager query makes them: its k nearest nodes, in order, whose exact edge is free."""
+    sc = rm.problem.scenario
+    e = rm.metric.embed(np.array([end]))
+    _, near = rm.metric.knn(rm.tree, e, rm.k)
+    near = near[0]
+    ok = segments_free(np.repeat([end], len(near), axis=0), rm.points[near], sc.obstacles, sc.arm)
+    w = rm.metric.distance(e, rm.embedding[near])
+    return [(int(v), float(wv)) for v, wv, good in zip(near, w, ok) if good]
+
+
+@pytest.mark.parametrize("metric", METRICS)
+@pytest.mark.parametrize("scenario", [CIRCLES, SQUARES], ids=["circles", "squares"])
+def test_the_query_path_is_networkxs_astar_path_ties_included(scenario, metric):
+    prm = grown(scenario, 700, seed=6, metric=metric, try_direct=False)
+    rm = prm.roadmap
+    graph = rm.graph
+    rng = np.random.default_rng(3)
+    cand = rng.uniform(0, 0.8, (200, 2))
+    ends = [(scenario.start, scenario.goal)] + [tuple(p) for p in cand[scenario.is_free(cand)][:24].reshape(-1, 2, 2)]
+    found = 0
+    for start, goal in ends:
+        r = prm.solve(start, goal)
+        h = rm.metric.distance(np.vstack([rm.embedding, rm.metric.embed(np.array([start]))]),
+                               rm.metric.embed(np.array([goal]))[0])
+        route = _nx_astar(rm.n_nodes, graph, _links(rm, start, True), _links(rm, goal, False), h)
+        assert r.found == (route is not None)
+        if route is not None:
+            found += 1
+            assert r.node_path == route[1:-1]
+    assert found >= 10
+
+
+def _lattice(m: int, rng):
+    """A unit-weight m x m grid graph, its edges in a random order and direction, 10 % of them blocked."""
+    idx = np.arange(m * m).reshape(m, m)
+    a = np.concatenate([idx[:, :-1].ravel(), idx[:-1, :].ravel()])
+    b = np.concatenate([idx[:, 1:].ravel(), idx[1:, :].ravel()])
+    order = rng.permutation(len(a))
+    flip = rng.random(len(a)) < 0.5
+    a, b = np.where(flip, b, a)[order], np.where(flip, a, b)[order]
+    return a, b, rng.random(len(a)) < 0.1
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_astar_is_networkxs_on_graphs_full_of_ties(seed):
+    """A grid of unit edges has many shortest paths between two nodes: A* must pick networkx's, with a zero
+    heuristic (Dijkstra's order) and with a consistent one (the grid distance to the nearest goal link)."""
+    rng = np.random.default_rng(seed)
+    m = 16
+    n = m * m
+    a, b, blocked = _lattice(m, rng)
+    w = np.ones(len(a))
+    graph = nx.Graph()
+    graph.add_nodes_from(range(n))
+    graph.add_weighted_edges_from(zip(a.tolist(), b.tolist(), w.tolist()))
+    graph.remove_edges_from(zip(a[blocked].tolist(), b[blocked].tolist()))
+    adj = adjacency(n, a, b)
+    arc_weight = adj.arc_weights(w, ~blocked)  # an inf arc is not used, as a missing edge
+    backwards = adjacency(n, a[::-1], b[::-1])  # the same graph, each node's arcs in another order
+    back_weight = backwards.arc_weights(w[::-1], ~blocked[::-1])
+    xy = np.stack(np.divmod(np.arange(n), m), axis=1)
+    differs = 0
+    for trial in range(12):
+        start_links = [(int(v), float(rng.integers(1, 3))) for v in rng.choice(n, 3, replace=False)]
+        goal_links = [(int(v), 1.0) for v in rng.choice(n, 3, replace=False)]
+        if trial % 2:
+            h = np.zeros(n + 1)
+        else:
+            goal_xy = xy[[v for v, _ in goal_links]]
+            h = np.abs(xy[:, None] - goal_xy[None]).sum(axis=-1).min(axis=1).astype(float)
+            h = np.append(h, 0.0)  # at the virtual start
+        h_of = lambda ids: np.append(h, 0.0)[ids]  # noqa: E731  (and 0 at the virtual goal)
+        route = astar(adj, arc_weight, start_links, goal_links, h_of)
+        assert route == _nx_astar(n, graph, start_links, goal_links, h)
+        differs += astar(backwards, back_weight, start_links, goal_links, h_of) != route
+    assert differs > 0  # the ties are real: another arc order picks another of the shortest paths
 
 
 def test_a_plan_leaves_no_reference_cycle_behind():
@@ -149,9 +278,7 @@ def test_a_plan_leaves_no_reference_cycle_behind():
 
 @pytest.mark.parametrize("metric", METRICS)
 def test_candidate_edges_are_the_k_nearest_by_brute_force(metric):
-    space = CartesianSpace(SQUARES)
-    settings = PRMSettings(150, k=5, metric=metric, edge_check="nodes-only")
-    rm = build_roadmap(space, settings, rng=2)
+    rm = roadmap_of(SQUARES, 150, k=5, metric=metric, edge_check="nodes-only", seed=2)
     ms = MetricSpace(metric, SQUARES.arm)
     emb = ms.embed(rm.points)
     d = ms.distance(emb[:, None, :], emb[None, :, :])
@@ -203,11 +330,13 @@ def test_metric_distances_equal_scipys_on_any_leading_shape(metric):
 
 
 def test_one_roadmap_serves_many_queries_and_is_left_unchanged():
-    rm = build_roadmap(CartesianSpace(CIRCLES), PRMSettings(500), rng=0)
+    prm = grown(CIRCLES, 500, seed=0)
+    rm = prm.roadmap
     nodes, edges = rm.n_nodes, rm.n_edges
-    a = query(rm, CIRCLES.start, CIRCLES.goal)
-    b = query(rm, CIRCLES.goal, CIRCLES.start)
-    c = query(rm, (0.35, 0.75), (0.45, 0.05))
+    a = prm.solve(CIRCLES.start, CIRCLES.goal)
+    b = prm.solve(CIRCLES.goal, CIRCLES.start)
+    c = prm.solve((0.35, 0.75), (0.45, 0.05))
+    assert np.array_equal(prm.solve().path, a.path)  # the scenario's query by default
     assert a.found and b.found and c.found
     assert (rm.n_nodes, rm.n_edges) == (nodes, edges)
     assert b.length_m == pytest.approx(a.length_m, rel=1e-12)  # undirected
@@ -215,21 +344,21 @@ def test_one_roadmap_serves_many_queries_and_is_left_unchanged():
 
 
 def test_query_rejects_an_invalid_start():
-    rm = build_roadmap(CartesianSpace(CIRCLES), PRMSettings(50), rng=0)
+    prm = grown(CIRCLES, 50, seed=0)
     with pytest.raises(ValueError, match="start"):
-        query(rm, (0.3, 0.4), CIRCLES.goal)
+        prm.solve((0.3, 0.4), CIRCLES.goal)
 
 
 @pytest.mark.parametrize(
     "kwargs, fragment",
     [({"n": 0}, "n must be a positive integer"), ({"n": 2.5}, "n must be"), ({"k": -1}, "k must be"),
      ({"metric": "manhattan"}, "unknown metric"), ({"sampler": "sobol"}, "unknown sampler"),
-     ({"edge_check": "fuzzy"}, "unknown edge check"), ({"edge_check": "discrete", "step_m": 0.0}, "positive step")],
+     ({"edge_check": "fuzzy"}, "unknown edge check"), ({"edge_check": "discrete", "step": 0.0}, "positive step")],
 )
 def test_bad_settings_raise(kwargs, fragment):
     args = {"n": 10} | kwargs
     with pytest.raises(ValueError, match=fragment):
-        PRMSettings(**args)
+        plan(CIRCLES, **args)
 
 
 def walled_scenario() -> Scenario:
@@ -262,17 +391,19 @@ def test_a_star_cost_equals_scipy_dijkstra_on_the_same_roadmap(scenario, metric)
     """Whatever the node numbering and ties, the cost is the roadmap's shortest."""
     import scipy.sparse.csgraph
 
-    rm = build_roadmap(CartesianSpace(scenario), PRMSettings(700, metric=metric), rng=6)
-    r = query(rm, scenario.start, scenario.goal)
+    prm = grown(scenario, 700, metric=metric, seed=6)
+    rm = prm.roadmap
+    r = prm.solve(scenario.start, scenario.goal)
     # The query's rule, written out again: the k nearest nodes under the metric, exact edge checks.
     n, ends = len(rm.points), np.array([scenario.start, scenario.goal])
     ends_emb = rm.metric.embed(ends)
-    _, near = rm.metric.knn(rm.tree, ends_emb, rm.settings.k)
+    _, near = rm.metric.knn(rm.tree, ends_emb, rm.k)
     rows, cols, weights = [], [], []
     for u, v, w in rm.graph.edges(data="weight"):
         rows.append(u), cols.append(v), weights.append(w)
     for end in range(2):
-        ok = rm.space.valid_edges(np.repeat(ends[end : end + 1], len(near[end]), axis=0), rm.points[near[end]])
+        ok = segments_free(np.repeat(ends[end : end + 1], len(near[end]), axis=0), rm.points[near[end]],
+                           scenario.obstacles, scenario.arm)
         for v in near[end][ok]:
             rows.append(n + end), cols.append(v), weights.append(rm.metric.distance(ends_emb[end], rm.embedding[v]))
     from scipy.sparse import coo_array
@@ -304,11 +435,12 @@ def collision_counts():
             for mode, step in (("exact", 0.01), ("nodes-only", 0.01), ("discrete", 0.05)):
                 found = colliding = shorter = 0
                 for seed in SEEDS:
-                    r = plan(sc, n, seed=seed, edge_check=mode, step_m=step, try_direct=False)  # the paper's setting
+                    r = plan(sc, n, seed=seed, edge_check=mode, step=step if mode == "discrete" else None,
+                             try_direct=False)  # the paper's setting
                     if r.found:
                         found += 1
                         colliding += path_collides(sc, r.path)
-                        shorter += r.length_m < scara.planning.reference.shortest_path(sc).length_m - 1e-12
+                        shorter += r.length_m < shortest_path(sc).length_m - 1e-12
                 counts[sc.name, n, mode] = (found, colliding, shorter)
     return counts
 
@@ -370,7 +502,7 @@ def test_exact_paths_on_random_maps_are_free_in_reach_and_not_shorter_than_optim
         return
     assert np.array_equal(r.path[0], start) and np.array_equal(r.path[-1], goal)
     assert not path_collides(sc, r.path)
-    ref = scara.planning.reference.shortest_path(dataclasses.replace(sc, start=start, goal=goal))
+    ref = shortest_path(dataclasses.replace(sc, start=start, goal=goal))
     assert ref.found and r.length_m >= ref.length_m - 1e-9
 
 
