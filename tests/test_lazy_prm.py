@@ -14,22 +14,25 @@ import pytest
 
 import scara
 from scara.planning.neighbours import KStar
-from scara.planning.prm import PLANNERS, PRMSettings, SettingsError, make_space, plan, query
-from scara.planning.roadmap import build_roadmap
+from scara.planning.prm import PLANNERS, LazyPRM, LazyPRMStar, PRMSettings, SettingsError, plan
 from scara.world.generators import random_circles
+
+from planning_helpers import grown, roadmap_of
 
 
 def test_kstar_gives_the_issues_numbers_in_two_dimensions():
     # k(n) = ceil(e (1 + 1/2) ln n): 19, 29, 38 at 100, 1000, 10 000 (OMPL's KStarStrategy).
     rule = KStar(2)
     assert [rule.k_for(n) for n in (100, 1000, 10_000)] == [19, 29, 38]
-    assert [PRMSettings(n, planner="prm*").k_for(n) for n in (100, 1000, 10_000)] == [19, 29, 38]
-    assert PRMSettings(1000, k=7, planner="prm").k_for(1000) == 7
+    assert [PRMSettings(n, planner="prm*").k_for(n, 2) for n in (100, 1000, 10_000)] == [19, 29, 38]
+    assert PRMSettings(1000, k=7, planner="prm").k_for(1000, 2) == 7
+    assert [roadmap_of(scara.load_scenario("circles"), n, planner=p).k for n, p in ((100, "prm*"), (300, "lazy-prm*"),
+                                                                                    (100, "prm"))] == [19, 24, 10]
 
 
 def test_prm_star_candidates_are_the_k_of_n_nearest_by_brute_force():
     sc = scara.load_scenario("circles")
-    rm = build_roadmap(make_space(sc, "hand"), PRMSettings(400, planner="prm*"), rng=3)
+    rm = roadmap_of(sc, 400, planner="prm*", seed=3)
     k = KStar(2).k_for(400)
     d = np.linalg.norm(rm.points[:, None] - rm.points[None], axis=2)
     np.fill_diagonal(d, np.inf)
@@ -47,9 +50,9 @@ def test_unknown_planner_is_a_settings_error_naming_it():
 def reference_cost(sc, n, seed, planner, space="hand"):
     """The shortest roadmap path's cost by networkx's Dijkstra on the eager graph plus checked end links."""
     eager = "prm*" if planner.endswith("*") else "prm"
-    state_space = make_space(sc, space)
-    rm = build_roadmap(state_space, PRMSettings(n, planner=eager, edge_check="exact" if space == "hand" else "certified"),
-                       rng=seed)
+    rm = roadmap_of(sc, n, planner=eager, space=space, seed=seed)
+    assert rm.edges.kind == ("exact" if space == "hand" else "certified")
+    state_space = rm.space
     g = nx.Graph(rm.graph)
     k = rm.neighbours.k_for(rm.n_nodes)
     for side, value in (("s", sc.start), ("t", sc.goal)):
@@ -77,8 +80,7 @@ def reference_cost(sc, n, seed, planner, space="hand"):
 def test_lazy_returns_its_eager_twins_path(space, twin):
     lazy, eager = twin
     for name in ("circles", "squares"):
-        sc = scara.load_scenario(name)
-        sc = sc.for_whole_arm() if space == "joint" else sc
+        sc = scara.load_scenario(name)  # the joint space stands the arm at the whole-arm base itself
         for seed in range(3):
             e = plan(sc, 600, seed=seed, planner=eager, space=space, try_direct=False)
             z = plan(sc, 600, seed=seed, planner=lazy, space=space, try_direct=False)
@@ -115,7 +117,7 @@ def test_several_goal_configurations_are_all_tried_in_the_joint_space():
     The independent Dijkstra joins both and finds the cheapest; the lazy
     planner must match it on every seed (and the eager twin agrees).
     """
-    sc = scara.load_scenario("squares").for_whole_arm()
+    sc = scara.load_scenario("squares")
     branches = set()
     for seed in range(4):
         z = plan(sc, 500, seed=seed, planner="lazy-prm", space="joint", try_direct=False)
@@ -127,11 +129,14 @@ def test_several_goal_configurations_are_all_tried_in_the_joint_space():
 
 def test_a_lazy_roadmap_remembers_what_it_checked():
     sc = scara.load_scenario("squares")
-    rm = build_roadmap(make_space(sc, "hand"), PRMSettings(1000, planner="lazy-prm*", try_direct=False), rng=1)
-    first = query(rm, sc.start, sc.goal)
+    prm = grown(sc, 1000, planner="lazy-prm*", try_direct=False, seed=1)
+    assert isinstance(prm, LazyPRMStar) and isinstance(prm, LazyPRM) and not prm.eager
+    rm = prm.roadmap
+    assert not rm.candidates.checked.any() and rm.candidates.ok.all()  # nothing checked before a query
+    first = prm.solve(sc.start, sc.goal)
     checked = rm.candidates.checked.copy()
     assert checked.any() and first.found
-    again = query(rm, sc.start, sc.goal)
+    again = prm.solve(sc.start, sc.goal)
     # No roadmap edge is checked twice: the second query checks only its own end links (at most one per side).
     assert np.array_equal(rm.candidates.checked, checked)
     assert again.edges_checked <= 2 and again.cost == first.cost
