@@ -21,12 +21,11 @@ import pytest
 import shapely
 
 import scara.planning.samplers as samplers
-from scara.cli import main
 from scara.geometry.links import link_points
-from scara.planning.joint_space import JointSpace, wrap
+from scara.planning.hand.space import CartesianSpace
+from scara.planning.joint.space import JointSpace, wrap
 from scara.planning.prm import PRMSettings, plan
-from scara.planning.samplers import SAMPLERS, NoFreeSpaceError, make_sampler
-from scara.planning.spaces import CartesianSpace
+from scara.planning.samplers import SAMPLERS, NoFreeSpaceError, make_sampler, sample_free
 from scara.world.scenario import load_scenario
 from shapely_oracle import shapely_bracket
 
@@ -35,7 +34,8 @@ PAIR_SAMPLERS = ("gaussian", "bridge")
 
 
 def joint_space(name: str = "circles", limits_rad=None) -> JointSpace:
-    sc = load_scenario(name).for_whole_arm()
+    """The joint space of the map ``name`` (the space stands the arm at the whole-arm base itself)."""
+    sc = load_scenario(name)
     if limits_rad is not None:
         sc = dataclasses.replace(sc, joint_limits_rad=limits_rad)
     return JointSpace(sc)
@@ -72,8 +72,9 @@ class Counting:
 # ---- the papers' loops, one pair at a time ------------------------------------------------------------
 
 
-def reference(name: str, space, seed: int, n: int) -> tuple[np.ndarray, int, int]:
-    """The sampler ``name`` as a plain loop: (kept states, pairs used, validity checks up to the n-th kept)."""
+def reference(name: str, space, seed: int, n: int) -> tuple[np.ndarray, np.ndarray, int, int]:
+    """The sampler ``name`` as a plain loop: (kept states, the pair each came from (0-based), pairs used, validity
+    checks up to the n-th kept)."""
     uniform, normal = np.random.default_rng(seed).spawn(2)
     lower, upper = np.asarray(space.lower, dtype=float), np.asarray(space.upper, dtype=float)
     sigma = 0.1 * math.dist(lower.tolist(), upper.tolist())  # 0.1 x the box's diagonal (math.dist: the same float)
@@ -87,7 +88,7 @@ def reference(name: str, space, seed: int, n: int) -> tuple[np.ndarray, int, int
         q2 = q + sigma * normal.standard_normal(2)
         return wrap(q2) if periodic else q2  # beyond a box: left for the checker to refuse
 
-    kept, pairs, checks = [], 0, 0
+    kept, index, pairs, checks = [], [], 0, 0
     while len(kept) < n:
         q1 = lower + (upper - lower) * uniform.random(2)
         pairs += 1
@@ -97,6 +98,7 @@ def reference(name: str, space, seed: int, n: int) -> tuple[np.ndarray, int, int
             checks += 2
             if v1 != v2:
                 kept.append(q1 if v1 else q2)
+                index.append(pairs - 1)
         else:
             checks += 1
             if ok(q1):
@@ -109,7 +111,8 @@ def reference(name: str, space, seed: int, n: int) -> tuple[np.ndarray, int, int
             checks += 1
             if ok(mid):
                 kept.append(mid)
-    return np.array(kept), pairs, checks
+                index.append(pairs - 1)
+    return np.array(kept), np.array(index), pairs, checks
 
 
 @pytest.mark.parametrize("batch", [None, 7, 1])
@@ -120,12 +123,13 @@ def test_batched_states_are_the_one_at_a_time_loops_bit_for_bit(name, space_name
         monkeypatch.setattr(samplers, "MAX_BATCH", batch)
     space = SPACES[space_name]()
     n = 40 if name == "gaussian" else (25 if space.name == "hand" else 6)
-    want, pairs, checks = reference(name, space, 5, n)
+    want, want_index, pairs, checks = reference(name, space, 5, n)
     counting = Counting(space.validity())
     sampler = make_sampler(name, space, counting, np.random.default_rng(5))
-    got, drawn = sampler.sample(n)
-    assert got.shape == (n, 2) and drawn == pairs
+    got, index = sampler.sample(n)
+    assert got.shape == (n, 2) and index[-1] + 1 == pairs
     assert np.array_equal(got, want)  # bit for bit
+    assert np.array_equal(index, want_index)  # the draw each state came from
     # The counter is every state the checker saw; one pair per batch stops exactly at the n-th kept state.
     assert sampler.validity_checks == counting.states
     if batch == 1:
@@ -164,20 +168,30 @@ def test_every_state_is_valid_and_the_counter_counts_every_check(name, space_nam
     n = 2000 if space.name == "hand" or name not in ("bridge",) else 300
     counting = Counting(space.validity())
     sampler = make_sampler(name, space, counting, np.random.default_rng(1))
-    pts, drawn = sampler.sample(n)
-    assert pts.shape == (n, 2) and drawn >= 1
+    pts, index = sampler.sample(n)
+    assert pts.shape == (n, 2) and index.shape == (n,) and index[0] >= 0 and np.all(np.diff(index) > 0)
     assert np.all(space.validity().valid(pts))
-    assert sampler.validity_checks == counting.states > 0
-    again, drawn_again = make_sampler(name, space, space.validity(), np.random.default_rng(1)).sample(n)
-    assert np.array_equal(pts, again) and drawn == drawn_again  # same seed, same bits
+    assert sampler.validity_checks == counting.states > 0 and sampler.drawn > index[-1]
+    again, index_again = make_sampler(name, space, space.validity(), np.random.default_rng(1)).sample(n)
+    assert np.array_equal(pts, again) and np.array_equal(index, index_again)  # same seed, same bits
+    states, drawn = sample_free(space, n, np.random.default_rng(1), name)
+    assert np.array_equal(states, pts) and drawn == index[-1] + 1
 
 
-def test_a_second_call_continues_the_streams():
-    space = CartesianSpace(SQUARES)
-    sampler = make_sampler("gaussian", space, space.validity(), np.random.default_rng(2))
-    a, _ = sampler.sample(100)
-    b, _ = sampler.sample(100)
-    assert not np.array_equal(a, b) and np.all(space.valid_points(b))
+@pytest.mark.parametrize("space_name", ["hand-squares", "joint-torus", "joint-box"])
+@pytest.mark.parametrize("name", ["uniform", "halton", *PAIR_SAMPLERS])
+def test_calls_in_turn_continue_the_stream_as_one_call(name, space_name):
+    """sample(n1), sample(n2), ... gives the states and draw indices of one sample(n1 + n2 + ...), whatever the
+    batches each call made; the validity checks spent may differ (a call's last batch judges states kept for later)."""
+    space = SPACES[space_name]()
+    sizes = (30, 1, 17, 52) if name != "bridge" or space.name == "hand" else (3, 1, 4, 2)
+    whole, whole_index = make_sampler(name, space, space.validity(), np.random.default_rng(2)).sample(sum(sizes))
+    sampler = make_sampler(name, space, space.validity(), np.random.default_rng(2))
+    parts = [sampler.sample(m) for m in sizes]
+    assert np.array_equal(np.concatenate([p for p, _ in parts]), whole)
+    assert np.array_equal(np.concatenate([i for _, i in parts]), whole_index)
+    assert [len(p) for p, _ in parts] == list(sizes)
+    assert np.all(space.validity().valid(whole))
 
 
 # ---- what distinguishes each sampler from uniform -----------------------------------------------------
@@ -270,13 +284,15 @@ def test_the_settings_the_planner_and_both_spaces_take_them(name):
     hand = plan(SQUARES, 300, sampler=name, seed=1)
     assert hand.roadmap.settings.sampler == name and hand.n_nodes == 300
     assert np.all(SQUARES.is_free(hand.roadmap.points))
-    joint = plan(CIRCLES.for_whole_arm(), 60, sampler=name, seed=1, space="joint")
+    joint = plan(CIRCLES, 60, sampler=name, seed=1, space="joint")
     assert joint.roadmap.settings.sampler == name and joint.n_nodes == 60
-    assert np.all(JointSpace(CIRCLES.for_whole_arm()).validity().valid(joint.roadmap.points))
+    assert np.all(JointSpace(CIRCLES).validity().valid(joint.roadmap.points))
     assert joint.roadmap.validity_checks > 60
 
 
 def test_the_cli_offers_the_registered_samplers(capsys):
+    from scara.cli import main
+
     assert {"uniform", "halton", "gaussian", "bridge"} <= set(SAMPLERS)
     assert main(["plan", "circles", "--sampler", "sobol"]) == 2
     err = capsys.readouterr().err
