@@ -27,9 +27,9 @@ from hypothesis import HealthCheck, assume, event, given, settings
 from hypothesis import strategies as st
 
 from scara.geometry.obstacles import Circle, Rectangle
-from scara.planning.joint_edges import MIN_ADVANCE_M, motion_bounds
-from scara.planning.joint_space import JointSpace
-from scara.planning.joint_validity import ArmValidity, BaseInObstacleError
+from scara.planning.joint.edges import MIN_ADVANCE_M, motion_bounds
+from scara.planning.joint.space import JointSpace
+from scara.planning.joint.validity import ArmValidity, BaseInObstacleError
 from scara.planning.prm import EndError, plan
 from scara.world.scenario import load_scenario
 
@@ -99,8 +99,10 @@ def shapely_violations(scenario, q) -> list[str]:
 
 
 def scenario_with(obstacles, *, rho=0.0, limits=None, base=ORIGIN, start=(0.4, 0.3), goal=(-0.4, -0.3)):
+    """The circles map's arm at ``base`` for the hand and the whole arm alike (no ``[base.whole_arm]`` of its own:
+    the joint space would stand the arm there)."""
     return dataclasses.replace(BASE_SCENARIO, obstacles=tuple(obstacles), link_radius_m=rho, joint_limits_rad=limits,
-                               arm=BASE_SCENARIO.arm.at(base), start=start, goal=goal)
+                               arm=BASE_SCENARIO.arm.at(base), start=start, goal=goal, whole_arm_base_xy_m=None)
 
 
 # ---- random maps ----------------------------------------------------------------------------
@@ -466,7 +468,7 @@ def independent_cost(result, start, goal, branches=("elbow down", "elbow up")):
     """The cheapest start-goal cost over every valid end configuration (of ``branches``), by networkx on a graph built here."""
     rm = result.roadmap
     space, metric, edges = rm.space, rm.metric, rm.edges
-    k = rm.neighbours.k_for(rm.n_nodes)
+    k = rm.k
     g = rm.graph.copy()
     ends = {}
     for side, value in (("s", start), ("g", goal)):
