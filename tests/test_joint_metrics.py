@@ -7,7 +7,7 @@ import pytest
 
 import scara
 from scara.geometry.links import link_points
-from scara.planning.joint_space import JointSpace, wrap
+from scara.planning.joint.space import JointSpace, wrap
 from scara.planning.prm import plan
 
 

@@ -23,15 +23,27 @@ import pandas as pd
 import pytest
 
 from scara.geometry.obstacles import Circle, Rectangle
-from scara.planning.joint_edges import motion_bounds
-from scara.planning.joint_reference import MOVES, JointReference, grid_moves, joint_reference, move_factor
-from scara.planning.joint_space import JointSpace
-from scara.planning.joint_validity import ArmValidity, BaseInObstacleError
-from scara.planning.whole_arm_base import (COLUMNS, base_grid, base_study, place_whole_arm_base,
-                                           rank_whole_arm)
+from scara.planning.joint import reference as joint_reference_module
+from scara.planning.joint.base_placement import (COLUMNS, base_grid, base_study, place_whole_arm_base,
+                                                 rank_whole_arm)
+from scara.planning.joint.edges import motion_bounds
+from scara.planning.joint.reference import MOVES, JointReference, grid_moves, move_factor
+from scara.planning.joint.space import JointSpace
+from scara.planning.joint.validity import ArmValidity, BaseInObstacleError
+from scara.planning.problem import make_problem
 from scara.world.scenario import load_scenario
 
 SAMPLES_PER_MOVE = 2001
+
+
+def joint_reference(sc, cells):
+    """The grid reference of ``sc``'s query in its joint space (the arm at the whole-arm base, if ``sc`` names one)."""
+    return joint_reference_module.joint_reference(JointSpace(sc), cells)
+
+
+def at_base(sc, base):
+    """``sc`` with the arm at ``base`` for the hand and the whole arm alike."""
+    return dataclasses.replace(sc, arm=sc.arm.at(base), whole_arm_base_xy_m=None)
 
 
 def hand_at(base, angle_deg, r=0.5):
@@ -41,13 +53,14 @@ def hand_at(base, angle_deg, r=0.5):
 
 def empty_map(base=(0.0, 0.0), start=None, goal=None, limits=None, obstacles=()):
     sc = load_scenario("circles")
-    return dataclasses.replace(sc, arm=sc.arm.at(base), obstacles=tuple(obstacles), start=start or sc.start,
+    return dataclasses.replace(at_base(sc, base), obstacles=tuple(obstacles), start=start or sc.start,
                                goal=goal or sc.goal, joint_limits_rad=limits)
 
 
 def assert_path_free(sc, ref: JointReference):
     """Every move sampled at SAMPLES_PER_MOVE configurations, all valid (exact test); ends are IK configurations."""
     assert ref.found and ref.path.shape[0] >= 2
+    sc = sc.for_whole_arm()  # where the joint space stands the arm
     space, validity = JointSpace(sc), ArmValidity(sc)
     t = np.linspace(0.0, 1.0, SAMPLES_PER_MOVE)
     for a, b in zip(ref.path[:-1], ref.path[1:]):
@@ -73,8 +86,9 @@ def best_straight(sc, ref: JointReference) -> float:
 @pytest.mark.parametrize("name, whole", [("circles", False), ("circles", True), ("squares", True)])
 def test_path_is_free_under_dense_sampling(name, whole):
     sc = load_scenario(name)
-    sc = sc.for_whole_arm() if whole else sc
+    sc = sc if whole else at_base(sc, sc.arm.base_xy_m)  # the joint space takes the whole-arm base, if named
     ref = joint_reference(sc, 256)
+    assert JointSpace(sc).arm.base_xy_m == (sc.whole_arm_base_xy_m if whole else sc.arm.base_xy_m)
     assert_path_free(sc, ref)
     assert ref.joined and ref.reason == ""
     assert ref.reached()[tuple(np.floor((ref.path[1] - ref.lower_rad) / ref.resolution_rad).astype(int))]
@@ -84,6 +98,7 @@ def test_grid_moves_are_certified_by_the_two_sided_bound():
     """Every grid move of a returned path satisfies c(a) + c(b) > B for both links (the docstring's condition)."""
     sc = load_scenario("squares").for_whole_arm()
     ref = joint_reference(sc, 128)
+    assert ref.cost_rad == JointSpace(load_scenario("squares")).reference(128).cost_rad  # the same base
     inner = ref.path[1:-1]
     c1, c2, _, _ = ArmValidity(sc).clearance(inner)
     dq = JointSpace(sc).displacement(inner[:-1], inner[1:])
@@ -246,6 +261,7 @@ def test_one_wall_leaves_a_motion():
 def test_no_valid_end_configuration_is_not_found_with_a_reason():
     """Squares at the hand-space base: both branches of the start put a link through square 3."""
     sc = load_scenario("squares")
+    sc = at_base(sc, sc.arm.base_xy_m)
     ref = joint_reference(sc, 16)
     assert not ref.found and ref.cost_rad == math.inf and len(ref.start_configs) == 0
     assert "no configuration of the start" in ref.reason
@@ -258,12 +274,14 @@ def test_no_valid_end_configuration_is_not_found_with_a_reason():
 def test_bad_cells(cells):
     with pytest.raises(ValueError, match="cells"):
         joint_reference(load_scenario("circles"), cells)
+    with pytest.raises(ValueError, match="cells"):
+        JointSpace(load_scenario("circles")).reference(cells)
 
 
 def test_base_in_an_obstacle():
     sc = empty_map(obstacles=(Circle((0.0, 0.0), 0.1),))
-    with pytest.raises(BaseInObstacleError):
-        joint_reference(sc, 16)
+    with pytest.raises(BaseInObstacleError):  # refused when the space is made
+        JointSpace(sc)
 
 
 # ---- the base study and the rule ---------------------------------------------------------------
@@ -289,10 +307,26 @@ def test_study_rows_are_consistent(tiny_study):
         if not (row.reachable and row.clear):
             assert not row.found and math.isnan(row.cost_rad)
             continue
-        again = joint_reference(dataclasses.replace(sc, arm=sc.arm.at((row.x_m, row.y_m))), 32)
+        again = joint_reference(at_base(sc, (row.x_m, row.y_m)), 32)
         assert row.found == again.found and row.cost_rad == again.cost_rad
         assert math.isfinite(row.cost_rad) == row.found
     assert table.clear.any() and (~table.clear).any() and table.found.any()
+
+
+@pytest.mark.parametrize("name, bases", [("circles", ((0.05, 0.45), (0.2, 0.15))),  # found, and not
+                                         ("squares", ((0.75, 0.45), (0.8, 0.7)))])
+def test_a_base_is_evaluated_where_it_stands(name, bases):
+    """A study row's reference is the one from its base, even on a map whose file names a whole-arm base elsewhere."""
+    from scara.planning.joint.base_placement import evaluate_base
+
+    sc = load_scenario(name)
+    assert sc.whole_arm_base_xy_m is not None
+    for base in bases:
+        row = evaluate_base(sc, base, cells=32)
+        assert row["reachable"] and row["clear"]
+        ref = joint_reference(at_base(sc, base), 32)
+        assert row["found"] == ref.found and row["cost_rad"] == ref.cost_rad
+        assert row["cost_rad"] != joint_reference(sc, 32).cost_rad  # not the named whole-arm base's
 
 
 def test_rule_picks_the_minimum(tiny_study):
@@ -344,13 +378,14 @@ def test_a_map_with_no_whole_arm_base_says_so():
 @pytest.mark.parametrize("name", ["circles", "squares"])
 def test_scenario_files_whole_arm_reason_states_the_references_costs(name):
     """The files' [base.whole_arm] reason quotes the costs that the references give at that base today."""
-    from scara.planning.whole_arm_base import COARSE_CELLS, FULL_CELLS
+    from scara.planning.joint.base_placement import COARSE_CELLS, FULL_CELLS
 
     sc = load_scenario(name)
     assert sc.whole_arm_base_xy_m is not None
     moved = sc.for_whole_arm()
     coarse, full = joint_reference(moved, COARSE_CELLS), joint_reference(moved, FULL_CELLS)
     assert coarse.found and full.found
+    assert make_problem(sc, "joint").optimum.value == full.cost_rad  # the joint problem's optimum oracle
     assert f"picks ({sc.whole_arm_base_xy_m[0]:g}, {sc.whole_arm_base_xy_m[1]:g}) m" in sc.whole_arm_reason
     assert f"{coarse.cost_rad:.4f} rad on {COARSE_CELLS} cells" in sc.whole_arm_reason
     assert f"{full.cost_rad:.4f} rad on {FULL_CELLS}" in sc.whole_arm_reason
