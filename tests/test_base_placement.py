@@ -1,5 +1,5 @@
 """The base-placement rule of the scenario files (README, discrepancy 1), carried out by
-:func:`scara.planning.base_placement.place_base`.
+:func:`scara.planning.hand.base_placement.place_base`.
 
 Checked against: the bases written in both bundled scenario files; the
 circles map's mirror symmetry (every candidate and its mirror image must tie
@@ -16,9 +16,9 @@ import numpy as np
 import pytest
 
 import scara
-from scara.planning.base_placement import (CLEARANCE_M, CLEARANCE_TOL_M, TIE_TOL_M, path_distance_range, place_base,
-                                           reach_margin_m, search_region)
-from scara.planning.reference import Arc, ReferencePath, Segment
+from scara.planning.hand.base_placement import (CLEARANCE_M, CLEARANCE_TOL_M, TIE_TOL_M, path_distance_range,
+                                                place_base, reach_margin_m, search_region)
+from scara.planning.hand.reference import Arc, ReferencePath, Segment
 
 
 @pytest.fixture(scope="module")

@@ -1,4 +1,4 @@
-"""The exact shortest-path reference (scara.reference): closed-form answers on
+"""The exact shortest-path reference (scara.planning.hand.reference): closed-form answers on
 simple maps, the paper's two maps, freeness of every returned path, exact arc
 tests against dense sampling, a brute-force grid comparison on random maps, and
 the tangent-segment graph against the old all-pairs graph (a test-only oracle
@@ -25,7 +25,7 @@ from scara.geometry.arcs import ArcBatch, arcs_enter_polygon, arcs_extent, arcs_
 from scara.model.arm import REACH_TOL_M, is_reachable
 from scara.geometry.segments import segments_free
 from scara.geometry.obstacles import CONTACT_TOL_M, Circle, Polygon, Rectangle
-from scara.planning.reference import (
+from scara.planning.hand.reference import (
     Arc,
     ReferencePath,
     Segment,
