@@ -16,9 +16,10 @@ import pytest
 
 import scara
 from scara.geometry.obstacles import Rectangle
-from scara.planning.joint_reference import joint_reference
+from scara.planning.hand.reference import shortest_path
+from scara.planning.joint.space import JointSpace
+from scara.planning.joint.validity import ArmValidity
 from scara.planning.prm import plan
-from scara.planning.reference import shortest_path
 
 HOLE_X_M = (0.45, 0.47)
 
@@ -50,7 +51,7 @@ def test_the_hand_has_a_path_through_the_hole():
 
 def test_the_whole_arm_has_none_and_the_reference_says_why():
     sc = walled_map()
-    ref = joint_reference(sc, 512)
+    ref = JointSpace(sc).reference(512)
     assert not ref.found
     # Every start and goal configuration is valid, and they lie in different components of the free grid.
     assert len(ref.start_configs) == 2 and len(ref.goal_configs) == 2
@@ -61,7 +62,7 @@ def test_the_whole_arm_has_none_and_the_reference_says_why():
     for q in ref.goal_configs:
         assert scara.model.arm.elbow_position(q, sc.arm)[1] < -0.005
     # ... and the elbow can cross y = 0 only with link 1 along the x axis, inside a wall on either side.
-    valid = sc_valid = scara.planning.joint_validity.ArmValidity(sc)
+    valid = sc_valid = ArmValidity(sc)
     assert not valid.valid(np.array([[0.0, a] for a in np.linspace(-math.pi, math.pi, 721)])).any()
     assert not sc_valid.valid(np.array([[math.pi - 1e-9, a] for a in np.linspace(-math.pi, math.pi, 721)])).any()
 

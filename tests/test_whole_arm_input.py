@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 import scara
-from scara.cli import main
-from scara.planning.joint_validity import BaseInObstacleError
+from scara.planning.joint.validity import BaseInObstacleError
 from scara.planning.prm import EndError, SettingsError, plan
+from scara.planning.problem import make_problem
 
 BASE = """\
 name = "test"
@@ -40,6 +40,8 @@ def write(tmp_path: Path, arm: str = "", whole_arm: str = "") -> Path:
 
 
 def cli(capsys, *args):
+    from scara.cli import main
+
     code = main(list(args))
     out, err = capsys.readouterr()
     return code, out, err
@@ -64,6 +66,22 @@ def test_whole_arm_base_moves_the_arm_only_for_the_whole_arm(tmp_path):
     assert whole.arm.base_xy_m == (0.9, 0.4) and whole.base_reason == "why"
 
 
+def test_the_joint_space_stands_the_arm_at_the_whole_arm_base_and_the_hand_space_does_not(tmp_path):
+    sc = scara.load_scenario(write(tmp_path, whole_arm='[base.whole_arm]\nposition = [0.9, 0.4]\nreason = "why"\n'))
+    assert make_problem(sc, "joint").scenario.arm.base_xy_m == (0.9, 0.4)
+    assert make_problem(sc, "hand").scenario.arm.base_xy_m == (-0.05, 0.4)
+    joint = plan(sc, 200, seed=3, space="joint")
+    assert joint.found and joint.problem.scenario.arm.base_xy_m == (0.9, 0.4)
+    # Moving it by hand first changes nothing: the same bits.
+    again = plan(sc.for_whole_arm(), 200, seed=3, space="joint")
+    assert again.path.tobytes() == joint.path.tobytes() and again.cost == joint.cost
+    assert np.allclose(scara.forward_kinematics(joint.path[[0, -1]], sc.for_whole_arm().arm), [sc.start, sc.goal],
+                       atol=1e-9)
+    # The hand plan is the one without a whole-arm base.
+    plain = scara.load_scenario(write(tmp_path))
+    assert plan(sc, 200, seed=3).path.tobytes() == plan(plain, 200, seed=3).path.tobytes()
+
+
 @pytest.mark.parametrize("arm, field, words", [
     ("[arm]\nlimits_deg = [[10, -10], [-90, 90]]\n", "arm.limits_deg[0]", "lower limit must be below upper limit"),
     ("[arm]\nlimits_deg = [[-90, 90], [5, 5]]\n", "arm.limits_deg[1]", "lower limit must be below upper limit"),
@@ -75,12 +93,17 @@ def test_whole_arm_base_moves_the_arm_only_for_the_whole_arm(tmp_path):
     ("[arm]\nlink_radius_m = inf\n", "arm.link_radius_m", "must be finite"),
     ("[arm]\nradius = 0.01\n", "arm.radius", "unknown field"),
 ])
-def test_bad_arm_fields_name_the_field(tmp_path, capsys, arm, field, words):
+def test_bad_arm_fields_name_the_field(tmp_path, arm, field, words):
     path = write(tmp_path, arm=arm)
     with pytest.raises(scara.ScenarioError) as info:
         scara.load_scenario(path)
     assert f": {field}: " in str(info.value) and words in str(info.value)
-    code, out, err = cli(capsys, "plan", str(path), "--space", "joint")
+
+
+@pytest.mark.parametrize("arm, field", [("[arm]\nlimits_deg = [[10, -10], [-90, 90]]\n", "arm.limits_deg[0]"),
+                                        ("[arm]\nradius = 0.01\n", "arm.radius")])
+def test_cli_bad_arm_fields_name_the_field(tmp_path, capsys, arm, field):
+    code, out, err = cli(capsys, "plan", str(write(tmp_path, arm=arm)), "--space", "joint")
     assert code == 2 and out == "" and err.count("\n") == 1 and field in err
 
 
@@ -89,13 +112,24 @@ def test_bad_whole_arm_base_names_the_field(tmp_path):
         scara.load_scenario(write(tmp_path, whole_arm="[base.whole_arm]\nposition = [0.9, 0.4]\n"))
 
 
-def test_a_base_inside_an_obstacle_is_an_error_for_the_whole_arm_only(tmp_path, capsys):
+def base_in_obstacle_map(tmp_path) -> Path:
     path = tmp_path / "map.toml"
     path.write_text(BASE.format(arm="", whole_arm="").replace("position = [-0.05, 0.4]", "position = [0.3, 0.45]")
                     .replace("start = [0.4, 0.7]", "start = [0.75, 0.45]").replace("goal = [0.4, 0.1]", "goal = [0.6, 0.75]"))
-    sc = scara.load_scenario(path)
+    return path
+
+
+def test_a_base_inside_an_obstacle_is_an_error_for_the_whole_arm_only(tmp_path):
+    sc = scara.load_scenario(base_in_obstacle_map(tmp_path))
     with pytest.raises(BaseInObstacleError, match=r"inside obstacles\[0\] \(circle\)"):
         plan(sc, 50, space="joint")
+    with pytest.raises(BaseInObstacleError, match=r"inside obstacles\[0\] \(circle\)"):
+        make_problem(sc, "joint")  # refused when the problem is made, before any work
+    make_problem(sc, "hand")  # the hand alone: the base matters only for reach
+
+
+def test_cli_a_base_inside_an_obstacle_is_an_error_for_the_whole_arm_only(tmp_path, capsys):
+    path = base_in_obstacle_map(tmp_path)
     code, out, err = cli(capsys, "plan", str(path), "--space", "joint")
     assert code == 2 and out == "" and "stands inside obstacles[0]" in err and err.count("\n") == 1
     code, _, err = cli(capsys, "plan", str(path), "--no-optimum")  # the hand alone: a warning, and planning goes on
@@ -109,7 +143,12 @@ def test_a_base_within_the_link_radius_of_an_obstacle_is_an_error(tmp_path):
 
 
 def test_an_end_whose_every_branch_collides_names_both_branches_and_the_obstacle(tmp_path, capsys):
-    sc = scara.load_scenario("squares")  # its published base: link 1 crosses square 3 on both branches at the start
+    import dataclasses
+
+    named = scara.load_scenario("squares")
+    assert plan(named, 50, space="joint").found  # at the whole-arm base its file names, the start is free
+    # At its published (hand-space) base, link 1 crosses square 3 on both branches at the start.
+    sc = dataclasses.replace(named, whole_arm_base_xy_m=None)
     with pytest.raises(EndError) as info:
         plan(sc, 50, space="joint")
     msg = str(info.value)
@@ -225,28 +264,35 @@ def test_cli_joint_trajectory_refuses_hand_only_options_before_any_work(capsys, 
     assert code == 2 and out == "" and words in err and err.count("\n") == 1
 
 
-def test_a_step_of_the_other_space_is_a_settings_error():
+def test_the_step_is_in_the_spaces_unit_and_only_for_the_discrete_check():
     sc = scara.load_scenario("circles")
-    with pytest.raises(SettingsError) as info:
-        plan(sc, 50, space="joint", edge_check="discrete", step_m=0.5)
-    assert info.value.field == "step_m" and "step_rad" in str(info.value)
-    with pytest.raises(SettingsError) as info:
-        plan(sc, 50, step_rad=0.1)
-    assert info.value.field == "step_rad"
-    with pytest.raises(SettingsError, match=r"at least 1e-06 rad.*certified"):
-        plan(sc, 50, space="joint", edge_check="discrete", step_rad=1e-9)
-    r = plan(sc, 100, space="joint", edge_check="discrete", step_rad=0.05)
+    for space in ("hand", "joint"):
+        with pytest.raises(SettingsError, match="discrete edge check only") as info:
+            plan(sc, 50, space=space, step=0.05)  # with the space's certified check
+        assert info.value.field == "step"
+    with pytest.raises(SettingsError, match=r"at least 1e-06 rad.*certified") as info:
+        plan(sc, 50, space="joint", edge_check="discrete", step=1e-9)
+    assert info.value.field == "step"
+    with pytest.raises(SettingsError, match=r"at least 1e-06 m.*exact"):
+        plan(sc, 50, edge_check="discrete", step=1e-9)
+    r = plan(sc, 100, space="joint", edge_check="discrete", step=0.05)
     assert r.roadmap.edges.step == 0.05 and r.roadmap.edges.label == "discrete 0.05 rad"
+    assert r.roadmap.problem.step == 0.05 and r.roadmap.space.step_unit == "rad"
+    h = plan(sc, 100, edge_check="discrete", step=0.05)
+    assert h.roadmap.edges.label == "discrete 5 cm" and h.roadmap.space.step_unit == "m"
+    for old in ("step_m", "step_rad"):  # one step argument, in the space's unit
+        with pytest.raises(TypeError, match=old):
+            plan(sc, 50, edge_check="discrete", **{old: 0.05})
 
 
 def test_an_end_on_the_seam_is_found_within_box_limits():
     """Inverse kinematics gives q1 = pi for a hand on the -x axis; limits [-180, 0] deg hold it as -pi."""
     import dataclasses
 
-    from scara.planning.joint_space import JointSpace
+    from scara.planning.joint.space import JointSpace
 
     sc = scara.load_scenario("circles")
-    sc = dataclasses.replace(sc, arm=sc.arm.at((0.0, 0.0)), obstacles=(),
+    sc = dataclasses.replace(sc, arm=sc.arm.at((0.0, 0.0)), whole_arm_base_xy_m=None, obstacles=(),
                              joint_limits_rad=((-math.pi, 0.0), (-math.pi / 2, math.pi / 2)))
     space = JointSpace(sc)
     q, names = space.end_states((-0.65, 0.0), "start")
