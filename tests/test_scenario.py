@@ -368,7 +368,7 @@ def test_the_narrow_maps_slit_is_the_hands_only_route():
 
 
 def test_the_narrow_maps_shortest_path_runs_through_the_slit():
-    from scara.planning.reference import shortest_path
+    from scara.planning.hand.reference import shortest_path
 
     sc = scara.load_scenario("narrow")
     ref = shortest_path(sc)
@@ -382,17 +382,19 @@ def test_the_narrow_maps_shortest_path_runs_through_the_slit():
 
 
 def test_the_narrow_map_without_a_whole_arm_base():
-    from scara.planning.joint_space import JointSpace
+    from scara.planning.joint.space import JointSpace
+    from scara.planning.problem import make_problem
 
     sc = scara.load_scenario("narrow")
     assert sc.whole_arm_base_xy_m is None and sc.for_whole_arm() is sc
-    JointSpace(sc.for_whole_arm())  # the base stands clear: the joint space exists
+    JointSpace(sc)  # the base stands clear: the joint space exists, with the arm at the hand-space base
+    assert make_problem(sc, "joint").scenario.arm.base_xy_m == sc.arm.base_xy_m
     assert float(sc.clearance(np.array(sc.arm.base_xy_m))) >= 0.05
     assert np.all(scara.is_reachable(np.array([sc.start, sc.goal, (0.4, 0.35)]), sc.arm))
 
 
 def test_the_squares_gap_is_marked_and_its_shortest_path_uses_it():
-    from scara.planning.reference import shortest_path
+    from scara.planning.hand.reference import shortest_path
     from scara.replication.discussion import Gap, uses_gap
 
     sc = scara.load_scenario("squares")
