@@ -138,7 +138,7 @@ def test_growing_takes_the_machines_limits_and_a_positive_count():
 
 @pytest.mark.parametrize("space", ["hand", "joint"])
 @pytest.mark.parametrize("planner", PLANNER_NAMES)
-@pytest.mark.parametrize("sampler", ["uniform", "bridge"])
+@pytest.mark.parametrize("sampler", SAMPLER_NAMES)
 def test_save_then_load_answers_with_the_same_bits_and_grows_on_identically(planner, space, sampler, tmp_path):
     original = fresh(space, planner, sampler, 400)
     ends = queries(original.problem)

@@ -180,32 +180,50 @@ def _nx_astar(n, graph, start_links, goal_links, h):
         return None
 
 
-def _links(rm, end, goal):
-    """An end's links as the eager query makes them: its k nearest nodes, in order, whose exact edge is free."""
+def _links(rm, states):
+    """An end's links as the eager query makes them: each of its states' k nearest nodes, in order, whose edge is free
+    (the exact segment test in the hand space, the problem's checker in the joint space); a node reached from several
+    states keeps its first place and the cheapest weight (the first on a tie)."""
     sc = rm.problem.scenario
-    e = rm.metric.embed(np.array([end]))
-    _, near = rm.metric.knn(rm.tree, e, rm.k)
-    near = near[0]
-    ok = segments_free(np.repeat([end], len(near), axis=0), rm.points[near], sc.obstacles, sc.arm)
-    w = rm.metric.distance(e, rm.embedding[near])
-    return [(int(v), float(wv)) for v, wv, good in zip(near, w, ok) if good]
+    links: dict[int, float] = {}
+    for q in states:
+        e = rm.metric.embed(q[None])
+        _, near = rm.metric.knn(rm.tree, e, rm.k)
+        near = near[0]
+        ends = np.repeat(q[None], len(near), axis=0)
+        if rm.problem.name == "hand":
+            ok = segments_free(ends, rm.points[near], sc.obstacles, sc.arm)
+        else:
+            ok = rm.edges.check(ends, rm.points[near]).ok
+        w = rm.metric.distance(e, rm.embedding[near])
+        for v, wv, good in zip(near.tolist(), w.tolist(), ok.tolist()):
+            if good and (v not in links or wv < links[v]):
+                links[v] = wv
+    return list(links.items())
 
 
 @pytest.mark.parametrize("metric", METRICS)
-@pytest.mark.parametrize("scenario", [CIRCLES, SQUARES], ids=["circles", "squares"])
-def test_the_query_path_is_networkxs_astar_path_ties_included(scenario, metric):
-    prm = grown(scenario, 700, seed=6, metric=metric, try_direct=False)
+@pytest.mark.parametrize("space, scenario", [("hand", CIRCLES), ("hand", SQUARES), ("joint", CIRCLES)],
+                         ids=["hand-circles", "hand-squares", "joint-circles"])
+def test_the_query_path_is_networkxs_astar_path_ties_included(space, scenario, metric):
+    prm = grown(scenario, 700 if space == "hand" else 400, seed=6, metric=metric, try_direct=False, space=space)
     rm = prm.roadmap
     graph = rm.graph
     rng = np.random.default_rng(3)
-    cand = rng.uniform(0, 0.8, (200, 2))
+    cand = rng.uniform(0, 0.8, (400, 2))
     ends = [(scenario.start, scenario.goal)] + [tuple(p) for p in cand[scenario.is_free(cand)][:24].reshape(-1, 2, 2)]
     found = 0
     for start, goal in ends:
+        try:
+            starts, _ = rm.problem.end_states(start, "start")
+            goals, _ = rm.problem.end_states(goal, "goal")
+        except ValueError:  # a hand position that no configuration of the whole arm reaches freely
+            continue
         r = prm.solve(start, goal)
-        h = rm.metric.distance(np.vstack([rm.embedding, rm.metric.embed(np.array([start]))]),
-                               rm.metric.embed(np.array([goal]))[0])
-        route = _nx_astar(rm.n_nodes, graph, _links(rm, start, True), _links(rm, goal, False), h)
+        s_emb, g_emb = rm.metric.embed(starts), rm.metric.embed(goals)
+        targets = np.vstack([rm.embedding, s_emb[:1]])
+        h = np.min([rm.metric.distance(targets, g) for g in g_emb], axis=0)  # to the nearest goal state
+        route = _nx_astar(rm.n_nodes, graph, _links(rm, starts), _links(rm, goals), h)
         assert r.found == (route is not None)
         if route is not None:
             found += 1
