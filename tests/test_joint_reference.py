@@ -38,7 +38,7 @@ SAMPLES_PER_MOVE = 2001
 
 def joint_reference(sc, cells):
     """The grid reference of ``sc``'s query in its joint space (the arm at the whole-arm base, if ``sc`` names one)."""
-    return joint_reference_module.joint_reference(JointSpace(sc), cells)
+    return joint_reference_module.joint_reference(JointSpace(JointSpace.placed(sc)), cells)
 
 
 def at_base(sc, base):
@@ -86,9 +86,9 @@ def best_straight(sc, ref: JointReference) -> float:
 @pytest.mark.parametrize("name, whole", [("circles", False), ("circles", True), ("squares", True)])
 def test_path_is_free_under_dense_sampling(name, whole):
     sc = load_scenario(name)
-    sc = sc if whole else at_base(sc, sc.arm.base_xy_m)  # the joint space takes the whole-arm base, if named
+    sc = JointSpace.placed(sc) if whole else at_base(sc, sc.arm.base_xy_m)  # whole-arm problems' base, or the hand's
     ref = joint_reference(sc, 256)
-    assert JointSpace(sc).arm.base_xy_m == (sc.whole_arm_base_xy_m if whole else sc.arm.base_xy_m)
+    assert JointSpace(sc).arm.base_xy_m == (load_scenario(name).whole_arm_base_xy_m if whole else sc.arm.base_xy_m)
     assert_path_free(sc, ref)
     assert ref.joined and ref.reason == ""
     assert ref.reached()[tuple(np.floor((ref.path[1] - ref.lower_rad) / ref.resolution_rad).astype(int))]
@@ -98,7 +98,7 @@ def test_grid_moves_are_certified_by_the_two_sided_bound():
     """Every grid move of a returned path satisfies c(a) + c(b) > B for both links (the docstring's condition)."""
     sc = load_scenario("squares").for_whole_arm()
     ref = joint_reference(sc, 128)
-    assert ref.cost_rad == JointSpace(load_scenario("squares")).reference(128).cost_rad  # the same base
+    assert ref.cost_rad == JointSpace(JointSpace.placed(load_scenario("squares"))).reference(128).cost_rad  # same base
     inner = ref.path[1:-1]
     c1, c2, _, _ = ArmValidity(sc).clearance(inner)
     dq = JointSpace(sc).displacement(inner[:-1], inner[1:])

@@ -80,7 +80,7 @@ def reference_cost(sc, n, seed, planner, space="hand"):
 def test_lazy_returns_its_eager_twins_path(space, twin):
     lazy, eager = twin
     for name in ("circles", "squares"):
-        sc = scara.load_scenario(name)  # the joint space stands the arm at the whole-arm base itself
+        sc = scara.load_scenario(name)  # plan() stands the arm where the space plans it (the whole-arm base)
         for seed in range(3):
             e = plan(sc, 600, seed=seed, planner=eager, space=space, try_direct=False)
             z = plan(sc, 600, seed=seed, planner=lazy, space=space, try_direct=False)

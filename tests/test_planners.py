@@ -173,15 +173,15 @@ def test_a_roadmap_from_a_generator_saves_and_grows_on(tmp_path):
 
 
 @pytest.mark.parametrize("other, words", [
-    (lambda: make_problem(dataclasses.replace(CIRCLES, obstacles=CIRCLES.obstacles[:-1])), "obstacles differ"),
+    (lambda: make_problem(dataclasses.replace(CIRCLES, obstacles=CIRCLES.obstacles[:-1])), "different obstacles"),
     (lambda: make_problem(dataclasses.replace(CIRCLES, obstacles=CIRCLES.obstacles[:-1] + (
-        Circle(CIRCLES.obstacles[-1].center, CIRCLES.obstacles[-1].radius + 1e-15),))), "obstacles differ"),
+        Circle(CIRCLES.obstacles[-1].center, CIRCLES.obstacles[-1].radius + 1e-15),))), "different obstacles"),
     (lambda: make_problem(CIRCLES, metric="chebyshev"), "metric 'euclidean' in the file, 'chebyshev' here"),
     (lambda: make_problem(CIRCLES, edge_check="discrete"), "edge_check 'exact' in the file, 'discrete' here"),
     (lambda: make_problem(CIRCLES, elbow="up"), "elbow 'down' in the file, 'up' here"),
-    (lambda: make_problem(SQUARES), "arm differ; obstacles differ"),
-    (lambda: make_problem(dataclasses.replace(CIRCLES, bounds=Bounds(0.0, 0.8, 0.0, 0.81))), "bounds differ"),
-    (lambda: make_problem(dataclasses.replace(CIRCLES, arm=CIRCLES.arm.at((-0.05, 0.41)))), "arm differ"),
+    (lambda: make_problem(SQUARES), "different arm and obstacles"),
+    (lambda: make_problem(dataclasses.replace(CIRCLES, bounds=Bounds(0.0, 0.8, 0.0, 0.81))), "different bounds"),
+    (lambda: make_problem(dataclasses.replace(CIRCLES, arm=CIRCLES.arm.at((-0.05, 0.41)))), "different arm"),
     (lambda: make_problem(CIRCLES, "joint"), "space 'hand' in the file, 'joint' here"),
 ])
 def test_loading_on_another_problem_names_what_differs(other, words, tmp_path):

@@ -10,7 +10,7 @@ import pytest
 
 import scara
 from scara.model.dynamics import PAPER_PRINTED_COEFFICIENTS, model_coefficients
-from scara.planning.base_placement import place_base
+from scara.planning.hand.base_placement import place_base
 from scara.replication import discussion
 
 MAPS = {name: scara.load_scenario(name) for name in ("circles", "squares")}

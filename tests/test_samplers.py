@@ -34,8 +34,8 @@ PAIR_SAMPLERS = ("gaussian", "bridge")
 
 
 def joint_space(name: str = "circles", limits_rad=None) -> JointSpace:
-    """The joint space of the map ``name`` (the space stands the arm at the whole-arm base itself)."""
-    sc = load_scenario(name)
+    """The joint space of the map ``name``, the arm at its whole-arm base (where whole-arm problems stand it)."""
+    sc = JointSpace.placed(load_scenario(name))
     if limits_rad is not None:
         sc = dataclasses.replace(sc, joint_limits_rad=limits_rad)
     return JointSpace(sc)
@@ -286,7 +286,7 @@ def test_the_settings_the_planner_and_both_spaces_take_them(name):
     assert np.all(SQUARES.is_free(hand.roadmap.points))
     joint = plan(CIRCLES, 60, sampler=name, seed=1, space="joint")
     assert joint.roadmap.settings.sampler == name and joint.n_nodes == 60
-    assert np.all(JointSpace(CIRCLES).validity().valid(joint.roadmap.points))
+    assert np.all(joint.problem.validity.valid(joint.roadmap.points))
     assert joint.roadmap.validity_checks > 60
 
 

@@ -12,7 +12,7 @@ import pytest
 from scara.cli import main
 from scara.geometry.polyline import polyline_length
 from scara.planning.prm import plan
-from scara.planning.reference import shortest_path
+from scara.planning.hand.reference import shortest_path
 from scara.study.sweep import KEY_COLUMNS, load_spec, run_one, run_sweep
 from scara.world.scenario import load_scenario
 

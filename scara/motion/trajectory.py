@@ -29,7 +29,7 @@ Joint rates come from the Jacobian: ``q' = J^-1 x'`` and
 :func:`scara.inverse_dynamics` (eqs. (3)-(5)) under either gravity choice.
 
 **Joint-space paths** (``time_path(JointPath.through(q, topology), arm)``).
-A planner in the arm's joint space (:mod:`scara.planning.joint_space`)
+A planner in the arm's joint space (:mod:`scara.planning.joint.space`)
 certifies straight edges in joint space, so there the arm follows those
 edges exactly: ``q = q_i + u (q_{i+1} - q_i)`` on edge ``i`` (on the torus
 the difference is the short way round, each joint by at most pi), with the

@@ -8,11 +8,16 @@ the others only through these interfaces. They are :class:`typing.Protocol`
 classes, so any object with the right methods fits; nothing here is a base
 class to inherit from.
 
-* :class:`StateSpace`: where configurations live. It samples, embeds them
-  for the KD-tree under a named :class:`Metric`, measures straight-edge
-  lengths and interpolates, and maps a path to the hand's positions. The
-  hand space (:class:`scara.planning.spaces.CartesianSpace`, the paper's
-  point robot) is one; a joint space fits the same protocol.
+* :class:`StateSpace`: where configurations live, and everything else in
+  which spaces differ. It samples, embeds states for the KD-tree under a
+  named :class:`Metric`, measures straight-edge lengths and interpolates,
+  maps a path to the hand's positions, gives a query end's states, the
+  optimum oracle and the geometric path a time scaling takes. Spaces are
+  registered by name (:mod:`scara.planning.registry`): the hand space
+  (:class:`scara.planning.hand.space.CartesianSpace`, the paper's point
+  robot) and the whole arm's joint space
+  (:class:`scara.planning.joint.space.JointSpace`).
+* :class:`Optimum`: what a space's optimum oracle gives, to measure plans against.
 * :class:`ValidityChecker`: which states are valid (the paper's pseudo-code
   line 6), and what makes the others invalid.
 * :class:`EdgeChecker`: the local planner ``Delta(q, q')`` (pseudo-code line

@@ -70,7 +70,8 @@ class PRM:
         self.problem = problem
         self.k, self.sampler, self.try_direct = k, sampler, try_direct
         self.seed = int(seed) if isinstance(seed, (int, np.integer)) else None
-        self._seed_state = seed_state(seed)
+        self._seed_state = seed_state(seed)  # where the stream starts, for a roadmap file
+        self._generator = seed if isinstance(seed, np.random.Generator) else None  # a caller's: drawn from, as numpy does
         self._stream = None  # the sampler, made at the first grow (or again, for a loaded roadmap)
         self._grown: list[int] = []  # the sample counts of every grow, in order
         self._samples = np.empty((0, problem.space.dim))
@@ -122,8 +123,9 @@ class PRM:
         """The sample stream, made on first use; for a loaded roadmap, made again and run up to where it was."""
         if self._stream is None:
             problem = self.problem
+            fresh = self._generator is not None and not self._grown
             self._stream = make_sampler(self.sampler, problem.space, problem.validity,
-                                        sampler_generator(self._seed_state))
+                                        self._generator if fresh else sampler_generator(self._seed_state))
             if self._grown:
                 replayed = np.concatenate([self._stream.sample(g)[0] for g in self._grown])
                 if not np.array_equal(replayed, self._samples):

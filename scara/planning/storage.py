@@ -99,7 +99,7 @@ def _differences(saved: dict, here: dict) -> str:
     keys = sorted(set(saved) | set(here))
     diff = [key for key in keys if saved.get(key) != here.get(key)]
     parts = [key for key in diff if isinstance(saved.get(key), (list, dict)) or isinstance(here.get(key), (list, dict))]
-    words = [f"its {' and '.join(k.replace('_', ' ') for k in parts)} differ"] if parts else []
+    words = [f"different {' and '.join(k.replace('_', ' ') for k in parts)}"] if parts else []
     for key in diff:
         if key not in parts:
             words.append(f"{key} {_readable(saved.get(key))!r} in the file, {_readable(here.get(key))!r} here")

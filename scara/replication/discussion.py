@@ -24,10 +24,10 @@ from ..model.arm import paper_eq1_q1
 from ..model.dynamics import (PAPER_PRINTED_COEFFICIENTS, gravity_torque, model_coefficients, paper_printed_torques,
                               torques_from_coefficients)
 from ..motion.trajectory import time_path
-from ..planning.base_placement import reach_margin_m
+from ..planning.hand.base_placement import reach_margin_m
 from ..planning.problem import make_problem
 from ..planning.prm import PRMSettings
-from ..planning.reference import shortest_path
+from ..planning.hand.reference import shortest_path
 from .experiments import EDGE_CHECKS, FIGURE_SEED, PAPER_TABLES, TABLE_SEEDS, collision_rates
 
 #: Seed of the random joint configurations of discrepancy 2 (eq. (1)).
@@ -99,7 +99,7 @@ def base_placement_table(scenarios: dict) -> pd.DataFrame:
     range from the base (sampled every :data:`RANGE_STEP_M`; for the circles,
     whose map is symmetric about x = 0.4 m, the better of the two mirror-image
     optima), the margin of the constrained path
-    (:func:`scara.planning.base_placement.reach_margin_m`, exact, rounded to
+    (:func:`scara.planning.hand.base_placement.reach_margin_m`, exact, rounded to
     0.1 mm) and a verdict.
     """
     rows = []
@@ -140,9 +140,9 @@ def base_placement_table(scenarios: dict) -> pd.DataFrame:
 
 
 def base_search_table(placements: dict, top: int = 4) -> pd.DataFrame:
-    """The rule's winner and runners-up per map, from :func:`scara.planning.base_placement.place_base`.
+    """The rule's winner and runners-up per map, from :func:`scara.planning.hand.base_placement.place_base`.
 
-    ``placements`` maps a map's name to its :class:`~scara.planning.base_placement.BasePlacement`;
+    ``placements`` maps a map's name to its :class:`~scara.planning.hand.base_placement.BasePlacement`;
     the ``top`` best candidates of each are shown, with how many candidates
     the search region held, how many were clear and how many had a path.
     """

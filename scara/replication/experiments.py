@@ -23,9 +23,9 @@ from ..model.arm import PAPER_ARM, distance_from_base, is_reachable
 from ..motion.report import report
 from ..motion.trajectory import time_path
 from ..paths import results_dir
-from ..planning.base_placement import path_distance_range
+from ..planning.hand.base_placement import path_distance_range
 from ..planning.prm import DEFAULT_K, plan
-from ..planning.reference import shortest_path
+from ..planning.hand.reference import shortest_path
 
 #: Seed of every figure run (Figs. 4-15).
 FIGURE_SEED = 0
@@ -249,7 +249,7 @@ def shortest_path_reach_table(scenarios) -> pd.DataFrame:
     """How far the exact shortest path stays from both reach limits of each map's base.
 
     Distances of the path from the base are exact (segments and arcs, by
-    :func:`scara.planning.base_placement.path_distance_range`), not sampled.
+    :func:`scara.planning.hand.base_placement.path_distance_range`), not sampled.
     """
     rows = []
     for sc in scenarios:

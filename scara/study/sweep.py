@@ -57,8 +57,8 @@ One row per run: ``map`` (as the spec names it), ``space``, ``planner``,
 ``k(n)`` for the starred planners), ``replicate``, ``seed``, ``found``,
 ``length_m`` (the hand's path length), ``cost`` (under the metric; rad in the
 joint space), ``optimum``, ``optimum_unit`` (``"m"`` or ``"rad"``),
-``optimum_kind`` (``"exact"``: :func:`scara.planning.reference.shortest_path`;
-``"grid upper bound"``: :func:`scara.planning.joint_reference.joint_reference`
+``optimum_kind`` (``"exact"``: :func:`scara.planning.hand.reference.shortest_path`;
+``"grid upper bound"``: :func:`scara.planning.joint.reference.joint_reference`
 on a 1024 x 1024 grid, an upper bound within its resolution), ``ratio``
 (``length_m / optimum`` in the hand space; ``cost / optimum`` in the joint
 space with the euclidean metric only, else missing), ``uses_passage`` (whether

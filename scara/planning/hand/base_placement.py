@@ -31,8 +31,8 @@ made exact:
   smallest and largest distances of the path from the base. They are exact,
   computed piece by piece from the path's straight segments (closest point by
   projection, farthest point at an end) and circular arcs
-  (:func:`scara.planning.reference.arc_min_distance` and
-  :func:`~scara.planning.reference.arc_max_distance`), not from sampled
+  (:func:`scara.planning.hand.reference.arc_min_distance` and
+  :func:`~scara.planning.hand.reference.arc_max_distance`), not from sampled
   points, so that mirror-image candidates tie to rounding. A candidate with
   no collision-free reachable path has no margin and is never chosen.
 * **Equally short paths.** Where two different paths are equally short (to
@@ -93,8 +93,8 @@ def path_distance_range(path: ReferencePath, base_xy_m) -> tuple[float, float]:
 
     Exact per piece: a straight segment's nearest point is the base's
     projection clamped to the segment and its farthest point an end; an arc's
-    come from :func:`~scara.planning.reference.arc_min_distance` and
-    :func:`~scara.planning.reference.arc_max_distance`.
+    come from :func:`~scara.planning.hand.reference.arc_min_distance` and
+    :func:`~scara.planning.hand.reference.arc_max_distance`.
     """
     if not path.found or not path.pieces:
         raise ValueError("the path has no pieces: no shortest path was found")

@@ -1,12 +1,12 @@
 """Where the base should stand for the whole arm: a base study and the rule of ``[base.whole_arm]``.
 
-The hand-space base (:mod:`scara.planning.base_placement`, ``[base]``) is
+The hand-space base (:mod:`scara.planning.hand.base_placement`, ``[base]``) is
 chosen for the paper's point model: it keeps the hand's shortest path inside
 the reach annulus, and says nothing of the links. From it the whole arm may
 have no collision-free motion at all (on the squares map no configuration of
 the start is valid there: both branches put a link through square 3). This
 module looks for a base that suits the whole arm, with the joint-space grid
-reference (:func:`scara.planning.joint_reference.joint_reference`) as the
+reference (:func:`scara.planning.joint.reference.joint_reference`) as the
 judge.
 
 The study (:func:`base_study`)
@@ -42,7 +42,7 @@ Among the bases at least 5 cm clear of every obstacle where the coarse
 reference finds a whole-arm motion, take the cheapest, where "cheapest"
 allows for what the grid can resolve: every base whose coarse
 ``cost_rad`` is within the grid's own uncertainty of the smallest, a
-factor :func:`~scara.planning.joint_reference.move_factor` (1.0275 for
+factor :func:`~scara.planning.joint.reference.move_factor` (1.0275 for
 square cells: a 16-connected path may be 2.75 % longer than the straight
 line), ties; and ties go to the base nearest the hand-space base
 (``scenario.arm.base_xy_m`` as loaded, the ``[base] position``; distances
@@ -166,7 +166,7 @@ def rank_whole_arm(table: pd.DataFrame, hand_base_xy_m, tie_factor: float) -> li
     """Row labels of the candidates (clear, found) in the rule's order (module docstring).
 
     ``tie_factor``: costs up to this factor times the smallest remaining tie
-    (:func:`~scara.planning.joint_reference.move_factor` of the coarse grid).
+    (:func:`~scara.planning.joint.reference.move_factor` of the coarse grid).
     """
     cand = table[table["clear"] & table["found"]].copy()
     hx, hy = float(hand_base_xy_m[0]), float(hand_base_xy_m[1])

@@ -37,7 +37,7 @@ the safety stop :data:`MAX_ROUNDS`, which also rejects).
 
 All candidate edges are checked at once: each round advances every edge
 still undecided, in one batch of closed-form clearance computations
-(:meth:`scara.planning.joint_validity.ArmValidity.clearance`).
+(:meth:`scara.planning.joint.validity.ArmValidity.clearance`).
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """A reference for whole-arm planning: the shortest certified path on a fine grid of the joint space.
 
-The hand's exact shortest path (:mod:`scara.planning.reference`) is the
+The hand's exact shortest path (:mod:`scara.planning.hand.reference`) is the
 yardstick of the paper's point model. For the whole arm no such closed form is
 at hand, so the yardstick here is a grid search in joint space whose every
 move is *proven* collision free: a path it returns is a real collision-free
@@ -10,7 +10,7 @@ resolution, see *What the cost means*).
 The grid
 --------
 ``cells x cells`` configurations, the cell centres of a regular grid over the
-joint space (:class:`~scara.planning.joint_space.JointSpace`):
+joint space (:class:`~scara.planning.joint.space.JointSpace`):
 
 * on the torus (no joint limits) ``q_j = -pi + (i + 1/2) h`` with
   ``h = 2 pi / cells``, for ``i = 0 .. cells - 1``; moves wrap round in both
@@ -26,9 +26,9 @@ entry ``[i, j]`` is the cell centred at ``(q1_i, q2_j)``
 plot the transpose with ``origin="lower"``.
 
 A cell is **free** when its centre is valid
-(:meth:`~scara.planning.joint_validity.ArmValidity.valid`, exact) and both
+(:meth:`~scara.planning.joint.validity.ArmValidity.valid`, exact) and both
 links have clearance ``c_i > 0``
-(:meth:`~scara.planning.joint_validity.ArmValidity.clearance`: distance to the
+(:meth:`~scara.planning.joint.validity.ArmValidity.clearance`: distance to the
 nearest obstacle less the link radius [m]).
 
 The moves and their proof
@@ -42,12 +42,12 @@ each link ``i``
     c_i(q_a) + c_i(q_b) > B_i(dq),
 
 with ``B1 = l1 |dq1|`` and ``B2 = (l1 + l2) |dq1| + l2 |dq2|``
-(:func:`~scara.planning.joint_edges.motion_bounds`).
+(:func:`~scara.planning.joint.edges.motion_bounds`).
 
 *Proof that a certified move is collision free.* Along the move, no point of
 link ``i`` travels farther than ``B_i t`` between ``q(0)`` and ``q(t)``, nor
 farther than ``B_i (1 - t)`` between ``q(t)`` and ``q(1)``
-(:mod:`scara.planning.joint_edges`, the bound and its proof). The distance
+(:mod:`scara.planning.joint.edges`, the bound and its proof). The distance
 from a set to the obstacles changes by at most ``delta`` when each of its
 points moves by at most ``delta``, so at ``q(t)`` link ``i`` has clearance
 
@@ -67,12 +67,12 @@ to obstacles, never accept a colliding one.
 The query's ends
 ----------------
 The start and the goal are hand positions. Every inverse-kinematics
-configuration of each (:meth:`~scara.planning.joint_space.JointSpace.end_states`:
+configuration of each (:meth:`~scara.planning.joint.space.JointSpace.end_states`:
 elbow down, elbow up) that is valid is an end node. Each end node is joined to
 the free cell centres within :data:`END_REACH_CELLS` cells of the cell that
 holds it (a ``5 x 5`` block, wrapped on the torus, clipped in the box), and a
 start to a goal in that block, by moves that
-:class:`~scara.planning.joint_edges.CertifiedJointEdges` accepts (certified
+:class:`~scara.planning.joint.edges.CertifiedJointEdges` accepts (certified
 too), of cost their joint distance. One multi-source Dijkstra
 (:func:`scipy.sparse.csgraph.dijkstra`, ``min_only=True``) from all start nodes
 gives the cheapest path to any goal node: the path starts at an exact start
