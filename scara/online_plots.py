@@ -31,8 +31,6 @@ FLASH_COLOR = "#ff0000"
 PLAN_COLOR = "tab:blue"
 MOVING_COLOR = "tab:purple"
 TRAIL_COLOR = "tab:orange"
-#: Points along a joint-space edge where its hand trace is drawn (a hand-space edge is straight: its two ends).
-JOINT_EDGE_SAMPLES = 9
 #: Colours of the phases in :func:`update_histogram` and of the states shaded in :func:`clearance_figure`.
 PHASE_COLORS = {"update": "0.2", "lookup": "tab:green", "recheck": "tab:orange", "search": "tab:blue"}
 STATE_SHADES = {"waiting": ("0.5", 0.25), "evading": ("tab:orange", 0.2)}
@@ -85,30 +83,23 @@ def flashed(episode, tick: int, window_s: float = FLASH_S) -> np.ndarray:
     return np.unique(np.concatenate(got)) if got else np.empty(0, dtype=np.int64)
 
 
-def edge_traces(episode, samples: int = JOINT_EDGE_SAMPLES) -> np.ndarray:
-    """(E, S, 2) the hand's trace along every roadmap edge [m]: straight in the hand space (S = 2), sampled at
-    ``samples`` points along the joint edge in the joint space (forward kinematics, the short way round)."""
+def edge_traces(episode) -> np.ndarray:
+    """(E, S, 2) the hand's trace along every roadmap edge [m], as the roadmap's space draws it (its
+    ``hand_traces``): straight in the hand space (S = 2), forward kinematics at evenly spaced points along the
+    joint edge in the joint space (the short way round)."""
     dyn = episode.roadmap
-    if episode.space == "hand":
-        a, b = dyn.edge_hand_segments()
-        return np.stack([a, b], axis=1)
-    qa, qb = dyn.states[dyn.edge_a], dyn.states[dyn.edge_b]
-    return np.stack([dyn.space.hand_path(dyn.space.interpolate(qa, qb, np.full(len(qa), s)))
-                     for s in np.linspace(0.0, 1.0, samples)], axis=1)
+    return dyn.space.hand_traces(dyn.states[dyn.edge_a], dyn.states[dyn.edge_b])
 
 
-def plan_trace(episode, q_now, route, samples: int = JOINT_EDGE_SAMPLES) -> np.ndarray:
-    """(P, 2) the hand's trace [m] from the arm's state ``q_now`` along the plan's nodes ``route`` (empty: none)."""
+def plan_trace(episode, q_now, route) -> np.ndarray:
+    """(P, 2) the hand's trace [m] from the arm's state ``q_now`` along the plan's nodes ``route`` (empty: none):
+    each edge's trace (:func:`edge_traces`) but its last point, then the last node's hand position."""
     if route is None:
         return np.empty((0, 2))
     dyn = episode.roadmap
     states = np.vstack([np.asarray(q_now, dtype=float)[None], dyn.states[route]])
-    if episode.space == "hand":
-        return states
-    s = np.linspace(0.0, 1.0, samples)[:-1]
-    pieces = [dyn.space.hand_path(dyn.space.interpolate(np.repeat(a[None], len(s), 0), np.repeat(b[None], len(s), 0),
-                                                        s)) for a, b in zip(states[:-1], states[1:])]
-    return np.vstack(pieces + [dyn.space.hand_path(states[-1:])])
+    pieces = dyn.space.hand_traces(states[:-1], states[1:])[:, :-1].reshape(-1, 2)
+    return np.vstack([pieces, dyn.space.hand_path(states[-1:])])
 
 
 # ---- the animation -----------------------------------------------------------------------------------------
@@ -161,7 +152,7 @@ class OnlineFrames:
         self.ticks = np.minimum(np.floor(times * episode.settings.rate_hz + 1e-9).astype(np.int64), len(log) - 1)
         self._blocked, self._plans = replay(episode, self.ticks)
         self.traces = edge_traces(episode)
-        self._states = log[["x_m", "y_m"] if episode.space == "hand" else ["q1_rad", "q2_rad"]].to_numpy()
+        self._states = log[list(episode.roadmap.space.coordinate_names)].to_numpy()
         self._hand = log[["x_m", "y_m"]].to_numpy()
         self._state = log["state"].to_numpy()
         self._grow = episode.speed_bound_mps * episode.settings.horizon_s

@@ -10,25 +10,33 @@ doi:10.1177/0278364902021012001.
   joins them: each start and goal configuration to its ``k`` nearest nodes
   through the space's certified edge check, plus the direct start-goal edge
   where it is free. Every edge gets an id; the :mod:`scara.online.index`
-  lists, per workspace cell, the ids of the edges whose geometry (the hand's
-  segment, or both links swept along a joint edge) can enter the cell.
+  lists, per workspace cell, the ids of the edges whose geometry (the space's
+  swept body: the hand's segment, or both links swept along a joint edge) can
+  enter the cell.
 * **The update** (:meth:`DynamicRoadmap.update`): the moving obstacles'
   footprints, each inflated by ``margin_m`` (the distance an obstacle can
   travel within the planning horizon), are looked up in the index, and only
   the edges listed there are checked again, against the inflated obstacles
-  alone: exactly in the hand space (the segment's distance to the obstacle,
-  :func:`scara.geometry.links.capsules_blocker`), certified in the joint space
+  alone, by the space's own test (its ``edges_clear``): exactly in the hand
+  space (the segment's distance to the obstacle), certified in the joint space
   (conservative advancement with the links' radius grown by the margin,
-  :class:`scara.planning.joint_edges.CertifiedJointEdges`). Every other edge
+  :class:`scara.planning.joint.edges.CertifiedJointEdges`). Every other edge
   is clear of the inflated obstacles, so the blocked set is exact (hand) or
   certified (joint), never a guess.
+* **The graph** is held as arrays: the edges ``edge_a[e] - edge_b[e]`` in one
+  CSR adjacency (:func:`scara.planning.search.adjacency`), each node's
+  neighbours in the order of its edges, and a blocked edge an arc of weight
+  ``inf``.
 * **The search** (:meth:`DynamicRoadmap.search`): A* over the roadmap graph
-  without the blocked edges, *warm-started* with the static roadmap's
-  cost-to-go: a backward Dijkstra from the goal, run once per roadmap, gives
-  each node its exact cost to the goal when nothing moves. Blocking edges
-  only removes paths, so that cost is an admissible and consistent
-  heuristic for the blocked graph (it is exact where the blockage does not
-  matter), and A* expands little beyond the path it returns. D* Lite
+  without the blocked edges (:func:`scara.planning.search.astar`, from the
+  node the arm is at to a virtual goal joined to every goal node at no
+  cost), *warm-started* with the static roadmap's cost-to-go: a backward
+  Dijkstra from the goal nodes (:func:`scara.planning.search.dijkstra`), run
+  once per roadmap, gives each node its exact cost to the goal when nothing
+  moves. Blocking edges only removes paths, so that cost is an admissible
+  and consistent heuristic for the blocked graph (it is exact where the
+  blockage does not matter), and A* expands little beyond the path it
+  returns. D* Lite
   (Koenig and Likhachev 2002) would reuse more between searches; it was not
   built, and the measurements in ``make bench`` say whether it is needed.
 """
@@ -36,27 +44,19 @@ doi:10.1177/0278364902021012001.
 from __future__ import annotations
 
 import dataclasses
-import math
 import time
-from heapq import heappop, heappush
-from itertools import count
 
-import networkx as nx
 import numpy as np
 from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components, dijkstra
+from scipy.sparse.csgraph import connected_components
 
-from ..geometry.links import capsules_blocker, link_points, segments_distance
-from ..geometry.obstacles import CONTACT_TOL_M
-from ..planning.interfaces import FREE
-from ..planning.joint_edges import CertifiedJointEdges
-from ..planning.joint_validity import ArmValidity
-from ..planning.prm import PlanResult
-from .index import DEFAULT_CELL_M, EdgeIndex, arm_grid, hand_edge_index, hand_grid, joint_edge_index
+from ..planning.query import PlanResult
+from ..planning.search import adjacency, astar, dijkstra
+from .index import DEFAULT_CELL_M, EdgeIndex, edge_index, workspace_grid
 
 
-#: The joint-space re-check's floor [m]: an edge along which a link comes this near an obstacle grown by the
-#: margin is blocked (the certified check's own floor is 1e-5 m). Blocking a free edge is the only error a
+#: The re-check's floor [m], where the space's test is certified (the joint space's): an edge along which a link
+#: comes this near an obstacle grown by the margin is blocked (the certified check's own floor is 1e-5 m). Blocking a free edge is the only error a
 #: floor can make, and a conservative one; near the base, where the grown obstacle touches every edge, the
 #: default floor made one update take 0.6-0.9 s.
 RECHECK_FLOOR_M = 1e-3
@@ -82,10 +82,10 @@ class DynamicRoadmap:
     Nodes ``0 .. n-1`` are the roadmap's, then the start configurations, then
     the goal configurations (:attr:`start_nodes`, :attr:`goal_nodes`).
     :attr:`states` (N, 2) holds every node's state, :attr:`edge_a`,
-    :attr:`edge_b` (E,) each edge's end nodes, and :attr:`graph` the
-    :class:`networkx.Graph` whose edges carry ``weight`` (the metric length)
-    and ``id``. :attr:`blocked` (E,) bool: blocked by a moving obstacle at
-    the last :meth:`update`.
+    :attr:`edge_b` (E,) each edge's end nodes (edge ``e`` has id ``e``),
+    :attr:`weight` (E,) its metric length, and :attr:`adjacency` the edges'
+    CSR adjacency (:class:`scara.planning.search.Adjacency`). :attr:`blocked`
+    (E,) bool: blocked by a moving obstacle at the last :meth:`update`.
     """
 
     def __init__(self, result: PlanResult, cell_m: float = DEFAULT_CELL_M):
@@ -110,8 +110,7 @@ class DynamicRoadmap:
         # The ends' links, as the query makes them: k nearest nodes, statically checked; then start-goal direct edges.
         ends = np.vstack([starts, goals])
         ends_ids = np.array(self.start_nodes + self.goal_nodes)
-        k = roadmap.neighbours.k_for(n)
-        _, idx = metric.knn(roadmap.tree, metric.embed(ends), k)
+        _, idx = metric.knn(roadmap.tree, metric.embed(ends), roadmap.k)
         ea = np.repeat(ends_ids, idx.shape[1])
         eb = idx.ravel()
         si, gj = np.repeat(self.start_nodes, len(goals)), np.tile(self.goal_nodes, len(starts))
@@ -121,23 +120,21 @@ class DynamicRoadmap:
         a = np.concatenate([cand.a[cand.ok], ea[ok]])
         b = np.concatenate([cand.b[cand.ok], eb[ok]])
         self.edge_a, self.edge_b = a.astype(np.int64), b.astype(np.int64)
-        weight = metric.distance(emb[a], emb[b])
-        self.graph = nx.Graph()
-        self.graph.add_nodes_from(range(len(self.states)))
-        self.graph.add_edges_from((int(u), int(v), {"weight": float(w), "id": i})
-                                  for i, (u, v, w) in enumerate(zip(a.tolist(), b.tolist(), weight.tolist())))
+        self.weight = metric.distance(emb[a], emb[b])
         self.n_edges = len(a)
+        self.adjacency = adjacency(len(self.states), self.edge_a, self.edge_b)
+        key = _edge_keys(self.edge_a, self.edge_b)
+        self._key_order = np.argsort(key, kind="stable")
+        self._sorted_keys = key[self._key_order]
         self.blocked = np.zeros(self.n_edges, dtype=bool)
         self.static_edges = roadmap.edges
         self.tree = metric.tree(emb)
         self._near: dict[int, list[int]] = {}
-        self.cost_to_go = _cost_to_go(len(self.states), a, b, weight, self.goal_nodes)
+        self._h_distance = None
+        self.cost_to_go = self._cost_to_go()
 
         t0 = time.perf_counter()
-        if space.name == "hand":
-            self.index: EdgeIndex = hand_edge_index(self.states[a], self.states[b], hand_grid(sc, cell_m))
-        else:
-            self.index = joint_edge_index(space, self.states[a], self.states[b], arm_grid(sc, cell_m), sc.link_radius_m)
+        self.index: EdgeIndex = edge_index(space, self.states[a], self.states[b], workspace_grid(space, cell_m))
         self.index_build_s = time.perf_counter() - t0
 
     # ---- checks against moving obstacles ---------------------------------------------------
@@ -145,28 +142,18 @@ class DynamicRoadmap:
     def edges_clear(self, qa: np.ndarray, qb: np.ndarray, obstacles, margin_m) -> np.ndarray:
         """(N,) bool: the straight edges ``qa[i] -> qb[i]`` stay at least ``margin_m`` from every obstacle.
 
-        ``margin_m``: one distance [m], or one per edge (N,). Hand space:
-        exact (the segment's distance to each obstacle, closed form, is at
-        least the margin). Joint space: certified, both links' capsules with
-        their radius grown by the margin (the largest one, where each edge
-        has its own: conservative).
+        ``margin_m``: one distance [m], or one per edge (N,). The space's own
+        test (``edges_clear``): exact in the hand space (the segment's
+        distance to each obstacle, closed form, is at least the margin),
+        certified in the joint space (both links' capsules with their radius
+        grown by the margin, the largest one where each edge has its own:
+        conservative; the floor :data:`RECHECK_FLOOR_M`).
         """
         qa, qb = np.atleast_2d(qa), np.atleast_2d(qb)
         if not len(obstacles) or len(qa) == 0:
             return np.ones(len(qa), dtype=bool)
         margin = np.broadcast_to(np.asarray(margin_m, dtype=float), (len(qa),))
-        if self.space.name == "hand":
-            ok = np.ones(len(qa), dtype=bool)
-            for ob in obstacles:
-                ok &= segments_distance(qa, qb, ob) >= margin - CONTACT_TOL_M
-            # A distance of 0 (meeting the obstacle) passes a zero margin: there the exact segment test decides.
-            bare = margin <= CONTACT_TOL_M
-            if bare.any():
-                ok[bare] &= capsules_blocker(qa[bare], qb[bare], obstacles, 0.0) == FREE
-            return ok
-        grown = dataclasses.replace(self.scenario, obstacles=tuple(obstacles),
-                                    link_radius_m=self.scenario.link_radius_m + float(margin.max()))
-        return CertifiedJointEdges(self.space, ArmValidity(grown), floor_m=RECHECK_FLOOR_M).check(qa, qb).ok
+        return self.space.edges_clear(qa, qb, obstacles, margin, floor_m=RECHECK_FLOOR_M)
 
     def update(self, obstacles, margin_m: float) -> UpdateTimes:
         """Re-check the edges under the ``obstacles``' footprints, grown by ``margin_m`` [m]; set :attr:`blocked`.
@@ -189,11 +176,32 @@ class DynamicRoadmap:
         times.lookup_s, times.recheck_s, times.n_rechecked = t1 - t0, t2 - t1, len(ids)
         return times
 
+    # ---- the graph -------------------------------------------------------------------------
+
+    def edge_ids(self, u, v) -> np.ndarray:
+        """The ids of the edges ``u[i] - v[i]`` (node ids; each pair must be an edge, in either order)."""
+        key = _edge_keys(np.asarray(u, dtype=np.int64), np.asarray(v, dtype=np.int64))
+        pos = np.searchsorted(self._sorted_keys, key)
+        if np.any(pos >= len(self._sorted_keys)) or np.any(self._sorted_keys[np.minimum(pos, self.n_edges - 1)] != key):
+            raise KeyError("not an edge of the roadmap")
+        return self._key_order[pos]
+
+    def neighbours(self, node: int) -> list[int]:
+        """The nodes joined to ``node`` by an edge, in the order of the edges (blocked or not)."""
+        adj = self.adjacency
+        return adj.indices[adj.indptr[node]:adj.indptr[node + 1]].tolist()
+
     def path_blocked(self, nodes: list[int]) -> bool:
         """Does any edge of the node path ``nodes`` carry the blocked flag?"""
-        adj = self.graph._adj
-        blocked = self.blocked
-        return any(blocked[adj[u][v]["id"]] for u, v in zip(nodes[:-1], nodes[1:]))
+        if len(nodes) < 2:
+            return False
+        return bool(np.any(self.blocked[self.edge_ids(nodes[:-1], nodes[1:])]))
+
+    def path_cost(self, nodes: list[int]) -> float:
+        """The metric length of the node path ``nodes``, edge by edge."""
+        if len(nodes) < 2:
+            return 0.0
+        return float(sum(self.weight[self.edge_ids(nodes[:-1], nodes[1:])].tolist()))
 
     # ---- search ----------------------------------------------------------------------------
 
@@ -203,41 +211,45 @@ class DynamicRoadmap:
         ``heuristic``: ``"cost-to-go"`` (the warm start: the static roadmap's
         exact cost to the goal) or ``"distance"`` (the metric distance to the
         nearest goal configuration, a cold A*: for measurements). Both are
-        admissible and consistent, so both return a cheapest path.
+        admissible and consistent, so both return a cheapest path. The search
+        is :func:`scara.planning.search.astar` from a virtual start joined to
+        ``source`` to a virtual goal joined to every goal node, both at no
+        cost, on the arcs of the unblocked edges.
         """
         if heuristic == "cost-to-go":
             h = self.cost_to_go
-            if not math.isfinite(h[source]):
-                return None
         elif heuristic == "distance":
             h = self._distance_heuristic()
         else:
             raise ValueError(f"heuristic must be 'cost-to-go' or 'distance', got {heuristic!r}")
-        if not self.connected(source):
-            return None
-        return _astar(self.graph._adj, source, set(self.goal_nodes), h, self.blocked)
+        # The virtual start's heuristic is the source's; the virtual goal's is 0.
+        h_all = np.concatenate([h, [h[source], 0.0]])
+        arc_weight = self.adjacency.arc_weights(self.weight, ~self.blocked)
+        route = astar(self.adjacency, arc_weight, [(int(source), 0.0)], [(g, 0.0) for g in self.goal_nodes],
+                      lambda ids: h_all[ids])
+        return None if route is None else route[1:-1]
 
     def connected(self, source: int) -> bool:
-        """Does a path of unblocked edges join ``source`` to a goal node? (Connected components in C: a search
-        that finds nothing would visit every node it can reach, in Python.)"""
+        """Does a path of unblocked edges join ``source`` to a goal node? (Connected components, compiled.)"""
         free = ~self.blocked
         n = len(self.states)
         graph = coo_matrix((np.ones(int(free.sum())), (self.edge_a[free], self.edge_b[free])), shape=(n, n))
         _, label = connected_components(graph, directed=False)
         return bool(np.any(label[self.goal_nodes] == label[source]))
 
-    def _distance_heuristic(self) -> list[float]:
-        if not hasattr(self, "_h_distance"):
-            emb = self.embedding
-            h = np.min([self.metric.distance(emb, emb[g]) for g in self.goal_nodes], axis=0)
-            self._h_distance = h.tolist()
-        return self._h_distance
+    def _cost_to_go(self) -> np.ndarray:
+        """(N,) each node's cheapest cost to any goal node over every edge (inf where none): Dijkstra from the goal
+        nodes on the (symmetric) arcs."""
+        if not self.goal_nodes:
+            return np.full(len(self.states), np.inf)
+        matrix = self.adjacency.matrix(self.adjacency.arc_weights(self.weight))
+        return dijkstra(matrix, self.goal_nodes, min_only=True)
 
-    def arm_points(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Base, elbow and hand [m] of every node's state (joint space; computed once)."""
-        if not hasattr(self, "_arm_points"):
-            self._arm_points = link_points(self.states, self.space.arm)
-        return self._arm_points
+    def _distance_heuristic(self) -> np.ndarray:
+        if self._h_distance is None:
+            emb = self.embedding
+            self._h_distance = np.min([self.metric.distance(emb, emb[g]) for g in self.goal_nodes], axis=0)
+        return self._h_distance
 
     def near(self, node: int, count: int) -> list[int]:
         """Up to ``count`` nodes nearest to ``node`` whose straight edge from it the fixed map allows (roadmap edges
@@ -247,16 +259,10 @@ class DynamicRoadmap:
             others = [int(v) for v in idx[0] if v != node]
             ok = self.static_edges.check(np.repeat(self.states[node][None], len(others), axis=0),
                                          self.states[others]).ok if others else []
-            linked = list(self.graph._adj[node])
-            self._near[node] = linked + [v for v, good in zip(others, ok) if good and v not in self.graph._adj[node]]
+            linked = self.neighbours(node)
+            joined = set(linked)
+            self._near[node] = linked + [v for v, good in zip(others, ok) if good and v not in joined]
         return self._near[node]
-
-    # ---- geometry for pictures -------------------------------------------------------------
-
-    def edge_hand_segments(self) -> tuple[np.ndarray, np.ndarray]:
-        """Each edge's end points in the map plane [m] (the hand's positions at its end configurations)."""
-        hand = self.space.hand_path(self.states)
-        return hand[self.edge_a], hand[self.edge_b]
 
 
 def _keep(states, names, mask):
@@ -264,46 +270,11 @@ def _keep(states, names, mask):
     return states[keep], tuple(names[i] for i in keep)
 
 
+def _edge_keys(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """``(min << 32) | max`` of each node pair: an undirected edge's key."""
+    return (np.minimum(u, v) << 32) | np.maximum(u, v)
+
+
 def _grown_box(obstacle, margin_m: float) -> tuple[float, float, float, float]:
     xmin, xmax, ymin, ymax = obstacle.bbox
     return xmin - margin_m, xmax + margin_m, ymin - margin_m, ymax + margin_m
-
-
-def _cost_to_go(n_nodes: int, a, b, weight, goals: list[int]) -> list[float]:
-    """Each node's cheapest cost to any goal node over the edges ``a``-``b`` (inf where none): a backward Dijkstra."""
-    # csgraph drops explicit zeros, and an edge of length 0 joins equal states: keep it with the smallest positive length.
-    w = np.maximum(np.asarray(weight, dtype=float), np.finfo(float).tiny)
-    graph = coo_matrix((w, (a, b)), shape=(n_nodes, n_nodes)).tocsr()
-    if not goals:
-        return [math.inf] * n_nodes
-    dist = dijkstra(graph, directed=False, indices=goals, min_only=True)
-    return dist.tolist()
-
-
-def _astar(adj, source: int, goals: set[int], h, blocked: np.ndarray) -> list[int] | None:
-    """A* from ``source`` to the first goal node popped, skipping edges whose ``id`` is blocked; h a list by node id."""
-    if source in goals:
-        return [source]
-    c = count()
-    queue = [(h[source], next(c), source, 0.0, None)]
-    best = {source: 0.0}
-    parent: dict[int, int | None] = {}
-    while queue:
-        _, __, cur, g, par = heappop(queue)
-        if cur in parent:
-            continue
-        parent[cur] = par
-        if cur in goals:
-            path = [cur]
-            while parent[path[-1]] is not None:
-                path.append(parent[path[-1]])
-            return path[::-1]
-        for v, data in adj[cur].items():
-            if v in parent or blocked[data["id"]]:
-                continue
-            ng = g + data["weight"]
-            if ng < best.get(v, math.inf):
-                best[v] = ng
-                heappush(queue, (ng + h[v], next(c), v, ng, cur))
-    return None
-

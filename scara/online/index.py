@@ -14,16 +14,19 @@ only edges that need re-checking: every other edge keeps its verdict.
 [y0 + iy c, y0 + (iy + 1) c]`` with the flat id ``ix * ny + iy``. Neighbours
 share their sides, so a point on a side lies in both cells.
 
-**What is listed.** Every edge is covered by segments ``S`` with radii ``r``:
+**What is listed.** Every edge is covered by segments ``S`` with radii ``r``,
+which the edge's state space gives (its ``swept_capsules``; :func:`edge_index`
+rasterises them, whatever the space):
 
-* hand edges (:func:`hand_edge_index`, the point robot): the edge's own
-  straight segment, ``r = 0``;
-* joint edges (:func:`joint_edge_index`, the whole arm): edge ``i`` is
-  ``q(t) = qa_i + t dq_i``, ``t in [0, 1]``, ``dq`` the short way round on the
-  torus (:meth:`~scara.planning.joint_space.JointSpace.displacement`). For each
+* hand edges (:meth:`scara.planning.hand.space.CartesianSpace.swept_capsules`,
+  the point robot): the edge's own straight segment, ``r = 0``;
+* joint edges (:meth:`scara.planning.joint.space.JointSpace.swept_capsules`,
+  the whole arm): edge ``i`` is ``q(t) = qa_i + t dq_i``, ``t in [0, 1]``,
+  ``dq`` the short way round on the torus
+  (:meth:`~scara.planning.joint.space.JointSpace.displacement`). For each
   link ``j`` the edge is cut into ``n_j = ceil(B_j / cell_m)`` equal pieces of
   length ``h = 1 / n_j``, where ``B_j`` is the certified motion bound of
-  :func:`scara.planning.joint_edges.motion_bounds` (no point of link ``j``
+  :func:`scara.planning.joint.edges.motion_bounds` (no point of link ``j``
   moves faster than ``B_j`` per unit of ``t``); each piece gives link ``j``'s
   segment at the piece's middle ``t_k`` and ``r = B_j h / 2 + radius_m``
   (at most ``cell_m / 2 + radius_m``).
@@ -57,7 +60,7 @@ listed. Joint edge: ``p = x + u`` with ``|u| <= radius_m`` and ``x`` the point
 at distance ``s`` along link ``j`` at some ``t``. The piece ``[t_k - h/2,
 t_k + h/2]`` holding ``t`` has the point ``x'`` at distance ``s`` along link
 ``j`` at ``t_k``, on that piece's segment ``S``; the point moves at most
-``B_j`` per unit of ``t`` (:mod:`scara.planning.joint_edges`), so
+``B_j`` per unit of ``t`` (:mod:`scara.planning.joint.edges`), so
 ``|x - x'| <= B_j |t - t_k| <= B_j h / 2``, and ``dist(p, S) <= B_j h / 2 +
 radius_m = r``. The Chebyshev distance from ``S`` to ``C`` is at most the one
 from ``S`` to ``p``, at most the Euclidean one, at most ``r``: ``C`` is
@@ -69,10 +72,11 @@ Hence the lookup is sound: if an obstacle meets an edge's geometry at a point
 bounding box, so ``C`` overlaps the box, :meth:`CellGrid.cells_in_box` returns
 it, and the edge is among :meth:`EdgeIndex.edges_in_boxes`. Extra cells (and
 so extra edges to re-check) are allowed; a missing one never. Points outside
-the grid are not indexed: :func:`hand_grid` covers the sampling bounds (so
-every hand edge, the box being convex), :func:`arm_grid` the whole reach of
-the arm grown by the scenario's link radius (so every joint edge built with
-``radius_m <= scenario.link_radius_m``).
+the grid are not indexed: :func:`workspace_grid` covers the space's
+workspace box, the sampling bounds in the hand space (so every hand edge,
+the box being convex), the whole reach of the arm grown by the scenario's
+link radius in the joint space (so every joint edge built with ``radius_m <=
+scenario.link_radius_m``).
 
 Everything is numpy and vectorised over segments (no Python loop per edge);
 the builds go in chunks of bounded size (:data:`PAIRS_PER_CHUNK`).
@@ -86,8 +90,6 @@ import math
 import numpy as np
 
 from .._arrays import as_pairs
-from ..geometry.links import link_points
-from ..planning.joint_edges import motion_bounds
 
 #: The grid's cell side [m]: about the longest edge of a 1000-node hand roadmap. Measured on circles
 #: (n = 1000, seed 0: 5799 edges, mean 2.2 cm, longest 5.2 cm) over 100 random boxes: at 0.05 m the hand
@@ -194,18 +196,11 @@ def _grid_over(x0: float, x1: float, y0: float, y1: float, cell_m: float) -> Cel
     return CellGrid(float(x0), float(y0), cell_m, count(x0, x1), count(y0, y1))
 
 
-def hand_grid(scenario, cell_m: float = DEFAULT_CELL_M) -> CellGrid:
-    """A grid over the scenario's sampling bounds [m] (every hand node, and so every hand edge, lies in them)."""
-    b = scenario.bounds
-    return _grid_over(b.xmin, b.xmax, b.ymin, b.ymax, cell_m)
-
-
-def arm_grid(scenario, cell_m: float = DEFAULT_CELL_M) -> CellGrid:
-    """A grid over the square ``base +- (l1 + l2 + link_radius)`` [m]: everything the arm's capsules can occupy."""
-    arm = scenario.arm
-    bx, by = (float(v) for v in arm.base_xy_m)
-    reach = arm.l1_m + arm.l2_m + scenario.link_radius_m
-    return _grid_over(bx - reach, bx + reach, by - reach, by + reach, cell_m)
+def workspace_grid(space, cell_m: float = DEFAULT_CELL_M) -> CellGrid:
+    """A grid over the ``space``'s workspace box [m] (:meth:`~scara.planning.hand.space.CartesianSpace.workspace_box`):
+    the hand space's sampling bounds, the joint space's square ``base +- (l1 + l2 + link_radius)``."""
+    xmin, xmax, ymin, ymax = space.workspace_box()
+    return _grid_over(xmin, xmax, ymin, ymax, cell_m)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -336,57 +331,27 @@ def _check_keys_fit(grid: CellGrid, n_edges: int) -> None:
         raise ValueError(f"{n_edges} edges on {grid.n_cells} cells overflow the int64 keys")
 
 
-def hand_edge_index(a, b, grid: CellGrid) -> EdgeIndex:
-    """The index of the straight hand segments ``a[i] -> b[i]`` ((E, 2) each [m]).
+def edge_index(space, qa, qb, grid: CellGrid, radius_m: float | None = None) -> EdgeIndex:
+    """The index of the straight edges ``qa[i] -> qb[i]`` ((E, 2) each) of ``space``.
 
-    The exact test (up to :data:`GUARD_M`): edge ``i`` is listed in every cell whose closed square the
-    closed segment meets, and in no cell farther than ``GUARD_M`` from it.
-    """
-    a, b = as_pairs(a, "a").reshape(-1, 2), as_pairs(b, "b").reshape(-1, 2)
-    if a.shape != b.shape:
-        raise ValueError(f"a and b must have the same shape, got {a.shape} and {b.shape}")
-    n = len(a)
-    _check_keys_fit(grid, n)
-    keys = _swept_keys(a, b, np.zeros(n), np.arange(n, dtype=np.int64), grid)
-    return _from_keys(keys, grid, n)
-
-
-def joint_edge_index(space, qa, qb, grid: CellGrid, radius_m: float) -> EdgeIndex:
-    """The index of the straight joint-space edges ``qa[i] -> qb[i]`` ((E, 2) each [rad]) of ``space``'s arm.
-
-    Both links, as capsules of radius ``radius_m`` [m], over the whole move (the short way round on the
-    torus); each link's pieces, segments and radii as in the module docstring, whose conservative test
-    (Chebyshev distance at most ``B_j h / 2 + radius_m``) lists every cell the swept capsules occupy.
-    Built in chunks of edges, each holding about :data:`PAIRS_PER_CHUNK` (segment, cell) pairs at most.
+    The space gives each edge's swept geometry as segments with radii
+    (:meth:`~scara.planning.hand.space.CartesianSpace.swept_capsules`, pieces
+    at most ``grid.cell_m`` long): the hand space the edge's own segment
+    (radius 0: the exact test, up to :data:`GUARD_M`); the joint space both
+    links, as capsules of radius ``radius_m`` [m] (default: the scenario's
+    link radius), in pieces whose conservative test (Chebyshev distance at most
+    ``B_j h / 2 + radius_m``) lists every cell the swept capsules occupy. The
+    cells are found by the column-by-column rule of the module docstring, in
+    chunks of about :data:`PAIRS_PER_CHUNK` (segment, cell) pairs at most.
     """
     qa, qb = as_pairs(qa, "qa").reshape(-1, 2), as_pairs(qb, "qb").reshape(-1, 2)
     if qa.shape != qb.shape:
         raise ValueError(f"qa and qb must have the same shape, got {qa.shape} and {qb.shape}")
-    radius_m = float(radius_m)
-    if not (math.isfinite(radius_m) and radius_m >= 0):
-        raise ValueError(f"radius_m must be a number >= 0 [m], got {radius_m!r}")
-    arm = space.arm
+    if radius_m is not None:
+        radius_m = float(radius_m)
+        if not (math.isfinite(radius_m) and radius_m >= 0):
+            raise ValueError(f"radius_m must be a number >= 0 [m], got {radius_m!r}")
     n = len(qa)
     _check_keys_fit(grid, n)
-    dq = space.displacement(qa, qb)
-    bounds = motion_bounds(dq, arm.l1_m, arm.l2_m)
-    pieces = [np.maximum(1, np.ceil(bj / grid.cell_m)).astype(np.int64) for bj in bounds]
-    # Each piece's link segment covers about (length + 2 r) / c columns of a few rows: bound the pieces per chunk
-    # so that the (segment, cell) pairs of a chunk stay near PAIRS_PER_CHUNK.
-    reach_cells = (max(arm.l1_m, arm.l2_m) + grid.cell_m + 2 * radius_m) / grid.cell_m + 2
-    per_piece = 2 * reach_cells * (3 + 2 * radius_m / grid.cell_m)
-    piece_budget = max(1, int(PAIRS_PER_CHUNK / per_piece))
-    keys = []
-    for e0, e1 in _spans(pieces[0] + pieces[1], piece_budget):
-        chunk = []
-        for j, (bj, nj) in enumerate(zip(bounds, pieces)):
-            e, k = _expand(nj[e0:e1])
-            e += e0
-            h = 1.0 / nj[e]
-            q = qa[e] + ((k + 0.5) * h)[:, None] * dq[e]
-            base, elbow, hand = link_points(q, arm)
-            ends = (base, elbow) if j == 0 else (elbow, hand)
-            chunk.append(_swept_keys(ends[0], ends[1], bj[e] * h / 2.0 + radius_m, e, grid))
-        keys.append(np.unique(np.concatenate(chunk)))
-    keys = np.concatenate(keys) if keys else np.empty(0, dtype=np.int64)
-    return _from_keys(keys, grid, n)
+    owner, a, b, r = space.swept_capsules(qa, qb, grid.cell_m, radius_m)
+    return _from_keys(_swept_keys(a, b, r, owner, grid), grid, n)

@@ -20,9 +20,18 @@ At each tick ``t``:
    re-timing ever jumps. Before it starts an edge, the arm checks that no
    obstacle moving at the speed bound could meet it before it is at rest
    at the edge's end (:func:`passive_safe`).
-4. **The check**: the arm at ``t`` (the hand in the hand space, both links in
-   the joint space) against the exact geometry of every obstacle at ``t``;
-   the clearances and any contact go in the record.
+4. **The check**: the arm at ``t`` (its body in the roadmap's space: the hand
+   in the hand space, both links in the joint space) against the exact
+   geometry of every obstacle at ``t``; the clearances and any contact go in
+   the record.
+
+Everything that differs between spaces, the loop asks of the roadmap's
+space: the body's points, clearances and contacts (``body_points``,
+``body_clearance``, ``body_contact``), the re-check of straight edges
+(``edges_clear``), the speed bound of the body along a move
+(``speed_bound``), a move's quintic duration and default limits
+(``quintic_duration_s``, ``move_limits``), and the joint angles and hand
+positions it logs (``joint_angles``, ``hand_path``).
 
 **Passive safety.** An edge is started only if no obstacle can reach the
 arm before it has come to rest at the edge's end: by time ``t`` into the
@@ -54,14 +63,12 @@ import time
 
 import numpy as np
 
-from ..geometry.links import link_points
 from ..geometry.obstacles import CONTACT_TOL_M
-from ..model.arm import inverse_kinematics
-from ..motion.scaling import quintic, quintic_durations, quintic_durations_per_axis
-from ..planning.joint_space import wrap
-from ..planning.prm import plan
+from ..motion.scaling import quintic
+from ..planning.prm import PRMSettings, make_planner
+from ..planning.problem import make_problem
+from ..planning.spaces import SPACES
 from ..world.moving import anchor
-from .clearance import clearances, in_contact
 from .dynamic import DynamicRoadmap
 
 
@@ -205,57 +212,68 @@ class Episode:
         }
 
 
-#: The online arm's default limits along an edge: the hand's speed [m/s] and acceleration [m/s^2], and each
-#: joint's [rad/s], [rad/s^2] (those of the time-optimal timing, :data:`scara.motion.optimal.DEFAULT_LIMITS`). The
-#: offline timing's hand limits (0.25 m/s, 1 m/s^2) are too slow to evade: a rest-to-rest quintic's average speed
-#: is at most 1 / 1.875 of its peak, so 0.13 m/s, less than half the obstacles' 0.3 m/s (the notebook measures
-#: both).
-ONLINE_LIMITS = {"hand": (1.0, 4.0), "joint": (3.0, 20.0)}
+#: Each registered space's default limits along an edge, by name (the spaces' own ``move_limits``, for reports):
+#: the hand's speed [m/s] and acceleration [m/s^2], each joint's [rad/s] and [rad/s^2].
+ONLINE_LIMITS = {name: cls.move_limits for name, cls in SPACES.items()}
+#: The space an episode runs in unless told otherwise: the paper's, the hand as a point.
+DEFAULT_SPACE = "hand"
 
 
-def limits_for(space: str, settings: OnlineSettings) -> tuple[float, float]:
-    """The arm's speed and acceleration limits in effect (the settings' or :data:`ONLINE_LIMITS`)."""
-    speed, accel = ONLINE_LIMITS[space]
+def limits_for(space, settings: OnlineSettings) -> tuple[float, float]:
+    """The arm's speed and acceleration limits in effect: the settings', or the ``space``'s ``move_limits``."""
+    speed, accel = space.move_limits
     return (float(settings.speed_max if settings.speed_max is not None else speed),
             float(settings.accel_max if settings.accel_max is not None else accel))
 
 
-def simulate(scenario, rate_hz: float = 100.0, *, space: str = "hand", n: int = 1000, k: int = 10, seed: int = 0,
-             settings: OnlineSettings | None = None, **options) -> Episode:
+def simulate(scenario, rate_hz: float = 100.0, *, space: str = DEFAULT_SPACE, n: int = 1000, k: int = 10,
+             seed: int = 0, settings: OnlineSettings | None = None, **options) -> Episode:
     """One online episode on ``scenario`` (the module docstring); returns an :class:`Episode`.
 
-    The roadmap is built once, by :func:`scara.planning.prm.plan` with ``n``,
-    ``k`` and ``seed`` on the scenario's fixed obstacles (the whole-arm base
-    in the joint space), and the arm starts at the start configuration that
-    plan leaves from. ``options`` are :class:`OnlineSettings` fields
-    (``horizon_s``, ``threat_s``, ``max_time_s``, ``speed_max``, ...).
+    The roadmap is built once (:func:`build_online`) with ``n``, ``k`` and
+    ``seed`` on the scenario's fixed obstacles, as the registered ``space``
+    sees them (the joint space at the whole-arm base), and the arm starts at
+    the start configuration that plan leaves from. ``options`` are
+    :class:`OnlineSettings` fields (``horizon_s``, ``threat_s``,
+    ``max_time_s``, ``speed_max``, ...).
     """
     settings = dataclasses.replace(settings or OnlineSettings(), rate_hz=rate_hz, **options)
     static, dyn = build_online(scenario, space, n, k, seed)
     return run_episode(scenario, dyn, static, settings)
 
 
-def build_online(scenario, space: str = "hand", n: int = 1000, k: int = 10, seed: int = 0):
-    """The static plan on ``scenario``'s fixed obstacles and its :class:`DynamicRoadmap`: what episodes share."""
-    if space == "joint":
-        scenario = scenario.for_whole_arm()
-    static = plan(scenario, n, k, seed=seed, space=space)
+def build_online(scenario, space: str = DEFAULT_SPACE, n: int = 1000, k: int = 10, seed: int = 0):
+    """The static plan on ``scenario``'s fixed obstacles and its :class:`DynamicRoadmap`: what episodes share.
+
+    The plan is the PRM's (:func:`scara.planning.prm.make_planner`, ``n``
+    samples, ``k`` neighbours, ``seed``) on the problem of ``scenario`` in the
+    registered ``space`` (:func:`scara.planning.problem.make_problem`, the
+    space's default metric and certified edge check); bad query ends are
+    refused before any sampling (:class:`scara.planning.problem.EndError`).
+    """
+    problem = make_problem(scenario, space)
+    settings = PRMSettings(n, k)
+    problem.check_ends()
+    static = make_planner(problem, settings, seed).solve()
     return static, DynamicRoadmap(static)
 
 
 def run_episode(scenario, dyn: DynamicRoadmap, static, settings: OnlineSettings | None = None) -> Episode:
-    """One episode with ``scenario``'s moving obstacles on a roadmap built by :func:`build_online` (same fixed map)."""
-    space = dyn.space.name
-    if space == "joint":
-        scenario = scenario.for_whole_arm()
-    if scenario.obstacles != dyn.scenario.obstacles or scenario.arm != dyn.scenario.arm:
+    """One episode with ``scenario``'s moving obstacles on a roadmap built by :func:`build_online` (same fixed map,
+    arm and link radius). The episode runs on ``scenario`` as the roadmap's space sees it (the joint space puts the
+    arm at its whole-arm base)."""
+    built = dyn.scenario
+    if scenario.obstacles == built.obstacles:  # (else the space might refuse the map before it is compared)
+        scenario = type(dyn.space)(scenario).scenario
+    if (scenario.obstacles, scenario.arm, scenario.link_radius_m) != (built.obstacles, built.arm, built.link_radius_m):
         raise ValueError("the scenario's fixed obstacles or arm differ from those the roadmap was built on")
-    return _run(scenario, space, settings or OnlineSettings(), static, dyn)
+    return _run(scenario, settings or OnlineSettings(), static, dyn)
 
 
-def _run(scenario, space: str, settings: OnlineSettings, static, dyn: DynamicRoadmap) -> Episode:
+def _run(scenario, settings: OnlineSettings, static, dyn: DynamicRoadmap) -> Episode:
     import pandas as pd
 
+    space = dyn.space
     moving = scenario.moving
     v_bound = settings.speed_bound_mps
     if v_bound is None:
@@ -264,8 +282,6 @@ def _run(scenario, space: str, settings: OnlineSettings, static, dyn: DynamicRoa
     dt = 1.0 / settings.rate_hz
     n_ticks = int(math.floor(settings.max_time_s * settings.rate_hz + 1e-9)) + 1
     margin = v_bound * settings.horizon_s
-    arm = scenario.arm
-    radius = scenario.link_radius_m
     goals = set(dyn.goal_nodes)
     names = [f"fixed{i}" for i in range(len(scenario.obstacles))] + [f"moving{i}" for i in range(len(moving))]
 
@@ -275,17 +291,14 @@ def _run(scenario, space: str, settings: OnlineSettings, static, dyn: DynamicRoa
         start = dyn.start_nodes[0]
 
     def duration(a: int, b: int) -> float:
-        qa, qb = dyn.states[a], dyn.states[b]
-        if space == "hand":
-            return float(quintic_durations([np.hypot(*(qb - qa))], speed_max, accel_max)[1])
-        return float(quintic_durations_per_axis(dyn.space.displacement(qa, qb)[None], speed_max, accel_max)[1])
+        return space.quintic_duration_s(dyn.states[a], dyn.states[b], speed_max, accel_max)
 
     def delta(a: int, b: int) -> np.ndarray:
         return _displacement(dyn, dyn.states[a], dyn.states[b][None])[0]
 
     def arm_clearance(states: np.ndarray, obstacles) -> np.ndarray:
         """(N, M) clearance [m] of the arm at each state to each obstacle."""
-        return clearances(space, arm, radius, states, obstacles)
+        return space.body_clearance(space.body_points(states), obstacles)
 
     cols = {name: [] for name in ("t_s", "state", "moving", "replanned", "update_ms", "lookup_ms", "recheck_ms",
                                   "search_ms", "evade_ms", "rechecked", "blocked")}
@@ -409,10 +422,9 @@ def _run(scenario, space: str, settings: OnlineSettings, static, dyn: DynamicRoa
     # 4. the check, at every tick (done for all ticks at once: the same exact geometry, vectorised)
     qs = np.array(qs)
     t_s = np.array(cols["t_s"])
-    clear, contact = tick_check(scenario, space, qs, t_s)
-    hand = qs if space == "hand" else link_points(qs, arm)[2]
-    joints = (wrap(qs) if dyn.space.periodic else qs) if space == "joint" else inverse_kinematics(
-        qs, arm, static.roadmap.settings.elbow)
+    clear, contact = tick_check(space, scenario, qs, t_s)
+    hand = space.hand_path(qs)
+    joints = space.joint_angles(qs, static.problem.elbow)
     log = pd.DataFrame(cols)
     log.insert(1, "q1_rad", joints[:, 0])
     log.insert(2, "q2_rad", joints[:, 1])
@@ -422,42 +434,38 @@ def _run(scenario, space: str, settings: OnlineSettings, static, dyn: DynamicRoa
     log["contact"] = contact
     for name, col in zip(names, clear.T):
         log[f"clearance_{name}_m"] = col
-    return Episode(scenario, space, settings, log, events, flashes, dyn, static, v_bound, moves, freed_at, routes)
+    return Episode(scenario, space.name, settings, log, events, flashes, dyn, static, v_bound, moves, freed_at, routes)
 
 
-def tick_check(scenario, space: str, states: np.ndarray, t_s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The arm at ``states[i]`` at time ``t_s[i]`` against every obstacle where it is then (exact geometry).
+def tick_check(space, scenario, states: np.ndarray, t_s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The arm at ``states[i]`` (of ``space``) at time ``t_s[i]`` against every obstacle of ``scenario`` where it is
+    then (exact geometry).
 
     Returns the clearances (N, M) [m] (fixed obstacles first, then the moving
-    ones, :func:`scara.online.clearance.clearances`) and (N,) bool, a contact
-    with any obstacle's interior. A moving obstacle translates, so the arm is
-    checked against it at ``t = 0`` with the arm moved back by the obstacle's
-    displacement.
+    ones; the space's ``body_clearance``) and (N,) bool, a contact with any
+    obstacle's interior (its ``body_contact``). A moving obstacle translates,
+    so the arm is checked against it at ``t = 0`` with the arm's body points
+    moved back by the obstacle's displacement.
     """
-    arm, radius = scenario.arm, scenario.link_radius_m
-    fixed = clearances(space, arm, radius, states, scenario.obstacles)
-    columns, contact = [fixed], _contacts(space, arm, radius, states, scenario.obstacles, fixed)
+    points = space.body_points(states)
+    fixed = space.body_clearance(points, scenario.obstacles)
+    columns, contact = [fixed], _contacts(space, points, scenario.obstacles, fixed)
     for m in scenario.moving:
         offset = m.anchor_at(t_s) - anchor(m.obstacle)
-        if space == "hand":
-            shifted = states - offset
-        else:
-            base, elbow, hand = link_points(states, arm)
-            shifted = (base - offset, elbow - offset, hand - offset)
-        c = clearances(space, arm, radius, shifted, (m.obstacle,))
+        shifted = tuple(p - offset for p in points)
+        c = space.body_clearance(shifted, (m.obstacle,))
         columns.append(c)
-        contact |= _contacts(space, arm, radius, shifted, (m.obstacle,), c)
+        contact |= _contacts(space, shifted, (m.obstacle,), c)
     return np.hstack(columns), contact
 
 
-def _contacts(space, arm, radius, states, obstacles, clear) -> np.ndarray:
+def _contacts(space, points, obstacles, clear) -> np.ndarray:
     """(N,) bool: the arm meets an obstacle's interior; the exact test runs only where the clearance is at most 0."""
     hit = np.zeros(len(clear), dtype=bool)
     for j, ob in enumerate(obstacles):
         near = np.flatnonzero(clear[:, j] <= CONTACT_TOL_M)
         if len(near):
-            picked = states[near] if space == "hand" else tuple(p[near] for p in states)
-            hit[near] |= in_contact(space, arm, radius, picked, (ob,))
+            hit[near] |= space.body_contact(tuple(p[near] for p in points), (ob,))
     return hit
 
 
@@ -479,10 +487,11 @@ def passive_safe(dyn, here: np.ndarray, targets: np.ndarray, durations_s: np.nda
       bound at the move's end, held throughout): exact in the hand space,
       certified in the joint space (:meth:`DynamicRoadmap.edges_clear`);
     * **the time-resolved bound**, certified by sampling: ``f`` changes no
-      faster than ``L = v_bound + `` the arm's peak speed (the hand's,
-      ``1.875 d / T`` for a quintic of length ``d``; in the joint space, a
-      bound on every point of both links, ``1.875 (l1 |dq1| + l2 |dq1 + dq2|)
-      / T``), so ``f >= (f_k + f_{k+1}) / 2 - L dt / 2`` between samples
+      faster than ``L = v_bound + 1.875 B / T``, the arm's peak speed, with
+      ``B`` the space's bound on the body's speed per unit of the move
+      (its ``speed_bound``: the hand's ``|d|`` for a move ``d``; in the
+      joint space, on every point of both links, ``l1 |dq1| + l2 |dq1 + dq2|``),
+      so ``f >= (f_k + f_{k+1}) / 2 - L dt / 2`` between samples
       ``dt`` apart, and the move is accepted if that is positive on every
       interval of :data:`SAFE_SAMPLES`. It lets the arm move away from an
       obstacle that is already near, which the first test forbids.
@@ -506,20 +515,15 @@ def passive_safe(dyn, here: np.ndarray, targets: np.ndarray, durations_s: np.nda
 def _timed_clear(dyn, here, targets, durations_s, obstacle, v_bound) -> np.ndarray:
     """(N,) bool: the time-resolved bound of :func:`passive_safe` holds for the moves ``here -> targets[i]``
     against one obstacle (sampled, with the Lipschitz margin between samples)."""
-    sc, space = dyn.scenario, dyn.space.name
+    space = dyn.space
     delta = _displacement(dyn, here, targets)
     T = durations_s
     tau = np.linspace(0.0, 1.0, SAFE_SAMPLES + 1)
     s, _, _ = quintic(tau)
     states = here + s[None, :, None] * delta[:, None, :]  # (N, K+1, 2)
-    c = clearances(space, sc.arm, sc.link_radius_m, states.reshape(-1, 2), (obstacle,))[:, 0]
+    c = space.body_clearance(space.body_points(states.reshape(-1, 2)), (obstacle,))[:, 0]
     f = c.reshape(len(targets), -1) - v_bound * T[:, None] * tau[None]
-    if space == "hand":
-        reach = np.hypot(delta[:, 0], delta[:, 1])
-    else:
-        arm = sc.arm
-        reach = arm.l1_m * np.abs(delta[:, 0]) + arm.l2_m * np.abs(delta[:, 0] + delta[:, 1])
-    lipschitz = v_bound + 1.875 * reach / T
+    lipschitz = v_bound + 1.875 * space.speed_bound(delta) / T
     slack = lipschitz * (T / SAFE_SAMPLES) / 2.0
     return np.all((f[:, :-1] + f[:, 1:]) / 2.0 > slack[:, None], axis=1) & np.all(f > 0, axis=1)
 
@@ -599,10 +603,8 @@ def _evasion(dyn, node, now, velocity, v_bound, threat_s, duration, arm_clearanc
 
 
 def _displacement(dyn, here: np.ndarray, targets: np.ndarray) -> np.ndarray:
-    """(N, 2) the straight moves from ``here`` to each of ``targets`` (N, 2): the difference in the hand space,
-    the short way round the torus in the joint space."""
-    if dyn.space.name == "hand":
-        return targets - here
+    """(N, 2) the straight moves from ``here`` to each of ``targets`` (N, 2), the space's ``displacement``: the
+    difference in the hand space, the short way round the torus in the joint space."""
     return dyn.space.displacement(np.repeat(here[None], len(targets), axis=0), targets)
 
 
@@ -611,18 +613,16 @@ def _move_outlook(dyn, here, targets, durations_s, now, velocity, times_s) -> np
     ``targets`` (node ids) and at rest there, at the K instants ``times_s`` from now. A move of length 0 (a target
     at ``here``) is the arm staying put. Each obstacle stays where it is and the arm's points move back by
     ``v t`` (the same geometry)."""
-    space, sc = dyn.space.name, dyn.scenario
+    space = dyn.space
     times = np.asarray(times_s, dtype=float)  # (K,)
     delta = _displacement(dyn, here, dyn.states[targets])
     s, _, _ = quintic(np.clip(times[None] / np.asarray(durations_s)[:, None], 0.0, 1.0))  # (N, K)
-    states = (here + s[..., None] * delta[:, None, :]).reshape(-1, 2)
+    points = space.body_points((here + s[..., None] * delta[:, None, :]).reshape(-1, 2))
     least = np.full((len(targets), len(times)), np.inf)
-    if space == "joint":
-        states = link_points(states, sc.arm)
     for ob, v in zip(now, velocity):
         shift = np.tile(times, len(targets))[:, None] * v
-        moved = states - shift if space == "hand" else tuple(p - shift for p in states)
-        c = clearances(space, sc.arm, sc.link_radius_m, moved, (ob,))[:, 0].reshape(len(targets), -1)
+        moved = tuple(p - shift for p in points)
+        c = space.body_clearance(moved, (ob,))[:, 0].reshape(len(targets), -1)
         least = np.minimum(least, c)
     return least
 

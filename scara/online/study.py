@@ -15,9 +15,11 @@ import dataclasses
 
 import numpy as np
 
+from ..planning.joint.space import JointSpace
+from ..planning.spaces import space_class
 from ..world.scenario import load_scenario
 from .episodes import random_crossings, sweeps_base
-from .simulate import OnlineSettings, build_online, run_episode
+from .simulate import DEFAULT_SPACE, OnlineSettings, build_online, run_episode
 
 #: The columns that hold timings (they differ from run to run; everything else is the same bits).
 TIMING_COLUMNS = ("update_p50_ms", "update_p99_ms", "update_max_ms", "lookup_p50_ms", "recheck_p50_ms",
@@ -28,7 +30,7 @@ def _chunk(map_name: str, space: str, speed_max_mps: float, seeds, settings: Onl
     base = load_scenario(map_name)
     static, dyn = build_online(base, space, n, seed=seed)
     rows = []
-    whole = base.for_whole_arm()
+    whole = JointSpace(base).scenario  # the whole arm stands where the joint space puts it, whatever the space here
     for s in seeds:
         episode = random_crossings(base, int(s), speed_max_mps)
         ep = run_episode(episode, dyn, static, settings)
@@ -45,14 +47,14 @@ def _chunk(map_name: str, space: str, speed_max_mps: float, seeds, settings: Onl
             "update_max_ms": summary["update_ms"]["max"], "lookup_p50_ms": summary["phase_ms_median"]["lookup"],
             "recheck_p50_ms": summary["phase_ms_median"]["recheck"],
             "search_median_ms": float(searched.median()) if len(searched) else float("nan"),
-            # a circle passes over the base before the episode ends: the whole arm cannot avoid it (no bearing on
-            # the hand)
+            # a circle passes over the whole arm's base before the episode ends: the whole arm cannot avoid it (no
+            # bearing on a body without the base, the hand's)
             "sweeps_base": sweeps_base(dataclasses.replace(whole, moving=episode.moving), float(log["t_s"].iloc[-1])),
         })
     return rows
 
 
-def episode_table(maps=("circles", "squares"), speeds_mps=(0.3, 0.5), episodes: int = 100, *, space: str = "hand",
+def episode_table(maps=("circles", "squares"), speeds_mps=(0.3, 0.5), episodes: int = 100, *, space: str = DEFAULT_SPACE,
                   settings: OnlineSettings | None = None, n: int = 1000, seed: int = 0, first: int = 0, jobs: int = 1,
                   progress=False):
     """One row per episode, maps x speed sets x episodes (the module docstring); a :class:`pandas.DataFrame`.
@@ -82,15 +84,15 @@ def episode_table(maps=("circles", "squares"), speeds_mps=(0.3, 0.5), episodes: 
 
 def share_table(table):
     """Per map and speed set: episodes, the shares that reach the goal and that wait, contacts, update times;
-    in the joint space, how many episodes have a circle pass over the base, and how many of the episodes with a
-    standing contact are among them."""
+    in a space whose body holds the arm's base (the joint space's: ``base_in_body``), how many episodes have a circle
+    pass over the base, and how many of the episodes with a standing contact are among them."""
     g = table.groupby(["map", "speed_max_mps"], sort=False)
     out = g.agg(episodes=("episode", "size"), reached_goal=("reached_goal", "mean"), waited=("waited", "mean"),
                 contacts_moving=("contacts_moving", "sum"), contacts_standing=("contacts_standing", "sum"),
                 episodes_standing_contact=("contacts_standing", lambda c: int(np.count_nonzero(c))),
                 time_to_goal_median_s=("time_to_goal_s", "median"), replans_median=("replans", "median"),
                 update_p50_ms=("update_p50_ms", "median"), update_p99_ms=("update_p99_ms", "median"))
-    if (table["space"] == "joint").all():
+    if holds_base(table):
         hit = table.assign(hit=(table["contacts_standing"] > 0) & table["sweeps_base"]).groupby(
             ["map", "speed_max_mps"], sort=False)["hit"].sum()
         out.insert(out.columns.get_loc("episodes_standing_contact") + 1, "episodes_sweeping_base",
@@ -98,3 +100,9 @@ def share_table(table):
         out.insert(out.columns.get_loc("episodes_sweeping_base") + 1, "standing_contact_sweeping_base",
                    hit.astype(int))
     return out.reset_index()
+
+
+def holds_base(table) -> bool:
+    """Every row of an episode table is of a space whose body holds the arm's base (``base_in_body``): there
+    ``sweeps_base`` says which contacts no motion could avoid."""
+    return all(space_class(name).base_in_body for name in table["space"].unique())

@@ -17,8 +17,8 @@ import numpy as np
 import pandas as pd
 
 from ..online.episodes import frozen
-from ..online.simulate import OnlineSettings, simulate
-from ..online.study import TIMING_COLUMNS
+from ..online.simulate import DEFAULT_SPACE, OnlineSettings, simulate
+from ..online.study import TIMING_COLUMNS, holds_base
 from ..paths import results_dir
 from ..world.scenario import load_scenario
 
@@ -51,8 +51,10 @@ class Case:
 
     @property
     def gif_name(self) -> str:
-        """``anim_online_<scenario>.gif``, with ``_joint`` before the suffix for the joint space."""
-        return f"anim_online_{self.name}{'_joint' if self.space == 'joint' else ''}.gif"
+        """``anim_online_<scenario>.gif`` in the default space (the hand's), ``anim_online_<scenario>_<space>.gif`` in
+        any other (``_joint`` for the joint space)."""
+        tag = "" if self.space == DEFAULT_SPACE else f"_{self.space}"
+        return f"anim_online_{self.name}{tag}.gif"
 
 
 def run_cases(cases=CASES, n: int = ROADMAP_N, seed: int = ROADMAP_SEED, settings: OnlineSettings | None = None,
@@ -179,7 +181,7 @@ def report(shares: pd.DataFrame, title: str) -> str:
 def standing_contacts(table: pd.DataFrame) -> pd.DataFrame:
     """The episodes of an episode table in which an obstacle ran into the arm at rest."""
     cols = ["map", "speed_max_mps", "episode", "reached_goal", "time_to_goal_s", "waited", "wait_time_s", "evasions",
-            "contacts_standing", "min_clearance_m"] + (["sweeps_base"] if (table["space"] == "joint").all() else [])
+            "contacts_standing", "min_clearance_m"] + (["sweeps_base"] if holds_base(table) else [])
     return table.loc[table["contacts_standing"] > 0, cols].reset_index(drop=True)
 
 

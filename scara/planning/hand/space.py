@@ -31,6 +31,7 @@ from ..edges import DiscreteEdges, NodesOnly
 from ..interfaces import Optimum
 from ..metrics import METRICS, MetricSpace
 from ..registry import register_space
+from . import body
 from .edges import ExactHandEdges
 from .reference import shortest_path
 from .validity import HandValidity
@@ -48,6 +49,13 @@ class CartesianSpace:
     step_unit = "m"
     #: Default step of the discrete edge check [m]: 1 cm, a common choice.
     default_step = 0.01
+    #: The names of a state's coordinates, with their units (the columns tables give them).
+    coordinate_names = ("x_m", "y_m")
+    #: The default speed [m/s] and acceleration [m/s^2] limits of a move along an edge (:data:`body.MOVE_LIMITS`).
+    move_limits = body.MOVE_LIMITS
+    #: Whether every configuration's body holds the arm's base point (an obstacle over the base meets it whatever
+    #: the arm does): not for the hand alone.
+    base_in_body = False
 
     def __init__(self, scenario: Scenario):
         self.scenario = scenario
@@ -133,3 +141,59 @@ class CartesianSpace:
         pts = np.asarray(path, dtype=float)
         check_in_reach(pts, self.arm)
         return HandPath.through(pts)
+
+    # ---- the body in the workspace, as online replanning sees it (:mod:`scara.planning.hand.body`) ----------
+
+    def body_points(self, states) -> tuple[np.ndarray]:
+        """``(hand,)``: the workspace points [m] that place the body at ``states`` (N, 2), the hand positions
+        themselves; translating them translates the body."""
+        return body.body_points(states)
+
+    def body_clearance(self, points, obstacles) -> np.ndarray:
+        """(N, M) the clearance [m] of the body at ``points`` (:meth:`body_points`) to each obstacle: the hand's
+        signed distance (negative inside)."""
+        return body.body_clearance(points, obstacles)
+
+    def body_contact(self, points, obstacles) -> np.ndarray:
+        """(N,) bool: the body at ``points`` (:meth:`body_points`) meets an obstacle's interior (the hand in it)."""
+        return body.body_contact(points, obstacles)
+
+    def edges_clear(self, qa: np.ndarray, qb: np.ndarray, obstacles, margin_m: np.ndarray,
+                    floor_m: float = 0.0) -> np.ndarray:
+        """(N,) bool: the straight edges ``qa[i] -> qb[i]`` stay at least ``margin_m[i]`` [m] from every obstacle;
+        exact (:func:`scara.planning.hand.body.edges_clear`), so ``floor_m`` (where a certified test may give up)
+        is not needed."""
+        return body.edges_clear(qa, qb, obstacles, margin_m)
+
+    def workspace_box(self) -> tuple[float, float, float, float]:
+        """``(xmin, xmax, ymin, ymax)`` [m] holding everything the body occupies on any edge: the sampling bounds
+        (every node is in them, and so is every straight edge, the box being convex)."""
+        b = self.scenario.bounds
+        return b.xmin, b.xmax, b.ymin, b.ymax
+
+    def swept_capsules(self, qa: np.ndarray, qb: np.ndarray, spacing_m: float, radius_m: float | None = None):
+        """``(owner, a, b, r)``: segments ``a[i] b[i]`` [m] with radii ``r[i]`` [m] of edge ``owner[i]`` whose union
+        holds everything the body, grown by ``radius_m`` (default 0: the point hand), occupies along the straight
+        edges ``qa -> qb``: each edge's own segment, whatever ``spacing_m``."""
+        return body.swept_capsules(qa, qb, 0.0 if radius_m is None else float(radius_m))
+
+    def speed_bound(self, delta: np.ndarray) -> np.ndarray:
+        """(N,) a bound on how fast any point of the body moves per unit of ``s`` along ``q = qa + s delta``
+        [m]: ``|delta|``."""
+        return body.speed_bound(delta)
+
+    def quintic_duration_s(self, qa: np.ndarray, qb: np.ndarray, speed_max: float, accel_max: float) -> float:
+        """The shortest rest-to-rest quintic [s] from ``qa`` to ``qb`` with the hand's speed and acceleration along
+        the segment within ``speed_max`` [m/s] and ``accel_max`` [m/s^2]:
+        ``T = max(1.875 L / v_max, sqrt(5.7735 L / a_max))``, ``L = |qb - qa|``."""
+        return body.quintic_duration_s(qa, qb, speed_max, accel_max)
+
+    def joint_angles(self, states: np.ndarray, elbow: str = "down") -> np.ndarray:
+        """The joint angles [rad] at the hand positions ``states``: inverse kinematics (eqs. (1)-(2)) on ``elbow``'s
+        branch (:meth:`configurations`)."""
+        return self.configurations(states, elbow)
+
+    def hand_traces(self, qa: np.ndarray, qb: np.ndarray) -> np.ndarray:
+        """(E, 2, 2) the hand's trace [m] along the straight edges ``qa -> qb``: the edges' two ends (they are
+        straight in the map)."""
+        return np.stack([self.hand_path(qa), self.hand_path(qb)], axis=1)

@@ -51,7 +51,8 @@ from ..edges import DiscreteEdges, NodesOnly
 from ..interfaces import Optimum
 from ..metrics import METRICS, MetricSpace, kdtree_workers
 from ..registry import register_space
-from .edges import CertifiedJointEdges
+from . import body
+from .edges import MIN_ADVANCE_M, CertifiedJointEdges
 from .reference import DEFAULT_CELLS, joint_reference
 from .validity import ArmValidity, check_base_clear
 
@@ -116,6 +117,14 @@ class JointSpace:
     step_unit = "rad"
     #: Default step of the discrete edge check [rad]: 0.01 rad (0.57 deg).
     default_step = 0.01
+    #: The names of a state's coordinates, with their units (the columns tables give them).
+    coordinate_names = ("q1_rad", "q2_rad")
+    #: The default speed [rad/s] and acceleration [rad/s^2] limits of each joint on a move along an edge
+    #: (:data:`body.MOVE_LIMITS`).
+    move_limits = body.MOVE_LIMITS
+    #: Whether every configuration's body holds the arm's base point: link 1 starts there, so an obstacle over
+    #: the base meets the arm whatever it does.
+    base_in_body = True
 
     def __init__(self, scenario: Scenario):
         scenario = scenario.for_whole_arm()
@@ -248,3 +257,65 @@ class JointSpace:
         """The arm straight in joint space through the configurations ``path`` [rad], on this space's topology
         (:class:`~scara.motion.path.JointPath`)."""
         return JointPath.through(np.asarray(path, dtype=float), self.topology)
+
+    # ---- the body in the workspace, as online replanning sees it (:mod:`scara.planning.joint.body`) ---------
+
+    def body_points(self, states) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(base, elbow, hand)`` [m], each (N, 2): the workspace points that place both links at ``states``
+        (N, 2) [rad]; translating them translates the body."""
+        return body.body_points(self.arm, states)
+
+    def body_clearance(self, points, obstacles) -> np.ndarray:
+        """(N, M) the clearance [m] of both links at ``points`` (:meth:`body_points`) to each obstacle: the least
+        distance of either segment to it less the scenario's link radius."""
+        return body.body_clearance(self.scenario.link_radius_m, points, obstacles)
+
+    def body_contact(self, points, obstacles) -> np.ndarray:
+        """(N,) bool: a link's capsule (the scenario's link radius) at ``points`` meets an obstacle's interior."""
+        return body.body_contact(self.scenario.link_radius_m, points, obstacles)
+
+    def edges_clear(self, qa: np.ndarray, qb: np.ndarray, obstacles, margin_m: np.ndarray,
+                    floor_m: float = MIN_ADVANCE_M) -> np.ndarray:
+        """(N,) bool, certified: along the edges ``qa[i] -> qb[i]`` both links stay at least ``max(margin_m)`` [m]
+        from every obstacle (conservative advancement with the link radius grown by it); an edge on which a
+        checked configuration comes within ``floor_m`` [m] of a grown obstacle is blocked
+        (:func:`scara.planning.joint.body.edges_clear`)."""
+        return body.edges_clear(self, qa, qb, obstacles, margin_m, floor_m)
+
+    def workspace_box(self) -> tuple[float, float, float, float]:
+        """``(xmin, xmax, ymin, ymax)`` [m] holding everything the links' capsules can occupy: the square
+        ``base +- (l1 + l2 + link_radius)``."""
+        bx, by = (float(v) for v in self.arm.base_xy_m)
+        reach = self.arm.l1_m + self.arm.l2_m + self.scenario.link_radius_m
+        return bx - reach, bx + reach, by - reach, by + reach
+
+    def swept_capsules(self, qa: np.ndarray, qb: np.ndarray, spacing_m: float, radius_m: float | None = None):
+        """``(owner, a, b, r)``: segments ``a[i] b[i]`` [m] with radii ``r[i]`` [m] of edge ``owner[i]`` whose union
+        holds everything both links' capsules of radius ``radius_m`` (default: the scenario's link radius)
+        sweep along the edges ``qa -> qb`` [rad]: each link cut into pieces that move at most ``spacing_m``
+        [m], each piece the link at its middle with radius ``B_j h / 2 + radius_m``
+        (:func:`scara.planning.joint.body.swept_capsules`)."""
+        radius = self.scenario.link_radius_m if radius_m is None else float(radius_m)
+        return body.swept_capsules(self, qa, qb, spacing_m, radius)
+
+    def speed_bound(self, delta: np.ndarray) -> np.ndarray:
+        """(N,) a bound on how fast any point of either link moves per unit of ``s`` along ``q = qa + s delta``
+        [m]: ``l1 |dq1| + l2 |dq1 + dq2|`` (:mod:`scara.planning.joint.body`)."""
+        return body.speed_bound(self.arm, delta)
+
+    def quintic_duration_s(self, qa: np.ndarray, qb: np.ndarray, speed_max: float, accel_max: float) -> float:
+        """The shortest rest-to-rest quintic [s] from ``qa`` to ``qb`` (the short way round on the torus) with each
+        joint's speed and acceleration within ``speed_max`` [rad/s] and ``accel_max`` [rad/s^2]:
+        ``T = max_j max(1.875 |dq_j| / v_max, sqrt(5.7735 |dq_j| / a_max))``."""
+        return body.quintic_duration_s(self, qa, qb, speed_max, accel_max)
+
+    def joint_angles(self, states: np.ndarray, elbow: str = "down") -> np.ndarray:
+        """The joint angles [rad] at ``states``: the states themselves, wrapped to ``[-pi, pi)`` on the torus
+        (``elbow`` is not needed)."""
+        return wrap(states) if self.periodic else np.asarray(states, dtype=float)
+
+    def hand_traces(self, qa: np.ndarray, qb: np.ndarray) -> np.ndarray:
+        """(E, S, 2) the hand's trace [m] along the straight joint edges ``qa -> qb`` (the short way round): forward
+        kinematics at :data:`~scara.planning.joint.body.HAND_TRACE_SAMPLES` evenly spaced points of each edge."""
+        return np.stack([self.hand_path(self.interpolate(qa, qb, np.full(len(qa), s)))
+                         for s in np.linspace(0.0, 1.0, body.HAND_TRACE_SAMPLES)], axis=1)
