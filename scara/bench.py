@@ -475,10 +475,11 @@ def online_run(n: int = ONLINE_N, episodes=None, maps=("circles", "squares"), sp
       ``scratch_over_update_searched`` over the median update of the ticks that searched.
     * **warm against cold A***: of the searches after tick 0, the share that found a path (``found_share``; the
       others are mostly of an arm waiting with no path, searching again as edges are freed, and stop at the
-      connected-components guard). Up to ``search_samples`` of those that found one, evenly spread, are re-created
+      search's compiled Dijkstra, which finds the goal out of reach). Up to ``search_samples`` of those that found one, evenly spread, are re-created
       (:meth:`~scara.online.dynamic.DynamicRoadmap.update` with the episode's obstacles at that tick and its margin)
       and searched again from the same node, with the static cost-to-go (``warm_ms``) and with the metric distance
-      (``cold_ms``), interleaved; ``connected_ms`` is the guard that both run first, timed alone. Both heuristics
+      (``cold_ms``), interleaved; ``connected_ms`` is the connected-components test
+      (:meth:`~scara.online.dynamic.DynamicRoadmap.connected`), timed alone. Both heuristics
       are admissible: ``same_cost`` says whether every pair found paths of the same cost.
     """
     from .online.episodes import random_crossings
@@ -545,7 +546,7 @@ def _warm_and_cold(dyn, logs, samples: int) -> dict:
 
     The states are the searches after tick 0 that found a path: each one's event (``"replan"``, its text naming
     the node searched from) gives the tick and the source node. Up to ``samples`` of them, evenly spread, are
-    re-created and searched again, warm then cold; the connected-components guard that both run first
+    re-created and searched again, warm then cold; the connected-components test
     (:meth:`~scara.online.dynamic.DynamicRoadmap.connected`) is timed alone too.
     """
     found = [(ep, t, int(m.group(1))) for ep, _ in logs for t, kind, text in ep.events
@@ -579,7 +580,7 @@ _FROM_NODE = re.compile(r"from node (\d+)")
 
 
 def _path_cost(dyn, nodes) -> float:
-    return sum(dyn.graph[u][v]["weight"] for u, v in zip(nodes[:-1], nodes[1:]))
+    return dyn.path_cost(nodes)
 
 
 def check_online_targets(table: pd.DataFrame) -> pd.DataFrame:

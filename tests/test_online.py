@@ -296,20 +296,25 @@ def test_update_frees_edges_the_obstacle_has_left(hand):
 # ---- the search: warm-started A* returns a cheapest path of the blocked graph --------------------------------------
 
 
-def _reference_cost(dyn, source):
+def _graph(dyn, unblocked=False):
+    """The dynamic roadmap's edges as a networkx graph (the oracle), each with its weight; only the unblocked ones
+    if asked."""
     g = nx.Graph()
     g.add_nodes_from(range(len(dyn.states)))
-    for u, v, data in dyn.graph.edges(data=True):
-        if not dyn.blocked[data["id"]]:
-            g.add_edge(u, v, weight=data["weight"])
-    lengths = nx.single_source_dijkstra_path_length(g, source)
+    keep = ~dyn.blocked if unblocked else np.ones(dyn.n_edges, dtype=bool)
+    g.add_weighted_edges_from(zip(dyn.edge_a[keep].tolist(), dyn.edge_b[keep].tolist(), dyn.weight[keep].tolist()))
+    return g
+
+
+def _reference_cost(dyn, source):
+    lengths = nx.single_source_dijkstra_path_length(_graph(dyn, unblocked=True), source)
     costs = [lengths[gl] for gl in dyn.goal_nodes if gl in lengths]
     return min(costs) if costs else math.inf
 
 
 def _path_cost(dyn, path):
-    adj = dyn.graph._adj
-    return sum(adj[u][v]["weight"] for u, v in zip(path[:-1], path[1:]))
+    g = _graph(dyn)
+    return sum(g[u][v]["weight"] for u, v in zip(path[:-1], path[1:]))
 
 
 @settings(max_examples=25, deadline=None)
@@ -330,7 +335,7 @@ def test_search_is_cheapest_on_the_blocked_graph(hand, spec, margin, source):
 
 def test_cost_to_go_is_dijkstra_from_the_goal(hand):
     _, dyn = hand
-    lengths = nx.multi_source_dijkstra_path_length(dyn.graph, set(dyn.goal_nodes))
+    lengths = nx.multi_source_dijkstra_path_length(_graph(dyn), set(dyn.goal_nodes))
     for node in range(0, len(dyn.states), 7):
         assert dyn.cost_to_go[node] == pytest.approx(lengths.get(node, math.inf), rel=1e-12)
 
@@ -505,5 +510,6 @@ def test_dynamic_roadmap_joins_the_ends_like_the_query():
     assert len(dyn.start_nodes) == 1 and len(dyn.goal_nodes) == 1
     assert dataclasses.replace(sc).obstacles == dyn.scenario.obstacles
     # every edge of the roadmap graph is in the dynamic graph with the same weight
+    graph = _graph(dyn)
     for u, v, w in static.roadmap.graph.edges(data="weight"):
-        assert dyn.graph[u][v]["weight"] == w
+        assert graph[u][v]["weight"] == w

@@ -24,14 +24,28 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import scara.online.index as index_module
-from scara.online.index import (DEFAULT_CELL_M, CellGrid, EdgeIndex, arm_grid, hand_edge_index, hand_grid,
-                                joint_edge_index)
-from scara.planning.joint_space import JointSpace
+from scara.online.index import DEFAULT_CELL_M, CellGrid, EdgeIndex, edge_index, workspace_grid
+from scara.planning.hand.space import CartesianSpace
+from scara.planning.joint.space import JointSpace
 from scara.planning.prm import plan
 from scara.world.scenario import load_scenario
 
 CIRCLES = load_scenario("circles")
 WHOLE_ARM = CIRCLES.for_whole_arm()
+HAND = CartesianSpace(CIRCLES)
+
+
+def hand_edge_index(a, b, grid):
+    """The index of hand segments (the hand space's edges)."""
+    return edge_index(HAND, a, b, grid)
+
+
+def hand_grid(scenario, cell_m):
+    return workspace_grid(CartesianSpace(scenario), cell_m)
+
+
+def arm_grid(scenario, cell_m):
+    return workspace_grid(JointSpace(scenario), cell_m)
 L1, L2 = CIRCLES.arm.l1_m, CIRCLES.arm.l2_m
 TWO_PI = 2.0 * math.pi
 
@@ -147,7 +161,7 @@ def joint_roadmap():
 @pytest.fixture(scope="module")
 def joint_index(joint_roadmap):
     space, qa, qb = joint_roadmap  # the links as capsules of 1 cm; the grid covers the reach grown by that
-    return joint_edge_index(space, qa, qb, arm_grid(dataclasses.replace(WHOLE_ARM, link_radius_m=0.01), DEFAULT_CELL_M), 0.01)
+    return edge_index(space, qa, qb, arm_grid(dataclasses.replace(WHOLE_ARM, link_radius_m=0.01), DEFAULT_CELL_M), 0.01)
 
 
 # ---- the grid -----------------------------------------------------------------------------------------
@@ -322,14 +336,14 @@ def test_joint_edges_through_the_seam_go_the_short_way():
     qa = np.array([[math.pi - 0.05, -math.pi + 0.1], [math.pi - 0.2, 0.3], [-math.pi + 0.01, math.pi - 0.01]])
     qb = np.array([[-math.pi + 0.05, math.pi - 0.1], [-math.pi + 0.2, 0.3], [math.pi - 0.01, -math.pi + 0.01]])
     grid = arm_grid(WHOLE_ARM, 0.05)
-    idx = joint_edge_index(SPACE, qa, qb, grid, 0.02)
+    idx = edge_index(SPACE, qa, qb, grid, 0.02)
     t = np.linspace(0.0, 1.0, 401)
     edge, pts = joint_samples(qa, qb, BASE, 0.02, t, np.linspace(0, 1, 41))
     assert_points_covered(idx, edge, pts)
     # The short way sweeps a thin wedge, not the whole circle: far fewer cells than the long way round
     # (the same ends in a box of limits, where edges do not wrap).
     boxed = JointSpace(dataclasses.replace(WHOLE_ARM, joint_limits_rad=((-math.pi, math.pi), (-math.pi, math.pi))))
-    long_way = joint_edge_index(boxed, qa, qb, grid, 0.02)
+    long_way = edge_index(boxed, qa, qb, grid, 0.02)
     assert listed(idx).sum(axis=1).max() * 3 < listed(long_way).sum(axis=1).min()
 
 
@@ -337,7 +351,7 @@ def test_joint_edges_in_a_box_of_limits_go_the_long_way():
     sc = dataclasses.replace(WHOLE_ARM, joint_limits_rad=((-math.pi, math.pi), (-math.pi, math.pi)))
     space = JointSpace(sc)
     qa, qb = np.array([[math.pi - 0.05, 0.2]]), np.array([[-math.pi + 0.05, 0.4]])
-    idx = joint_edge_index(space, qa, qb, arm_grid(sc, 0.05), 0.0)
+    idx = edge_index(space, qa, qb, arm_grid(sc, 0.05), 0.0)
     edge, pts = joint_samples(qa, qb, BASE, 0.0, np.linspace(0, 1, 2001), np.linspace(0, 1, 41), dq=qb - qa)
     assert_points_covered(idx, edge, pts)
 
@@ -350,7 +364,7 @@ def test_links_on_grid_lines_and_at_rest():
     qs = np.array([[0.0, 0.0], [math.pi / 2, 0.0], [-math.pi / 2, math.pi / 2], [math.pi, -math.pi / 2]])
     cb, boxes = cell_boxes(grid)
     for radius in (0.0, 0.02):
-        idx = joint_edge_index(SPACE, qs, qs, grid, radius)
+        idx = edge_index(SPACE, qs, qs, grid, radius)
         edge, pts = joint_samples(qs, qs, BASE, radius, np.array([0.0]), np.linspace(0, 1, 141))
         assert_points_covered(idx, edge, pts)
         m = listed(idx)
@@ -379,7 +393,7 @@ def joint_edges(draw):
 def test_random_joint_edges_are_covered(case):
     qa, qb, radius, cell = case
     sc = dataclasses.replace(WHOLE_ARM, link_radius_m=radius)
-    idx = joint_edge_index(SPACE, qa, qb, arm_grid(sc, cell), radius)
+    idx = edge_index(SPACE, qa, qb, arm_grid(sc, cell), radius)
     check_csr(idx)
     edge, pts = joint_samples(qa, qb, BASE, radius, np.linspace(0.0, 1.0, 121), np.linspace(0, 1, 31))
     assert point_cells(pts, idx.grid)[1].all()
@@ -442,7 +456,7 @@ def test_small_chunks_build_the_same_index(monkeypatch, hand_roadmap, joint_road
     space, qa, qb = joint_roadmap
     monkeypatch.setattr(index_module, "PAIRS_PER_CHUNK", 997)
     small_h = hand_edge_index(*hand_roadmap, hand_index.grid)
-    small_j = joint_edge_index(space, qa[:800], qb[:800], joint_index.grid, 0.01)
+    small_j = edge_index(space, qa[:800], qb[:800], joint_index.grid, 0.01)
     np.testing.assert_array_equal(small_h.indptr, hand_index.indptr)
     np.testing.assert_array_equal(small_h.edge_ids, hand_index.edge_ids)
     whole = EdgeIndex(joint_index.grid, *_restrict(joint_index, np.arange(800)))
@@ -457,7 +471,7 @@ def test_bad_inputs_are_refused():
     with pytest.raises(ValueError, match="non-finite"):
         hand_edge_index([[0.0, math.nan]], [[0.0, 0.0]], g)
     with pytest.raises(ValueError, match="radius_m"):
-        joint_edge_index(SPACE, [[0.0, 0.0]], [[0.1, 0.0]], g, -0.01)
+        edge_index(SPACE, [[0.0, 0.0]], [[0.1, 0.0]], g, -0.01)
     with pytest.raises(ValueError, match="finite"):
         g.cells_in_box(0.0, math.inf, 0.0, 1.0)
     empty = hand_edge_index(np.zeros((0, 2)), np.zeros((0, 2)), g)

@@ -68,7 +68,7 @@ def test_replay_follows_the_log(which, request):
     assert starts, "the episode should start at least one plan edge"
     for i in starts:
         assert plans[i] is not None and len(plans[i]) >= 1
-        assert plans[i][0] in ep.roadmap.graph[node[tuple(states[i])]]
+        assert plans[i][0] in ep.roadmap.neighbours(node[tuple(states[i])])
         arrival = next((j for j in range(i + 1, len(ep.log)) if tuple(states[j]) in node), None)
         if arrival is not None:  # None: the episode ended on the way
             assert node[tuple(states[arrival])] == plans[i][0]

@@ -5,8 +5,8 @@ doi:10.1109/ROBOT.2004.1307521; Leven and Hutchinson, "A framework for
 real-time path planning in changing environments", IJRR 21(12), 2002,
 doi:10.1177/0278364902021012001.
 
-* **Built once.** The roadmap of a static plan (:func:`scara.planning.prm.plan`
-  on the fixed obstacles only), with the query's ends joined as the query
+* **Built once.** The roadmap of a static plan
+  (:func:`scara.online.simulate.build_online`, on the fixed obstacles only), with the query's ends joined as the query
   joins them: each start and goal configuration to its ``k`` nearest nodes
   through the space's certified edge check, plus the direct start-goal edge
   where it is free. Every edge gets an id; the :mod:`scara.online.index`

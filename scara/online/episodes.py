@@ -25,6 +25,7 @@ import dataclasses
 import numpy as np
 
 from .._arrays import check_seed
+from ..geometry.links import segments_distance
 from ..geometry.obstacles import Circle
 from ..world.moving import MovingObstacle
 
@@ -79,8 +80,6 @@ def sweeps_base(scenario, t_max_s: float) -> bool:
     a polyline (its corners at the waypoints' times), checked against the
     shape in closed form (:func:`scara.geometry.links.segments_distance`).
     """
-    from ..geometry.links import segments_distance
-
     base = np.asarray(scenario.arm.base_xy_m, dtype=float)
     for m in scenario.moving:
         times = np.unique(np.clip(np.concatenate([[0.0, t_max_s], np.asarray(m.times_s, dtype=float)]), 0.0, t_max_s))

@@ -78,7 +78,7 @@ class OnlineSettings:
 
     ``speed_max``, ``accel_max``: the arm's limits along an edge, [m/s] and
     [m/s^2] for the hand, [rad/s] and [rad/s^2] per joint for the whole arm
-    (default :data:`ONLINE_LIMITS`).
+    (default: the space's ``move_limits``, :data:`ONLINE_LIMITS`).
     ``speed_bound_mps``: what the planner assumes of the obstacles' speed
     (default: the fastest moving obstacle's top speed). ``horizon_s``: the
     planning horizon; edges within ``speed_bound_mps * horizon_s`` of an
