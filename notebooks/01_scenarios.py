@@ -64,7 +64,7 @@ for sc in (circles, squares):
 # How far the exact shortest path stays inside both reach limits of our base
 # (distances from the base computed exactly from the path's segments and
 # arcs). The search over the whole grid that picks these bases is in
-# notebook 6 (`scara.planning.base_placement.place_base`).
+# notebook 6 (`scara.planning.hand.base_placement.place_base`).
 
 # %%
 path_reach = shortest_path_reach_table((circles, squares))

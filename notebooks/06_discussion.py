@@ -23,7 +23,7 @@
 # from (7), the narrow passage of the squares map (8), and the choices the
 # paper leaves open. A summary table closes the notebook. The computations
 # live in `scara.replication.discussion` (one function per table) and
-# `scara.planning.base_placement`; this notebook calls them, shows the
+# `scara.planning.hand.base_placement`; this notebook calls them, shows the
 # tables and asserts the headline numbers.
 #
 # Seeds: one generator for the random configurations of point 2
@@ -38,7 +38,7 @@ import pandas as pd
 import scara
 from scara.model import symbolic
 from scara.model.dynamics import PAPER_PRINTED_COEFFICIENTS, gravity_torque, model_coefficients
-from scara.planning.base_placement import place_base
+from scara.planning.hand.base_placement import place_base
 from scara.plotting import (collision_examples_figure, eq1_error_map_figure, gap_figure, placement_failures_figure,
                             printed_torques_figure)
 from scara.replication import discussion
@@ -97,7 +97,7 @@ for name, sc in MAPS.items():
 # x = 0.4 m and has two equally short optimal paths (left and right of the
 # circles); the range is given for the better of the two. "margin" is how far
 # the constrained shortest path stays from both reach limits, the quantity
-# our rule maximises (`scara.planning.base_placement.reach_margin_m`, exact
+# our rule maximises (`scara.planning.hand.base_placement.reach_margin_m`, exact
 # from the path's segments and arcs).
 
 # %%
@@ -119,7 +119,7 @@ print(f"{(placements['verdict'] != 'ok').sum()} of {len(placements)} candidate p
 # %% [markdown]
 # ### The rule, carried out over the whole grid
 #
-# `scara.planning.base_placement.place_base` applies the scenario files' rule
+# `scara.planning.hand.base_placement.place_base` applies the scenario files' rule
 # to every point of the 5 cm grid from which both start and goal are within
 # reach: bases at least 5 cm clear of every obstacle, the exact shortest path
 # solved with the base there, its margin from both reach circles computed

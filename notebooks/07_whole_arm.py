@@ -19,7 +19,7 @@
 # where they go: first along the paper's hand-only plans, then along plans
 # made in joint space for the whole arm (`scara.plan(..., space="joint")`),
 # whose every edge is certified collision free for both links by
-# conservative advancement (`scara.planning.joint_edges`, where the bound
+# conservative advancement (`scara.planning.joint.edges`, where the bound
 # and its proof are written out).
 #
 # * (a) the hand-only plan drawn as an arm, with the parts of the links
@@ -35,7 +35,7 @@
 # Seeds: every PRM run is seeded by its own seed (`FIGURE_SEED` = 0 for the
 # figures, 0-19 for the ratio table). Sizes: n = 1000, the benchmark's.
 # The computations live in `scara.replication.whole_arm`,
-# `scara.planning.joint_reference` and `scara.planning.whole_arm_base`.
+# `scara.planning.joint.reference` and `scara.planning.joint.base_placement`.
 
 # %%
 import matplotlib.pyplot as plt
@@ -138,7 +138,7 @@ for page in pages:
 # %% [markdown]
 # ## The joint-space PRM against the grid reference
 #
-# The reference (`scara.planning.joint_reference`) is the shortest path on a
+# The reference (`scara.planning.joint.reference`) is the shortest path on a
 # 1024 x 1024 torus grid, 16-connected, each cell's centre valid and each
 # move certified by the same bound as the PRM's edges. Its cost is an upper
 # bound on the optimum up to the grid's resolution: a 16-connected path may
@@ -162,7 +162,7 @@ assert (ratios["ratio_min"] > 1 / ratios["grid_factor"]).all()  # no PRM path be
 # the start and the goal and at least 5 cm clear of every obstacle, the
 # reference on a coarser grid (256 x 256 cells, 1.41 deg) says whether a
 # whole-arm motion exists and what it costs. The rule
-# (`scara.planning.whole_arm_base`): the cheapest, where costs within the
+# (`scara.planning.joint.base_placement`): the cheapest, where costs within the
 # grid's resolution tie and ties go to the base nearest the hand-space base;
 # checked at 1024 x 1024. Its result is the scenario file's
 # `[base.whole_arm]`, which the assert below checks.

@@ -31,7 +31,7 @@
 #   route).
 #
 # The optimum is the exact shortest hand path in the hand space
-# (`scara.planning.reference`); in the joint space it is the 1024 x 1024
+# (`scara.planning.hand.reference`); in the joint space it is the 1024 x 1024
 # grid reference, an upper bound of the optimum within 2.75 %, so a PRM can
 # come out below it (a ratio under 1).
 #
