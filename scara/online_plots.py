@@ -19,7 +19,6 @@ import numpy as np
 
 from .animation import _check_path, frame_times
 from .arm_plots import INSIDE_COLOR, LINK_COLOR, arm_segments, fit_limits
-from .geometry.obstacles import Circle
 from .plotting import OBSTACLE_STYLE, draw_scenario, new_figure
 
 #: Edges that became blocked within this time before a frame flash in it [s].
@@ -114,22 +113,6 @@ def plan_trace(episode, q_now, route, samples: int = JOINT_EDGE_SAMPLES) -> np.n
 # ---- the animation -----------------------------------------------------------------------------------------
 
 
-def _patch(obstacle, **style):
-    import matplotlib.patches as mpatches
-
-    if isinstance(obstacle, Circle):
-        return mpatches.Circle(obstacle.center, obstacle.radius, **style)
-    return mpatches.Polygon(obstacle.as_polygon().array, closed=True, **style)
-
-
-def _move_patch(patch, obstacle, grow_m: float = 0.0) -> None:
-    if isinstance(obstacle, Circle):
-        patch.set_center(obstacle.center)
-        patch.set_radius(obstacle.radius + grow_m)
-    else:
-        patch.set_xy(obstacle.as_polygon().array)
-
-
 class OnlineFrames:
     """The frames of :func:`online_gif`, drawn one at a time: :meth:`render` gives frame ``j`` as an RGB array.
 
@@ -193,10 +176,10 @@ class OnlineFrames:
         style = {**OBSTACLE_STYLE, "facecolor": MOVING_COLOR, "edgecolor": "indigo", "alpha": 0.55}
         self._movers = []
         for j, m in enumerate(sc.moving):
-            a[f"moving{j}"] = ax.add_patch(_patch(m.at(0.0), **style))
-            if isinstance(m.obstacle, Circle):
-                a[f"footprint{j}"] = ax.add_patch(_patch(m.at(0.0), fill=False, edgecolor=MOVING_COLOR,
-                                                         linewidth=0.8, linestyle="--"))
+            a[f"moving{j}"] = ax.add_patch(m.at(0.0).patch(**style))
+            if m.obstacle.patch_can_grow:  # the footprint: grown by what it can move within the horizon
+                a[f"footprint{j}"] = ax.add_patch(m.at(0.0).patch(fill=False, edgecolor=MOVING_COLOR,
+                                                                  linewidth=0.8, linestyle="--"))
             self._movers.append((m, a[f"moving{j}"], a.get(f"footprint{j}")))
         (a["plan"],) = ax.plot([], [], color=PLAN_COLOR, linewidth=1.6)
         (a["trail"],) = ax.plot([], [], color=TRAIL_COLOR, linewidth=1.6)
@@ -225,9 +208,9 @@ class OnlineFrames:
         a["flash"].set_segments(list(self.traces[flashed(ep, k)]))
         for m, body, footprint in self._movers:
             ob = m.at(t)
-            _move_patch(body, ob)
+            ob.update_patch(body)
             if footprint is not None:
-                _move_patch(footprint, ob, self._grow)
+                ob.update_patch(footprint, self._grow)
         p = plan_trace(ep, self._states[k], self._plans[j])
         a["plan"].set_data(p[:, 0], p[:, 1])
         a["trail"].set_data(self._hand[: k + 1, 0], self._hand[: k + 1, 1])

@@ -12,21 +12,16 @@ import numpy as np
 from matplotlib.collections import LineCollection
 
 from .model.arm import Arm
-from .geometry.obstacles import Circle, Polygon, Rectangle
 
 OBSTACLE_STYLE = dict(facecolor="0.55", edgecolor="0.2", linewidth=0.8, zorder=2)
 
 
 def draw_obstacles(ax, obstacles, **style) -> plt.Axes:
-    """Fill every obstacle in grey (``style``: patch properties that replace those of :data:`OBSTACLE_STYLE`)."""
+    """Fill every obstacle in grey (``style``: patch properties that replace those of :data:`OBSTACLE_STYLE`),
+    each as its own patch (:meth:`~scara.geometry.obstacles.Obstacle.patch`)."""
     style = {**OBSTACLE_STYLE, **style}
     for ob in obstacles:
-        if isinstance(ob, Circle):
-            ax.add_patch(mpatches.Circle(ob.center, ob.radius, **style))
-        elif isinstance(ob, (Rectangle, Polygon)):
-            ax.add_patch(mpatches.Polygon(ob.as_polygon().array, closed=True, **style))
-        else:  # pragma: no cover - every obstacle type is handled above
-            raise TypeError(f"cannot draw {type(ob).__name__}")
+        ax.add_patch(ob.patch(**style))
     return ax
 
 

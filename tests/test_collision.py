@@ -374,10 +374,11 @@ def test_random_scene_segments_free_matches_oracles():
     ambiguous = (np.abs(ra - arm.r_max_m) < AMBIGUOUS_M) | (np.abs(rb - arm.r_max_m) < AMBIGUOUS_M)
     ambiguous |= np.abs(d_line - arm.r_min_m) < AMBIGUOUS_M
     for ob in obstacles:
-        if isinstance(ob, Circle):
-            dist = distance_to_segments(ob.center, a, b)
-            hit = dist < ob.radius
-            ambiguous |= np.abs(dist - ob.radius) < AMBIGUOUS_M
+        if ob.discs:  # a disc: GEOS's exact distance from its centre
+            ((center, radius),) = ob.discs
+            dist = distance_to_segments(center, a, b)
+            hit = dist < radius
+            ambiguous |= np.abs(dist - radius) < AMBIGUOUS_M
         else:
             hit, amb = polygon_oracle(a, b, ob)
             ambiguous |= amb

@@ -84,9 +84,10 @@ def shapely_violations(scenario, q) -> list[str]:
     for name, p0, p1 in (("link 1", base, elbow), ("link 2", elbow, hand)):
         lines = shapely.linestrings(np.stack([p0, p1], axis=1))
         for i, ob in enumerate(scenario.obstacles):
-            if isinstance(ob, Circle):
-                d = shapely.distance(shapely.Point(ob.center), lines)
-                bad = d < ob.radius + rho - 1e-9
+            if ob.discs:  # a disc: GEOS's exact distance from its centre
+                ((center, radius),) = ob.discs
+                d = shapely.distance(shapely.Point(center), lines)
+                bad = d < radius + rho - 1e-9
             else:
                 poly = rectangle_polygon(ob)
                 if rho == 0:

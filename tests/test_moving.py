@@ -17,7 +17,7 @@ from hypothesis import strategies as st
 
 import scara
 from scara.geometry.obstacles import Circle, Polygon, Rectangle
-from scara.world.moving import MovingObstacle, anchor, translated
+from scara.world.moving import MovingObstacle
 
 CIRCLES_TEXT = (Path(scara.paths.SCENARIOS) / "circles.toml").read_text(encoding="utf-8")
 
@@ -73,17 +73,12 @@ SHAPES = [Circle((0.3, 0.2), 0.1), Rectangle((0.1, -0.2), (0.3, 0.1), 25.0),
 @pytest.mark.parametrize("shape", SHAPES, ids=["circle", "rectangle", "polygon"])
 def test_translated_shapes_agree_with_shapely_and_with_the_original_moved_back(shape):
     offset = np.array([0.37, -0.21])
-    moved = translated(shape, offset)
+    moved = shape.translated(offset)
     assert type(moved) is type(shape)
-    np.testing.assert_allclose(anchor(moved), anchor(shape) + offset, atol=1e-15)
+    np.testing.assert_allclose(moved.anchor, shape.anchor + offset, atol=1e-15)
     pts = np.random.default_rng(4).uniform(-0.6, 1.0, size=(4000, 2))
     np.testing.assert_array_equal(moved.contains(pts), shape.contains(pts - offset))
-    if isinstance(shape, Circle):
-        ref = shapely.Point(*shape.center).buffer(shape.radius, quad_segs=256)
-    else:
-        poly = shape.polygon if isinstance(shape, Rectangle) else shape
-        ref = shapely.Polygon(poly.vertices)
-    ref = shapely.affinity.translate(ref, *offset)
+    ref = shapely.affinity.translate(shape.to_shapely(), *offset)
     d = moved.signed_distance(pts)
     clear = np.abs(d) > 2e-4  # away from the boundary (the buffered circle is a 1024-gon)
     np.testing.assert_array_equal((d < 0)[clear], shapely.contains_xy(ref, pts[:, 0], pts[:, 1])[clear])

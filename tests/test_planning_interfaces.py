@@ -103,8 +103,7 @@ def test_each_rejected_edge_names_the_lowest_obstacle_it_enters(scenario):
     verdict = ExactHandEdges(scenario).check(a, b)
     assert np.array_equal(verdict.ok, segments_free(a, b, scenario.obstacles, scenario.arm))
     assert np.all(verdict.blocked_by[verdict.ok] == FREE) and np.all(verdict.blocked_by[~verdict.ok] != FREE)
-    shapes = [shapely.Point(ob.center).buffer(ob.radius, 256) if isinstance(ob, scara.Circle)
-              else shapely.Polygon(ob.as_polygon().array) for ob in scenario.obstacles]
+    shapes = [ob.to_shapely(quad_segs=256) for ob in scenario.obstacles]
     shrunk = [s.buffer(-1e-6) for s in shapes]  # well inside: no question of touching
     grown = [s.buffer(1e-6) for s in shapes]
     by_obstacle = 0

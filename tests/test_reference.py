@@ -678,10 +678,9 @@ def oracle_arc_is_free(arc: Arc, sc: Scenario, own_obstacle=None, on_inner_disc=
     for i, ob in enumerate(sc.obstacles):
         if i == own_obstacle:
             continue
-        if isinstance(ob, Circle):
-            if oracle_arc_min_distance(arc, ob.center) < ob.radius - CONTACT_TOL_M:
-                return False
-        elif oracle_arc_enters_polygon(arc, ob.as_polygon()):
+        if any(oracle_arc_min_distance(arc, center) < radius - CONTACT_TOL_M for center, radius in ob.discs):
+            return False
+        if len(ob.corners) and oracle_arc_enters_polygon(arc, ob.as_polygon()):
             return False
     arm = sc.arm
     if not on_inner_disc and arm.r_min_m > 0 and oracle_arc_min_distance(arc, arm.base_xy_m) < arm.r_min_m - REACH_TOL_M:
@@ -720,7 +719,7 @@ def oracle_shortest_path(sc: Scenario) -> ReferencePath:
     start, goal = tuple(map(float, sc.start)), tuple(map(float, sc.goal))
     if not np.all(sc.is_free(np.array([start, goal]))):
         return ReferencePath(False, math.inf, ())
-    discs = [(ob.center, ob.radius, i) for i, ob in enumerate(sc.obstacles) if isinstance(ob, Circle)]
+    discs = [(center, radius, i) for i, ob in enumerate(sc.obstacles) for center, radius in ob.discs]
     if sc.arm.r_min_m > 0:
         discs.append((sc.arm.base_xy_m, sc.arm.r_min_m, None))
     xy, on_disc = [], [[] for _ in discs]
@@ -732,8 +731,8 @@ def oracle_shortest_path(sc: Scenario) -> ReferencePath:
 
     base_points = [start, goal]
     for ob in sc.obstacles:
-        if not isinstance(ob, Circle):
-            verts = ob.as_polygon().array
+        verts = ob.corners
+        if len(verts):
             base_points += [tuple(map(float, v)) for v in verts[sc.is_free(verts)]]
     xy += base_points
     for node, p in enumerate(base_points):
@@ -884,11 +883,11 @@ def oracle_maps(draw):
         else:
             obstacles.append(_star(center, size, draw(floats(0.3, 0.8)), draw(st.integers(3, 5)), draw(floats(0, 2 * math.pi))))
     on_circle = draw(st.sampled_from(["no", "no", "start", "goal"]))
-    circles = [ob for ob in obstacles if isinstance(ob, Circle)]
-    if on_circle != "no" and circles:
-        c = circles[draw(st.integers(0, len(circles) - 1))]
+    discs = [disc for ob in obstacles for disc in ob.discs]
+    if on_circle != "no" and discs:
+        center, radius = discs[draw(st.integers(0, len(discs) - 1))]
         t = draw(floats(0, 2 * math.pi))
-        p = np.asarray(c.center) + c.radius * np.array([math.cos(t), math.sin(t)])
+        p = np.asarray(center) + radius * np.array([math.cos(t), math.sin(t)])
         if on_circle == "start":
             start = p
         else:
@@ -1044,7 +1043,7 @@ def test_pruned_segment_and_node_tests_equal_the_full_ones(obstacles, seed):
     among them segments from the obstacles' own vertices and tangent-ish ones."""
     rng = np.random.default_rng(seed)
     sc = make(obstacles, (0.0, 0.0), (0.0, 0.0), arm=NEAR_ARM)
-    corners = [v for ob in obstacles if not isinstance(ob, Circle) for v in ob.as_polygon().vertices]
+    corners = [v for ob in obstacles for v in ob.corners]
     pool = np.concatenate([rng.uniform(-1.1, 1.1, (300, 2)), np.array(corners).reshape(-1, 2)])
     a, b = pool[rng.integers(0, len(pool), 400)], pool[rng.integers(0, len(pool), 400)]
     np.testing.assert_array_equal(_segments_free(sc, a, b), segments_free(a, b, sc.obstacles, sc.arm))

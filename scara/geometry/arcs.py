@@ -20,7 +20,7 @@ between their direction from the centre and the direction of ``q``. So on an
 arc the nearest (farthest) point is the circle's nearest (farthest) point if
 its direction lies on the arc, and otherwise one of the arc's two ends.
 
-Obstacles are open sets (:data:`scara.geometry.obstacles.CONTACT_TOL_M`): an
+Obstacles are open sets (:data:`scara.geometry.contact.CONTACT_TOL_M`): an
 arc may touch a boundary. Angles are in radians, counter-clockwise from the
 +x axis; lengths in metres. Nothing here knows about scenarios, arms or
 planners: boxes are anything with ``xmin``, ``xmax``, ``ymin``, ``ymax``.
@@ -31,10 +31,14 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .obstacles import CONTACT_TOL_M, Polygon
+from .contact import CONTACT_TOL_M
+
+if TYPE_CHECKING:
+    from .obstacles import Polygon
 
 TWO_PI = 2.0 * math.pi
 

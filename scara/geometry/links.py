@@ -13,9 +13,11 @@ vectorised over many segments; nothing samples points along a link.
 
 * :func:`segments_distance`: the distance [m] from each segment to an
   obstacle, 0 where they meet (the segment crosses the boundary or lies
-  inside). For a circle it is the centre's distance to the segment less the
-  radius; for a polygon (rectangles are polygons) the least distance to its
-  edges, or 0 if the segment lies inside (no edge crossed, one end inside).
+  inside), which each obstacle kind computes in its own way
+  (:meth:`~scara.geometry.obstacles.Obstacle.segments_distance`, with the
+  closed forms of this module: :func:`segments_distance_circle`,
+  :func:`segments_distance_rectangle`, :func:`segments_distance_convex_polygon`,
+  :func:`segments_distance_polygon`).
 * :func:`segments_clearance`: the least of these over every obstacle, and
   which obstacle it comes from. A capsule of radius ``rho`` is clear of the
   obstacles where the clearance exceeds ``rho``.
@@ -34,11 +36,17 @@ with one another).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from ..model.arm import Arm
-from .obstacles import CONTACT_TOL_M, Circle, Obstacle, Rectangle
+from .contact import CONTACT_TOL_M
+from .projection import project_onto_segment
 from .segments import FREE, segments_blocker, segments_hit_convex_polygon, segments_hit_rectangle
+
+if TYPE_CHECKING:
+    from .obstacles import Obstacle, Polygon, Rectangle
 
 
 def link_points(q, arm: Arm) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -55,13 +63,10 @@ def link_points(q, arm: Arm) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def point_segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Distance [m] from points ``p`` to segments ``ab``, all broadcasting, shape ``(..., 2)`` -> ``(...)``."""
-    dx, dy = b[..., 0] - a[..., 0], b[..., 1] - a[..., 1]
-    px, py = p[..., 0] - a[..., 0], p[..., 1] - a[..., 1]
-    dd = dx * dx + dy * dy
-    t = np.divide(px * dx + py * dy, dd, out=np.zeros(np.broadcast(px, dd).shape), where=dd > 0)
-    np.clip(t, 0.0, 1.0, out=t)
-    return np.hypot(px - t * dx, py - t * dy)
+    """Distance [m] from points ``p`` to segments ``ab``, all broadcasting, shape ``(..., 2)`` -> ``(...)``:
+    the length of the offset from the nearest point (:func:`~scara.geometry.projection.project_onto_segment`)."""
+    _, ox, oy = project_onto_segment(p, a, b)
+    return np.hypot(ox, oy)
 
 
 def segment_segment_distance(a0: np.ndarray, a1: np.ndarray, b0: np.ndarray, b1: np.ndarray) -> np.ndarray:
@@ -83,41 +88,26 @@ def segment_segment_distance(a0: np.ndarray, a1: np.ndarray, b0: np.ndarray, b1:
 
 
 def segments_distance(a: np.ndarray, b: np.ndarray, obstacle: Obstacle) -> np.ndarray:
-    """Distance [m] from each segment ``a[i] b[i]`` ((N, 2) each) to the closed obstacle; 0 where they meet.
+    """Distance [m] from each segment ``a[i] b[i]`` ((N, 2) each) to the closed obstacle; 0 where they meet:
+    the obstacle's own (:meth:`~scara.geometry.obstacles.Obstacle.segments_distance`)."""
+    return obstacle.segments_distance(a, b)
 
-    * circle: the centre's distance to the segment, less the radius;
-    * rectangle and convex polygon: 0 if the segment enters the interior
-      (:func:`~scara.geometry.segments.segments_hit_rectangle`, Liang-Barsky),
-      else the least of the ends' distances to the boundary and the corners'
-      distances to the segment (two disjoint convex sets are nearest at a
-      vertex of one of them, and a segment's vertices are its ends);
-    * any simple polygon: the least distance to its edges
-      (:func:`segment_segment_distance`), or 0 if the segment lies inside (a
-      segment that crosses no edge is wholly inside or wholly outside, and
-      one end decides).
+
+def segments_distance_circle(a: np.ndarray, b: np.ndarray, center, radius: float) -> np.ndarray:
+    """:func:`segments_distance` to the closed disc ``center``, ``radius`` [m]: the centre's distance to the
+    segment less the radius, 0 where the segment meets the disc."""
+    c = np.asarray(center, dtype=float)
+    return np.maximum(point_segment_distance(c, a, b) - radius, 0.0)
+
+
+def segments_distance_rectangle(a: np.ndarray, b: np.ndarray, rect: Rectangle) -> np.ndarray:
+    """:func:`segments_distance` to a (rotated) rectangle, in the rectangle's own frame (the box ``|x| <= w/2,
+    |y| <= h/2``).
+
+    0 if the segment enters the box (:func:`~scara.geometry.segments.segments_hit_rectangle`); else the least of
+    the ends' distances to the box and the corners' distances to the segment (two disjoint convex sets are
+    nearest at a vertex of one of them, and a segment's vertices are its ends).
     """
-    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-    if isinstance(obstacle, Circle):
-        c = np.asarray(obstacle.center, dtype=float)
-        return np.maximum(point_segment_distance(c, a, b) - obstacle.radius, 0.0)
-    if isinstance(obstacle, Rectangle):
-        return _rectangle_distance(a, b, obstacle)
-    poly = obstacle.as_polygon()
-    v = poly.array
-    w = np.roll(v, -1, axis=0)
-    if poly.is_convex:
-        # (V, N): the polygon's vertices and edges along axis 0 (short), the segments along axis 1.
-        d = np.minimum(np.min(point_segment_distance(a[None], v[:, None], w[:, None]), axis=0),
-                       np.min(point_segment_distance(b[None], v[:, None], w[:, None]), axis=0))
-        d = np.minimum(d, np.min(point_segment_distance(v[:, None], a[None], b[None]), axis=0))
-        return np.where(segments_hit_convex_polygon(a, b, poly, 0.0), 0.0, d)
-    d = np.min(segment_segment_distance(a[None], b[None], v[:, None], w[:, None]), axis=0)
-    inside = poly.crossing_parity(a)
-    return np.where(inside, 0.0, d)
-
-
-def _rectangle_distance(a: np.ndarray, b: np.ndarray, rect: Rectangle) -> np.ndarray:
-    """:func:`segments_distance` to a rectangle, in the rectangle's own frame (the box ``|x| <= w/2, |y| <= h/2``)."""
     (ux, uy), (vx, vy) = rect.axes
     cx, cy = rect.center
     hw, hh = rect.size[0] / 2.0, rect.size[1] / 2.0
@@ -130,14 +120,36 @@ def _rectangle_distance(a: np.ndarray, b: np.ndarray, rect: Rectangle) -> np.nda
         return np.hypot(np.maximum(np.abs(x) - hw, 0.0), np.maximum(np.abs(y) - hh, 0.0))
 
     d = np.minimum(to_box(ax, ay), to_box(bx, by))
-    dx, dy = bx - ax, by - ay
-    dd = dx * dx + dy * dy
-    safe = np.where(dd > 0, dd, 1.0)
-    for sx, sy in ((-hw, -hh), (hw, -hh), (hw, hh), (-hw, hh)):
-        px, py = sx - ax, sy - ay
-        t = np.clip((px * dx + py * dy) / safe, 0.0, 1.0)
-        d = np.minimum(d, np.hypot(px - t * dx, py - t * dy))
+    corners = np.array([[-hw, -hh], [hw, -hh], [hw, hh], [-hw, hh]])
+    a_box, b_box = np.stack([ax, ay], axis=-1), np.stack([bx, by], axis=-1)
+    _, ox, oy = project_onto_segment(corners[:, None, :], a_box[None], b_box[None])  # (4, N)
+    d = np.minimum(d, np.min(np.hypot(ox, oy), axis=0))
     return np.where(segments_hit_rectangle(a, b, rect, 0.0), 0.0, d)
+
+
+def segments_distance_convex_polygon(a: np.ndarray, b: np.ndarray, polygon: Polygon) -> np.ndarray:
+    """:func:`segments_distance` to a convex polygon: 0 if the segment enters it (Liang-Barsky,
+    :func:`~scara.geometry.segments.segments_hit_convex_polygon`), else the least of the ends' distances to its
+    edges and its corners' distances to the segment (two disjoint convex sets are nearest at a vertex of one of
+    them)."""
+    v = polygon.array
+    w = np.roll(v, -1, axis=0)
+    # (V, N): the polygon's vertices and edges along axis 0 (short), the segments along axis 1.
+    d = np.minimum(np.min(point_segment_distance(a[None], v[:, None], w[:, None]), axis=0),
+                   np.min(point_segment_distance(b[None], v[:, None], w[:, None]), axis=0))
+    d = np.minimum(d, np.min(point_segment_distance(v[:, None], a[None], b[None]), axis=0))
+    return np.where(segments_hit_convex_polygon(a, b, polygon, 0.0), 0.0, d)
+
+
+def segments_distance_polygon(a: np.ndarray, b: np.ndarray, polygon: Polygon) -> np.ndarray:
+    """:func:`segments_distance` to any simple polygon: the least distance to its edges
+    (:func:`segment_segment_distance`), or 0 if the segment lies inside (a segment that crosses no edge is
+    wholly inside or wholly outside, and one end decides, by the even-odd rule)."""
+    v = polygon.array
+    w = np.roll(v, -1, axis=0)
+    d = np.min(segment_segment_distance(a[None], b[None], v[:, None], w[:, None]), axis=0)
+    inside = polygon.crossing_parity(a)
+    return np.where(inside, 0.0, d)
 
 
 def segments_clearance(a: np.ndarray, b: np.ndarray, obstacles) -> tuple[np.ndarray, np.ndarray]:
@@ -160,12 +172,13 @@ def capsules_blocker(a: np.ndarray, b: np.ndarray, obstacles, radius_m: float = 
     ``radius_m = 0``: the exact segment test
     (:func:`~scara.geometry.segments.segments_blocker`, entering deeper than
     ``tol``). ``radius_m > 0``: the segment comes nearer than ``radius_m - tol``
-    to the obstacle.
+    to the obstacle (each obstacle's
+    :meth:`~scara.geometry.obstacles.Obstacle.capsules_hit`).
     """
     a, b = np.atleast_2d(np.asarray(a, dtype=float)), np.atleast_2d(np.asarray(b, dtype=float))
     if radius_m == 0:
         return segments_blocker(a, b, obstacles, None, tol)
     blocked = np.full(len(a), FREE, dtype=np.int16)
     for i in range(len(obstacles) - 1, -1, -1):  # the lowest index written last
-        blocked[segments_distance(a, b, obstacles[i]) < radius_m - tol] = i
+        blocked[obstacles[i].capsules_hit(a, b, radius_m, tol)] = i
     return blocked

@@ -1,4 +1,4 @@
-"""Static obstacles in the map plane: circles, rotated rectangles, polygons.
+"""Static obstacles in the map plane: circles, rotated rectangles, polygons, each answering for itself.
 
 Paper section 3.2 uses circles (radius 0.2 m) and squares (side 0.3 m); the
 squares are :class:`Rectangle` obstacles here, and any simple polygon,
@@ -10,22 +10,156 @@ boundaries and through corners) would not exist. A point counts as inside
 only if it lies deeper than :data:`CONTACT_TOL_M` inside, so rounding on a
 boundary is not a collision.
 
+Every kind answers the same questions (:class:`Obstacle`), each with its own
+closed form: points inside, distances and exact tests of segments, capsules
+and arcs, the parameter intervals of a segment inside it, its bounding box,
+what a shortest path can bend around (discs and corners), how it moves, and
+its picture (matplotlib) and its shapely shape (for tests). Code outside
+this package asks the obstacle; it never tests the kind.
+
 All lengths in metres, map frame; point arrays have shape (..., 2).
 """
 
 from __future__ import annotations
 
+import abc
 import dataclasses
 import functools
 import math
+from typing import ClassVar
 
 import numpy as np
 
 from .._arrays import as_pairs
+from .arcs import ArcBatch, arcs_enter_polygon, arcs_min_distance
+from .contact import CONTACT_TOL_M
+from .intervals import convex_depth, disc_interval, polygon_intervals
+from .links import (point_segment_distance, segments_distance_circle, segments_distance_convex_polygon,
+                    segments_distance_polygon, segments_distance_rectangle)
+from .projection import project_onto_segment
+from .segments import segments_hit_circle, segments_hit_convex_polygon, segments_hit_polygon, segments_hit_rectangle
 
-#: Penetration depth [m] below which a point on an obstacle boundary is
-#: touching, not colliding.
-CONTACT_TOL_M = 1e-9
+__all__ = ["CONTACT_TOL_M", "SHAPELY_QUAD_SEGS", "Obstacle", "Circle", "Rectangle", "Polygon"]
+
+#: Segments per quarter circle when a circle or a round corner becomes a polygon (:meth:`Obstacle.to_shapely`).
+SHAPELY_QUAD_SEGS = 256
+
+
+class Obstacle(abc.ABC):
+    """What every obstacle kind answers for itself; :class:`Circle`, :class:`Rectangle` and :class:`Polygon` do.
+
+    Segments are given by their ends ``a`` and ``b``, arrays (N, 2) [m];
+    answers about them are arrays (N,). "Meets" and "enters" are about the
+    open interior: touching is free, and an exact test counts a segment as
+    entering only deeper than ``tol`` (:data:`CONTACT_TOL_M`).
+    """
+
+    __slots__ = ()
+
+    # ---- points and extent
+
+    @abc.abstractmethod
+    def signed_distance(self, points) -> np.ndarray:
+        """Distance [m] of each point from the boundary, negative inside."""
+
+    @abc.abstractmethod
+    def contains(self, points) -> np.ndarray:
+        """True where a point lies in the interior (deeper than the contact tolerance)."""
+
+    @property
+    @abc.abstractmethod
+    def bbox(self) -> tuple[float, float, float, float]:
+        """``(xmin, xmax, ymin, ymax)`` [m]."""
+
+    # ---- segments, capsules, arcs
+
+    @abc.abstractmethod
+    def segments_hit(self, a: np.ndarray, b: np.ndarray, tol: float = CONTACT_TOL_M) -> np.ndarray:
+        """True where segment ``ab`` enters the interior deeper than ``tol`` (exact, closed form)."""
+
+    @abc.abstractmethod
+    def segments_distance(self, a, b) -> np.ndarray:
+        """Distance [m] from each segment to the closed obstacle; 0 where they meet."""
+
+    def capsules_hit(self, a, b, radius_m: float = 0.0, tol: float = CONTACT_TOL_M) -> np.ndarray:
+        """True where the capsule of radius ``radius_m`` [m] about segment ``ab`` meets the interior.
+
+        ``radius_m = 0``: the exact segment test (:meth:`segments_hit`, entering
+        deeper than ``tol``); ``radius_m > 0``: the segment comes nearer than
+        ``radius_m - tol`` (:meth:`segments_distance`).
+        """
+        if radius_m == 0:
+            return self.segments_hit(np.asarray(a, dtype=float), np.asarray(b, dtype=float), tol)
+        return self.segments_distance(a, b) < radius_m - tol
+
+    @abc.abstractmethod
+    def inside_intervals(self, a, b, radius_m: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+        """``(lo, hi)`` (N, J): intervals of ``u`` along ``a + u (b - a)`` inside the interior or, for
+        ``radius_m > 0``, nearer than ``radius_m`` to it (:mod:`scara.geometry.intervals`); not clipped to
+        ``[0, 1]``, empty where ``hi <= lo``, possibly overlapping."""
+
+    @abc.abstractmethod
+    def penetration(self, a, b, radius_m: float = 0.0) -> np.ndarray:
+        """(N,) the largest ``radius_m - d(p)`` over the points ``p`` of each segment, ``d`` the signed distance
+        (:meth:`signed_distance`): > 0 iff the capsule meets the interior; NaN where it is not computed."""
+
+    @abc.abstractmethod
+    def arcs_enter(self, arcs: ArcBatch, tol: float = CONTACT_TOL_M) -> np.ndarray:
+        """(N,) True where the arc enters the interior deeper than ``tol`` (:mod:`scara.geometry.arcs`)."""
+
+    @abc.abstractmethod
+    def circles_may_enter(self, centers_m: np.ndarray, radii_m: np.ndarray) -> np.ndarray:
+        """(D,) False where the circle of centre ``centers_m[k]`` (D, 2) and radius ``radii_m[k]`` [m] surely
+        keeps out of the interior (a cheap, conservative screen before an exact arc test)."""
+
+    # ---- what a shortest path bends around
+
+    @property
+    @abc.abstractmethod
+    def discs(self) -> tuple[tuple[tuple[float, float], float], ...]:
+        """``((center, radius), ...)`` [m]: the discs whose circles make up the boundary (a shortest path
+        follows them along arcs)."""
+
+    @property
+    @abc.abstractmethod
+    def corners(self) -> np.ndarray:
+        """(V, 2) [m]: the points where the boundary bends (a shortest path turns there)."""
+
+    # ---- motion
+
+    @property
+    @abc.abstractmethod
+    def anchor(self) -> np.ndarray:
+        """(2,) [m]: the point a motion moves (:mod:`scara.world.moving`)."""
+
+    @abc.abstractmethod
+    def translated(self, offset_m) -> "Obstacle":
+        """This obstacle moved by ``offset_m`` (dx, dy) [m]: same kind, shape and orientation."""
+
+    # ---- pictures (matplotlib) and the tests' oracle (shapely), imported where used
+
+    #: True if :meth:`update_patch` can draw the obstacle grown by ``grow_m > 0``.
+    patch_can_grow: ClassVar[bool] = False
+
+    @abc.abstractmethod
+    def patch(self, **style):
+        """A :class:`matplotlib.patches.Patch` of the obstacle, with the patch properties ``style``."""
+
+    @abc.abstractmethod
+    def update_patch(self, patch, grow_m: float = 0.0) -> None:
+        """Move ``patch`` (from :meth:`patch` of an obstacle of this kind and shape) to this obstacle, grown by
+        ``grow_m`` [m] (only where :attr:`patch_can_grow`)."""
+
+    @abc.abstractmethod
+    def to_shapely(self, grow_m: float = 0.0, *, quad_segs: int = SHAPELY_QUAD_SEGS, circumscribed: bool = False):
+        """The points within ``grow_m`` [m] of the obstacle as a shapely polygon.
+
+        Exact for polygons with ``grow_m = 0``; a circle or a round corner
+        becomes a regular polygon with ``quad_segs`` edges per quarter turn,
+        inscribed (vertices on the arc: inside the exact region) or, with
+        ``circumscribed``, its radius scaled by ``1 / cos(pi / (4 quad_segs))``
+        (edges outside the arc: the polygon holds the exact region).
+        """
 
 
 def _finite_pair(value, what: str) -> tuple[float, float]:
@@ -36,11 +170,13 @@ def _finite_pair(value, what: str) -> tuple[float, float]:
 
 
 @dataclasses.dataclass(frozen=True)
-class Circle:
+class Circle(Obstacle):
     """A disc with centre ``center`` [m] and radius ``radius`` [m]."""
 
     center: tuple[float, float]
     radius: float
+
+    patch_can_grow: ClassVar[bool] = True
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "center", _finite_pair(self.center, "center"))
@@ -50,7 +186,7 @@ class Circle:
         object.__setattr__(self, "radius", r)
 
     def signed_distance(self, points) -> np.ndarray:
-        """Distance [m] from the boundary, negative inside."""
+        """Distance [m] from the boundary, negative inside: the distance from the centre less the radius."""
         p = as_pairs(points, "points")
         return np.hypot(p[..., 0] - self.center[0], p[..., 1] - self.center[1]) - self.radius
 
@@ -64,9 +200,142 @@ class Circle:
         (cx, cy), r = self.center, self.radius
         return cx - r, cx + r, cy - r, cy + r
 
+    def segments_hit(self, a, b, tol: float = CONTACT_TOL_M) -> np.ndarray:
+        """The segment's point nearest the centre is nearer than ``radius - tol``
+        (:func:`~scara.geometry.segments.segments_hit_circle`)."""
+        return segments_hit_circle(a, b, self.center, self.radius, tol)
+
+    def segments_distance(self, a, b) -> np.ndarray:
+        """The centre's distance to the segment less the radius, at least 0
+        (:func:`~scara.geometry.links.segments_distance_circle`)."""
+        a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+        return segments_distance_circle(a, b, self.center, self.radius)
+
+    def inside_intervals(self, a, b, radius_m: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+        """One interval: the open disc of radius ``radius + radius_m`` (:func:`~scara.geometry.intervals.disc_interval`)."""
+        a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+        lo, hi = disc_interval(a, b, np.asarray(self.center, dtype=float), self.radius + radius_m)
+        return lo[:, None], hi[:, None]
+
+    def penetration(self, a, b, radius_m: float = 0.0) -> np.ndarray:
+        """``radius_m + radius - dist(centre, segment)``."""
+        a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+        return radius_m + self.radius - point_segment_distance(np.asarray(self.center, dtype=float), a, b)
+
+    def arcs_enter(self, arcs: ArcBatch, tol: float = CONTACT_TOL_M) -> np.ndarray:
+        """The arc's point nearest the centre is nearer than ``radius - tol``
+        (:func:`~scara.geometry.arcs.arcs_min_distance`)."""
+        return arcs_min_distance(arcs, self.center) < self.radius - tol
+
+    def circles_may_enter(self, centers_m, radii_m) -> np.ndarray:
+        """A circle stays at least ``|c - c'| - r`` from this centre ``c'``, so it keeps out if
+        ``|c - c'| >= r + radius``."""
+        return np.hypot(*(centers_m - self.center).T) < radii_m + self.radius
+
+    @property
+    def discs(self) -> tuple[tuple[tuple[float, float], float], ...]:
+        """Its own disc."""
+        return ((self.center, self.radius),)
+
+    @property
+    def corners(self) -> np.ndarray:
+        """None: a circle's boundary never bends."""
+        return np.empty((0, 2))
+
+    @property
+    def anchor(self) -> np.ndarray:
+        """The centre [m]."""
+        return np.asarray(self.center, dtype=float)
+
+    def translated(self, offset_m) -> "Circle":
+        dx, dy = (float(v) for v in offset_m)
+        return Circle((self.center[0] + dx, self.center[1] + dy), self.radius)
+
+    def patch(self, **style):
+        import matplotlib.patches as mpatches
+
+        return mpatches.Circle(self.center, self.radius, **style)
+
+    def update_patch(self, patch, grow_m: float = 0.0) -> None:
+        """Centre and radius, the radius grown by ``grow_m`` [m]."""
+        patch.set_center(self.center)
+        patch.set_radius(self.radius + grow_m)
+
+    def to_shapely(self, grow_m: float = 0.0, *, quad_segs: int = SHAPELY_QUAD_SEGS, circumscribed: bool = False):
+        import shapely
+
+        return shapely.Point(self.center).buffer((self.radius + grow_m) * _shapely_scale(quad_segs, circumscribed),
+                                                 quad_segs=quad_segs)
+
+
+class _Polygonal(Obstacle):
+    """The answers that rectangles and polygons share, through :meth:`as_polygon`."""
+
+    __slots__ = ()
+
+    @abc.abstractmethod
+    def as_polygon(self) -> "Polygon":
+        """The obstacle as a counter-clockwise :class:`Polygon`."""
+
+    def inside_intervals(self, a, b, radius_m: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+        """The polygon's intervals and, grown, those of its edges' rectangles and its vertices' discs
+        (:func:`~scara.geometry.intervals.polygon_intervals`)."""
+        a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+        return polygon_intervals(a, b, self.as_polygon(), radius_m)
+
+    def penetration(self, a, b, radius_m: float = 0.0) -> np.ndarray:
+        """Convex: ``radius_m + depth`` if the segment enters (:func:`~scara.geometry.intervals.convex_depth`),
+        else ``radius_m - distance``; NaN for a non-convex polygon."""
+        a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+        poly = self.as_polygon()
+        if not poly.is_convex:
+            return np.full(len(a), np.nan)
+        depth = convex_depth(a, b, *poly.halfplanes)
+        return np.where(depth > 0, radius_m + depth, radius_m - self.segments_distance(a, b))
+
+    def arcs_enter(self, arcs: ArcBatch, tol: float = CONTACT_TOL_M) -> np.ndarray:
+        """Cut at the edges, each piece decided by its midpoint (:func:`~scara.geometry.arcs.arcs_enter_polygon`)."""
+        return arcs_enter_polygon(arcs, self.as_polygon(), tol)
+
+    def circles_may_enter(self, centers_m, radii_m) -> np.ndarray:
+        """A circle keeps out of a polygon whose bounding box misses its own."""
+        xmin, xmax, ymin, ymax = self.bbox
+        cx, cy = centers_m.T
+        return (cx + radii_m >= xmin) & (cx - radii_m <= xmax) & (cy + radii_m >= ymin) & (cy - radii_m <= ymax)
+
+    @property
+    def discs(self) -> tuple[tuple[tuple[float, float], float], ...]:
+        """None: the boundary is straight edges."""
+        return ()
+
+    @property
+    def corners(self) -> np.ndarray:
+        """The vertices, counter-clockwise."""
+        return self.as_polygon().array
+
+    def patch(self, **style):
+        import matplotlib.patches as mpatches
+
+        return mpatches.Polygon(self.as_polygon().array, closed=True, **style)
+
+    def update_patch(self, patch, grow_m: float = 0.0) -> None:
+        """The vertices; a polygon is drawn as it is (``grow_m`` must be 0)."""
+        if grow_m != 0:
+            raise ValueError(f"a {type(self).__name__.lower()} is drawn as it is, not grown: grow_m must be 0, "
+                             f"got {grow_m!r}")
+        patch.set_xy(self.as_polygon().array)
+
+    def to_shapely(self, grow_m: float = 0.0, *, quad_segs: int = SHAPELY_QUAD_SEGS, circumscribed: bool = False):
+        import shapely
+
+        poly = shapely.Polygon(self.as_polygon().array)
+        if not grow_m:
+            return poly
+        return poly.buffer(grow_m * _shapely_scale(quad_segs, circumscribed), quad_segs=quad_segs)
+
 
 @dataclasses.dataclass(frozen=True)
-class Polygon:
+class Polygon(_Polygonal):
     """A simple polygon (convex or not) given by its vertices [m], in order.
 
     The orientation is normalised to counter-clockwise. Fewer than three
@@ -125,14 +394,13 @@ class Polygon:
         return normal, np.einsum("ij,ij->i", normal, v)
 
     def signed_distance(self, points) -> np.ndarray:
-        """Distance [m] from the boundary, negative inside."""
+        """Distance [m] from the boundary, negative inside: the least distance to the edges
+        (:func:`~scara.geometry.projection.project_onto_segment`), its sign by the even-odd rule."""
         p = as_pairs(points, "points")
         a = self.array
         b = np.roll(a, -1, axis=0)
-        rel = p[..., None, :] - a  # (..., V, 2)
-        e = b - a
-        t = np.clip(np.sum(rel * e, -1) / np.sum(e * e, -1), 0.0, 1.0)
-        d = np.min(np.linalg.norm(rel - t[..., None] * e, axis=-1), axis=-1)
+        _, ox, oy = project_onto_segment(p[..., None, :], a, b)  # (..., V)
+        d = np.min(np.sqrt(ox * ox + oy * oy), axis=-1)
         return np.where(self.crossing_parity(p), -d, d)
 
     def crossing_parity(self, points) -> np.ndarray:
@@ -167,9 +435,34 @@ class Polygon:
         a = self.array
         return float(a[:, 0].min()), float(a[:, 0].max()), float(a[:, 1].min()), float(a[:, 1].max())
 
+    def segments_hit(self, a, b, tol: float = CONTACT_TOL_M) -> np.ndarray:
+        """Convex: Liang-Barsky (:func:`~scara.geometry.segments.segments_hit_convex_polygon`); else the gaps
+        between the edges' capsules, each decided by the even-odd rule
+        (:func:`~scara.geometry.segments.segments_hit_polygon`)."""
+        if self.is_convex:
+            return segments_hit_convex_polygon(a, b, self, tol)
+        return segments_hit_polygon(a, b, self, tol)
+
+    def segments_distance(self, a, b) -> np.ndarray:
+        """Convex: :func:`~scara.geometry.links.segments_distance_convex_polygon`; else
+        :func:`~scara.geometry.links.segments_distance_polygon`."""
+        a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+        if self.is_convex:
+            return segments_distance_convex_polygon(a, b, self)
+        return segments_distance_polygon(a, b, self)
+
+    @property
+    def anchor(self) -> np.ndarray:
+        """The mean of the vertices [m]."""
+        return np.mean(np.asarray(self.vertices, dtype=float), axis=0)
+
+    def translated(self, offset_m) -> "Polygon":
+        dx, dy = (float(v) for v in offset_m)
+        return Polygon(tuple((x + dx, y + dy) for x, y in self.vertices))
+
 
 @dataclasses.dataclass(frozen=True)
-class Rectangle:
+class Rectangle(_Polygonal):
     """A rectangle with centre ``center`` [m], ``size = (width, height)`` [m]
     and a counter-clockwise rotation ``rotation_deg`` [deg] about its centre.
     """
@@ -222,8 +515,29 @@ class Rectangle:
         """``(xmin, xmax, ymin, ymax)`` [m]."""
         return self.polygon.bbox
 
+    def segments_hit(self, a, b, tol: float = CONTACT_TOL_M) -> np.ndarray:
+        """The slab method in the rectangle's own axes (:func:`~scara.geometry.segments.segments_hit_rectangle`)."""
+        return segments_hit_rectangle(a, b, self, tol)
 
-Obstacle = Circle | Rectangle | Polygon
+    def segments_distance(self, a, b) -> np.ndarray:
+        """In the rectangle's own frame (:func:`~scara.geometry.links.segments_distance_rectangle`)."""
+        a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+        return segments_distance_rectangle(a, b, self)
+
+    @property
+    def anchor(self) -> np.ndarray:
+        """The centre [m]."""
+        return np.asarray(self.center, dtype=float)
+
+    def translated(self, offset_m) -> "Rectangle":
+        dx, dy = (float(v) for v in offset_m)
+        return Rectangle((self.center[0] + dx, self.center[1] + dy), self.size, self.rotation_deg)
+
+
+def _shapely_scale(quad_segs: int, circumscribed: bool) -> float:
+    """1, or for a circumscribed polygon ``1 / cos(pi / (4 quad_segs))``: the radius at which a regular polygon
+    of ``4 quad_segs`` edges has its edges tangent to the circle of radius 1."""
+    return 1.0 / math.cos(math.pi / (4 * quad_segs)) if circumscribed else 1.0
 
 
 def _self_intersects(v: np.ndarray) -> bool:

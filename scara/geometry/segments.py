@@ -17,9 +17,10 @@ and against the arm's reach:
   inner disc is a circular obstacle, which a straight edge can cross even when
   both ends lie outside it.
 
-As in :mod:`scara.obstacles`, obstacles are open sets: a segment may touch a
-boundary (a tangent, a corner, an edge) and collides only if it enters deeper
-than :data:`~scara.obstacles.CONTACT_TOL_M`.
+As in :mod:`scara.geometry.obstacles`, obstacles are open sets: a segment may
+touch a boundary (a tangent, a corner, an edge) and collides only if it enters
+deeper than :data:`~scara.geometry.contact.CONTACT_TOL_M`. Each obstacle kind
+chooses its test (:meth:`~scara.geometry.obstacles.Obstacle.segments_hit`).
 
 Segments are given by their end points ``a`` and ``b``, arrays of shape
 (N, 2) in metres; every function returns a boolean array of shape (N,).
@@ -27,30 +28,30 @@ Segments are given by their end points ``a`` and ``b``, arrays of shape
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from ..model.arm import REACH_TOL_M, Arm
-from .obstacles import CONTACT_TOL_M, Circle, Obstacle, Polygon, Rectangle
+from .contact import CONTACT_TOL_M
+from .projection import project_onto_line, project_onto_segment
+
+if TYPE_CHECKING:
+    from .obstacles import Obstacle, Polygon, Rectangle
 
 
 def segments_hit_circle(a: np.ndarray, b: np.ndarray, center, radius: float, tol: float = CONTACT_TOL_M) -> np.ndarray:
     """True where segment ``ab`` enters the open disc deeper than ``tol``.
 
     The closest point of the segment to the centre is its projection, clamped
-    to the segment; the segment hits iff that point is nearer than
-    ``radius - tol`` (compared squared, to spare the square roots).
+    to the segment (:func:`~scara.geometry.projection.project_onto_segment`);
+    the segment hits iff that point is nearer than ``radius - tol`` (compared
+    squared, to spare the square roots).
     """
-    cx, cy = float(center[0]), float(center[1])
     inner = radius - tol
     if inner <= 0:
         return np.zeros(len(a), dtype=bool)
-    ax, ay = a[:, 0], a[:, 1]
-    dx, dy = b[:, 0] - ax, b[:, 1] - ay
-    acx, acy = cx - ax, cy - ay
-    dd = dx * dx + dy * dy
-    t = np.divide(acx * dx + acy * dy, dd, out=np.zeros_like(dd), where=dd > 0)
-    np.clip(t, 0.0, 1.0, out=t)
-    ex, ey = acx - t * dx, acy - t * dy  # closest point to centre
+    _, ex, ey = project_onto_segment(np.asarray(center, dtype=float), a, b)  # from the closest point to the centre
     return ex * ex + ey * ey < inner * inner
 
 
@@ -87,7 +88,7 @@ def segments_hit_rectangle(a: np.ndarray, b: np.ndarray, rect: Rectangle, tol: f
 def segments_hit_convex_polygon(a: np.ndarray, b: np.ndarray, polygon, tol: float = CONTACT_TOL_M) -> np.ndarray:
     """True where segment ``ab`` enters a convex polygon deeper than ``tol``.
 
-    ``polygon`` is a :class:`~scara.obstacles.Polygon` or its vertices (V, 2).
+    ``polygon`` is a :class:`~scara.geometry.obstacles.Polygon` or its vertices (V, 2).
 
     Liang-Barsky: the points deeper than ``tol`` are ``n_i . p < c_i - tol``
     for every edge ``i`` with outward unit normal ``n_i``
@@ -95,7 +96,9 @@ def segments_hit_convex_polygon(a: np.ndarray, b: np.ndarray, polygon, tol: floa
     half-plane bounds ``t`` from one side, and the segment hits iff the
     interval left of ``[0, 1]`` is not empty.
     """
-    if not isinstance(polygon, Polygon):
+    if isinstance(polygon, (np.ndarray, list, tuple)):  # its vertices
+        from .obstacles import Polygon  # not at the top: the obstacles' own methods call this module
+
         polygon = Polygon(tuple(map(tuple, np.asarray(polygon, dtype=float))))
     normal, offset = polygon.halfplanes
     # Edges along axis 0: numpy reduces over a short leading axis much faster
@@ -173,11 +176,9 @@ def _capsule_intervals(a: np.ndarray, b: np.ndarray, polygon: Polygon, tol: floa
 
     dd = np.einsum("ij,ij->i", d, d)[:, None]
     for corner in (v, v + e):  # discs at both ends of each edge
-        c = a[:, None, :] - corner[None, :, :]  # (N, E, 2)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t_star = np.where(dd > 0, -np.einsum("nej,nj->ne", c, d) / dd, 0.0)
-        closest = c + t_star[..., None] * d[:, None, :]
-        h2 = np.einsum("nej,nej->ne", closest, closest)  # squared distance of the line from the corner
+        # The foot of the perpendicular from the corner, and its offset from the line (N, E).
+        t_star, ox, oy = project_onto_line(corner[None, :, :], a[:, None, :], b[:, None, :])
+        h2 = ox * ox + oy * oy  # squared distance of the line from the corner
         with np.errstate(divide="ignore", invalid="ignore"):
             half = np.where(dd > 0, np.sqrt(np.maximum(tol * tol - h2, 0.0) / dd), np.inf)
         hit = h2 <= tol * tol
@@ -187,15 +188,9 @@ def _capsule_intervals(a: np.ndarray, b: np.ndarray, polygon: Polygon, tol: floa
 
 
 def segments_hit_obstacle(a: np.ndarray, b: np.ndarray, obstacle: Obstacle, tol: float = CONTACT_TOL_M) -> np.ndarray:
-    """Dispatch on the obstacle type; see the functions above."""
-    if isinstance(obstacle, Circle):
-        return segments_hit_circle(a, b, obstacle.center, obstacle.radius, tol)
-    if isinstance(obstacle, Rectangle):
-        return segments_hit_rectangle(a, b, obstacle, tol)
-    poly = obstacle.as_polygon()
-    if poly.is_convex:
-        return segments_hit_convex_polygon(a, b, poly, tol)
-    return segments_hit_polygon(a, b, poly, tol)
+    """True where segment ``ab`` enters ``obstacle`` deeper than ``tol``: the obstacle's own test
+    (:meth:`~scara.geometry.obstacles.Obstacle.segments_hit`)."""
+    return obstacle.segments_hit(a, b, tol)
 
 
 def segments_in_reach(a: np.ndarray, b: np.ndarray, arm: Arm) -> np.ndarray:

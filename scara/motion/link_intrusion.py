@@ -56,8 +56,7 @@ import math
 
 import numpy as np
 
-from ..geometry.links import capsules_blocker, link_points, point_segment_distance, segments_distance
-from ..geometry.obstacles import Circle
+from ..geometry.links import capsules_blocker, link_points
 from ..geometry.segments import FREE
 from ._checks import is_real, positive_number, table_columns
 from .trajectory import SAMPLE_RATE_HZ, Trajectory
@@ -258,35 +257,17 @@ def inside_intervals(a: np.ndarray, b: np.ndarray, obstacles, radius_m: float = 
     Returns ``starts`` and ``stops`` (N, J), clipped to ``[0, 1]``; an
     interval with ``stop <= start`` is empty. Inside means in an obstacle's
     interior, or for ``radius_m > 0`` within ``radius_m`` of it (the module
-    docstring). The intervals may overlap (:func:`merged_length` merges them).
+    docstring; each obstacle's own
+    :meth:`~scara.geometry.obstacles.Obstacle.inside_intervals`). The
+    intervals may overlap (:func:`merged_length` merges them).
     """
     a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-    pieces = []
-    for ob in obstacles:
-        if isinstance(ob, Circle):
-            pieces.append(_disc(a, b, np.asarray(ob.center, dtype=float), ob.radius + radius_m))
-            continue
-        poly = ob.as_polygon()
-        v = poly.array
-        if poly.is_convex:
-            pieces.append(_clip(a, b, *poly.halfplanes))
-        else:
-            pieces.append(_nonconvex(a, b, poly))
-        if radius_m > 0:
-            normal, offset = poly.halfplanes
-            w = np.roll(v, -1, axis=0)
-            for i in range(len(v)):
-                e = (w[i] - v[i]) / np.hypot(*(w[i] - v[i]))
-                n_i = normal[i]
-                slab_n = np.array([n_i, -n_i, e, -e])
-                slab_c = np.array([offset[i] + radius_m, radius_m - offset[i], e @ w[i], -(e @ v[i])])
-                pieces.append(_clip(a, b, slab_n, slab_c))
-                pieces.append(_disc(a, b, v[i], radius_m))
+    pieces = [ob.inside_intervals(a, b, radius_m) for ob in obstacles]
     if not pieces:
         z = np.zeros((len(a), 0))
         return z, z.copy()
-    starts = np.concatenate([p[0].reshape(len(a), -1) for p in pieces], axis=1)
-    stops = np.concatenate([p[1].reshape(len(a), -1) for p in pieces], axis=1)
+    starts = np.concatenate([p[0] for p in pieces], axis=1)
+    stops = np.concatenate([p[1] for p in pieces], axis=1)
     return np.clip(starts, 0.0, 1.0), np.clip(stops, 0.0, 1.0)
 
 
@@ -331,82 +312,12 @@ def _merge(starts, stops):
 
 def penetration(a: np.ndarray, b: np.ndarray, obstacle, radius_m: float = 0.0) -> np.ndarray:
     """(N,) the largest ``radius_m - d(p)`` over the points ``p`` of each segment ``ab``, ``d`` the signed
-    distance to the obstacle's boundary (negative inside): > 0 iff the capsule meets the interior (module docstring).
+    distance to the obstacle's boundary (negative inside): > 0 iff the capsule meets the interior (module docstring;
+    the obstacle's own :meth:`~scara.geometry.obstacles.Obstacle.penetration`).
 
     Closed form for discs and convex polygons; NaN for a non-convex polygon.
     """
-    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-    if isinstance(obstacle, Circle):
-        c = np.asarray(obstacle.center, dtype=float)
-        return radius_m + obstacle.radius - point_segment_distance(c, a, b)
-    poly = obstacle.as_polygon()
-    if not poly.is_convex:
-        return np.full(len(a), np.nan)
-    normal, offset = poly.halfplanes
-    # depth(u) = min_i (alpha_i - beta_i u): at u = 0, 1 and where two of the lines cross.
-    alpha = offset[None, :] - a @ normal.T  # (N, V)
-    beta = (b - a) @ normal.T
-    i, j = np.triu_indices(len(offset), 1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        u_cross = (alpha[:, i] - alpha[:, j]) / (beta[:, i] - beta[:, j])
-    u = np.concatenate([np.zeros((len(a), 1)), np.ones((len(a), 1)), u_cross], axis=1)
-    u = np.where(np.isfinite(u), np.clip(u, 0.0, 1.0), 0.0)
-    depth = np.max(np.min(alpha[:, None, :] - u[:, :, None] * beta[:, None, :], axis=2), axis=1)
-    return np.where(depth > 0, radius_m + depth, radius_m - segments_distance(a, b, obstacle))
-
-
-def _disc(a, b, c, r):
-    """The interval of ``u`` on which ``|a + u d - c| < r`` (roots of a quadratic); empty (0, 0) where none."""
-    d = b - a
-    f = a - c
-    qa = np.einsum("ij,ij->i", d, d)
-    qb = np.einsum("ij,ij->i", d, f)
-    qc = np.einsum("ij,ij->i", f, f) - r * r
-    disc = qb * qb - qa * qc
-    ok = (disc > 0) & (qa > 0)
-    root = np.sqrt(np.where(ok, disc, 0.0))
-    safe = np.where(qa > 0, qa, 1.0)
-    u0 = np.where(ok, (-qb - root) / safe, 0.0)
-    u1 = np.where(ok, (-qb + root) / safe, 0.0)
-    return u0, u1
-
-
-def _clip(a, b, normals, offsets):
-    """Cyrus-Beck: the interval of ``u`` on which ``n_i . (a + u d) < c_i`` for all ``i`` (a convex set)."""
-    d = b - a
-    num = offsets[None, :] - a @ normals.T  # (N, H): > 0 where a is inside half-plane i
-    den = d @ normals.T
-    with np.errstate(divide="ignore", invalid="ignore"):
-        ratio = num / den
-    lo = np.max(np.where(den < 0, ratio, -np.inf), axis=1)
-    hi = np.min(np.where(den > 0, ratio, np.inf), axis=1)
-    never = np.any((den == 0) & (num <= 0), axis=1)
-    lo = np.where(never, 0.0, np.maximum(lo, 0.0))
-    hi = np.where(never, 0.0, np.minimum(hi, 1.0))
-    return lo, hi
-
-
-def _nonconvex(a, b, poly):
-    """Intervals of ``u`` inside a simple polygon: between consecutive edge crossings, where the midpoint is inside."""
-    v = poly.array
-    e = np.roll(v, -1, axis=0) - v
-    d = b - a
-
-    def cross(p, q):
-        return p[..., 0] * q[..., 1] - p[..., 1] * q[..., 0]
-
-    rel = v[None, :, :] - a[:, None, :]  # (N, V, 2)
-    den = cross(d[:, None, :], e[None, :, :])
-    with np.errstate(divide="ignore", invalid="ignore"):
-        u = cross(rel, e[None]) / den
-        s = cross(rel, d[:, None, :]) / den
-    hit = (den != 0) & (s >= 0) & (s <= 1) & (u > 0) & (u < 1)
-    u = np.sort(np.where(hit, u, 1.0), axis=1)
-    knots = np.concatenate([np.zeros((len(a), 1)), u, np.ones((len(a), 1))], axis=1)
-    lo, hi = knots[:, :-1], knots[:, 1:]
-    mid = a[:, None, :] + ((lo + hi) / 2)[..., None] * d[:, None, :]
-    inside = poly.crossing_parity(mid) & (hi > lo)
-    return np.where(inside, lo, 0.0), np.where(inside, hi, 0.0)
+    return obstacle.penetration(a, b, radius_m)
 
 
 def _scenario_parts(scenario):

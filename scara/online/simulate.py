@@ -60,7 +60,6 @@ from ..model.arm import inverse_kinematics
 from ..motion.scaling import quintic, quintic_durations, quintic_durations_per_axis
 from ..planning.joint_space import wrap
 from ..planning.prm import plan
-from ..world.moving import anchor
 from .clearance import clearances, in_contact
 from .dynamic import DynamicRoadmap
 
@@ -301,12 +300,12 @@ def _run(scenario, space: str, settings: OnlineSettings, static, dyn: DynamicRoa
     waiting_why = None
     prev_blocked = np.zeros(dyn.n_edges, dtype=bool)
     freed, searched_from = False, None
-    prev_anchor = [anchor(m.at(0.0)) for m in moving]
+    prev_anchor = [m.at(0.0).anchor for m in moving]
 
     for tick in range(n_ticks):
         t = tick * dt
         now = [m.at(t) for m in moving]
-        anchors = [anchor(ob) for ob in now]
+        anchors = [ob.anchor for ob in now]
         velocity = [(p - q) / dt for p, q in zip(anchors, prev_anchor)] if tick else [np.zeros(2) for _ in now]
         prev_anchor = anchors
         # 2. the planner updates
@@ -438,7 +437,7 @@ def tick_check(scenario, space: str, states: np.ndarray, t_s: np.ndarray) -> tup
     fixed = clearances(space, arm, radius, states, scenario.obstacles)
     columns, contact = [fixed], _contacts(space, arm, radius, states, scenario.obstacles, fixed)
     for m in scenario.moving:
-        offset = m.anchor_at(t_s) - anchor(m.obstacle)
+        offset = m.anchor_at(t_s) - m.obstacle.anchor
         if space == "hand":
             shifted = states - offset
         else:

@@ -146,12 +146,11 @@ from ..geometry.arcs import (
     arc_in_bounds,
     arc_max_distance,
     arc_min_distance,
-    arcs_enter_polygon,
     arcs_in_bounds,
     arcs_max_distance,
     arcs_min_distance,
 )
-from ..geometry.obstacles import CONTACT_TOL_M, Circle
+from ..geometry.obstacles import CONTACT_TOL_M
 from ..geometry.segments import segments_hit_obstacle, segments_in_reach
 from ..model.arm import REACH_TOL_M, is_reachable
 from ..world.scenario import Scenario
@@ -259,26 +258,11 @@ class _Disc:
 
 
 def _discs(scenario: Scenario) -> list[_Disc]:
-    """Every circle obstacle, and the inner reach disc if it has a radius."""
-    discs = [_Disc(ob.center, ob.radius, i) for i, ob in enumerate(scenario.obstacles) if isinstance(ob, Circle)]
+    """Every obstacle's discs (:attr:`~scara.geometry.obstacles.Obstacle.discs`), and the inner reach disc if it has a radius."""
+    discs = [_Disc(center, radius, i) for i, ob in enumerate(scenario.obstacles) for center, radius in ob.discs]
     if scenario.arm.r_min_m > 0:
         discs.append(_Disc(scenario.arm.base_xy_m, scenario.arm.r_min_m, None, is_inner_reach=True))
     return discs
-
-
-def _discs_meeting(centers: np.ndarray, radii: np.ndarray, obstacle) -> np.ndarray:
-    """(D,) mask: discs whose circle can reach into ``obstacle``.
-
-    A circle of centre ``c`` and radius ``r`` stays at least ``|c - c'| - r``
-    from another centre ``c'``, so it cannot enter a disc of radius ``r'``
-    if ``|c - c'| >= r + r'``; it cannot enter a polygon whose bounding box
-    misses its own. Only the other discs need an arc test.
-    """
-    if isinstance(obstacle, Circle):
-        return np.hypot(*(centers - obstacle.center).T) < radii + obstacle.radius
-    xmin, xmax, ymin, ymax = obstacle.bbox
-    cx, cy = centers.T
-    return (cx + radii >= xmin) & (cx - radii <= xmax) & (cy + radii >= ymin) & (cy - radii <= ymax)
 
 
 def _clear_blocked(free: np.ndarray, arcs: ArcBatch, candidates: np.ndarray, blocked) -> None:
@@ -305,11 +289,9 @@ def _arcs_free(scenario: Scenario, discs: Sequence[_Disc], disc_of_arc: np.ndarr
         meets_inner = ((from_base < radii + arm.r_min_m) & ~np.array([d.is_inner_reach for d in discs], dtype=bool))[disc_of_arc]
         _clear_blocked(free, arcs, meets_inner, lambda sub: arcs_min_distance(sub, base) < arm.r_min_m - REACH_TOL_M)
     for j, ob in enumerate(scenario.obstacles):
-        near = (_discs_meeting(centers, radii, ob) & (own != j))[disc_of_arc]
-        if isinstance(ob, Circle):
-            _clear_blocked(free, arcs, near, lambda sub, ob=ob: arcs_min_distance(sub, ob.center) < ob.radius - CONTACT_TOL_M)
-        else:
-            _clear_blocked(free, arcs, near, lambda sub, poly=ob.as_polygon(): arcs_enter_polygon(sub, poly))
+        # Only the arcs whose circle can reach into the obstacle need its arc test.
+        near = (ob.circles_may_enter(centers, radii) & (own != j))[disc_of_arc]
+        _clear_blocked(free, arcs, near, ob.arcs_enter)
     return free
 
 
@@ -444,8 +426,8 @@ def _build_nodes(scenario: Scenario, start, goal, discs: list[_Disc]) -> _Nodes:
     nodes = _Nodes(discs)
     point_xy = [start, goal]
     for ob in scenario.obstacles:
-        if not isinstance(ob, Circle):
-            verts = ob.as_polygon().array
+        verts = ob.corners
+        if len(verts):
             point_xy += [tuple(v) for v in verts[_points_free(scenario, verts)]]
     points = [nodes.add(p) for p in point_xy]  # start and goal first: nodes 0 and 1
     nodes.n_points = len(points)

@@ -9,8 +9,9 @@ lists such obstacles in ``[[moving]]`` (:mod:`scara.world.scenario`): each is an
   straight from one to the next at constant speed, at rest at the first before its time and at the last
   after its time (so a waypoint held for a while is two waypoints at the same place).
 
-The anchor is the ``center`` of a circle or a rectangle and the mean of a polygon's vertices. The obstacle
-translates without turning. With waypoints, the place written in the file must be where the waypoints put
+The anchor is the ``center`` of a circle or a rectangle and the mean of a polygon's vertices (each
+obstacle's :attr:`~scara.geometry.obstacles.Obstacle.anchor`). The obstacle translates without turning
+(:meth:`~scara.geometry.obstacles.Obstacle.translated`). With waypoints, the place written in the file must be where the waypoints put
 the anchor at ``t = 0``: the two say the same thing, and a file where they differ is refused rather than
 read one way or the other.
 """
@@ -22,28 +23,9 @@ from typing import Literal
 
 import numpy as np
 
-from ..geometry.obstacles import Circle, Obstacle, Polygon, Rectangle
+from ..geometry.obstacles import Obstacle
 
 MotionKind = Literal["velocity", "waypoints"]
-
-
-def anchor(obstacle: Obstacle) -> np.ndarray:
-    """The point [m] a motion moves: a circle's or rectangle's centre, the mean of a polygon's vertices."""
-    if isinstance(obstacle, Polygon):
-        return np.mean(np.asarray(obstacle.vertices, dtype=float), axis=0)
-    return np.asarray(obstacle.center, dtype=float)
-
-
-def translated(obstacle: Obstacle, offset_m) -> Obstacle:
-    """``obstacle`` moved by ``offset_m`` (dx, dy) [m], same type, same shape and orientation."""
-    dx, dy = (float(v) for v in offset_m)
-    if isinstance(obstacle, Circle):
-        return Circle((obstacle.center[0] + dx, obstacle.center[1] + dy), obstacle.radius)
-    if isinstance(obstacle, Rectangle):
-        return Rectangle((obstacle.center[0] + dx, obstacle.center[1] + dy), obstacle.size, obstacle.rotation_deg)
-    if isinstance(obstacle, Polygon):
-        return Polygon(tuple((x + dx, y + dy) for x, y in obstacle.vertices))
-    raise ValueError(f"obstacle must be a Circle, Rectangle or Polygon, got {type(obstacle).__name__}")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -83,23 +65,23 @@ class MovingObstacle:
                              f"not come after waypoint {i} at t = {t[i]:g} s")
         object.__setattr__(self, "times_s", tuple(map(float, t)))
         object.__setattr__(self, "anchors_m", tuple(map(tuple, p.tolist())))
-        start = self.anchor_at(0.0)
-        if not np.allclose(start, anchor(self.obstacle), rtol=0.0, atol=1e-9):
+        start, written = self.anchor_at(0.0), self.obstacle.anchor
+        if not np.allclose(start, written, rtol=0.0, atol=1e-9):
             raise ValueError(f"the waypoints put the anchor at ({start[0]:.6g}, {start[1]:.6g}) m at t = 0, but the "
-                             f"obstacle is written at ({anchor(self.obstacle)[0]:.6g}, "
-                             f"{anchor(self.obstacle)[1]:.6g}) m: write it where it is at t = 0")
+                             f"obstacle is written at ({written[0]:.6g}, {written[1]:.6g}) m: write it where it is "
+                             f"at t = 0")
 
     def anchor_at(self, t_s) -> np.ndarray:
         """The anchor's position [m] at times ``t_s`` [s], shape ``t_s.shape + (2,)``."""
         t = np.asarray(t_s, dtype=float)
         if self.kind == "velocity":
-            return anchor(self.obstacle) + t[..., None] * np.asarray(self.velocity_mps)
+            return self.obstacle.anchor + t[..., None] * np.asarray(self.velocity_mps)
         times, p = np.asarray(self.times_s), np.asarray(self.anchors_m)
         return np.stack([np.interp(t, times, p[:, 0]), np.interp(t, times, p[:, 1])], axis=-1)
 
     def at(self, t_s: float) -> Obstacle:
         """The obstacle where it is at time ``t_s`` [s]."""
-        return translated(self.obstacle, self.anchor_at(float(t_s)) - anchor(self.obstacle))
+        return self.obstacle.translated(self.anchor_at(float(t_s)) - self.obstacle.anchor)
 
     @property
     def max_speed_mps(self) -> float:
