@@ -15,7 +15,7 @@ closed form: points inside, distances and exact tests of segments, capsules
 and arcs, the parameter intervals of a segment inside it, its bounding box,
 what a shortest path can bend around (discs and corners), how it moves, and
 its picture (matplotlib) and its shapely shape (for tests). Code outside
-this package asks the obstacle; it never tests the kind.
+:mod:`scara.geometry` asks the obstacle; it never tests the kind.
 
 All lengths in metres, map frame; point arrays have shape (..., 2).
 """

@@ -3,7 +3,8 @@
 One home for the helpers that the planner, the motion module and the
 experiments all need. A polyline is an array of shape (m, 2) [m], its
 vertices in order; a segment's closest point to ``p`` is the projection of
-``p`` onto its line, clamped to the segment.
+``p`` onto its line, clamped to the segment
+(:func:`~scara.geometry.projection.project_onto_segment`).
 """
 
 from __future__ import annotations
@@ -11,6 +12,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
+from .projection import project_onto_segment
 
 
 def polyline_length(points) -> float:
@@ -46,13 +49,8 @@ def project_onto_segments(points, a, b) -> tuple[np.ndarray, np.ndarray]:
     """
     p = np.asarray(points, dtype=float)
     a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-    d = b - a
-    dd = np.einsum("ij,ij->i", d, d)
-    rel = p[:, None, :] - a[None, :, :]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = np.where(dd > 0, np.einsum("nij,ij->ni", rel, d) / dd, 0.0)
-    t = np.clip(t, 0.0, 1.0)
-    return a[None, :, :] + t[..., None] * d[None, :, :], t
+    t, _, _ = project_onto_segment(p[:, None, :], a[None, :, :], b[None, :, :])
+    return a[None, :, :] + t[..., None] * (b - a)[None, :, :], t
 
 
 def distance_to_polyline(points, polyline) -> np.ndarray:
@@ -61,10 +59,5 @@ def distance_to_polyline(points, polyline) -> np.ndarray:
     poly = np.asarray(polyline, dtype=float)
     if len(poly) == 1:
         return np.hypot(*(p - poly[0]).T)
-    a, b = poly[:-1], poly[1:]
-    d = b - a
-    dd = np.einsum("ij,ij->i", d, d)
-    rel = p[:, None, :] - a[None, :, :]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = np.clip(np.where(dd > 0, np.einsum("nij,ij->ni", rel, d) / dd, 0.0), 0.0, 1.0)
-    return np.min(np.linalg.norm(rel - t[..., None] * d, axis=-1), axis=1)
+    _, ox, oy = project_onto_segment(p[:, None, :], poly[None, :-1], poly[None, 1:])  # (N, m - 1)
+    return np.min(np.sqrt(ox * ox + oy * oy), axis=1)

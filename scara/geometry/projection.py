@@ -4,7 +4,9 @@ The point of the line ``a + t (b - a)`` nearest to ``p`` is the foot of the
 perpendicular, ``t = (p - a) . (b - a) / |b - a|^2``; on the segment
 (``0 <= t <= 1``) the distance to ``p`` is convex in ``t``, so the nearest
 point is the foot clamped to ``[0, 1]``. A segment of zero length
-(``|b - a|^2 = 0``) projects everything onto its one point, ``t = 0``.
+(``|b - a|^2 = 0``) projects everything onto its one point, ``t = 0``. A zero
+``t`` is always ``+0.0``, as from a dot product summed from zero (never
+``-0.0``, which ``(-0.0) + (-0.0)`` would give).
 
 Both functions return the parameter and the offset ``p - (a + t (b - a))``
 as its two components, so that callers finish as they need (the squared
@@ -35,6 +37,7 @@ def _project(p, a, b, clamp: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     px, py = p[..., 0] - a[..., 0], p[..., 1] - a[..., 1]
     dd = dx * dx + dy * dy
     t = np.divide(px * dx + py * dy, dd, out=np.zeros(np.broadcast(px, dd).shape), where=dd > 0)
+    t += 0.0  # -0.0 becomes +0.0, nothing else changes
     if clamp:
         np.clip(t, 0.0, 1.0, out=t)
     return t, px - t * dx, py - t * dy
