@@ -11,9 +11,9 @@ lists such obstacles in ``[[moving]]`` (:mod:`scara.world.scenario`): each is an
 
 The anchor is the ``center`` of a circle or a rectangle and the mean of a polygon's vertices (each
 obstacle's :attr:`~scara.geometry.obstacles.Obstacle.anchor`). The obstacle translates without turning
-(:meth:`~scara.geometry.obstacles.Obstacle.translated`). With waypoints, the place written in the file must be where the waypoints put
-the anchor at ``t = 0``: the two say the same thing, and a file where they differ is refused rather than
-read one way or the other.
+(:meth:`~scara.geometry.obstacles.Obstacle.translated`). With waypoints, the place written in the file must
+be where the waypoints put the anchor at ``t = 0``: the two say the same thing, and a file where they differ
+is refused rather than read one way or the other.
 """
 
 from __future__ import annotations
