@@ -68,7 +68,6 @@ from ..motion.scaling import quintic
 from ..planning.prm import PRMSettings, make_planner
 from ..planning.problem import make_problem
 from ..planning.spaces import SPACES
-from ..world.moving import anchor
 from .dynamic import DynamicRoadmap
 
 
@@ -313,12 +312,12 @@ def _run(scenario, settings: OnlineSettings, static, dyn: DynamicRoadmap) -> Epi
     waiting_why = None
     prev_blocked = np.zeros(dyn.n_edges, dtype=bool)
     freed, searched_from = False, None
-    prev_anchor = [anchor(m.at(0.0)) for m in moving]
+    prev_anchor = [m.at(0.0).anchor for m in moving]
 
     for tick in range(n_ticks):
         t = tick * dt
         now = [m.at(t) for m in moving]
-        anchors = [anchor(ob) for ob in now]
+        anchors = [ob.anchor for ob in now]
         velocity = [(p - q) / dt for p, q in zip(anchors, prev_anchor)] if tick else [np.zeros(2) for _ in now]
         prev_anchor = anchors
         # 2. the planner updates
@@ -450,7 +449,7 @@ def tick_check(space, scenario, states: np.ndarray, t_s: np.ndarray) -> tuple[np
     fixed = space.body_clearance(points, scenario.obstacles)
     columns, contact = [fixed], _contacts(space, points, scenario.obstacles, fixed)
     for m in scenario.moving:
-        offset = m.anchor_at(t_s) - anchor(m.obstacle)
+        offset = m.anchor_at(t_s) - m.obstacle.anchor
         shifted = tuple(p - offset for p in points)
         c = space.body_clearance(shifted, (m.obstacle,))
         columns.append(c)
