@@ -219,7 +219,7 @@ def test_grid_segments_exact_degenerate_cases(shape, step):
     np.testing.assert_array_equal(segments_hit_obstacle(a, b, shape), hit)
     np.testing.assert_array_equal(segments_hit_polygon(a, b, shape.as_polygon()), hit)
     if is_convex(shape.as_polygon()):
-        np.testing.assert_array_equal(segments_hit_convex_polygon(a, b, v), hit)
+        np.testing.assert_array_equal(segments_hit_convex_polygon(a, b, shape.as_polygon()), hit)
     _count("grid (exact degenerate)", len(a))
 
 
@@ -229,7 +229,7 @@ def test_random_convex_polygon_matches_shapely(seed):
     p = poly(random_convex_polygon(rng, int(rng.integers(3, 15))))
     assert is_convex(p)
     a, b = mixed_segments(rng, 10000, p.array)
-    got = segments_hit_convex_polygon(a, b, p.array)
+    got = segments_hit_convex_polygon(a, b, p)
     assert_matches_polygon_oracle(a, b, p, got, "convex polygon")
     np.testing.assert_array_equal(segments_hit_obstacle(a, b, p), got)
 
@@ -253,7 +253,7 @@ def test_convex_and_general_polygon_routines_agree(seed):
     else:
         p = poly(random_convex_polygon(rng, int(rng.integers(3, 15))))
     a, b = mixed_segments(rng, 2500, p.array)
-    convex = segments_hit_convex_polygon(a, b, p.array)
+    convex = segments_hit_convex_polygon(a, b, p)
     general = segments_hit_polygon(a, b, p)
     hit, ambiguous = polygon_oracle(a, b, p)
     keep = ~ambiguous
@@ -531,7 +531,7 @@ def _verdicts(a, b, ob):
         "not segments_free": not bool(segments_free(a2, b2, [ob])[0]),
     }
     if is_convex(p):
-        out["segments_hit_convex_polygon"] = bool(segments_hit_convex_polygon(a2, b2, p.array)[0])
+        out["segments_hit_convex_polygon"] = bool(segments_hit_convex_polygon(a2, b2, p)[0])
     return out
 
 
@@ -612,7 +612,6 @@ def test_convex_corner_clip_resolves_tolerance(ob, depth, expected):
     right at CONTACT_TOL_M, also through the dispatch and segments_free."""
     a, b = _corner_clip(1.5 * depth)
     a2, b2 = np.array([a]), np.array([b])
-    assert segments_hit_convex_polygon(a2, b2, ob.as_polygon().array)[0] == expected
     assert segments_hit_convex_polygon(a2, b2, ob.as_polygon())[0] == expected
     assert segments_hit_obstacle(a2, b2, ob)[0] == expected
     assert segments_free(a2, b2, [ob])[0] == (not expected)
@@ -626,7 +625,7 @@ def test_nonconvex_corner_clip_just_beyond_tolerance_collides():
     """
     a, b = _corner_clip(2.25e-9)  # penetration depth 1.5e-9 m > CONTACT_TOL_M
     a2, b2 = np.array([a]), np.array([b])
-    assert segments_hit_convex_polygon(a2, b2, SQUARE.array)[0]  # convex routine: collides
+    assert segments_hit_convex_polygon(a2, b2, SQUARE)[0]  # convex routine: collides
     assert not segments_free(a2, b2, [U_SHAPE])[0]  # non-convex U, same corner: collides too
 
 

@@ -2,13 +2,15 @@
 
 The graph is built by parsing every module of the package (every ``import``
 and ``from ... import`` anywhere in a file, functions included, and every
-``importlib.import_module`` of a literal name). An import of ``a.b.c`` also
+``importlib.import_module`` of a literal name), except the imports under
+``if TYPE_CHECKING:``, which name types for annotations and never run. An import of ``a.b.c`` also
 runs the packages ``a.b`` on the way, except a module's own packages, which
 are being imported already when it runs; the root ``scara/__init__.py`` is
 the package's public face, which imports what it exports, and is left out of
 the cycle test (every module runs it first, by Python's rules).
 """
 
+import ast
 from pathlib import Path
 
 import networkx as nx
@@ -47,12 +49,22 @@ def layer(name: str) -> int:
     raise KeyError(f"{name} has no layer: add it to LAYERS")
 
 
+def without_type_checking(source: str) -> str:
+    """``source`` with the bodies of its ``if TYPE_CHECKING:`` blocks emptied (annotations only: never run)."""
+    tree = ast.parse(source)
+    for node in ast.walk(tree):
+        if isinstance(node, ast.If) and ast.unparse(node.test) in ("TYPE_CHECKING", "typing.TYPE_CHECKING"):
+            node.body = [ast.Pass()]
+    return ast.unparse(tree)
+
+
 def imports_of(path: Path) -> set[str]:
     """The package modules that the module at ``path`` imports (anywhere in it), and the packages on the way."""
     me = module_name(path)
     ancestors = {".".join(me.split(".")[:i]) for i in range(1, me.count(".") + 1)}
     found = set()
-    for name in imported_names(path.read_text(encoding="utf-8"), me, path.name == "__init__.py", attribute_paths=False):
+    source = without_type_checking(path.read_text(encoding="utf-8"))
+    for name in imported_names(source, me, path.name == "__init__.py", attribute_paths=False):
         parts = name.split(".")
         for i in range(2, len(parts) + 1):  # "scara" itself: see the module docstring
             target = ".".join(parts[:i])
@@ -103,6 +115,9 @@ def test_the_checks_see_a_violation(tmp_path):
     assert any(layer(n) > layer("scara.geometry") for n in names if n.startswith("scara."))
     graph = nx.DiGraph([("scara.motion.a", "scara.motion.b"), ("scara.motion.b", "scara.motion.a")])
     assert list(nx.simple_cycles(graph))
+    kept = without_type_checking("from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    from .a import A\n"
+                                 "def f():\n    from .b import B\n")
+    assert "from .b import B" in kept and "from .a import A" not in kept
 
 
 @pytest.mark.parametrize("name", ["pandas", "matplotlib", "scipy", "sympy", "toppra", "networkx"])

@@ -88,7 +88,7 @@ def segments_hit_rectangle(a: np.ndarray, b: np.ndarray, rect: Rectangle, tol: f
 def segments_hit_convex_polygon(a: np.ndarray, b: np.ndarray, polygon, tol: float = CONTACT_TOL_M) -> np.ndarray:
     """True where segment ``ab`` enters a convex polygon deeper than ``tol``.
 
-    ``polygon`` is a :class:`~scara.geometry.obstacles.Polygon` or its vertices (V, 2).
+    ``polygon`` is a convex :class:`~scara.geometry.obstacles.Polygon` (its half-planes are used).
 
     Liang-Barsky: the points deeper than ``tol`` are ``n_i . p < c_i - tol``
     for every edge ``i`` with outward unit normal ``n_i``
@@ -96,10 +96,6 @@ def segments_hit_convex_polygon(a: np.ndarray, b: np.ndarray, polygon, tol: floa
     half-plane bounds ``t`` from one side, and the segment hits iff the
     interval left of ``[0, 1]`` is not empty.
     """
-    if isinstance(polygon, (np.ndarray, list, tuple)):  # its vertices
-        from .obstacles import Polygon  # not at the top: the obstacles' own methods call this module
-
-        polygon = Polygon(tuple(map(tuple, np.asarray(polygon, dtype=float))))
     normal, offset = polygon.halfplanes
     # Edges along axis 0: numpy reduces over a short leading axis much faster
     # than over a short trailing one.
