@@ -42,16 +42,17 @@ from scipy.sparse import csr_array
 from scipy.sparse.csgraph import dijkstra
 from tqdm import tqdm
 
-from .cli import _positive_int
+from ._arrays import check_positive_int
 from .geometry.segments import segments_free
+from .planning.hand.reference import shortest_path
+from .planning.hand.space import CartesianSpace
 from .planning.metrics import MetricSpace
 from .planning.neighbours import unique_pairs
-from .planning.prm import DEFAULT_K, plan
-from .planning.reference import shortest_path
+from .planning.problem import make_problem
+from .planning.prm import DEFAULT_K, PRMSettings, load_planner, make_planner, plan
 from .planning.samplers import sample_free
 from .world.generators import random_circles
 from .world.scenario import load_scenario
-from .planning.spaces import CartesianSpace
 
 SIZES = (100, 1000, 10_000, 100_000)
 REPS = 20
@@ -60,10 +61,10 @@ REPS = 20
 #: are ratios to the floor measured in the same run, since absolute times on
 #: this machine swing by up to 90 % from one minute to the next.
 TARGETS = (
-    ("plan / floor [-]", 1000, "ratio_to_floor", 2.0),
-    ("plan / floor [-]", 10_000, "ratio_to_floor", 2.5),
-    ("plan / floor [-]", 100_000, "ratio_to_floor", 2.5),
-    ("peak memory [MB]", 100_000, "peak_mb", 1000.0),
+    ("plan / floor [-]", 1000, "ratio_to_floor", 1.4),
+    ("plan / floor [-]", 10_000, "ratio_to_floor", 1.4),
+    ("plan / floor [-]", 100_000, "ratio_to_floor", 1.4),
+    ("peak memory [MB]", 100_000, "peak_mb", 200.0),
 )
 
 
@@ -134,7 +135,7 @@ def run(sizes=SIZES, reps: int = REPS, k: int = DEFAULT_K, maps=("circles", "squ
         sc, optimum = scenarios[name], optima[name]
         plan(sc, n, k, seed=reps)  # warm-up, not timed
         floor_plan(sc, n, k, seed=reps)
-        totals, phases, lengths, floors = [], [], [], []
+        totals, phases, lengths, floors, floor_phases = [], [], [], [], []
         for seed in range(reps):
             r = plan(sc, n, k, seed=seed)
             totals.append(r.seconds["total"])
@@ -143,9 +144,10 @@ def run(sizes=SIZES, reps: int = REPS, k: int = DEFAULT_K, maps=("circles", "squ
             del r  # every repetition starts with no roadmap alive (see the module docstring)
             f_len, f_sec = floor_plan(sc, n, k, seed=seed)
             floors.append(f_sec["total"])
+            floor_phases.append(f_sec)
             if not math.isclose(f_len, lengths[-1], rel_tol=1e-12, abs_tol=1e-12) and math.isfinite(lengths[-1]):
                 raise AssertionError(f"floor and planner disagree on {name} n={n} seed={seed}: {f_len} vs {lengths[-1]}")
-        ph = pd.DataFrame(phases).median()
+        ph, fph = pd.DataFrame(phases).median(), pd.DataFrame(floor_phases).median()
         med, floor = float(np.median(totals)), float(np.median(floors))
         found = [x for x in lengths if math.isfinite(x)]
         length = float(np.median(found)) if found else math.inf
@@ -153,17 +155,113 @@ def run(sizes=SIZES, reps: int = REPS, k: int = DEFAULT_K, maps=("circles", "squ
             "map": name, "n": n, "median_ms": 1e3 * med,
             **{f"{p}_ms": 1e3 * ph[p] for p in ("sample", "neighbours", "edge_check", "graph", "query")},
             "floor_ms": 1e3 * floor, "ratio_to_floor": med / floor,
+            **{f"floor_{p}_ms": 1e3 * fph[p] for p in ("sample", "neighbours", "edge_check", "search")},
             "found": f"{len(found)}/{reps}", "length_m_median": length, "ratio_to_optimum": length / optimum,
             "peak_mb": peak_memory_mb(sc, n, k),
         })
     return pd.DataFrame(rows)
 
 
+#: The cost of ``import scara`` against ``import numpy, networkx`` (fresh interpreters, interleaved), and its target.
+IMPORT_REPS = 20
+IMPORT_TARGET = 1.0
+
+
+def import_run(reps: int = IMPORT_REPS) -> pd.DataFrame:
+    """Seconds of the import statement alone, ``import scara`` and ``import numpy, networkx``, each in a fresh
+    interpreter (``sys.executable -c``), ``reps`` of each interleaved: medians and their ratio. ``import scara``
+    loads numpy and the package's own modules (networkx, scipy and the rest load where they are first used)."""
+    import subprocess
+    import sys
+
+    code = "import time; t0 = time.perf_counter(); import {}; print(time.perf_counter() - t0)"
+    times = {"scara": [], "numpy, networkx": []}
+    for _ in range(reps):
+        for modules, out in times.items():
+            got = subprocess.run([sys.executable, "-c", code.format(modules)], capture_output=True, text=True,
+                                 check=True)
+            out.append(float(got.stdout.strip()))
+    scara_s, base_s = (float(np.median(times[m])) for m in ("scara", "numpy, networkx"))
+    return pd.DataFrame([{"import_scara_ms": 1e3 * scara_s, "import_numpy_networkx_ms": 1e3 * base_s,
+                          "ratio": scara_s / base_s, "reps": reps}])
+
+
+#: A query on a roadmap loaded from a file against building that roadmap: size, and target on the ratio.
+LOADED_N = 100_000
+LOADED_TARGET = 0.2
+
+
+def loaded_run(n: int = LOADED_N, reps: int = REPS, maps=("circles", "squares")) -> pd.DataFrame:
+    """Per map and seed: build a roadmap of ``n`` nodes (:func:`scara.planning.prm.make_planner`, timed), query it,
+    save it (:meth:`~scara.planning.prm.PRM.save`), load it (:func:`~scara.planning.prm.load_planner`, timed) and
+    query the loaded roadmap (timed); medians over the seeds of the build, the load and both queries [ms], the
+    loaded query over the build, and whether every loaded answer was the built one's, bit for bit."""
+    import tempfile
+    from pathlib import Path
+
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "roadmap.npz"
+        for name in tqdm(maps, desc="loaded roadmaps", unit="map"):
+            problem = make_problem(load_scenario(name))
+            make_planner(problem, PRMSettings(1000), reps).solve()  # warm-up, not timed
+            build, load, fresh, loaded, same = [], [], [], [], True
+            for seed in range(reps):
+                t0 = time.perf_counter()
+                planner = make_planner(problem, PRMSettings(n), seed)
+                t1 = time.perf_counter()
+                first = planner.solve()
+                t2 = time.perf_counter()
+                planner.save(path)
+                del planner
+                t3 = time.perf_counter()
+                again = load_planner(path, problem)
+                t4 = time.perf_counter()
+                answer = again.solve()
+                t5 = time.perf_counter()
+                same &= bool(np.array_equal(first.path, answer.path) and first.cost == answer.cost)
+                build.append(t1 - t0), fresh.append(t2 - t1), load.append(t4 - t3), loaded.append(t5 - t4)
+                del again, first, answer
+            med = {k: float(np.median(v)) for k, v in
+                   (("build", build), ("load", load), ("fresh", fresh), ("loaded", loaded))}
+            rows.append({"map": name, "n": n, "build_ms": 1e3 * med["build"], "load_ms": 1e3 * med["load"],
+                         "query_ms": 1e3 * med["fresh"], "loaded_query_ms": 1e3 * med["loaded"],
+                         "loaded_query_over_build": med["loaded"] / med["build"], "same_answers": bool(same)})
+    return pd.DataFrame(rows)
+
+
+def core_table(plans: pd.DataFrame, joint: pd.DataFrame, imports: pd.DataFrame, loaded: pd.DataFrame) -> pd.DataFrame:
+    """The planning core's targets, each measured as a ratio in the same run, with the absolute medians beside it:
+    the hand plan over the floor at each size, the peak memory at the largest, the joint plan over the hand plan,
+    ``import scara`` over ``import numpy, networkx``, a query on a loaded roadmap over building it."""
+    rows = []
+    for _, r in plans.iterrows():
+        rows.append({"measure": "hand plan / floor", "map": r["map"], "n": r["n"], "ratio": r["ratio_to_floor"],
+                     "target": 1.4, "absolute": f"{r['median_ms']:.4g} / {r['floor_ms']:.4g} ms"})
+    for _, r in plans[plans["n"] == plans["n"].max()].iterrows():
+        rows.append({"measure": "peak memory [MB]", "map": r["map"], "n": r["n"], "ratio": r["peak_mb"],
+                     "target": 200.0, "absolute": f"{r['peak_mb']:.4g} MB"})
+    for _, r in joint[joint["n"] == 1000].iterrows():
+        rows.append({"measure": "joint plan / hand plan", "map": r["map"], "n": r["n"], "ratio": r["ratio_to_hand"],
+                     "target": 2.0, "absolute": f"{r['joint_ms']:.4g} / {r['hand_ms']:.4g} ms"})
+    for _, r in imports.iterrows():
+        rows.append({"measure": "import scara / import numpy, networkx", "map": "", "n": 0, "ratio": r["ratio"],
+                     "target": IMPORT_TARGET,
+                     "absolute": f"{r['import_scara_ms']:.4g} / {r['import_numpy_networkx_ms']:.4g} ms"})
+    for _, r in loaded.iterrows():
+        rows.append({"measure": "query on a loaded roadmap / building it", "map": r["map"], "n": r["n"],
+                     "ratio": r["loaded_query_over_build"], "target": LOADED_TARGET,
+                     "absolute": f"{r['loaded_query_ms']:.4g} / {r['build_ms']:.4g} ms"})
+    table = pd.DataFrame(rows)
+    table["met"] = table["ratio"] <= table["target"]
+    return table
+
+
 #: The whole arm (issue 11): joint-space plan against the hand-space plan of the same run, at these sizes.
 JOINT_SIZES = (1000, 10_000)
 #: Targets of the joint-space plan: (what, n, column, upper limit).
 JOINT_TARGETS = (
-    ("joint plan / hand plan [-]", 1000, "ratio_to_hand", 8.0),
+    ("joint plan / hand plan [-]", 1000, "ratio_to_hand", 2.0),
     ("joint plan peak memory [MB]", 1000, "peak_mb", 50.0),
 )
 #: Configurations per edge of the dense re-check of every returned joint path (outside the timing).
@@ -183,7 +281,7 @@ def joint_run(sizes=JOINT_SIZES, reps: int = REPS, k: int = DEFAULT_K, maps=("ci
     jobs = [(m, n) for m in maps for n in sizes]
     for name, n in tqdm(jobs, desc="joint space", unit="case"):
         hand_sc = load_scenario(name)
-        sc = hand_sc.for_whole_arm()
+        sc = make_problem(hand_sc, "joint").scenario  # the arm at the whole-arm base
         plan(sc, n, k, seed=reps, space="joint")  # warm-up, not timed
         plan(hand_sc, n, k, seed=reps)
         joint_s, hand_s, phases, found, dense_ok, costs = [], [], [], 0, True, []
@@ -325,9 +423,12 @@ def check_planner_targets(table: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-#: The time-optimal timing (issue 13): plans at this size, and the target on the median time to time one path [ms].
+#: The time-optimal timing: plans at this size in these spaces, and the target on the median time to time one path
+#: [ms], for the spaces it is set for (the paper's).
 TIMING_N = 1000
+TIMING_SPACES = ("hand", "joint")
 TIMING_TARGET_MS = 100.0
+TIMING_TARGET_SPACES = ("hand",)
 
 
 #: The same-run reference of the timing: toppra alone on this many straight joint edges of this many grid points.
@@ -372,16 +473,14 @@ def timing_run(n: int = TIMING_N, reps: int = REPS, maps=("circles", "squares"))
     """
     from .motion.limits import share_none_active
     from .motion.optimal import DEFAULT_LIMITS
-    from .replication.whole_arm import time_result
 
     limits = DEFAULT_LIMITS
     rows = []
     for name in tqdm(maps, desc="timing", unit="map"):
-        for space in ("hand", "joint"):
+        for space in TIMING_SPACES:
             sc = load_scenario(name)
-            sc = sc.for_whole_arm() if space == "joint" else sc
             warm = plan(sc, n, seed=reps, space=space)  # warm-up (imports: toppra, caches), not timed
-            time_result(warm, sc, timing="optimal")
+            warm.trajectory(timing="optimal")
             stats = {g: {"ms": [], "plan_ms": [], "ratio": [], "none": [], "excess": [], "edges": []}
                      for g in ("vertical", "horizontal")}
             for seed in range(reps):
@@ -390,11 +489,11 @@ def timing_run(n: int = TIMING_N, reps: int = REPS, maps=("circles", "squares"))
                     continue
                 for gravity, st in stats.items():
                     t0 = time.perf_counter()
-                    optimal = time_result(r, sc, gravity=gravity, timing="optimal")
+                    optimal = r.trajectory(gravity=gravity, timing="optimal")
                     st["ms"].append(1e3 * (time.perf_counter() - t0))
                     st["plan_ms"].append(1e3 * r.seconds["total"])
                     st["edges"].append(len(r.path) - 1)
-                    st["ratio"].append(time_result(r, sc, gravity=gravity).duration_s / optimal.duration_s)
+                    st["ratio"].append(r.trajectory(gravity=gravity).duration_s / optimal.duration_s)
                     table = optimal.table(1000.0)
                     st["none"].append(share_none_active(table, limits))
                     over = [v.peak / v.limit - 1 for v in limits.violations(table)]
@@ -421,10 +520,10 @@ def _timing_section(reps: int) -> bool:
                    f"map and space; times in ms (medians), durations quintic / optimal:", table)
     print(f"toppra floor (toppra alone, stock constraints, {FLOOR_EDGES} straight joint edges of {FLOOR_POINTS} grid "
           f"points, before and after): {floor_before:.1f} and {2 * floor - floor_before:.1f} ms")
-    hand = table[table["space"] == "hand"]
+    paper = table[table["space"].isin(TIMING_TARGET_SPACES)]
     targets = pd.DataFrame([{"target": "timing one paper path [ms]", "map": r["map"], "gravity": r["gravity"],
                              "measured": r["optimal_ms"], "limit": f"<= {TIMING_TARGET_MS:g}",
-                             "met": bool(r["optimal_ms"] <= TIMING_TARGET_MS)} for _, r in hand.iterrows()])
+                             "met": bool(r["optimal_ms"] <= TIMING_TARGET_MS)} for _, r in paper.iterrows()])
     _print_targets(targets)
     return bool(targets["met"].all())
 
@@ -433,7 +532,7 @@ def _timing_section(reps: int) -> bool:
 #: (a joint episode takes about 6 s on the 2-core machine), the circles' top speed [m/s], from-scratch plans after
 #: each episode, and the blocked states on which the warm A* is raced against the cold one.
 ONLINE_N = 1000
-ONLINE_EPISODES = {"hand": 10, "joint": 4}
+ONLINE_EPISODES = (("hand", 10), ("joint", 4))
 ONLINE_SPEED_MPS = 0.3
 ONLINE_SCRATCH_PER_EPISODE = 2
 ONLINE_SEARCH_SAMPLES = 30
@@ -459,7 +558,7 @@ def online_run(n: int = ONLINE_N, episodes=None, maps=("circles", "squares"), sp
     """The online update over real episodes, and two same-run references; one row per (map, space).
 
     Per map and space: one roadmap of ``n`` nodes (:func:`scara.online.simulate.build_online`, seed 0), then
-    ``episodes[space]`` episodes of :func:`scara.online.episodes.random_crossings` (seeds 0, 1, ...; circles up to
+    ``episodes[space]`` episodes (``episodes``: ``(space, count)`` pairs, default :data:`ONLINE_EPISODES`) of :func:`scara.online.episodes.random_crossings` (seeds 0, 1, ...; circles up to
     ``speed_mps``) at the default :class:`~scara.online.simulate.OnlineSettings` (100 Hz; ``max_time_s`` if given).
     The per-tick ``update_ms`` (index lookup + re-check + re-search where the tick searched) of every episode is
     pooled: its median, 99th percentile and largest value, the phases' medians, and the share of ticks that
@@ -489,7 +588,7 @@ def online_run(n: int = ONLINE_N, episodes=None, maps=("circles", "squares"), sp
     episodes = dict(ONLINE_EPISODES if episodes is None else episodes)
     settings = OnlineSettings() if max_time_s is None else OnlineSettings(max_time_s=max_time_s)
     rows = []
-    jobs = [(m, s) for s in ("hand", "joint") for m in maps if episodes.get(s)]
+    jobs = [(m, s) for s, count in episodes.items() for m in maps if count]
     for name, space in tqdm(jobs, desc="online", unit="case"):
         base = load_scenario(name)
         static, dyn = build_online(base, space, n)
@@ -601,7 +700,7 @@ def _online_section() -> bool:
     t0 = time.perf_counter()
     table = online_run()
     took = time.perf_counter() - t0
-    eps = ", ".join(f"{e} per map in the {s} space" for s, e in ONLINE_EPISODES.items())
+    eps = ", ".join(f"{e} per map in the {s} space" for s, e in ONLINE_EPISODES)
     _print_section(f"online replanning: one update per tick (index lookup, re-check, re-search when the plan is "
                    f"blocked) of a dynamic roadmap of n = {ONLINE_N}, pooled over the ticks (100 Hz) of random "
                    f"crossing episodes ({eps}; circles up to {ONLINE_SPEED_MPS:g} m/s); times in ms:",
@@ -694,10 +793,18 @@ def check_targets(table: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=["target", "map", "n", "measured", "limit", "met"])
 
 
+def _count(text: str) -> int:
+    """A positive integer from the command line (argparse's ``type``)."""
+    try:
+        return check_positive_int(int(text), "count")
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}") from None
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m scara.bench", description=__doc__.split("\n\n")[0])
-    parser.add_argument("--n", type=_positive_int, nargs="+", default=list(SIZES), help="sample counts")
-    parser.add_argument("--reps", type=_positive_int, default=REPS, help="repetitions per case (default 20)")
+    parser.add_argument("--n", type=_count, nargs="+", default=list(SIZES), help="sample counts")
+    parser.add_argument("--reps", type=_count, default=REPS, help="repetitions per case (default 20)")
     parser.add_argument("--csv", help="also write the table to this CSV file")
     parser.add_argument("--check", action="store_true", help="exit with code 1 if a target is missed")
     parser.add_argument("--joint-only", action="store_true", help="only the joint-space plan against the hand-space plan")
@@ -709,7 +816,13 @@ def main(argv=None) -> int:
                         help="only the online replanning's update over random crossing episodes (issue 14's targets)")
     parser.add_argument("--collector", action="store_true",
                         help="only measure what the garbage collector costs (plans with it on and off, interleaved)")
+    parser.add_argument("--core-only", action="store_true",
+                        help="only the planning core's targets: the hand plan against the floor at n = 1000, 10 000 "
+                             "and 100 000, its peak memory, the joint plan against the hand plan, the import, and a "
+                             "query on a loaded 100 000-node roadmap against building it")
     args = parser.parse_args(argv)
+    if args.core_only:
+        return 1 if not _core_section(args.reps) and args.check else 0
     if args.collector:
         print(collector_cost(reps=args.reps if args.reps != REPS else 10).to_string(index=False, float_format=lambda x: f"{x:.1f}"))
         return 0
@@ -727,6 +840,7 @@ def main(argv=None) -> int:
         return 1 if args.check and not joint_met else 0
     online_met = _online_section()
     table = run(args.n, args.reps)
+    core_met = _core_section(args.reps, table[table["n"] >= 1000], joint_run((1000,), args.reps))
     print(f"\n{info['cpu']} ({info['cores']} cores); Python {info['python']}, numpy {info['numpy']}, "
           f"scipy {info['scipy']}, networkx {info['networkx']}; k = {DEFAULT_K}; medians of {args.reps} repetitions")
     with pd.option_context("display.width", 200, "display.max_columns", 30):
@@ -747,7 +861,24 @@ def main(argv=None) -> int:
     reference_met = all(big[column] <= limit for column, limit in REFERENCE_LIMITS.items())
     print(f"reference targets met: {'yes' if reference_met else 'NO'}")
     return 1 if args.check and not (targets["met"].all() and reference_met and joint_met and planners_met
-                                    and timing_met and online_met) else 0
+                                    and timing_met and online_met and core_met) else 0
+
+
+def _core_section(reps: int, plans: pd.DataFrame | None = None, joint: pd.DataFrame | None = None) -> bool:
+    """Run (or take) the core's measurements, print them and the targets' table; True if every target was met."""
+    plans = run(SIZES[1:], reps) if plans is None else plans
+    joint = joint_run((1000,), reps) if joint is None else joint
+    imports = import_run()
+    loaded = loaded_run(reps=reps)
+    _print_section(f"hand plans against the floor, medians of {reps} seeds [ms], by phase:", plans)
+    _print_section(f"roadmaps of n = {LOADED_N} built, saved, loaded and queried, medians of {reps} seeds [ms]:",
+                   loaded)
+    _print_section(f"import scara against import numpy, networkx, fresh interpreters, medians of {IMPORT_REPS}:",
+                   imports)
+    table = core_table(plans, joint, imports, loaded)
+    _print_section("planning core targets (ratios in the same run; absolute medians beside them):",
+                   table.assign(met=table["met"].map({True: "yes", False: "NO"})))
+    return bool(table["met"].all() and loaded["same_answers"].all())
 
 
 def _planners_section(reps: int) -> bool:

@@ -220,7 +220,15 @@ def link_search(roadmap, edges, starts, goals, start_emb, goal_emb):
             h = np.minimum(h, metric.distance(targets, g))
         return h
 
-    route = astar(roadmap.adjacency, roadmap.arc_weight, links[0], links[1], heuristic)
+    def lower(ids: np.ndarray) -> np.ndarray:
+        """The metric distance from the nearest start configuration: no path to a node is shorter."""
+        emb = roadmap.embedding[ids]
+        d = metric.distance(emb, start_emb[0])
+        for s in start_emb[1:]:
+            d = np.minimum(d, metric.distance(emb, s))
+        return d
+
+    route = astar(roadmap.adjacency, roadmap.arc_weight, links[0], links[1], heuristic, lower)
     if route is None:
         return None, 1
     inner = route[1:-1]  # never empty: the virtual ends are joined only through roadmap nodes

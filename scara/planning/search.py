@@ -26,31 +26,30 @@ ties in the order of insertion, each node's arcs relaxed in adjacency order
 and then the node's link to the goal, a node expanded again only if it is
 popped with the cost it is queued with.
 
-*Restricted to the nodes that can matter.* Before the interpreted A* runs,
-the compiled :func:`scipy.sparse.csgraph.dijkstra` gives every node's cost
-from the start ``d_s`` and to the goal ``d_t``, and so the optimum
-``C* = min_v d_s(v) + w(v, goal)``. The A* is then run on the nodes with
-``d_s(v) + d_t(v) <= C* (1 + NEAR_REL) + NEAR_ABS`` alone
-(:func:`near_shortest`). It returns the path it returns on the whole graph:
+*Restricted to what can matter.* Before the interpreted A* runs, the
+compiled :func:`scipy.sparse.csgraph.dijkstra` gives every node's cost to
+the goal ``d_t`` (:func:`cost_to_goal`), and so the optimum
+``C* = min over the start's links of w + d_t``. The A* then pushes no entry
+of cost ``g`` for node ``v`` with ``g + d_t(v) > B = C* (1 + NEAR_REL) +
+NEAR_ABS``: every path through such an entry is longer than the optimum by
+more than the margin. It returns the path it returns without the bound:
 
-* every node of the path A* returns on the whole graph is kept (its cost is
-  ``C*`` up to rounding, and it bounds ``d_s + d_t`` at each of its nodes);
-* a node ``v`` whose queue entries decide anything is kept: the entry with
-  which a node is expanded carries its cost from the start, and it is pushed
-  by a neighbour ``u`` with ``d_s(u) + w(u, v) = d_s(v)`` up to rounding,
-  so ``d_s(u) + d_t(u) <= d_s(u) + w(u, v) + d_t(v) = d_s(v) + d_t(v)``:
-  the nodes on shortest paths push each other, and a dropped node ``u``
-  pushes a kept node ``v`` only with a cost worse than ``d_s(v)`` by about
-  ``NEAR_REL C*``, an entry that is never expanded (with a consistent
-  heuristic a node's first expansion carries its least cost);
-* dropping pushes and expansions changes the counters' values but not the
-  order of the counters of the entries that remain, which is all the ties
-  compare.
+* the entries that decide the answer are those with which the nodes of
+  shortest paths are expanded, and the target's: each carries its node's
+  least cost from the start ``d_s(v)`` (with a consistent heuristic a node's
+  first expansion carries its least cost), and ``d_s(v) + d_t(v) = C*`` up
+  to rounding, so none is dropped;
+* a dropped entry, and every entry pushed through it, has ``g + d_t > B``
+  (``d_t(v) <= w(v, x) + d_t(x)``): it is never the entry with which a node
+  of a shortest path is expanded, and where it set a node's queued cost, a
+  later entry it kept out has ``g + d_t > B`` too;
+* dropping entries changes the counters' values but not the order of the
+  counters of the entries that remain, which is all the ties compare.
 
 The margin ``NEAR_REL = 1e-9`` is six orders of magnitude above the
 rounding of a path's cost (about ``1e-16`` per edge). The tests compare the
-restricted search with the unrestricted one and with networkx's own
-``astar_path`` on roadmaps of every metric, ties included.
+bounded search with networkx's own ``astar_path`` on roadmaps of every
+metric, ties included.
 
 **Dijkstra** (:func:`dijkstra`): the compiled one, for the references, the
 online replanner's cost-to-go and the lazy planners' bounded search
@@ -66,7 +65,7 @@ from itertools import count
 
 import numpy as np
 
-#: :func:`near_shortest` keeps the nodes within this relative margin of the optimum [-] ...
+#: :func:`astar` keeps the entries within this relative margin of the optimum [-] ...
 NEAR_REL = 1e-9
 #: ... plus this absolute one (in the metric's units), for an optimum of 0.
 NEAR_ABS = 1e-12
@@ -134,45 +133,52 @@ def adjacency(n_nodes: int, a: np.ndarray, b: np.ndarray) -> Adjacency:
     return Adjacency(indptr, head[order].astype(np.int32), order >> 1)
 
 
-def astar(adj: Adjacency, arc_weight: np.ndarray, start_links, goal_links, h) -> list[int] | None:
+def astar(adj: Adjacency, arc_weight: np.ndarray, start_links, goal_links, h, lower=None) -> list[int] | None:
     """The cheapest path from the virtual start (id ``n``) to the virtual goal (id ``n + 1``), or None.
 
     ``start_links`` and ``goal_links``: ``[(node, weight), ...]``, the links
     of the start and of the goal, in the order they are tried. ``h(nodes)``
     gives the heuristic (an admissible, consistent estimate of the cost to
-    the goal) at an array of node ids, ``n`` and ``n + 1`` included. The path
-    returned starts with ``n`` and ends with ``n + 1``. The search is
-    restricted to :func:`near_shortest`'s nodes (module docstring).
+    the goal) at an array of node ids, ``n + 1`` included. ``lower(nodes)``,
+    if given, a lower bound of each node's cost from the start (the metric
+    distance from the nearest start state), only to pick the nodes whose
+    heuristic is computed. The path returned starts with ``n`` and ends with
+    ``n + 1``. The search runs on the nodes that can lie on a near-shortest
+    path (module docstring).
     """
-    n = adj.n_nodes
-    keep = near_shortest(adj, arc_weight, start_links, goal_links)
-    if keep is None:
-        return None
-    ids = np.concatenate([keep, [n + 1]])
-    return _astar(adj, arc_weight, start_links, goal_links, dict(zip(ids.tolist(), h(ids).tolist())))
-
-
-def near_shortest(adj: Adjacency, arc_weight: np.ndarray, start_links, goal_links) -> np.ndarray | None:
-    """The nodes ``v`` with ``d_s(v) + d_t(v) <= C* (1 + NEAR_REL) + NEAR_ABS`` (module docstring), or None if the
-    goal cannot be reached. ``d_s`` and ``d_t`` come from one compiled Dijkstra run from each virtual end."""
-    from scipy.sparse import csr_array
-    from scipy.sparse.csgraph import dijkstra as csgraph_dijkstra
-
     n = adj.n_nodes
     s_node, s_w = _links(start_links)
     g_node, g_w = _links(goal_links)
     if not len(s_node) or not len(g_node):
         return None
-    # Two more rows: the start's arcs to its links, and the goal's to its links (run backwards from the goal).
-    indptr = np.concatenate([adj.indptr, adj.indptr[-1] + np.array([len(s_node), len(s_node) + len(g_node)])])
-    indices = np.concatenate([adj.indices, s_node.astype(np.int32), g_node.astype(np.int32)])
-    weight = np.concatenate([arc_weight, s_w, g_w])
-    graph = csr_array((weight, indices, indptr), shape=(n + 2, n + 2))
-    d_s, d_t = csgraph_dijkstra(graph, directed=True, indices=[n, n + 1])
-    best = float(np.min(d_s[g_node] + g_w))
+    to_goal = cost_to_goal(adj, arc_weight, g_node, g_w)
+    best = float(np.min(s_w + to_goal[s_node]))
     if not math.isfinite(best):
         return None
-    return np.flatnonzero(d_s[:n] + d_t[:n] <= best * (1.0 + NEAR_REL) + NEAR_ABS)
+    bound = best * (1.0 + NEAR_REL) + NEAR_ABS
+    reach = to_goal[:n] if lower is None else to_goal[:n] + lower(np.arange(n))
+    # The nodes a search entry within the bound can reach, with room to spare for rounding (a superset).
+    ids = np.concatenate([np.flatnonzero(reach <= bound * (1.0 + NEAR_REL)), [n + 1]])
+    return _astar(adj, arc_weight, start_links, goal_links, dict(zip(ids.tolist(), h(ids).tolist())),
+                  memoryview(to_goal), bound)
+
+
+def cost_to_goal(adj: Adjacency, arc_weight: np.ndarray, goal_nodes: np.ndarray, goal_weight: np.ndarray) -> np.ndarray:
+    """Each node's cost to the virtual goal (n + 2,): one compiled Dijkstra from it over the goal links and the arcs
+    (the graph is undirected, so its arcs serve both ways); ``inf`` where it cannot be reached."""
+    n = adj.n_nodes
+    # One more row for the start (empty) and one for the goal: its arcs to the goal links.
+    indptr = np.concatenate([adj.indptr, adj.indptr[-1] + np.array([0, len(goal_nodes)])])
+    indices = np.concatenate([adj.indices, np.asarray(goal_nodes, dtype=np.int32)])
+    weight = np.concatenate([arc_weight, goal_weight])
+    return dijkstra(adj_matrix(weight, indices, indptr, n + 2), n + 1)
+
+
+def adj_matrix(weight: np.ndarray, indices: np.ndarray, indptr: np.ndarray, size: int):
+    """A :class:`scipy.sparse.csr_array` of CSR arrays (explicit zeros are arcs to csgraph)."""
+    from scipy.sparse import csr_array
+
+    return csr_array((weight, indices, indptr), shape=(size, size))
 
 
 def _links(links) -> tuple[np.ndarray, np.ndarray]:
@@ -182,18 +188,19 @@ def _links(links) -> tuple[np.ndarray, np.ndarray]:
     return np.asarray(node, dtype=np.int64), np.asarray(weight, dtype=float)
 
 
-def _astar(adj: Adjacency, arc_weight: np.ndarray, start_links, goal_links, h: dict) -> list[int] | None:
-    """A* with networkx's steps (module docstring) over the nodes that ``h`` (a dict) holds.
+def _astar(adj: Adjacency, arc_weight: np.ndarray, start_links, goal_links, h: dict, to_goal, bound: float):
+    """A* with networkx's steps (module docstring), no entry pushed whose cost plus its node's cost to the goal
+    exceeds ``bound``.
 
-    ``enqueued`` keeps the best cost queued so far per node; networkx keeps
-    the heuristic beside it to call its heuristic function once per node,
-    here a dictionary look-up that also tells whether the node is searched.
+    ``h`` (a dict) holds the heuristic of every node such an entry can reach;
+    ``to_goal``: each node's cost to the goal. ``enqueued`` keeps the best
+    cost queued so far per node; networkx keeps the heuristic beside it to
+    call its heuristic function once per node, here a dictionary look-up.
     """
     n = adj.n_nodes
     source, target = n, n + 1
     indptr, indices, weights = memoryview(adj.indptr), memoryview(adj.indices), memoryview(arc_weight)
-    to_goal = dict(goal_links).get
-    h_of = h.get
+    to_target = dict(goal_links).get
     push, pop = heappush, heappop
     c = count()
     queue: list = []
@@ -201,11 +208,10 @@ def _astar(adj: Adjacency, arc_weight: np.ndarray, start_links, goal_links, h: d
     explored: dict[int, int | None] = {source: None}
     next(c)  # the start's own queue entry, in networkx's count
     for v, w in start_links:
-        hv = h_of(v)
-        if hv is None or (v in enqueued and enqueued[v] <= w):
+        if w + to_goal[v] > bound or (v in enqueued and enqueued[v] <= w):
             continue
         enqueued[v] = w
-        push(queue, (w + hv, next(c), v, w, source))
+        push(queue, (w + h[v], next(c), v, w, source))
     h_target = h[target]
     while queue:
         _, __, cur, dist, parent = pop(queue)
@@ -223,20 +229,14 @@ def _astar(adj: Adjacency, arc_weight: np.ndarray, start_links, goal_links, h: d
         lo, hi = indptr[cur], indptr[cur + 1]
         for v, w in zip(indices[lo:hi], weights[lo:hi]):
             ncost = dist + w
-            if v in enqueued:
-                if enqueued[v] <= ncost:
-                    continue
-                hv = h[v]
-            else:
-                hv = h_of(v)
-                if hv is None:
-                    continue  # not a node of the search
+            if ncost + to_goal[v] > bound or (v in enqueued and enqueued[v] <= ncost):
+                continue  # beyond every near-shortest path (or blocked: inf), or no better than queued
             enqueued[v] = ncost
-            push(queue, (ncost + hv, next(c), v, ncost, cur))
-        w = to_goal(cur)
+            push(queue, (ncost + h[v], next(c), v, ncost, cur))
+        w = to_target(cur)
         if w is not None:
             ncost = dist + w
-            if target in enqueued and enqueued[target] <= ncost:
+            if ncost > bound or (target in enqueued and enqueued[target] <= ncost):
                 continue
             enqueued[target] = ncost
             push(queue, (ncost + h_target, next(c), target, ncost, cur))
