@@ -106,7 +106,9 @@ def segments_distance_rectangle(a: np.ndarray, b: np.ndarray, rect: Rectangle) -
 
     0 if the segment enters the box (:func:`~scara.geometry.segments.segments_hit_rectangle`); else the least of
     the ends' distances to the box and the corners' distances to the segment (two disjoint convex sets are
-    nearest at a vertex of one of them, and a segment's vertices are its ends).
+    nearest at a vertex of one of them, and a segment's vertices are its ends). The corners are projected one at
+    a time on coordinate arrays (:func:`~scara.geometry.projection.project_onto_segment`'s arithmetic, written
+    out), which spares the stacked copies.
     """
     (ux, uy), (vx, vy) = rect.axes
     cx, cy = rect.center
@@ -120,10 +122,15 @@ def segments_distance_rectangle(a: np.ndarray, b: np.ndarray, rect: Rectangle) -
         return np.hypot(np.maximum(np.abs(x) - hw, 0.0), np.maximum(np.abs(y) - hh, 0.0))
 
     d = np.minimum(to_box(ax, ay), to_box(bx, by))
-    corners = np.array([[-hw, -hh], [hw, -hh], [hw, hh], [-hw, hh]])
-    a_box, b_box = np.stack([ax, ay], axis=-1), np.stack([bx, by], axis=-1)
-    _, ox, oy = project_onto_segment(corners[:, None, :], a_box[None], b_box[None])  # (4, N)
-    d = np.minimum(d, np.min(np.hypot(ox, oy), axis=0))
+    dx, dy = bx - ax, by - ay
+    dd = dx * dx + dy * dy
+    moving = dd > 0
+    for sx, sy in ((-hw, -hh), (hw, -hh), (hw, hh), (-hw, hh)):
+        px, py = sx - ax, sy - ay
+        t = np.divide(px * dx + py * dy, dd, out=np.zeros(len(dd)), where=moving)
+        t += 0.0  # -0.0 becomes +0.0, as in the shared projection
+        np.clip(t, 0.0, 1.0, out=t)
+        d = np.minimum(d, np.hypot(px - t * dx, py - t * dy))
     return np.where(segments_hit_rectangle(a, b, rect, 0.0), 0.0, d)
 
 

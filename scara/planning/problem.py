@@ -85,9 +85,10 @@ class Problem:
             states, names = self.space.end_states(value, name)
         except ValueError as exc:
             raise EndError(name, str(exc)) from None
-        whys = [self.validity.why_invalid(q) for q in states]
-        keep = [i for i, why in enumerate(whys) if why is None]
+        valid = self.validity.valid(states)
+        keep = np.flatnonzero(valid).tolist()
         if not keep:
+            whys = [self.validity.why_invalid(q) for q in states]
             point = tuple(float(v) for v in np.asarray(value, dtype=float).ravel())
             raise EndError(name, self.space.no_end_message(name, point, names, whys))
         return states[keep], tuple(names[i] for i in keep)

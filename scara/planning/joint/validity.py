@@ -62,9 +62,10 @@ class ArmValidity:
         """(N,) int16 each: what link 1 and what link 2 meet (:data:`FREE` or the lowest obstacle index)."""
         q = np.asarray(q, dtype=float).reshape(-1, 2)
         base, elbow, hand = link_points(q, self.arm)
-        obstacles = self.scenario.obstacles
-        return (capsules_blocker(base, elbow, obstacles, self.radius_m),
-                capsules_blocker(elbow, hand, obstacles, self.radius_m))
+        # Both links in one call: the tests are per segment, so the stacked answer is the two answers.
+        both = capsules_blocker(np.concatenate([base, elbow]), np.concatenate([elbow, hand]), self.scenario.obstacles,
+                                self.radius_m)
+        return both[:len(q)], both[len(q):]
 
     def blocked_by(self, q: np.ndarray) -> np.ndarray:
         """(N,) int16: :data:`FREE`, :data:`OUTSIDE` (beyond a joint limit), or the lowest obstacle index a link meets."""
@@ -99,8 +100,8 @@ class ArmValidity:
         touches or meets one.
         """
         q = np.asarray(q, dtype=float).reshape(-1, 2)
+        n = len(q)
         base, elbow, hand = link_points(q, self.arm)
-        obstacles = self.scenario.obstacles
-        c1, w1 = segments_clearance(base, elbow, obstacles)
-        c2, w2 = segments_clearance(elbow, hand, obstacles)
-        return c1 - self.radius_m, c2 - self.radius_m, w1, w2
+        # Both links in one call: the distances are per segment, so the stacked answer is the two answers.
+        c, w = segments_clearance(np.concatenate([base, elbow]), np.concatenate([elbow, hand]), self.scenario.obstacles)
+        return c[:n] - self.radius_m, c[n:] - self.radius_m, w[:n], w[n:]
