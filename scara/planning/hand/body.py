@@ -28,7 +28,6 @@ import numpy as np
 
 from ...geometry.links import capsules_blocker, segments_distance
 from ...geometry.obstacles import CONTACT_TOL_M
-from ...motion.scaling import quintic_durations
 from ..interfaces import FREE
 
 #: The online arm's default limits along a hand edge: speed [m/s] and acceleration [m/s^2]. The offline
@@ -85,4 +84,6 @@ def speed_bound(delta: np.ndarray) -> np.ndarray:
 
 def quintic_duration_s(qa: np.ndarray, qb: np.ndarray, speed_max: float, accel_max: float) -> float:
     """The shortest rest-to-rest quintic [s] along the segment ``qa qb`` [m] (module docstring)."""
+    from ...motion.scaling import quintic_durations  # the motion code loads when a motion is timed
+
     return float(quintic_durations([np.hypot(*(qb - qa))], speed_max, accel_max)[1])

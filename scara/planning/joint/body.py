@@ -37,7 +37,6 @@ import dataclasses
 import numpy as np
 
 from ...geometry.links import capsules_blocker, link_points, segments_distance
-from ...motion.scaling import quintic_durations_per_axis
 from ..interfaces import FREE
 from .edges import CertifiedJointEdges, motion_bounds
 from .validity import ArmValidity
@@ -111,4 +110,6 @@ def speed_bound(arm, delta: np.ndarray) -> np.ndarray:
 def quintic_duration_s(space, qa: np.ndarray, qb: np.ndarray, speed_max: float, accel_max: float) -> float:
     """The shortest rest-to-rest quintic [s] from ``qa`` to ``qb`` [rad], each joint within the limits (module
     docstring)."""
+    from ...motion.scaling import quintic_durations_per_axis  # the motion code loads when a motion is timed
+
     return float(quintic_durations_per_axis(space.displacement(qa, qb)[None], speed_max, accel_max)[1])
