@@ -30,7 +30,8 @@ def test_run_reports_every_column():
     table = run(sizes=(150,), reps=2, maps=("squares",))
     assert list(table.columns) == [
         "map", "n", "median_ms", "sample_ms", "neighbours_ms", "edge_check_ms", "graph_ms", "query_ms",
-        "floor_ms", "ratio_to_floor", "found", "length_m_median", "ratio_to_optimum", "peak_mb",
+        "floor_ms", "ratio_to_floor", "floor_sample_ms", "floor_neighbours_ms", "floor_edge_check_ms",
+        "floor_search_ms", "found", "length_m_median", "ratio_to_optimum", "peak_mb",
     ]
     row = table.iloc[0]
     assert row["n"] == 150 and row["median_ms"] > 0 and row["peak_mb"] > 0
@@ -41,8 +42,8 @@ def test_run_reports_every_column():
 def test_check_targets_compares_each_covered_target_with_its_limit():
     table = pd.DataFrame([
         {"map": "circles", "n": 1000, "median_ms": 5.9, "ratio_to_floor": 2.01, "peak_mb": 3.0},
-        {"map": "squares", "n": 1000, "median_ms": 6.1, "ratio_to_floor": 1.5, "peak_mb": 3.0},
-        {"map": "circles", "n": 100_000, "median_ms": 2400.0, "ratio_to_floor": 2.5, "peak_mb": 1000.5},
+        {"map": "squares", "n": 1000, "median_ms": 6.1, "ratio_to_floor": 1.3, "peak_mb": 3.0},
+        {"map": "circles", "n": 100_000, "median_ms": 2400.0, "ratio_to_floor": 1.4, "peak_mb": 200.5},
     ])
     got = check_targets(table)
     met = {(r.target, r.map, r.n): r.met for r in got.itertuples()}
@@ -55,8 +56,10 @@ def test_check_targets_compares_each_covered_target_with_its_limit():
     assert check_targets(table[table["n"] == 100]).empty
 
 
-FAKE_JOINT = pd.DataFrame([{"map": "circles", "n": 1000, "ratio_to_hand": 2.0, "peak_mb": 3.0, "certified": True},
-                           {"map": "squares", "n": 1000, "ratio_to_hand": 3.0, "peak_mb": 3.0, "certified": True}])
+FAKE_JOINT = pd.DataFrame([{"map": "circles", "n": 1000, "ratio_to_hand": 2.0, "peak_mb": 3.0, "certified": True,
+                            "joint_ms": 8.0, "hand_ms": 4.0},
+                           {"map": "squares", "n": 1000, "ratio_to_hand": 1.9, "peak_mb": 3.0, "certified": True,
+                            "joint_ms": 7.6, "hand_ms": 4.0}])
 
 
 def test_joint_targets_compare_ratio_memory_and_the_dense_recheck():
@@ -64,7 +67,7 @@ def test_joint_targets_compare_ratio_memory_and_the_dense_recheck():
 
     ok = check_joint_targets(FAKE_JOINT)
     assert ok["met"].all() and len(ok) == 6
-    slow = FAKE_JOINT.assign(ratio_to_hand=[8.5, 3.0], certified=[True, False])
+    slow = FAKE_JOINT.assign(ratio_to_hand=[8.5, 1.9], certified=[True, False])
     met = {(r.target, r.map): r.met for r in check_joint_targets(slow).itertuples()}
     assert not met[("joint plan / hand plan [-]", "circles")] and met[("joint plan / hand plan [-]", "squares")]
     assert not met[("every joint path free (dense re-check)", "squares")]
@@ -82,9 +85,16 @@ def test_joint_run_times_both_spaces_and_rechecks_the_paths():
 def test_bench_check_flag_sets_the_exit_code(monkeypatch, capsys):
     import scara.bench as bench
 
-    fake = pd.DataFrame([{"map": "circles", "n": 1000, "median_ms": 7.0, "ratio_to_floor": 2.1, "peak_mb": 3.0}])
+    fake = pd.DataFrame([{"map": "circles", "n": 1000, "median_ms": 7.0, "ratio_to_floor": 2.1, "peak_mb": 3.0,
+                          "floor_ms": 3.3}])
     monkeypatch.setattr(bench, "run", lambda sizes, reps: fake)
-    monkeypatch.setattr(bench, "joint_run", lambda reps: FAKE_JOINT)
+    monkeypatch.setattr(bench, "joint_run", lambda *args, **kwargs: FAKE_JOINT)
+    # The core's import and loaded-roadmap measurements run for real in `make bench`; here their tables, met.
+    monkeypatch.setattr(bench, "import_run", lambda: pd.DataFrame(
+        [{"import_scara_ms": 180.0, "import_numpy_networkx_ms": 200.0, "ratio": 0.9, "reps": 20}]))
+    monkeypatch.setattr(bench, "loaded_run", lambda reps: pd.DataFrame(
+        [{"map": "circles", "n": 100_000, "build_ms": 300.0, "load_ms": 100.0, "query_ms": 40.0,
+          "loaded_query_ms": 40.0, "loaded_query_over_build": 0.13, "same_answers": True}]))
     # The planners' section and the sweep run for real in `make bench`; here their tables are given, every target met.
     planners = pd.DataFrame([{"map": "circles", "n": 10_000, "prm*_ratio": 1.005, "prm*_over_prm": 3.0,
                               "checks_eager_over_lazy": 1000.0, "eager_over_lazy": 2.5, "lazy_length_diff": 0.0}])
@@ -207,3 +217,18 @@ def test_online_targets_and_the_online_only_flag(monkeypatch, capsys):
     assert bench.main(["--online-only"]) == 0  # without --check a miss is printed, not an exit code
     assert bench.main(["--online-only", "--check"]) == 1
     assert "NO" in capsys.readouterr().out
+
+
+def test_loaded_roadmaps_answer_as_built_and_the_core_table_checks_each_target():
+    from scara.bench import core_table, import_run, loaded_run
+
+    loaded = loaded_run(n=300, reps=2, maps=("circles",))
+    assert loaded["same_answers"].all() and (loaded[["build_ms", "load_ms", "loaded_query_ms"]] > 0).all().all()
+    imports = import_run(reps=2)
+    assert imports.iloc[0]["import_scara_ms"] > 0 and imports.iloc[0]["ratio"] > 0
+    plans = pd.DataFrame([{"map": "circles", "n": 1000, "ratio_to_floor": 1.5, "median_ms": 6.0, "floor_ms": 4.0,
+                           "peak_mb": 2.0}])
+    table = core_table(plans, FAKE_JOINT, imports.assign(ratio=0.9), loaded.assign(loaded_query_over_build=0.25))
+    met = {r.measure: r.met for r in table.itertuples()}
+    assert met == {"hand plan / floor": False, "peak memory [MB]": True, "joint plan / hand plan": True,
+                   "import scara / import numpy, networkx": True, "query on a loaded roadmap / building it": False}
