@@ -184,7 +184,7 @@ def no_work(monkeypatch):
 @pytest.mark.parametrize("args, message", [
     (["plan", "circles", "--seed", "-1"], "argument --seed: must be an integer >= 0, got '-1'"),
     (["plan", "circles", "--n", "1000000000000"],
-     "--n: n must be at most 2000000 (a plan takes about 2.6 kB per node, so 2000000 nodes take about 5 GB), "
+     "--n: n must be at most 2000000 (a plan takes about 1 kB per node, so 2000000 nodes take about 2 GB), "
      "got 1000000000000"),
     (["plan", "circles", "--k", "1000000000", "--n", "100000"],
      "--k: n k must be at most 20000000 (about 1 GB of candidate edges), got n = 100000, k = 1000000000"),

@@ -74,7 +74,7 @@ def test_rates_grouped_from_the_runs_equal_a_loop_over_fresh_plans():
         found = hit = shorter = 0
         depths = []
         for seed in seeds:
-            r = scara.plan(sc, 100, seed=seed, edge_check=mode, step_m=step, try_direct=mode == "exact")
+            r = scara.plan(sc, 100, seed=seed, edge_check=mode, step=step, try_direct=mode == "exact")
             if r.found:
                 found += 1
                 d = path_penetration_m(sc, r.path)

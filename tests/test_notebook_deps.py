@@ -33,5 +33,5 @@ def test_a_module_only_one_notebook_uses_is_a_dependency_of_that_one_only():
     assert {stem for stem, d in deps.items() if "scara/model/symbolic.py" in d} == {"06_discussion"}
     assert {stem for stem, d in deps.items() if "scara/bench.py" in d} == {"05_tables"}
     assert all("scara/planning/prm.py" in d for d in deps.values())
-    # The command line only through the benchmark, whose machine_info notebook 5 prints.
-    assert {stem for stem, d in deps.items() if "scara/cli.py" in d} == {"05_tables"}
+    # No notebook reaches the command line (the benchmark, whose machine_info notebook 5 prints, does not import it).
+    assert {stem for stem, d in deps.items() if "scara/cli.py" in d} == set()

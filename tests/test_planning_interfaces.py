@@ -257,7 +257,7 @@ def test_an_invalid_end_says_why_before_any_work():
 # ---- settings, seeds, samplers ------------------------------------------------------------------
 
 @pytest.mark.parametrize("kwargs, field, fragment", [
-    ({"n": MAX_NODES + 1}, "n", "at most"), ({"n": 10**12}, "n", "about 5 GB"),
+    ({"n": MAX_NODES + 1}, "n", "at most"), ({"n": 10**12}, "n", "about 2 GB"),
     ({"try_direct": 1}, "try_direct", "True or False"), ({"n": True}, "n", "positive integer"),
 ])
 def test_settings_beyond_the_machine_are_refused_up_front(kwargs, field, fragment):

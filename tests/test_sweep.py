@@ -161,11 +161,12 @@ def test_uses_passage_asks_the_scenario_passage_about_the_hand_path():
     scenario = dataclasses.replace(spec.scenarios[0])
     object.__setattr__(scenario, "passage", LeftOf())
     runs = spec.runs()
-    rows = [run_one(run, scenario, (1.0, "m", "exact")) for run in runs]
+    best = (1.0, "m", "exact", "length_m", ("euclidean",))  # what sweep.optimum gives: value, unit, kind, measure, metrics
+    rows = [run_one(run, scenario, best) for run in runs]
     for run, row in zip(runs, rows):
         path = plan(scenario, 80, 10, seed=run.seed).path
         assert row["uses_passage"] == (np.min(path[:, 0]) < 0.3)
-    assert pd.isna(run_one(runs[0], spec.scenarios[0], (1.0, "m", "exact"))["uses_passage"])  # no passage
+    assert pd.isna(run_one(runs[0], spec.scenarios[0], best)["uses_passage"])  # no passage
 
 
 def load_spec_from_text(text):

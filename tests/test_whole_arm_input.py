@@ -178,8 +178,8 @@ def test_space_and_edge_check_mismatch_are_settings_errors():
 
 
 @pytest.mark.parametrize("args, words", [
-    (("--space", "joint", "--edge-check", "exact"), "--edge-check: exact is the hand space's check"),
-    (("--edge-check", "certified"), "--edge-check: certified is the joint space's check"),
+    (("--space", "joint", "--edge-check", "exact"), "--edge-check: 'exact' is the check of the hand space"),
+    (("--edge-check", "certified"), "--edge-check: 'certified' is the check of the joint space"),
     (("--space", "torus"), "--space"),
 ])
 def test_cli_space_errors(capsys, args, words):
@@ -253,12 +253,12 @@ def test_cli_animate_machine_limits_are_one_line_exit_2(capsys, tmp_path):
     assert code == 2 and out == "" and err.startswith("python -m scara: error: --n:") and err.count("\n") == 1
 
 
-@pytest.mark.parametrize("flag, words", [("--shortcut", "--shortcut: shortcutting is exact for hand-space paths"),
-                                         (("--elbow", "up"), "--elbow: a joint-space path fixes the elbow")])
+@pytest.mark.parametrize("flag, words", [("--shortcut", "--shortcut: shortcutting is exact for straight hand edges"),
+                                         (("--elbow", "up"), "--elbow: a path in the joint space fixes the elbow")])
 def test_cli_joint_trajectory_refuses_hand_only_options_before_any_work(capsys, monkeypatch, flag, words):
     import scara.cli as cli_module
 
-    monkeypatch.setattr(cli_module, "plan", lambda *a, **k: pytest.fail("planned before refusing the option"))
+    monkeypatch.setattr(cli_module, "make_planner", lambda *a, **k: pytest.fail("planned before refusing the option"))
     flags = [flag] if isinstance(flag, str) else list(flag)
     code, out, err = cli(capsys, "trajectory", "circles", "--space", "joint", *flags)
     assert code == 2 and out == "" and words in err and err.count("\n") == 1

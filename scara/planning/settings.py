@@ -18,8 +18,8 @@ from .samplers import check_sampler
 
 #: Default neighbour count k [-]; the benchmark and the notebooks use it too.
 DEFAULT_K = 10
-#: Largest roadmap accepted [nodes]: a plan takes about 2.6 kB per node (257 MB at n = 100 000 in
-#: ``make bench``), so this is about 5 GB.
+#: Largest roadmap accepted [nodes]: a plan takes about 1 kB per node at its peak (93-107 MB at n = 100 000 in
+#: ``make bench``), so this is about 2 GB.
 MAX_NODES = 2_000_000
 #: Largest n k accepted [-]: the candidate pairs and their work arrays take about 50 bytes each, so this is
 #: about 1 GB.
@@ -65,8 +65,8 @@ class PRMSettings:
             _setting(name, check_positive_int, getattr(self, name), name)
         _setting("planner", check_planner, self.planner)
         if self.n > MAX_NODES:
-            raise SettingsError("n", f"n must be at most {MAX_NODES} (a plan takes about 2.6 kB per node, so "
-                                     f"{MAX_NODES} nodes take about 5 GB), got {self.n}")
+            raise SettingsError("n", f"n must be at most {MAX_NODES} (a plan takes about 1 kB per node, so "
+                                     f"{MAX_NODES} nodes take about 2 GB), got {self.n}")
         _setting("sampler", check_sampler, self.sampler)
         if not isinstance(self.try_direct, bool):
             raise SettingsError("try_direct", f"try_direct must be True or False, got {self.try_direct!r}")
