@@ -218,8 +218,11 @@ def test_an_erratic_obstacle_at_the_speed_bound_never_meets_the_moving_arm(hand)
     new random point near it every 0.25-0.5 s (so that it turns without warning and the extrapolation is wrong),
     never meets the arm in motion (dense shapely check of every move), though the arm often sets off near it."""
     static, dyn = hand
+    dyn.update([], 0.0)  # the property tests before this one leave edges of the shared roadmap blocked
     base = load_scenario("circles")
-    route = dyn.states[dyn.search(next(iter(dyn.start_names)))]
+    nodes = dyn.search(next(iter(dyn.start_names)))
+    assert nodes is not None
+    route = dyn.states[nodes]
     rng = np.random.default_rng(5)
     v = 0.3
     worst, moves, close = math.inf, 0, 0
