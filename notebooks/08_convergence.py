@@ -201,7 +201,7 @@ assert narrow.loc[("prm*", "bridge", 10_000), "success_pct"] == 0
 # nearby bridge samples, and the clusters along the wall, the slit and the
 # box edges no longer join each other or the start and the goal, which lie
 # in open space. Hsu et al. mix the bridge test with uniform samples; the
-# sampler here is the pure test, as issue 12 and OMPL's
+# sampler here is the pure test, as OMPL's
 # `BridgeTestValidStateSampler` define it.
 
 # %% [markdown]

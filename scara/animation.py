@@ -1,4 +1,4 @@
-"""Animated GIFs of the arm moving over the map, several motions side by side (issue 11, section 8).
+"""Animated GIFs of the arm moving over the map, several motions side by side.
 
 Built on a bare :class:`matplotlib.figure.Figure` (no pyplot, no backend
 chosen, no global settings changed) with

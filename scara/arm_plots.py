@@ -1,6 +1,6 @@
 """Figures of the whole arm: its links over the map, the joint space (C-space), joint motions, base studies.
 
-Issue 11, section 7. Like :mod:`scara.plotting`, every ``draw_*`` function
+Like :mod:`scara.plotting`, every ``draw_*`` function
 draws on a given :class:`matplotlib.axes.Axes` and returns it, and every
 ``*_figure`` function returns a new figure (``pyplot=False``: a bare
 :class:`matplotlib.figure.Figure`, not registered with pyplot, see

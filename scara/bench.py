@@ -257,7 +257,7 @@ def core_table(plans: pd.DataFrame, joint: pd.DataFrame, imports: pd.DataFrame, 
     return table
 
 
-#: The whole arm (issue 11): joint-space plan against the hand-space plan of the same run, at these sizes.
+#: The whole arm: joint-space plan against the hand-space plan of the same run, at these sizes.
 JOINT_SIZES = (1000, 10_000)
 #: Targets of the joint-space plan: (what, n, column, upper limit).
 JOINT_TARGETS = (
@@ -338,7 +338,7 @@ def check_joint_targets(table: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=["target", "map", "n", "measured", "limit", "met"])
 
 
-#: PRM*, lazy PRM* and PRM (k = 10) at this size, interleaved seed by seed in the same run (issue 12).
+#: PRM*, lazy PRM* and PRM (k = 10) at this size, interleaved seed by seed in the same run.
 PLANNERS_N = 10_000
 #: Targets of the planners' section: (what, column, limit, "max" if the value must not exceed it, else "min").
 PLANNER_TARGETS = (
@@ -528,7 +528,7 @@ def _timing_section(reps: int) -> bool:
     return bool(targets["met"].all())
 
 
-#: The online replanning (issue 14, section 6): roadmaps of this size, random crossing episodes per map in each space
+#: The online replanning: roadmaps of this size, random crossing episodes per map in each space
 #: (a joint episode takes about 6 s on the 2-core machine), the circles' top speed [m/s], from-scratch plans after
 #: each episode, and the blocked states on which the warm A* is raced against the cold one.
 ONLINE_N = 1000
@@ -745,39 +745,6 @@ def reference_run(counts=REFERENCE_COUNTS, seeds=REFERENCE_SEEDS, radius_m: floa
     return pd.DataFrame(rows)
 
 
-def collector_cost(sizes=(10_000, 100_000), reps: int = 10, maps=("circles", "squares")) -> pd.DataFrame:
-    """What Python's garbage collector costs the plan: medians with it on and, interleaved, off.
-
-    The planner leaves the collector alone (switching it off inside a library
-    call would be a process-wide side effect); this measurement, a program of
-    its own, switches it off around alternate plans to show the difference.
-    """
-    import gc
-
-    rows = []
-    for name in maps:
-        sc = load_scenario(name)
-        for n in sizes:
-            plan(sc, n, seed=reps)  # warm-up
-            runs = {"on": [], "off": []}
-            for i in range(2 * reps):
-                mode = "off" if i % 2 else "on"
-                was_enabled = gc.isenabled()
-                if mode == "off":
-                    gc.disable()
-                try:
-                    r = plan(sc, n, seed=i // 2)
-                finally:
-                    if was_enabled:
-                        gc.enable()
-                runs[mode].append((r.seconds["graph"], r.seconds["query"], r.seconds["total"]))
-                del r
-            on, off = (np.median(np.array(runs[m]), axis=0) * 1e3 for m in ("on", "off"))
-            rows.append({"map": name, "n": n, "graph_on_ms": on[0], "graph_off_ms": off[0], "query_on_ms": on[1],
-                         "query_off_ms": off[1], "plan_on_ms": on[2], "plan_off_ms": off[2]})
-    return pd.DataFrame(rows)
-
-
 def check_targets(table: pd.DataFrame) -> pd.DataFrame:
     """Each :data:`TARGETS` entry against every map's row of that ``n`` in ``table``.
 
@@ -809,13 +776,11 @@ def main(argv=None) -> int:
     parser.add_argument("--check", action="store_true", help="exit with code 1 if a target is missed")
     parser.add_argument("--joint-only", action="store_true", help="only the joint-space plan against the hand-space plan")
     parser.add_argument("--planners-only", action="store_true",
-                        help="only PRM, PRM* and lazy PRM* at n = 10 000, and the sweep's speed-up (issue 12's targets)")
+                        help="only PRM, PRM* and lazy PRM* at n = 10 000, and the sweep's speed-up")
     parser.add_argument("--timing-only", action="store_true",
-                        help="only the time-optimal timing of plans at n = 1000 (issue 13's targets)")
+                        help="only the time-optimal timing of plans at n = 1000")
     parser.add_argument("--online-only", action="store_true",
-                        help="only the online replanning's update over random crossing episodes (issue 14's targets)")
-    parser.add_argument("--collector", action="store_true",
-                        help="only measure what the garbage collector costs (plans with it on and off, interleaved)")
+                        help="only the online replanning's update over random crossing episodes")
     parser.add_argument("--core-only", action="store_true",
                         help="only the planning core's targets: the hand plan against the floor at n = 1000, 10 000 "
                              "and 100 000, its peak memory, the joint plan against the hand plan, the import, and a "
@@ -823,9 +788,6 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     if args.core_only:
         return 1 if not _core_section(args.reps) and args.check else 0
-    if args.collector:
-        print(collector_cost(reps=args.reps if args.reps != REPS else 10).to_string(index=False, float_format=lambda x: f"{x:.1f}"))
-        return 0
     info = machine_info()
     if args.timing_only:
         return 1 if not _timing_section(args.reps) and args.check else 0

@@ -127,19 +127,6 @@ def test_bench_check_flag_sets_the_exit_code(monkeypatch, capsys):
     assert exc.value.code == 2
 
 
-def test_collector_cost_measures_both_and_restores_the_collector():
-    import gc
-
-    from scara.bench import collector_cost
-
-    assert gc.isenabled()
-    table = collector_cost(sizes=(300,), reps=1, maps=("squares",))
-    assert gc.isenabled()
-    assert list(table.columns) == ["map", "n", "graph_on_ms", "graph_off_ms", "query_on_ms", "query_off_ms",
-                                   "plan_on_ms", "plan_off_ms"]
-    assert (table.drop(columns=["map", "n"]) > 0).all().all()
-
-
 def test_reference_run_reports_time_and_memory():
     from scara.bench import reference_run
 

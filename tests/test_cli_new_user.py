@@ -1,4 +1,4 @@
-"""The command line as a new user finds it (issue 10): every crash found by trying it, and its fix.
+"""The command line as a new user finds it: every crash found by trying it, and its fix.
 
 In process (``scara.cli.main``) wherever a subprocess proves nothing more;
 in a subprocess for a closed pipe, a full disk, and what a fresh interpreter

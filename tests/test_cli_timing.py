@@ -1,4 +1,4 @@
-"""``python -m scara trajectory ... --timing optimal`` and its limit flags (issue 13, section 4)."""
+"""``python -m scara trajectory ... --timing optimal`` and its limit flags."""
 
 import json
 import math

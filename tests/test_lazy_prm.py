@@ -20,7 +20,7 @@ from scara.world.generators import random_circles
 from planning_helpers import grown, roadmap_of
 
 
-def test_kstar_gives_the_issues_numbers_in_two_dimensions():
+def test_kstar_gives_ompls_numbers_in_two_dimensions():
     # k(n) = ceil(e (1 + 1/2) ln n): 19, 29, 38 at 100, 1000, 10 000 (OMPL's KStarStrategy).
     rule = KStar(2)
     assert [rule.k_for(n) for n in (100, 1000, 10_000)] == [19, 29, 38]

@@ -1,4 +1,4 @@
-"""Moving obstacles in scenario files (issue 14, section 1): ``[[moving]]``, :mod:`scara.world.moving`.
+"""Moving obstacles in scenario files: ``[[moving]]``, :mod:`scara.world.moving`.
 
 The positions are checked against closed forms worked out by hand from the files, the translated shapes
 against shapely (GEOS) and against the original shape moved back, and every bad motion is refused with a

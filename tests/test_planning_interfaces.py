@@ -358,6 +358,20 @@ def test_planning_leaves_the_garbage_collector_alone(monkeypatch):
     assert r.found and gc.isenabled()
 
 
+def test_no_module_of_the_package_imports_the_garbage_collector():
+    """Read, not run: no module of ``scara`` imports ``gc``, so none can switch it (the test above runs one plan)."""
+    import ast
+    from pathlib import Path
+
+    found = []
+    for path in sorted(Path(scara.__file__).parent.rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            names = [a.name for a in node.names] if isinstance(node, ast.Import) else \
+                [node.module] if isinstance(node, ast.ImportFrom) and node.level == 0 else []
+            found += [f"{path.name}: {n}" for n in names if n == "gc" or n.startswith("gc.")]
+    assert not found, found
+
+
 def test_import_scara_loads_no_pandas_matplotlib_or_scipy_stats():
     code = ("import sys, scara; bad = [m for m in ('pandas', 'matplotlib', 'scipy.stats', 'sympy', 'tqdm') "
             "if m in sys.modules]; print(bad)")

@@ -945,7 +945,7 @@ def test_many_overlapping_circles_have_the_all_pairs_length(seed):
 
 @pytest.fixture(scope="module")
 def two_hundred_circles():
-    """The issue's map, solved once under tracemalloc: (scenario, path, peak bytes)."""
+    """200 random circles of radius 8 mm, solved once under tracemalloc: (scenario, path, peak bytes)."""
     sc = random_circles(200, seed=0, radius_m=0.008)
     was_tracing = tracemalloc.is_tracing()
     if not was_tracing:

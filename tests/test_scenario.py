@@ -182,7 +182,7 @@ def test_is_free_combines_bounds_reach_and_obstacles():
     np.testing.assert_array_equal(sc.is_free(pts), [True, False, False, False, True])
 
 
-# ---- issue 10: crashes and misleading messages found by trying it as a new user would -----------------
+# ---- crashes and misleading messages found by trying it as a new user would -----------------
 
 
 def test_start_equal_to_goal_loads(tmp_path):

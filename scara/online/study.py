@@ -1,4 +1,4 @@
-"""The episode table: many random episodes per map and speed set, one row each (issue's section 4).
+"""The episode table: many random episodes per map and speed set, one row each.
 
 :func:`episode_table` builds one roadmap per map (:func:`scara.online.simulate.build_online`), runs the
 episodes of :func:`scara.online.episodes.random_crossings` on it for seeds ``0 .. episodes - 1``, and
