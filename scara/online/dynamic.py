@@ -51,7 +51,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
 from ..planning.query import PlanResult
-from ..planning.search import adjacency, astar, dijkstra
+from ..planning.search import adjacency, astar, dijkstra, edge_keys
 from .index import DEFAULT_CELL_M, EdgeIndex, edge_index, workspace_grid
 
 
@@ -123,7 +123,7 @@ class DynamicRoadmap:
         self.weight = metric.distance(emb[a], emb[b])
         self.n_edges = len(a)
         self.adjacency = adjacency(len(self.states), self.edge_a, self.edge_b)
-        key = _edge_keys(self.edge_a, self.edge_b)
+        key = edge_keys(self.edge_a, self.edge_b)
         self._key_order = np.argsort(key, kind="stable")
         self._sorted_keys = key[self._key_order]
         self.blocked = np.zeros(self.n_edges, dtype=bool)
@@ -180,7 +180,7 @@ class DynamicRoadmap:
 
     def edge_ids(self, u, v) -> np.ndarray:
         """The ids of the edges ``u[i] - v[i]`` (node ids; each pair must be an edge, in either order)."""
-        key = _edge_keys(np.asarray(u, dtype=np.int64), np.asarray(v, dtype=np.int64))
+        key = edge_keys(u, v)
         pos = np.searchsorted(self._sorted_keys, key)
         if np.any(pos >= len(self._sorted_keys)) or np.any(self._sorted_keys[np.minimum(pos, self.n_edges - 1)] != key):
             raise KeyError("not an edge of the roadmap")
@@ -268,11 +268,6 @@ class DynamicRoadmap:
 def _keep(states, names, mask):
     keep = np.flatnonzero(mask)
     return states[keep], tuple(names[i] for i in keep)
-
-
-def _edge_keys(u: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """``(min << 32) | max`` of each node pair: an undirected edge's key."""
-    return (np.minimum(u, v) << 32) | np.maximum(u, v)
 
 
 def _grown_box(obstacle, margin_m: float) -> tuple[float, float, float, float]:

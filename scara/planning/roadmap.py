@@ -46,13 +46,14 @@ seed gives the same roadmap on any machine.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import time
 
 import numpy as np
 
 from .interfaces import FREE
 from .neighbours import candidate_pairs
-from .search import Adjacency, adjacency
+from .search import Adjacency, adjacency, edge_keys
 
 
 @dataclasses.dataclass(frozen=True)
@@ -78,10 +79,11 @@ class Candidates:
     def n_accepted(self) -> int:
         return int(np.count_nonzero(self.ok))
 
-    @property
+    @functools.cached_property
     def keys(self) -> np.ndarray:
-        """``(a << 32) | b`` (E,), sorted: an edge's id from its two nodes by binary search (:meth:`Roadmap.edge_ids`)."""
-        return (self.a << 32) | self.b
+        """Each candidate's :func:`~scara.planning.search.edge_keys` (E,), sorted as the candidates are: an edge's id
+        from its two nodes by binary search (:meth:`Roadmap.edge_ids`). Computed once (``a`` and ``b`` never change)."""
+        return edge_keys(self.a, self.b)
 
     def __len__(self) -> int:
         return len(self.a)
@@ -153,8 +155,7 @@ class Roadmap:
 
     def edge_ids(self, u: np.ndarray, v: np.ndarray) -> np.ndarray:
         """The candidate ids of the edges ``u[i] - v[i]`` (each must be a candidate)."""
-        u, v = np.asarray(u, dtype=np.int64), np.asarray(v, dtype=np.int64)
-        return np.searchsorted(self.candidates.keys, (np.minimum(u, v) << 32) | np.maximum(u, v))
+        return np.searchsorted(self.candidates.keys, edge_keys(u, v))
 
     def learn(self, ids: np.ndarray, ok: np.ndarray, blocked_by: np.ndarray) -> None:
         """Record the verdicts of the candidates ``ids`` checked after building (a lazy query's)."""
@@ -237,9 +238,8 @@ def _carry_over(previous: Roadmap, leaf_order, a, b, ok, blocked_by, checked) ->
     new_id = np.empty(len(leaf_order), dtype=np.int64)
     new_id[leaf_order] = np.arange(len(leaf_order))
     old = previous.candidates
-    u, v = new_id[previous.draw_index[old.a]], new_id[previous.draw_index[old.b]]
-    old_keys = (np.minimum(u, v) << 32) | np.maximum(u, v)
-    keys = (a << 32) | b
+    old_keys = edge_keys(new_id[previous.draw_index[old.a]], new_id[previous.draw_index[old.b]])
+    keys = edge_keys(a, b)
     pos = np.minimum(np.searchsorted(keys, old_keys), len(keys) - 1)
     found = (keys[pos] == old_keys) & old.checked if len(keys) else np.zeros(len(old_keys), dtype=bool)
     at = pos[found]

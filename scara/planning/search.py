@@ -52,8 +52,8 @@ bounded search with networkx's own ``astar_path`` on roadmaps of every
 metric, ties included.
 
 **Dijkstra** (:func:`dijkstra`): the compiled one, for the references, the
-online replanner's cost-to-go and the lazy planners' bounded search
-(:func:`bounded_astar`).
+online replanner's cost-to-go and the lazy planners' search on reduced weights
+(:func:`reduced_astar`).
 """
 
 from __future__ import annotations
@@ -107,6 +107,13 @@ class Adjacency:
 
         n = self.n_nodes
         return csr_array((arc_weight, self.indices, self.indptr), shape=(n, n))
+
+
+def edge_keys(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """``(min(u, v) << 32) | max(u, v)`` of each node pair (int64 ids): an undirected edge's key, the same both ways
+    round; sorted keys find an edge from its two nodes by binary search."""
+    u, v = np.asarray(u, dtype=np.int64), np.asarray(v, dtype=np.int64)
+    return (np.minimum(u, v) << 32) | np.maximum(u, v)
 
 
 def load_compiled() -> None:
