@@ -10,7 +10,7 @@ from scipy.integrate import solve_ivp
 
 import scara
 from scara.geometry.polyline import distance_to_polyline, polyline_length
-from scara.motion.path import HandPath, JointPath, PathGeometry, at_arc_length, knots, locate
+from scara.motion.path import HandPath, JointPath, PathGeometry, at_arc_length, joint_geometry, knots, locate
 from scara.motion.scaling import QuinticScaling, TimeScaling, quintic, quintic_durations
 from scara.motion.trajectory import Trajectory, time_path
 
@@ -134,7 +134,7 @@ def test_joint_geometry_matches_finite_differences_of_inverse_kinematics():
     h = 1e-5
     for i in range(len(hp.lengths)):
         piece = np.full(u.shape, i)
-        q, q_u, q_uu = hp.joint_geometry(ARM, "down", piece, u)
+        q, q_u, q_uu = joint_geometry(hp, ARM, "down", piece, u)
         ik = lambda uu: scara.inverse_kinematics(hp.piece(piece, uu)[0], ARM)  # noqa: E731  (in (-pi, pi])
         wrap = lambda a: np.angle(np.exp(1j * a))  # noqa: E731  (q1 is unwrapped along u, IK's is not)
         np.testing.assert_allclose(wrap(q - ik(u)), 0.0, atol=1e-15)
@@ -147,7 +147,7 @@ def test_joint_geometry_of_a_joint_path_is_its_straight_edge():
     jp = JointPath.through([[0.2, 0.5], [1.4, -0.3], [1.0, 2.0]], "box")
     u = np.linspace(0.0, 1.0, 11)
     for i, (a, b) in enumerate(zip(jp.vertices[:-1], jp.vertices[1:])):
-        q, q_u, q_uu = jp.joint_geometry(ARM, "up", np.full(u.shape, i), u)
+        q, q_u, q_uu = joint_geometry(jp, ARM, "up", np.full(u.shape, i), u)
         np.testing.assert_allclose(q, a + u[:, None] * (b - a), atol=1e-15)
         np.testing.assert_array_equal(q_u, np.broadcast_to(b - a, q_u.shape))
         assert not np.any(q_uu)

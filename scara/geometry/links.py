@@ -42,7 +42,7 @@ import numpy as np
 
 from ..model.arm import Arm
 from .contact import CONTACT_TOL_M
-from .projection import project_onto_segment
+from .projection import project_offset, project_onto_segment
 from .segments import FREE, segments_blocker, segments_hit_convex_polygon, segments_hit_rectangle
 
 if TYPE_CHECKING:
@@ -107,8 +107,8 @@ def segments_distance_rectangle(a: np.ndarray, b: np.ndarray, rect: Rectangle) -
     0 if the segment enters the box (:func:`~scara.geometry.segments.segments_hit_rectangle`); else the least of
     the ends' distances to the box and the corners' distances to the segment (two disjoint convex sets are
     nearest at a vertex of one of them, and a segment's vertices are its ends). The corners are projected one at
-    a time on coordinate arrays (:func:`~scara.geometry.projection.project_onto_segment`'s arithmetic, written
-    out), which spares the stacked copies.
+    a time on coordinate arrays (:func:`~scara.geometry.projection.project_offset`), which spares the stacked
+    copies.
     """
     (ux, uy), (vx, vy) = rect.axes
     cx, cy = rect.center
@@ -124,13 +124,9 @@ def segments_distance_rectangle(a: np.ndarray, b: np.ndarray, rect: Rectangle) -
     d = np.minimum(to_box(ax, ay), to_box(bx, by))
     dx, dy = bx - ax, by - ay
     dd = dx * dx + dy * dy
-    moving = dd > 0
     for sx, sy in ((-hw, -hh), (hw, -hh), (hw, hh), (-hw, hh)):
-        px, py = sx - ax, sy - ay
-        t = np.divide(px * dx + py * dy, dd, out=np.zeros(len(dd)), where=moving)
-        t += 0.0  # -0.0 becomes +0.0, as in the shared projection
-        np.clip(t, 0.0, 1.0, out=t)
-        d = np.minimum(d, np.hypot(px - t * dx, py - t * dy))
+        _, ox, oy = project_offset(sx - ax, sy - ay, dx, dy, dd)
+        d = np.minimum(d, np.hypot(ox, oy))
     return np.where(segments_hit_rectangle(a, b, rect, 0.0), 0.0, d)
 
 

@@ -8,7 +8,7 @@ point is the foot clamped to ``[0, 1]``. A segment of zero length
 ``t`` is always ``+0.0``, as from a dot product summed from zero (never
 ``-0.0``, which ``(-0.0) + (-0.0)`` would give).
 
-Both functions return the parameter and the offset ``p - (a + t (b - a))``
+Each function returns the parameter and the offset ``p - (a + t (b - a))``
 as its two components, so that callers finish as they need (the squared
 length against a squared radius, :func:`numpy.hypot` for a distance) without
 stacking and slicing coordinates. All arrays broadcast: ``p``, ``a`` and
@@ -34,8 +34,15 @@ def project_onto_segment(p, a, b) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 def _project(p, a, b, clamp: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     dx, dy = b[..., 0] - a[..., 0], b[..., 1] - a[..., 1]
-    px, py = p[..., 0] - a[..., 0], p[..., 1] - a[..., 1]
     dd = dx * dx + dy * dy
+    return project_offset(p[..., 0] - a[..., 0], p[..., 1] - a[..., 1], dx, dy, dd, clamp)
+
+
+def project_offset(px, py, dx, dy, dd, clamp: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The projection on coordinate arrays: ``(px, py) = p - a``, ``(dx, dy) = b - a`` and ``dd = |b - a|^2``
+    given, ``(t, ox, oy)`` as :func:`project_onto_segment` (``clamp``) or :func:`project_onto_line` return them.
+    For callers that project several points on the same segments (the corners of a box) and work in a frame of
+    their own."""
     t = np.divide(px * dx + py * dy, dd, out=np.zeros(np.broadcast(px, dd).shape), where=dd > 0)
     t += 0.0  # -0.0 becomes +0.0, nothing else changes
     if clamp:

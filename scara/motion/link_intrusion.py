@@ -233,7 +233,7 @@ def link_contacts(motion, scenario, *, rate_hz: float | None = None) -> LinkCont
         parts.append((group_row, np.full(len(group_row), j + 1), a[group_row] + group_s[:, None] * d[group_row],
                       a[group_row] + group_e[:, None] * d[group_row]))
         if k:
-            pen[:, j] = np.maximum(np.max(np.stack([penetration(a, b, ob, radius) for ob in obstacles]), axis=0), 0.0)
+            pen[:, j] = np.maximum(np.max(np.stack([ob.penetration(a, b, radius) for ob in obstacles]), axis=0), 0.0)
     row, link, p0, p1 = (np.concatenate(x) for x in zip(*parts))
     order = np.lexsort((link, row))
     return LinkContacts(t, q, radius, meets, inside_len, pen, row[order], link[order], p0[order], p1[order])
@@ -308,16 +308,6 @@ def _merge(starts, stops):
     total = np.zeros(n)
     np.add.at(total, group_row, group_e - group_s)
     return total, group_row, group_s, group_e
-
-
-def penetration(a: np.ndarray, b: np.ndarray, obstacle, radius_m: float = 0.0) -> np.ndarray:
-    """(N,) the largest ``radius_m - d(p)`` over the points ``p`` of each segment ``ab``, ``d`` the signed
-    distance to the obstacle's boundary (negative inside): > 0 iff the capsule meets the interior (module docstring;
-    the obstacle's own :meth:`~scara.geometry.obstacles.Obstacle.penetration`).
-
-    Closed form for discs and convex polygons; NaN for a non-convex polygon.
-    """
-    return obstacle.penetration(a, b, radius_m)
 
 
 def _scenario_parts(scenario):

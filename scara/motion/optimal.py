@@ -14,7 +14,7 @@ piece (edge) ``i`` the path coordinate is the arc length ``s in [0, L_i]``
 within the piece (in m for a hand path, rad for a joint path), and the
 joint geometry ``q(s)``, ``dq/ds``, ``d2q/ds2`` is evaluated exactly at
 each grid point (the path's own
-:meth:`~scara.motion.path.PathGeometry.joint_geometry`: inverse kinematics
+:func:`~scara.motion.path.joint_geometry`: inverse kinematics
 and its rates for a hand path, the straight joint edge for a joint path). No spline is fitted through the waypoints (a cubic spline
 overshoots the checked edges, toppra issues 9 and 13). With
 ``q' = q_s s'`` and ``q'' = q_s s'' + q_ss s'^2``, eq. (3) becomes
@@ -70,6 +70,7 @@ import numpy as np
 from ..model.arm import Arm, Elbow, forward_kinematics
 from ..model.dynamics import Gravity, inverse_dynamics
 from .limits import Limits
+from .path import joint_geometry
 
 #: Default joint limits of the time-optimal timing (the module docstring gives the reasons):
 #: 3 rad/s, 20 rad/s^2, 60 N m at joint 1 and 20 N m at joint 2.
@@ -193,7 +194,7 @@ def optimal_scaling(path, arm: Arm, elbow: Elbow, gravity: Gravity, limits: Limi
     sizes = grid_sizes(path, arm, elbow, grid_intervals)
     pieces = np.repeat(np.arange(n_pieces), sizes + 1)
     u = np.concatenate([np.linspace(0.0, 1.0, k + 1) for k in sizes])
-    q, q_u, q_uu = path.joint_geometry(arm, elbow, pieces, u)
+    q, q_u, q_uu = joint_geometry(path, arm, elbow, pieces, u)
     length = path.lengths[pieces][:, None]
     q_s, q_ss = q_u / length, q_uu / length**2
     if not (np.all(np.isfinite(q_s)) and np.all(np.isfinite(q_ss))):
@@ -263,7 +264,7 @@ def grid_sizes(path, arm: Arm, elbow: Elbow, min_intervals: int = GRID_INTERVALS
     if not (isinstance(min_intervals, (int, np.integer)) and min_intervals >= 1):
         raise ValueError(f"grid_intervals must be a positive integer, got {min_intervals!r}")
     m, k = len(path.lengths), GRID_PROBE_INTERVALS + 1
-    q, q_u, _ = path.joint_geometry(arm, elbow, np.repeat(np.arange(m), k), np.tile(np.linspace(0.0, 1.0, k), m))
+    q, q_u, _ = joint_geometry(path, arm, elbow, np.repeat(np.arange(m), k), np.tile(np.linspace(0.0, 1.0, k), m))
     q, q_u = q.reshape(m, k, 2), q_u.reshape(m, k, 2)
     joint_length = np.sum(np.linalg.norm(np.diff(q, axis=1), axis=2), axis=1)
     rate = np.linalg.norm(q_u, axis=2)

@@ -87,11 +87,6 @@ class PathGeometry(Protocol):
         (``elbow``: the inverse-kinematics branch, where the path needs one)."""
         ...
 
-    def joint_geometry(self, arm: Arm, elbow: Elbow, i, u) -> Motion:
-        """``q``, ``dq/du`` and ``d2q/du2`` [rad] on pieces ``i`` at fractions ``u``: what a time-optimal scaling
-        needs (``q' = (dq/du) u'``, ``q'' = (dq/du) u'' + (d2q/du2) u'^2``)."""
-        ...
-
     def hand_vertices(self, arm: Arm) -> np.ndarray:
         """The hand at each vertex [m], (m, 2)."""
         ...
@@ -143,6 +138,14 @@ def at_arc_length(path: PathGeometry, s) -> tuple[np.ndarray, np.ndarray, np.nda
         return p, p_u, p_uu
     length = path.lengths[i][..., None]
     return p, p_u / length, p_uu / length**2
+
+
+def joint_geometry(path: PathGeometry, arm: Arm, elbow: Elbow, i, u) -> Motion:
+    """``q``, ``dq/du`` and ``d2q/du2`` [rad] on pieces ``i`` at fractions ``u``: the path's joint motion of its
+    :meth:`~PathGeometry.piece` with ``u' = 1``, ``u'' = 0``, what a time-optimal scaling needs (``q' = (dq/du) u'``,
+    ``q'' = (dq/du) u'' + (d2q/du2) u'^2``). On a hand path ``dq/du`` is unbounded at the singular arm (``q2`` goes
+    like the square root of the distance from the reach circle); on a joint path it is the straight edge, exact."""
+    return path.joint_motion(*path.piece(i, u), arm, elbow)
 
 
 def _straight_pieces(vertices: np.ndarray, i, u):
@@ -211,12 +214,6 @@ class HandPath:
         """Inverse kinematics on ``elbow``, ``q' = J^-1 x'``, ``q'' = J^-1 (x'' - J' q')``, least squares where
         the arm is singular (:func:`scara.motion.rates.joints_from_hand`); ``q1`` unwrapped along the first axis."""
         return joints_from_hand(p, pd, pdd, arm, elbow)
-
-    def joint_geometry(self, arm: Arm, elbow: Elbow, i, u) -> Motion:
-        """:meth:`joint_motion` of :meth:`piece`: the joint rates of the motion with ``u' = 1``, ``u'' = 0``. At the
-        singular arm ``dq/du`` is unbounded (``q2`` goes like the square root of the distance from the reach
-        circle)."""
-        return self.joint_motion(*self.piece(i, u), arm, elbow)
 
     def hand_vertices(self, arm: Arm) -> np.ndarray:
         """The polyline's vertices [m]."""
@@ -296,10 +293,6 @@ class JointPath:
         """The motion itself: the path's coordinates are the joints' [rad] (``elbow`` is not used: the
         configurations fix the branch)."""
         return p, pd, pdd
-
-    def joint_geometry(self, arm: Arm, elbow: Elbow, i, u) -> Motion:
-        """:meth:`piece`: the straight joint edge, exact."""
-        return self.piece(i, u)
 
     def hand_vertices(self, arm: Arm) -> np.ndarray:
         """Forward kinematics of the vertices [m]."""

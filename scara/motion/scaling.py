@@ -12,7 +12,7 @@ The time-optimal scaling under joint speed, acceleration and torque limits
 protocol: on a polyline the motion must rest at every corner, so it is one
 rest-to-rest problem per piece (``u' = 0`` at both ends), solved over the
 piece's joint-space geometry ``q(u), dq/du, d2q/du2``
-(:meth:`scara.motion.path.PathGeometry.joint_geometry`).
+(:func:`scara.motion.path.joint_geometry`).
 """
 
 from __future__ import annotations

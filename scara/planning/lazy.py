@@ -45,7 +45,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .search import reduced_astar
+from .metrics import nearest_distance
+from .search import adj_matrix, reduced_astar
 
 #: The first round's bound on ``g + h``: this many times the heuristic at the start; a later round's:
 #: this many times the last round's cost.
@@ -72,16 +73,11 @@ def lazy_search(roadmap, edges, starts, goals, start_emb, goal_emb):
     the result in the form of the eager :func:`scara.planning.query.link_search`,
     and the number of searches run. ``edges`` is the (counting) edge checker.
     """
-    from scipy.sparse import csr_matrix
-
     metric, cand, n, adj = roadmap.metric, roadmap.candidates, roadmap.n_nodes, roadmap.adjacency
     start_links, goal_links = _Links(roadmap, start_emb, roadmap.k), _Links(roadmap, goal_emb, roadmap.k)
     n_starts = len(starts)
     # The heuristic: distance to the nearest goal configuration, at every node and start configuration.
-    targets = np.vstack([roadmap.embedding, start_emb])
-    h = metric.distance(targets, goal_emb[0])
-    for g in goal_emb[1:]:
-        h = np.minimum(h, metric.distance(targets, g))
+    h = nearest_distance(metric, np.vstack([roadmap.embedding, start_emb]), goal_emb)
 
     # The search graph: the roadmap's arcs, then one row per start configuration (ids n ...), then a
     # source (id n + n_starts) with an arc to each start configuration; weights reduced by h.
@@ -101,7 +97,7 @@ def lazy_search(roadmap, edges, starts, goals, start_emb, goal_emb):
     starts_of = np.repeat(np.arange(n, n + n_starts), counts)
     reduced[arcs:arcs + len(order)] = np.maximum(start_links.weight[order] - h[starts_of] + h[start_links.node[order]], 0.0)
     reduced[arcs + len(order):] = h[n:n + n_starts]  # the source's arcs: 0 - 0 + h(start configuration)
-    graph = csr_matrix((reduced, indices, indptr), shape=(size, size))
+    graph = adj_matrix(reduced, indices, indptr, size)
     points = roadmap.points
     goal_h = h[goal_links.node]
 

@@ -49,6 +49,15 @@ def check_metric(metric: str) -> None:
         raise ValueError(f"unknown metric {metric!r}; choose one of: {', '.join(METRICS)}")
 
 
+def nearest_distance(metric, emb: np.ndarray, targets: np.ndarray) -> np.ndarray:
+    """Each embedded state's distance under ``metric`` to the nearest of the embedded ``targets`` (at least one):
+    the query's heuristic to the nearest goal state, and its lower bound from the nearest start state."""
+    d = metric.distance(emb, targets[0])
+    for t in targets[1:]:
+        d = np.minimum(d, metric.distance(emb, t))
+    return d
+
+
 class MetricSpace:
     """Hand positions embedded so that a KD-tree answers neighbour queries under ``metric``
     (a :class:`~scara.planning.interfaces.Metric`)."""

@@ -35,7 +35,7 @@ import numpy as np
 
 from .._arrays import check_positive_int, check_seed
 from .lazy import lazy_search
-from .neighbours import FixedK, KStar
+from .neighbours import neighbour_rule
 from .problem import EndError, Problem, make_problem  # noqa: F401  (EndError: public here too)
 from .query import PlanResult, link_search, query  # noqa: F401  (PlanResult: public here too)
 from .roadmap import Candidates, Roadmap, build  # noqa: F401  (Candidates: public here too)
@@ -80,8 +80,9 @@ class PRM:
     # ---- the rules ---------------------------------------------------------------------------
 
     def neighbour_rule(self):
-        """Each node tries its ``k`` nearest (:class:`~scara.planning.neighbours.FixedK`)."""
-        return FixedK(self.k)
+        """The planner's neighbour rule (:func:`~scara.planning.neighbours.neighbour_rule`): each node tries its
+        ``k`` nearest (:class:`~scara.planning.neighbours.FixedK`), or ``k(n)`` for the starred planners."""
+        return neighbour_rule(self.name, self.k, self.problem.space.dim)
 
     search = staticmethod(link_search)
 
@@ -161,9 +162,6 @@ class PRMStar(PRM):
 
     name = "prm*"
 
-    def neighbour_rule(self):
-        return KStar(self.problem.space.dim)
-
 
 class LazyPRM(PRM):
     """Lazy PRM (Bohlin and Kavraki 2000): PRM's roadmap, its edges checked only when a shortest path uses them
@@ -178,9 +176,6 @@ class LazyPRMStar(LazyPRM):
     """Lazy PRM*: PRM*'s roadmap, checked lazily."""
 
     name = "lazy-prm*"
-
-    def neighbour_rule(self):
-        return KStar(self.problem.space.dim)
 
 
 #: The planners by name (:data:`scara.planning.settings.PLANNER_NAMES`).

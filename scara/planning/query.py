@@ -29,6 +29,7 @@ import time
 import numpy as np
 
 from ..geometry.polyline import polyline_length
+from .metrics import nearest_distance
 from .search import astar
 
 
@@ -215,18 +216,11 @@ def link_search(roadmap, edges, starts, goals, start_emb, goal_emb):
         inner = ids < n
         targets[inner] = roadmap.embedding[ids[inner]]
         targets[ids == n], targets[ids == n + 1] = start_emb[0], goal_emb[0]
-        h = metric.distance(targets, goal_emb[0])
-        for g in goal_emb[1:]:
-            h = np.minimum(h, metric.distance(targets, g))
-        return h
+        return nearest_distance(metric, targets, goal_emb)
 
     def lower(ids: np.ndarray) -> np.ndarray:
         """The metric distance from the nearest start configuration: no path to a node is shorter."""
-        emb = roadmap.embedding[ids]
-        d = metric.distance(emb, start_emb[0])
-        for s in start_emb[1:]:
-            d = np.minimum(d, metric.distance(emb, s))
-        return d
+        return nearest_distance(metric, roadmap.embedding[ids], start_emb)
 
     route = astar(roadmap.adjacency, roadmap.arc_weight, links[0], links[1], heuristic, lower)
     if route is None:

@@ -103,10 +103,7 @@ class Adjacency:
 
     def matrix(self, arc_weight: np.ndarray):
         """The arcs as a :class:`scipy.sparse.csr_array` of the given weights (explicit zeros are arcs too)."""
-        from scipy.sparse import csr_array  # scipy.sparse loads with the first search, not with `import scara`
-
-        n = self.n_nodes
-        return csr_array((arc_weight, self.indices, self.indptr), shape=(n, n))
+        return adj_matrix(arc_weight, self.indices, self.indptr, self.n_nodes)
 
 
 def edge_keys(u: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -183,7 +180,7 @@ def cost_to_goal(adj: Adjacency, arc_weight: np.ndarray, goal_nodes: np.ndarray,
 
 def adj_matrix(weight: np.ndarray, indices: np.ndarray, indptr: np.ndarray, size: int):
     """A :class:`scipy.sparse.csr_array` of CSR arrays (explicit zeros are arcs to csgraph)."""
-    from scipy.sparse import csr_array
+    from scipy.sparse import csr_array  # scipy.sparse loads with the first search, not with `import scara`
 
     return csr_array((weight, indices, indptr), shape=(size, size))
 

@@ -71,11 +71,6 @@ class PRMSettings:
         if not isinstance(self.try_direct, bool):
             raise SettingsError("try_direct", f"try_direct must be True or False, got {self.try_direct!r}")
 
-    @property
-    def lazy(self) -> bool:
-        """The planner checks edges only when a shortest path uses them."""
-        return self.planner.startswith("lazy")
-
     def rule(self, dim: int):
         """The neighbour rule in a space of dimension ``dim`` (:func:`~scara.planning.neighbours.neighbour_rule`)."""
         return neighbour_rule(self.planner, self.k, dim)
