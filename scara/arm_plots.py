@@ -492,11 +492,10 @@ def paper_plan_figure(result, optimum=None, title: str | None = None, *, pyplot:
                        pyplot=pyplot)
 
 
-#: A space's own figure of a plan, by the space's registered name; a space without one gets :func:`arm_plan_figure`.
-PLAN_FIGURES = {}
-PLAN_FIGURES["hand"] = paper_plan_figure
+#: The figure of a plan, by the kind its space names (:attr:`~scara.planning.interfaces.StateSpace.plan_figure`).
+PLAN_FIGURES = {"paper": paper_plan_figure, "arm": arm_plan_figure}
 
 
 def plan_figure_of(result, optimum=None, title: str | None = None, *, pyplot: bool = True):
-    """The figure of a plan in its space (:data:`PLAN_FIGURES`, else :func:`arm_plan_figure`)."""
-    return PLAN_FIGURES.get(result.space, arm_plan_figure)(result, optimum, title, pyplot=pyplot)
+    """The figure of a plan in its space: the one of the kind the space names (:data:`PLAN_FIGURES`)."""
+    return PLAN_FIGURES[result.problem.space.plan_figure](result, optimum, title, pyplot=pyplot)

@@ -220,3 +220,18 @@ def test_figures_without_pyplot(tmp_path):
     assert len(hatched) == 1 and len(hatched[0].get_paths()) == int((~study["found"]).sum())
     with pytest.raises(ValueError, match="tau2"):
         ap.joint_motion_figure([("a", motion_table(1.0).drop(columns="tau2"))], pyplot=False)
+
+
+def test_a_plan_is_drawn_as_the_figure_its_space_names(monkeypatch):
+    from scara.planning.prm import plan
+    from scara.planning.spaces import space_class, space_names
+
+    assert ap.PLAN_FIGURES == {"paper": ap.paper_plan_figure, "arm": ap.arm_plan_figure}
+    assert {space_class(name).plan_figure for name in space_names()} <= set(ap.PLAN_FIGURES)
+    drawn = []
+    for kind in ap.PLAN_FIGURES:
+        monkeypatch.setitem(ap.PLAN_FIGURES, kind,
+                            lambda result, optimum, title, *, pyplot, kind=kind: drawn.append((kind, result.space)))
+    for name in ("hand", "joint"):
+        ap.plan_figure_of(plan(load_scenario("circles"), 100, seed=0, space=name), pyplot=False)
+    assert drawn == [("paper", "hand"), ("arm", "joint")]
