@@ -797,12 +797,12 @@ def main(argv=None) -> int:
     planners_met = _planners_section(args.reps)
     if args.planners_only:
         return 1 if args.check and not planners_met else 0
-    joint_met = _joint_section(args.reps)
+    joint_met, joint = _joint_section(args.reps)
     if args.joint_only:
         return 1 if args.check and not joint_met else 0
     online_met = _online_section()
     table = run(args.n, args.reps)
-    core_met = _core_section(args.reps, table[table["n"] >= 1000], joint_run((1000,), args.reps))
+    core_met = _core_section(args.reps, table[table["n"] >= 1000], joint)  # the joint section's n = 1000 rows
     print(f"\n{info['cpu']} ({info['cores']} cores); Python {info['python']}, numpy {info['numpy']}, "
           f"scipy {info['scipy']}, networkx {info['networkx']}; k = {DEFAULT_K}; medians of {args.reps} repetitions")
     with pd.option_context("display.width", 200, "display.max_columns", 30):
@@ -827,7 +827,9 @@ def main(argv=None) -> int:
 
 
 def _core_section(reps: int, plans: pd.DataFrame | None = None, joint: pd.DataFrame | None = None) -> bool:
-    """Run (or take) the core's measurements, print them and the targets' table; True if every target was met."""
+    """Run (or take) the core's measurements, print them and the targets' table; True if every target was met.
+
+    ``joint``: a :func:`joint_run` table with n = 1000 rows (its other rows are not used); None runs it at 1000."""
     plans = run(SIZES[1:], reps) if plans is None else plans
     joint = joint_run((1000,), reps) if joint is None else joint
     imports = import_run()
@@ -859,14 +861,15 @@ def _planners_section(reps: int) -> bool:
     return bool(targets["met"].all()) and sweep_met
 
 
-def _joint_section(reps: int) -> bool:
-    """Run, print and check the joint-space benchmark; True if every target was met."""
+def _joint_section(reps: int) -> tuple[bool, pd.DataFrame]:
+    """Run, print and check the joint-space benchmark: True if every target was met, and its table (the core
+    section takes its n = 1000 rows)."""
     joint = joint_run(reps=reps)
     _print_section(f"whole arm: joint-space plan (certified edges, whole-arm base) against the hand-space plan, "
                    f"medians of {reps} seeds, interleaved:", joint, ".3f")
     targets = check_joint_targets(joint)
     _print_targets(targets)
-    return bool(targets["met"].all())
+    return bool(targets["met"].all()), joint
 
 
 def _print_section(heading: str, table: pd.DataFrame, digits: str = ".4g") -> None:

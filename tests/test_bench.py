@@ -88,7 +88,8 @@ def test_bench_check_flag_sets_the_exit_code(monkeypatch, capsys):
     fake = pd.DataFrame([{"map": "circles", "n": 1000, "median_ms": 7.0, "ratio_to_floor": 2.1, "peak_mb": 3.0,
                           "floor_ms": 3.3}])
     monkeypatch.setattr(bench, "run", lambda sizes, reps: fake)
-    monkeypatch.setattr(bench, "joint_run", lambda *args, **kwargs: FAKE_JOINT)
+    joint_runs = []  # the arguments of each joint_run call
+    monkeypatch.setattr(bench, "joint_run", lambda *args, **kwargs: joint_runs.append((args, kwargs)) or FAKE_JOINT)
     # The core's import and loaded-roadmap measurements run for real in `make bench`; here their tables, met.
     monkeypatch.setattr(bench, "import_run", lambda: pd.DataFrame(
         [{"import_scara_ms": 180.0, "import_numpy_networkx_ms": 200.0, "ratio": 0.9, "reps": 20}]))
@@ -114,8 +115,12 @@ def test_bench_check_flag_sets_the_exit_code(monkeypatch, capsys):
     # The exact reference's timing runs for real in `make bench`; here its table is given, within its limits.
     monkeypatch.setattr(bench, "reference_run", lambda: pd.DataFrame([{"circles": 200, "median_s": 0.5, "peak_mb": 58.0}]))
     assert bench.main(["--n", "1000"]) == 0
+    assert len(joint_runs) == 1  # the joint section's; the core section takes its n = 1000 rows
     assert bench.main(["--n", "1000", "--check"]) == 1
     assert "NO" in capsys.readouterr().out
+    joint_runs.clear()
+    assert bench.main(["--core-only", "--reps", "3"]) == 0
+    assert joint_runs == [(((1000,), 3), {})]  # alone, the core section runs the joint plan at n = 1000 itself
     assert bench.main(["--planners-only", "--check"]) == 0  # every planner target met in the given tables
     planners.loc[0, "prm*_ratio"] = 1.007
     assert bench.main(["--planners-only", "--check"]) == 1
