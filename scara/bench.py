@@ -57,14 +57,18 @@ from .world.scenario import load_scenario
 SIZES = (100, 1000, 10_000, 100_000)
 REPS = 20
 
+#: The upper limits of the plan over the floor [-] at every size, and of its peak memory [MB] at n = 100 000
+#: (:data:`TARGETS`, :func:`core_table`).
+FLOOR_TARGET = 1.4
+PEAK_MB_TARGET = 200.0
 #: The targets, on the 2-core machine: (what, n, column, upper limit). Times
 #: are ratios to the floor measured in the same run, since absolute times on
 #: this machine swing by up to 90 % from one minute to the next.
 TARGETS = (
-    ("plan / floor [-]", 1000, "ratio_to_floor", 1.4),
-    ("plan / floor [-]", 10_000, "ratio_to_floor", 1.4),
-    ("plan / floor [-]", 100_000, "ratio_to_floor", 1.4),
-    ("peak memory [MB]", 100_000, "peak_mb", 200.0),
+    ("plan / floor [-]", 1000, "ratio_to_floor", FLOOR_TARGET),
+    ("plan / floor [-]", 10_000, "ratio_to_floor", FLOOR_TARGET),
+    ("plan / floor [-]", 100_000, "ratio_to_floor", FLOOR_TARGET),
+    ("peak memory [MB]", 100_000, "peak_mb", PEAK_MB_TARGET),
 )
 
 
@@ -237,13 +241,13 @@ def core_table(plans: pd.DataFrame, joint: pd.DataFrame, imports: pd.DataFrame, 
     rows = []
     for _, r in plans.iterrows():
         rows.append({"measure": "hand plan / floor", "map": r["map"], "n": r["n"], "ratio": r["ratio_to_floor"],
-                     "target": 1.4, "absolute": f"{r['median_ms']:.4g} / {r['floor_ms']:.4g} ms"})
+                     "target": FLOOR_TARGET, "absolute": f"{r['median_ms']:.4g} / {r['floor_ms']:.4g} ms"})
     for _, r in plans[plans["n"] == plans["n"].max()].iterrows():
         rows.append({"measure": "peak memory [MB]", "map": r["map"], "n": r["n"], "ratio": r["peak_mb"],
-                     "target": 200.0, "absolute": f"{r['peak_mb']:.4g} MB"})
+                     "target": PEAK_MB_TARGET, "absolute": f"{r['peak_mb']:.4g} MB"})
     for _, r in joint[joint["n"] == 1000].iterrows():
         rows.append({"measure": "joint plan / hand plan", "map": r["map"], "n": r["n"], "ratio": r["ratio_to_hand"],
-                     "target": 2.0, "absolute": f"{r['joint_ms']:.4g} / {r['hand_ms']:.4g} ms"})
+                     "target": JOINT_HAND_TARGET, "absolute": f"{r['joint_ms']:.4g} / {r['hand_ms']:.4g} ms"})
     for _, r in imports.iterrows():
         rows.append({"measure": "import scara / import numpy, networkx", "map": "", "n": 0, "ratio": r["ratio"],
                      "target": IMPORT_TARGET,
@@ -259,9 +263,11 @@ def core_table(plans: pd.DataFrame, joint: pd.DataFrame, imports: pd.DataFrame, 
 
 #: The whole arm: joint-space plan against the hand-space plan of the same run, at these sizes.
 JOINT_SIZES = (1000, 10_000)
+#: The upper limit of the joint plan over the hand plan [-] at n = 1000 (:data:`JOINT_TARGETS`, :func:`core_table`).
+JOINT_HAND_TARGET = 2.0
 #: Targets of the joint-space plan: (what, n, column, upper limit).
 JOINT_TARGETS = (
-    ("joint plan / hand plan [-]", 1000, "ratio_to_hand", 2.0),
+    ("joint plan / hand plan [-]", 1000, "ratio_to_hand", JOINT_HAND_TARGET),
     ("joint plan peak memory [MB]", 1000, "peak_mb", 50.0),
 )
 #: Configurations per edge of the dense re-check of every returned joint path (outside the timing).

@@ -212,7 +212,7 @@ def test_online_targets_and_the_online_only_flag(monkeypatch, capsys):
 
 
 def test_loaded_roadmaps_answer_as_built_and_the_core_table_checks_each_target():
-    from scara.bench import core_table, import_run, loaded_run
+    from scara.bench import JOINT_TARGETS, TARGETS, core_table, import_run, loaded_run
 
     loaded = loaded_run(n=300, reps=2, maps=("circles",))
     assert loaded["same_answers"].all() and (loaded[["build_ms", "load_ms", "loaded_query_ms"]] > 0).all().all()
@@ -224,3 +224,7 @@ def test_loaded_roadmaps_answer_as_built_and_the_core_table_checks_each_target()
     met = {r.measure: r.met for r in table.itertuples()}
     assert met == {"hand plan / floor": False, "peak memory [MB]": True, "joint plan / hand plan": True,
                    "import scara / import numpy, networkx": True, "query on a loaded roadmap / building it": False}
+    limits = dict(zip(table["measure"], table["target"]))  # the same limits as the targets' tables
+    assert {t[3] for t in TARGETS if t[2] == "ratio_to_floor"} == {limits["hand plan / floor"]}
+    assert {t[3] for t in TARGETS if t[2] == "peak_mb"} == {limits["peak memory [MB]"]}
+    assert {t[3] for t in JOINT_TARGETS if t[2] == "ratio_to_hand"} == {limits["joint plan / hand plan"]}
