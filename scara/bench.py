@@ -674,7 +674,7 @@ def _warm_and_cold(dyn, logs, samples: int) -> dict:
         cold.append(t2 - t1)
         guard.append(t3 - t2)
         same &= path_c is not None and path_w is not None and math.isclose(
-            _path_cost(dyn, path_w), _path_cost(dyn, path_c), rel_tol=1e-9, abs_tol=1e-12)
+            dyn.path_cost(path_w), dyn.path_cost(path_c), rel_tol=1e-9, abs_tol=1e-12)
     med = (lambda x: 1e3 * float(np.median(x)) if x else math.nan)
     return {"found": len(found), "warm_ms": med(warm), "cold_ms": med(cold), "connected_ms": med(guard),
             "samples": len(warm), "same_cost": bool(same)}
@@ -682,10 +682,6 @@ def _warm_and_cold(dyn, logs, samples: int) -> dict:
 
 #: The node a search started from, in the text of an episode's ``"replan"`` event.
 _FROM_NODE = re.compile(r"from node (\d+)")
-
-
-def _path_cost(dyn, nodes) -> float:
-    return dyn.path_cost(nodes)
 
 
 def check_online_targets(table: pd.DataFrame) -> pd.DataFrame:
