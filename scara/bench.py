@@ -51,6 +51,7 @@ from .planning.neighbours import unique_pairs
 from .planning.problem import make_problem
 from .planning.prm import DEFAULT_K, PRMSettings, load_planner, make_planner, plan
 from .planning.samplers import sample_free
+from .planning.spaces import space_class
 from .world.generators import random_circles
 from .world.scenario import load_scenario
 
@@ -287,7 +288,7 @@ def joint_run(sizes=JOINT_SIZES, reps: int = REPS, k: int = DEFAULT_K, maps=("ci
     jobs = [(m, n) for m in maps for n in sizes]
     for name, n in tqdm(jobs, desc="joint space", unit="case"):
         hand_sc = load_scenario(name)
-        sc = make_problem(hand_sc, "joint").scenario  # the arm at the whole-arm base
+        sc = space_class("joint").placed(hand_sc)  # the arm at the whole-arm base
         plan(sc, n, k, seed=reps, space="joint")  # warm-up, not timed
         plan(hand_sc, n, k, seed=reps)
         joint_s, hand_s, phases, found, dense_ok, costs = [], [], [], 0, True, []
