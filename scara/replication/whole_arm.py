@@ -262,7 +262,7 @@ def whole_arm_page(scenario, n: int = FIGURE_N, seed: int = 0, cells: int = REFE
     hand = plan_in_space(scenario, "hand", n, seed=seed)
     joint = plan_in_space(scenario, "joint", n, seed=seed)
     whole = joint.scenario
-    reference = JointSpace(whole).reference(cells)
+    reference = joint.result.problem.space.reference(cells)  # the joint plan's space, on ``whole``
     at_hand = None if whole.arm.base_xy_m == scenario.arm.base_xy_m else JointSpace(scenario).reference(cells)
     return WholeArmPage(scenario.name, scenario, hand, joint, reference, at_hand)
 
