@@ -13,6 +13,7 @@ from scara.cli import main
 from scara.geometry.polyline import polyline_length
 from scara.planning.prm import plan
 from scara.planning.hand.reference import shortest_path
+from scara.planning.interfaces import Optimum
 from scara.study.sweep import KEY_COLUMNS, load_spec, run_one, run_sweep
 from scara.world.scenario import load_scenario
 
@@ -161,7 +162,7 @@ def test_uses_passage_asks_the_scenario_passage_about_the_hand_path():
     scenario = dataclasses.replace(spec.scenarios[0])
     object.__setattr__(scenario, "passage", LeftOf())
     runs = spec.runs()
-    best = (1.0, "m", "exact", "length_m", ("euclidean",))  # what sweep.optimum gives: value, unit, kind, measure, metrics
+    best = Optimum(1.0, "m", "exact", "a stand-in", "length_m", ("euclidean",), None)  # as sweep.optimum gives it
     rows = [run_one(run, scenario, best) for run in runs]
     for run, row in zip(runs, rows):
         path = plan(scenario, 80, 10, seed=run.seed).path

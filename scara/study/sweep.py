@@ -109,6 +109,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..planning.interfaces import Optimum
 from ..planning.metrics import METRICS
 from ..planning.problem import make_problem
 from ..planning.prm import DEFAULT_K, PLANNERS, PRMSettings, SettingsError, plan
@@ -376,23 +377,21 @@ def _sample_counts(value, fail) -> tuple[int, ...]:
 # ---- one run -------------------------------------------------------------------------------
 
 
-def optimum(scenario, space: str) -> tuple[float, str, str, str, tuple[str, ...]]:
-    """``(value, unit, kind, measure, metrics)`` of the space's optimum oracle
-    (:attr:`scara.planning.problem.Problem.optimum`, :class:`scara.planning.interfaces.Optimum`): the exact shortest
-    hand path [m], or in the joint space the grid reference [rad]; ``value`` is NaN if no collision-free path exists.
-    ``scenario`` is the map as loaded."""
-    best = make_problem(scenario, space).optimum
-    return (best.value if best.found else math.nan), best.unit, best.kind, best.measure, best.metrics
+def optimum(scenario, space: str) -> Optimum:
+    """The space's optimum oracle (:attr:`scara.planning.problem.Problem.optimum`): the exact shortest hand path
+    [m], or in the joint space the grid reference [rad]; its ``value`` is None if no collision-free path exists.
+    Without its ``reference`` (the method's own path or grid: no row needs it, and the tasks that carry it to the
+    workers stay small). ``scenario`` is the map as loaded."""
+    return dataclasses.replace(make_problem(scenario, space).optimum, reference=None)
 
 
-def run_one(run: Run, scenario, best: tuple) -> dict:
+def run_one(run: Run, scenario, best: Optimum) -> dict:
     """Plan one run on ``scenario`` (the map as loaded) and return its row (module docstring).
 
-    ``best`` is :func:`optimum` of the map and the run's space.
+    ``best`` is :func:`optimum` of the map and the run's space (its missing value: NaN in the row).
     """
     row = {c: getattr(run, c) for c in KEY_COLUMNS}
-    value, unit, kind, measure, metrics = best
-    row.update(optimum=value, optimum_unit=unit, optimum_kind=kind)
+    row.update(optimum=math.nan if best.value is None else best.value, optimum_unit=best.unit, optimum_kind=best.kind)
     try:
         result = plan(scenario, run.n, run.k_spec, seed=run.seed, metric=run.metric, sampler=run.sampler,
                       planner=run.planner, space=run.space)
@@ -403,7 +402,8 @@ def run_one(run: Run, scenario, best: tuple) -> dict:
     found = bool(result.found)
     length = result.length_m if found else math.nan
     cost = result.cost if found else math.nan
-    ratio = {"length_m": length, "cost": cost}[measure] / value if run.metric in metrics else math.nan
+    ratio = best.ratio_of(length_m=length, cost=cost, metric=run.metric)  # None: no optimum, or not comparable
+    ratio = math.nan if ratio is None else ratio
     passage = result.problem.scenario.passage
     uses = None if passage is None or not found else bool(passage.crosses(result.problem.hand_curve(result.path)))
     row.update(found=found, length_m=length, cost=cost, ratio=ratio, uses_passage=uses,
@@ -555,7 +555,7 @@ def run_sweep(spec: SweepSpec | SweepGrids, jobs: int = 1, scheduler: str | None
     return table
 
 
-def _optimum_task(i: int, space: str, scenario) -> tuple[int, str, tuple]:
+def _optimum_task(i: int, space: str, scenario) -> tuple[int, str, Optimum]:
     return i, space, optimum(scenario, space)
 
 
