@@ -51,20 +51,25 @@ from .planning.neighbours import unique_pairs
 from .planning.problem import make_problem
 from .planning.prm import DEFAULT_K, PRMSettings, load_planner, make_planner, plan
 from .planning.samplers import sample_free
+from .planning.spaces import space_class
 from .world.generators import random_circles
 from .world.scenario import load_scenario
 
 SIZES = (100, 1000, 10_000, 100_000)
 REPS = 20
 
+#: The upper limits of the plan over the floor [-] at every size, and of its peak memory [MB] at n = 100 000
+#: (:data:`TARGETS`, :func:`core_table`).
+FLOOR_TARGET = 1.4
+PEAK_MB_TARGET = 200.0
 #: The targets, on the 2-core machine: (what, n, column, upper limit). Times
 #: are ratios to the floor measured in the same run, since absolute times on
 #: this machine swing by up to 90 % from one minute to the next.
 TARGETS = (
-    ("plan / floor [-]", 1000, "ratio_to_floor", 1.4),
-    ("plan / floor [-]", 10_000, "ratio_to_floor", 1.4),
-    ("plan / floor [-]", 100_000, "ratio_to_floor", 1.4),
-    ("peak memory [MB]", 100_000, "peak_mb", 200.0),
+    ("plan / floor [-]", 1000, "ratio_to_floor", FLOOR_TARGET),
+    ("plan / floor [-]", 10_000, "ratio_to_floor", FLOOR_TARGET),
+    ("plan / floor [-]", 100_000, "ratio_to_floor", FLOOR_TARGET),
+    ("peak memory [MB]", 100_000, "peak_mb", PEAK_MB_TARGET),
 )
 
 
@@ -237,13 +242,13 @@ def core_table(plans: pd.DataFrame, joint: pd.DataFrame, imports: pd.DataFrame, 
     rows = []
     for _, r in plans.iterrows():
         rows.append({"measure": "hand plan / floor", "map": r["map"], "n": r["n"], "ratio": r["ratio_to_floor"],
-                     "target": 1.4, "absolute": f"{r['median_ms']:.4g} / {r['floor_ms']:.4g} ms"})
+                     "target": FLOOR_TARGET, "absolute": f"{r['median_ms']:.4g} / {r['floor_ms']:.4g} ms"})
     for _, r in plans[plans["n"] == plans["n"].max()].iterrows():
         rows.append({"measure": "peak memory [MB]", "map": r["map"], "n": r["n"], "ratio": r["peak_mb"],
-                     "target": 200.0, "absolute": f"{r['peak_mb']:.4g} MB"})
+                     "target": PEAK_MB_TARGET, "absolute": f"{r['peak_mb']:.4g} MB"})
     for _, r in joint[joint["n"] == 1000].iterrows():
         rows.append({"measure": "joint plan / hand plan", "map": r["map"], "n": r["n"], "ratio": r["ratio_to_hand"],
-                     "target": 2.0, "absolute": f"{r['joint_ms']:.4g} / {r['hand_ms']:.4g} ms"})
+                     "target": JOINT_HAND_TARGET, "absolute": f"{r['joint_ms']:.4g} / {r['hand_ms']:.4g} ms"})
     for _, r in imports.iterrows():
         rows.append({"measure": "import scara / import numpy, networkx", "map": "", "n": 0, "ratio": r["ratio"],
                      "target": IMPORT_TARGET,
@@ -259,9 +264,11 @@ def core_table(plans: pd.DataFrame, joint: pd.DataFrame, imports: pd.DataFrame, 
 
 #: The whole arm: joint-space plan against the hand-space plan of the same run, at these sizes.
 JOINT_SIZES = (1000, 10_000)
+#: The upper limit of the joint plan over the hand plan [-] at n = 1000 (:data:`JOINT_TARGETS`, :func:`core_table`).
+JOINT_HAND_TARGET = 2.0
 #: Targets of the joint-space plan: (what, n, column, upper limit).
 JOINT_TARGETS = (
-    ("joint plan / hand plan [-]", 1000, "ratio_to_hand", 2.0),
+    ("joint plan / hand plan [-]", 1000, "ratio_to_hand", JOINT_HAND_TARGET),
     ("joint plan peak memory [MB]", 1000, "peak_mb", 50.0),
 )
 #: Configurations per edge of the dense re-check of every returned joint path (outside the timing).
@@ -281,7 +288,7 @@ def joint_run(sizes=JOINT_SIZES, reps: int = REPS, k: int = DEFAULT_K, maps=("ci
     jobs = [(m, n) for m in maps for n in sizes]
     for name, n in tqdm(jobs, desc="joint space", unit="case"):
         hand_sc = load_scenario(name)
-        sc = make_problem(hand_sc, "joint").scenario  # the arm at the whole-arm base
+        sc = space_class("joint").placed(hand_sc)  # the arm at the whole-arm base
         plan(sc, n, k, seed=reps, space="joint")  # warm-up, not timed
         plan(hand_sc, n, k, seed=reps)
         joint_s, hand_s, phases, found, dense_ok, costs = [], [], [], 0, True, []
@@ -668,7 +675,7 @@ def _warm_and_cold(dyn, logs, samples: int) -> dict:
         cold.append(t2 - t1)
         guard.append(t3 - t2)
         same &= path_c is not None and path_w is not None and math.isclose(
-            _path_cost(dyn, path_w), _path_cost(dyn, path_c), rel_tol=1e-9, abs_tol=1e-12)
+            dyn.path_cost(path_w), dyn.path_cost(path_c), rel_tol=1e-9, abs_tol=1e-12)
     med = (lambda x: 1e3 * float(np.median(x)) if x else math.nan)
     return {"found": len(found), "warm_ms": med(warm), "cold_ms": med(cold), "connected_ms": med(guard),
             "samples": len(warm), "same_cost": bool(same)}
@@ -676,10 +683,6 @@ def _warm_and_cold(dyn, logs, samples: int) -> dict:
 
 #: The node a search started from, in the text of an episode's ``"replan"`` event.
 _FROM_NODE = re.compile(r"from node (\d+)")
-
-
-def _path_cost(dyn, nodes) -> float:
-    return dyn.path_cost(nodes)
 
 
 def check_online_targets(table: pd.DataFrame) -> pd.DataFrame:
@@ -797,12 +800,12 @@ def main(argv=None) -> int:
     planners_met = _planners_section(args.reps)
     if args.planners_only:
         return 1 if args.check and not planners_met else 0
-    joint_met = _joint_section(args.reps)
+    joint_met, joint = _joint_section(args.reps)
     if args.joint_only:
         return 1 if args.check and not joint_met else 0
     online_met = _online_section()
     table = run(args.n, args.reps)
-    core_met = _core_section(args.reps, table[table["n"] >= 1000], joint_run((1000,), args.reps))
+    core_met = _core_section(args.reps, table[table["n"] >= 1000], joint)  # the joint section's n = 1000 rows
     print(f"\n{info['cpu']} ({info['cores']} cores); Python {info['python']}, numpy {info['numpy']}, "
           f"scipy {info['scipy']}, networkx {info['networkx']}; k = {DEFAULT_K}; medians of {args.reps} repetitions")
     with pd.option_context("display.width", 200, "display.max_columns", 30):
@@ -827,7 +830,9 @@ def main(argv=None) -> int:
 
 
 def _core_section(reps: int, plans: pd.DataFrame | None = None, joint: pd.DataFrame | None = None) -> bool:
-    """Run (or take) the core's measurements, print them and the targets' table; True if every target was met."""
+    """Run (or take) the core's measurements, print them and the targets' table; True if every target was met.
+
+    ``joint``: a :func:`joint_run` table with n = 1000 rows (its other rows are not used); None runs it at 1000."""
     plans = run(SIZES[1:], reps) if plans is None else plans
     joint = joint_run((1000,), reps) if joint is None else joint
     imports = import_run()
@@ -859,14 +864,15 @@ def _planners_section(reps: int) -> bool:
     return bool(targets["met"].all()) and sweep_met
 
 
-def _joint_section(reps: int) -> bool:
-    """Run, print and check the joint-space benchmark; True if every target was met."""
+def _joint_section(reps: int) -> tuple[bool, pd.DataFrame]:
+    """Run, print and check the joint-space benchmark: True if every target was met, and its table (the core
+    section takes its n = 1000 rows)."""
     joint = joint_run(reps=reps)
     _print_section(f"whole arm: joint-space plan (certified edges, whole-arm base) against the hand-space plan, "
                    f"medians of {reps} seeds, interleaved:", joint, ".3f")
     targets = check_joint_targets(joint)
     _print_targets(targets)
-    return bool(targets["met"].all())
+    return bool(targets["met"].all()), joint
 
 
 def _print_section(heading: str, table: pd.DataFrame, digits: str = ".4g") -> None:

@@ -88,7 +88,8 @@ def test_bench_check_flag_sets_the_exit_code(monkeypatch, capsys):
     fake = pd.DataFrame([{"map": "circles", "n": 1000, "median_ms": 7.0, "ratio_to_floor": 2.1, "peak_mb": 3.0,
                           "floor_ms": 3.3}])
     monkeypatch.setattr(bench, "run", lambda sizes, reps: fake)
-    monkeypatch.setattr(bench, "joint_run", lambda *args, **kwargs: FAKE_JOINT)
+    joint_runs = []  # the arguments of each joint_run call
+    monkeypatch.setattr(bench, "joint_run", lambda *args, **kwargs: joint_runs.append((args, kwargs)) or FAKE_JOINT)
     # The core's import and loaded-roadmap measurements run for real in `make bench`; here their tables, met.
     monkeypatch.setattr(bench, "import_run", lambda: pd.DataFrame(
         [{"import_scara_ms": 180.0, "import_numpy_networkx_ms": 200.0, "ratio": 0.9, "reps": 20}]))
@@ -114,8 +115,12 @@ def test_bench_check_flag_sets_the_exit_code(monkeypatch, capsys):
     # The exact reference's timing runs for real in `make bench`; here its table is given, within its limits.
     monkeypatch.setattr(bench, "reference_run", lambda: pd.DataFrame([{"circles": 200, "median_s": 0.5, "peak_mb": 58.0}]))
     assert bench.main(["--n", "1000"]) == 0
+    assert len(joint_runs) == 1  # the joint section's; the core section takes its n = 1000 rows
     assert bench.main(["--n", "1000", "--check"]) == 1
     assert "NO" in capsys.readouterr().out
+    joint_runs.clear()
+    assert bench.main(["--core-only", "--reps", "3"]) == 0
+    assert joint_runs == [(((1000,), 3), {})]  # alone, the core section runs the joint plan at n = 1000 itself
     assert bench.main(["--planners-only", "--check"]) == 0  # every planner target met in the given tables
     planners.loc[0, "prm*_ratio"] = 1.007
     assert bench.main(["--planners-only", "--check"]) == 1
@@ -207,7 +212,7 @@ def test_online_targets_and_the_online_only_flag(monkeypatch, capsys):
 
 
 def test_loaded_roadmaps_answer_as_built_and_the_core_table_checks_each_target():
-    from scara.bench import core_table, import_run, loaded_run
+    from scara.bench import JOINT_TARGETS, TARGETS, core_table, import_run, loaded_run
 
     loaded = loaded_run(n=300, reps=2, maps=("circles",))
     assert loaded["same_answers"].all() and (loaded[["build_ms", "load_ms", "loaded_query_ms"]] > 0).all().all()
@@ -219,3 +224,7 @@ def test_loaded_roadmaps_answer_as_built_and_the_core_table_checks_each_target()
     met = {r.measure: r.met for r in table.itertuples()}
     assert met == {"hand plan / floor": False, "peak memory [MB]": True, "joint plan / hand plan": True,
                    "import scara / import numpy, networkx": True, "query on a loaded roadmap / building it": False}
+    limits = dict(zip(table["measure"], table["target"]))  # the same limits as the targets' tables
+    assert {t[3] for t in TARGETS if t[2] == "ratio_to_floor"} == {limits["hand plan / floor"]}
+    assert {t[3] for t in TARGETS if t[2] == "peak_mb"} == {limits["peak memory [MB]"]}
+    assert {t[3] for t in JOINT_TARGETS if t[2] == "ratio_to_hand"} == {limits["joint plan / hand plan"]}
