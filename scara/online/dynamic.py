@@ -31,8 +31,8 @@ doi:10.1177/0278364902021012001.
   without the blocked edges (:func:`scara.planning.search.astar`, from the
   node the arm is at to a virtual goal joined to every goal node at no
   cost), *warm-started* with the static roadmap's cost-to-go: a backward
-  Dijkstra from the goal nodes (:func:`scara.planning.search.dijkstra`), run
-  once per roadmap, gives each node its exact cost to the goal when nothing
+  Dijkstra from the goal nodes (:func:`scara.planning.search.cost_to_goal`),
+  run once per roadmap, gives each node its exact cost to the goal when nothing
   moves. Blocking edges only removes paths, so that cost is an admissible
   and consistent heuristic for the blocked graph (it is exact where the
   blockage does not matter), and A* expands little beyond the path it
@@ -51,7 +51,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
 from ..planning.query import PlanResult
-from ..planning.search import adjacency, astar, dijkstra, edge_keys
+from ..planning.search import adjacency, astar, cost_to_goal, edge_keys
 from .index import DEFAULT_CELL_M, EdgeIndex, edge_index, workspace_grid
 
 
@@ -238,12 +238,11 @@ class DynamicRoadmap:
         return bool(np.any(label[self.goal_nodes] == label[source]))
 
     def _cost_to_go(self) -> np.ndarray:
-        """(N,) each node's cheapest cost to any goal node over every edge (inf where none): Dijkstra from the goal
-        nodes on the (symmetric) arcs."""
-        if not self.goal_nodes:
-            return np.full(len(self.states), np.inf)
-        matrix = self.adjacency.matrix(self.adjacency.arc_weights(self.weight))
-        return dijkstra(matrix, self.goal_nodes, min_only=True)
+        """(N,) each node's cheapest cost to any goal node over every edge (inf where none, everywhere if there is no
+        goal node): :func:`scara.planning.search.cost_to_goal`, a virtual goal joined to every goal node at no cost,
+        without its two virtual nodes."""
+        goals = np.asarray(self.goal_nodes, dtype=np.int64)
+        return cost_to_goal(self.adjacency, self.adjacency.arc_weights(self.weight), goals, np.zeros(len(goals)))[:-2]
 
     def _distance_heuristic(self) -> np.ndarray:
         if self._h_distance is None:
