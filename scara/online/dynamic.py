@@ -108,9 +108,8 @@ class DynamicRoadmap:
         self.embedding = emb = np.vstack([roadmap.embedding, metric.embed(starts), metric.embed(goals)])
 
         # The ends' links, as the query makes them: k nearest nodes, statically checked; then start-goal direct edges.
-        ends = np.vstack([starts, goals])
         ends_ids = np.array(self.start_nodes + self.goal_nodes)
-        _, idx = metric.knn(roadmap.tree, metric.embed(ends), roadmap.k)
+        _, idx = metric.knn(roadmap.tree, emb[n:], roadmap.k)  # the ends' embedding: the rows after the roadmap's
         ea = np.repeat(ends_ids, idx.shape[1])
         eb = idx.ravel()
         si, gj = np.repeat(self.start_nodes, len(goals)), np.tile(self.goal_nodes, len(starts))
@@ -120,7 +119,8 @@ class DynamicRoadmap:
         a = np.concatenate([cand.a[cand.ok], ea[ok]])
         b = np.concatenate([cand.b[cand.ok], eb[ok]])
         self.edge_a, self.edge_b = a.astype(np.int64), b.astype(np.int64)
-        self.weight = metric.distance(emb[a], emb[b])
+        # The roadmap's edges keep the weights it holds; only the ends' links are measured here.
+        self.weight = np.concatenate([roadmap.weight[cand.ok], metric.distance(emb[ea[ok]], emb[eb[ok]])])
         self.n_edges = len(a)
         self.adjacency = adjacency(len(self.states), self.edge_a, self.edge_b)
         key = edge_keys(self.edge_a, self.edge_b)
