@@ -132,6 +132,7 @@ class DynamicRoadmap:
         self._near: dict[int, list[int]] = {}
         self._h_distance = None
         self.cost_to_go = self._cost_to_go()
+        self._h_padded: dict[str, np.ndarray] = {}  # per heuristic kind, for astar (:meth:`search`)
 
         t0 = time.perf_counter()
         self.index: EdgeIndex = edge_index(space, self.states[a], self.states[b], workspace_grid(space, cell_m))
@@ -216,14 +217,14 @@ class DynamicRoadmap:
         ``source`` to a virtual goal joined to every goal node, both at no
         cost, on the arcs of the unblocked edges.
         """
-        if heuristic == "cost-to-go":
-            h = self.cost_to_go
-        elif heuristic == "distance":
-            h = self._distance_heuristic()
-        else:
+        if heuristic not in ("cost-to-go", "distance"):
             raise ValueError(f"heuristic must be 'cost-to-go' or 'distance', got {heuristic!r}")
-        # The virtual start's heuristic is the source's; the virtual goal's is 0.
-        h_all = np.concatenate([h, [h[source], 0.0]])
+        if heuristic not in self._h_padded:
+            h = self.cost_to_go if heuristic == "cost-to-go" else self._distance_heuristic()
+            # Slots n and n + 1, the virtual start's and goal's: astar asks the heuristic at the graph's nodes and
+            # the virtual goal only (its 0 here), never at the virtual start, whose slot holds an unread 0.
+            self._h_padded[heuristic] = np.concatenate([h, [0.0, 0.0]])
+        h_all = self._h_padded[heuristic]
         arc_weight = self.adjacency.arc_weights(self.weight, ~self.blocked)
         route = astar(self.adjacency, arc_weight, [(int(source), 0.0)], [(g, 0.0) for g in self.goal_nodes],
                       lambda ids: h_all[ids])
