@@ -25,7 +25,7 @@ from scara.geometry.links import link_points
 from scara.geometry.obstacles import Circle, Rectangle
 from scara.online.dynamic import DynamicRoadmap
 from scara.online.episodes import RING_M, frozen, random_crossings, sweeps_base
-from scara.motion.scaling import quintic
+from scara.motion.scaling import quintic, quintic_durations, quintic_durations_per_axis
 from scara.online.simulate import ONLINE_LIMITS, OnlineSettings, build_online, passive_safe, run_episode, simulate
 from scara.world.moving import MovingObstacle
 from scara.online.study import TIMING_COLUMNS, episode_table
@@ -426,6 +426,29 @@ def test_moves_stay_within_the_arm_limits_and_rest_between():
     for before, after in zip(ep.moves[:-1], ep.moves[1:]):
         assert after.t0_s >= before.t0_s + before.duration_s - 1e-9
         assert np.allclose(after.qa, before.at(before.t0_s + before.duration_s))
+
+
+@pytest.mark.parametrize("space", ["hand", "joint"])
+def test_quintic_durations_are_the_motion_codes_piece_times_bit_for_bit(hand, joint, space):
+    """Many moves at once (``quintic_durations_s``), one at a time (``quintic_duration_s``) and the motion code's
+    knot times of a one-piece path (:func:`scara.motion.scaling.quintic_durations`, per axis for the joints) give
+    the same bits."""
+    sp = (hand if space == "hand" else joint)[1].space
+    rng = np.random.default_rng(3)
+    span = 1.0 if space == "hand" else 4.0  # the joint space's moves wrap the short way round
+    qa, qb = rng.uniform(-span, span, (500, 2)), rng.uniform(-span, span, (500, 2))
+    qb[:5] = qa[:5]  # moves of length 0
+    limits = ONLINE_LIMITS[space]
+    many = sp.quintic_durations_s(qa, qb, *limits)
+    assert many.shape == (500,) and many.dtype == np.float64
+    if space == "hand":
+        ref = [quintic_durations([np.hypot(*(b - a))], *limits)[1] for a, b in zip(qa, qb)]
+    else:
+        ref = [quintic_durations_per_axis(sp.displacement(a, b)[None], *limits)[1] for a, b in zip(qa, qb)]
+    assert np.array(ref).tobytes() == many.tobytes()
+    one = [sp.quintic_duration_s(a, b, *limits) for a, b in zip(qa, qb)]
+    assert all(type(t) is float for t in one) and np.array(one).tobytes() == many.tobytes()
+    assert np.all(many[:5] == 0.0) and np.all(many[5:] > 0.0)
 
 
 def test_parked_obstacle_makes_the_arm_wait_and_says_why():

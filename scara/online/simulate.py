@@ -30,8 +30,9 @@ space: the body's points, clearances and contacts (``body_points``,
 ``body_clearance``, ``body_contact``), the re-check of straight edges
 (``edges_clear``), the speed bound of the body along a move
 (``speed_bound``), a move's quintic duration and default limits
-(``quintic_duration_s``, ``move_limits``), and the joint angles and hand
-positions it logs (``joint_angles``, ``hand_path``).
+(``quintic_duration_s``, ``quintic_durations_s`` for many moves at once,
+``move_limits``), and the joint angles and hand positions it logs
+(``joint_angles``, ``hand_path``).
 
 **Passive safety.** An edge is started only if no obstacle can reach the
 arm before it has come to rest at the edge's end: by time ``t`` into the
@@ -291,6 +292,11 @@ def _run(scenario, settings: OnlineSettings, static, dyn: DynamicRoadmap) -> Epi
     def duration(a: int, b: int) -> float:
         return space.quintic_duration_s(dyn.states[a], dyn.states[b], speed_max, accel_max)
 
+    def durations(a: int, b: np.ndarray) -> np.ndarray:
+        """(N,) the durations of the moves from node ``a`` to each of the nodes ``b`` (N,), in one call."""
+        return space.quintic_durations_s(np.repeat(dyn.states[a][None], len(b), axis=0), dyn.states[b], speed_max,
+                                         accel_max)
+
     def delta(a: int, b: int) -> np.ndarray:
         return _displacement(dyn, dyn.states[a], dyn.states[b][None])[0]
 
@@ -359,7 +365,7 @@ def _run(scenario, settings: OnlineSettings, static, dyn: DynamicRoadmap) -> Epi
                 # Threatened (an obstacle could reach the arm within threat_s): the plan's next node competes with
                 # every other place to move to, on where the obstacles are heading. The whole decision is timed.
                 t0 = time.perf_counter()
-                evade = _evasion(dyn, node, now, velocity, v_bound, settings.threat_s, duration, arm_clearance)
+                evade = _evasion(dyn, node, now, velocity, v_bound, settings.threat_s, durations, arm_clearance)
                 if evade is not None and evade[0] != nxt:
                     w, t_move, text = evade
                     move = Move(node, w, dyn.states[node], delta(node, w), t, t_move, "evade")
@@ -543,8 +549,10 @@ def _heads_for(dyn, node, nxt, t_move, now, velocity, v_bound, threat_s):
     return None
 
 
-def _evasion(dyn, node, now, velocity, v_bound, threat_s, duration, arm_clearance):
+def _evasion(dyn, node, now, velocity, v_bound, threat_s, durations, arm_clearance):
     """``(node, duration, text)`` of a move away from a threatening obstacle, or None (no threat, or no safe move).
+
+    ``durations(node, targets)``: the moves' durations [s] from ``node`` to each of the nodes ``targets``.
 
     An arm at rest is threatened if an obstacle, extrapolated from its last
     two positions over ``threat_s``, comes within ``v_bound *``
@@ -572,7 +580,7 @@ def _evasion(dyn, node, now, velocity, v_bound, threat_s, duration, arm_clearanc
     candidates = np.array(dyn.near(node, EVADE_CANDIDATES), dtype=np.int64)
     if not len(candidates):
         return None
-    t_move = np.array([duration(node, int(w)) for w in candidates])
+    t_move = durations(node, candidates)
     ok = passive_safe(dyn, here, dyn.states[candidates], t_move, now, v_bound)
     candidates, t_move = candidates[ok], t_move[ok]
     if not len(candidates):

@@ -206,11 +206,15 @@ class CartesianSpace:
         [m]: ``|delta|``."""
         return body.speed_bound(delta)
 
-    def quintic_duration_s(self, qa: np.ndarray, qb: np.ndarray, speed_max: float, accel_max: float) -> float:
-        """The shortest rest-to-rest quintic [s] from ``qa`` to ``qb`` with the hand's speed and acceleration along
-        the segment within ``speed_max`` [m/s] and ``accel_max`` [m/s^2]:
+    def quintic_durations_s(self, qa: np.ndarray, qb: np.ndarray, speed_max: float, accel_max: float) -> np.ndarray:
+        """(N,) the shortest rest-to-rest quintic [s] from each ``qa[i]`` to ``qb[i]`` (N, 2) with the hand's speed
+        and acceleration along the segment within ``speed_max`` [m/s] and ``accel_max`` [m/s^2]:
         ``T = max(1.875 L / v_max, sqrt(5.7735 L / a_max))``, ``L = |qb - qa|``."""
-        return body.quintic_duration_s(qa, qb, speed_max, accel_max)
+        return body.quintic_durations_s(qa, qb, speed_max, accel_max)
+
+    def quintic_duration_s(self, qa: np.ndarray, qb: np.ndarray, speed_max: float, accel_max: float) -> float:
+        """The shortest rest-to-rest quintic [s] from ``qa`` to ``qb`` (one move of :meth:`quintic_durations_s`)."""
+        return float(self.quintic_durations_s(np.asarray(qa)[None], np.asarray(qb)[None], speed_max, accel_max)[0])
 
     def joint_angles(self, states: np.ndarray, elbow: str = "down") -> np.ndarray:
         """The joint angles [rad] at the hand positions ``states``: inverse kinematics (eqs. (1)-(2)) on ``elbow``'s

@@ -107,9 +107,13 @@ def speed_bound(arm, delta: np.ndarray) -> np.ndarray:
     return arm.l1_m * np.abs(delta[:, 0]) + arm.l2_m * np.abs(delta[:, 0] + delta[:, 1])
 
 
-def quintic_duration_s(space, qa: np.ndarray, qb: np.ndarray, speed_max: float, accel_max: float) -> float:
-    """The shortest rest-to-rest quintic [s] from ``qa`` to ``qb`` [rad], each joint within the limits (module
-    docstring)."""
-    from ...motion.scaling import quintic_durations_per_axis  # the motion code loads when a motion is timed
+def quintic_durations_s(space, qa: np.ndarray, qb: np.ndarray, speed_max, accel_max) -> np.ndarray:
+    """(N,) the shortest rest-to-rest quintic [s] from each ``qa[i]`` to ``qb[i]`` [rad] (N, 2), each joint within
+    the limits (one number, or one per joint) (module docstring): the piece time of
+    :func:`scara.motion.scaling.quintic_durations_per_axis`, per move (that function returns the pieces' cumulative
+    knot times, from which the piece times do not come back bit for bit)."""
+    from ...motion.scaling import _S1_PEAK, _S2_PEAK  # the motion code loads when a motion is timed
 
-    return float(quintic_durations_per_axis(space.displacement(qa, qb)[None], speed_max, accel_max)[1])
+    d = np.abs(space.displacement(qa, qb))
+    speed_max, accel_max = np.asarray(speed_max, dtype=float), np.asarray(accel_max, dtype=float)
+    return np.max(np.maximum(_S1_PEAK * d / speed_max, np.sqrt(_S2_PEAK * d / accel_max)), axis=-1)

@@ -330,11 +330,15 @@ class JointSpace:
         [m]: ``l1 |dq1| + l2 |dq1 + dq2|`` (:mod:`scara.planning.joint.body`)."""
         return body.speed_bound(self.arm, delta)
 
+    def quintic_durations_s(self, qa: np.ndarray, qb: np.ndarray, speed_max: float, accel_max: float) -> np.ndarray:
+        """(N,) the shortest rest-to-rest quintic [s] from each ``qa[i]`` to ``qb[i]`` (N, 2) (the short way round on
+        the torus) with each joint's speed and acceleration within ``speed_max`` [rad/s] and ``accel_max``
+        [rad/s^2]: ``T = max_j max(1.875 |dq_j| / v_max, sqrt(5.7735 |dq_j| / a_max))``."""
+        return body.quintic_durations_s(self, qa, qb, speed_max, accel_max)
+
     def quintic_duration_s(self, qa: np.ndarray, qb: np.ndarray, speed_max: float, accel_max: float) -> float:
-        """The shortest rest-to-rest quintic [s] from ``qa`` to ``qb`` (the short way round on the torus) with each
-        joint's speed and acceleration within ``speed_max`` [rad/s] and ``accel_max`` [rad/s^2]:
-        ``T = max_j max(1.875 |dq_j| / v_max, sqrt(5.7735 |dq_j| / a_max))``."""
-        return body.quintic_duration_s(self, qa, qb, speed_max, accel_max)
+        """The shortest rest-to-rest quintic [s] from ``qa`` to ``qb`` (one move of :meth:`quintic_durations_s`)."""
+        return float(self.quintic_durations_s(np.asarray(qa)[None], np.asarray(qb)[None], speed_max, accel_max)[0])
 
     def joint_angles(self, states: np.ndarray, elbow: str = "down") -> np.ndarray:
         """The joint angles [rad] at ``states``: the states themselves, wrapped to ``[-pi, pi)`` on the torus
