@@ -15,7 +15,6 @@ import dataclasses
 
 import numpy as np
 
-from ..planning.joint.space import JointSpace
 from ..planning.spaces import space_class
 from ..world.scenario import load_scenario
 from .episodes import random_crossings, sweeps_base
@@ -30,7 +29,7 @@ def _chunk(map_name: str, space: str, speed_max_mps: float, seeds, settings: Onl
     base = load_scenario(map_name)
     static, dyn = build_online(base, space, n, seed=seed)
     rows = []
-    whole = JointSpace.placed(base)  # the whole arm stands where whole-arm problems put it, whatever the space here
+    whole = base.for_whole_arm()  # the whole arm where whole-arm plans stand it, whatever the space here
     for s in seeds:
         episode = random_crossings(base, int(s), speed_max_mps)
         ep = run_episode(episode, dyn, static, settings)
