@@ -31,8 +31,8 @@ doi:10.1177/0278364902021012001.
   without the blocked edges (:func:`scara.planning.search.astar`, from the
   node the arm is at to a virtual goal joined to every goal node at no
   cost), *warm-started* with the static roadmap's cost-to-go: a backward
-  Dijkstra from the goal nodes (:func:`scara.planning.search.dijkstra`), run
-  once per roadmap, gives each node its exact cost to the goal when nothing
+  Dijkstra from the goal nodes (:func:`scara.planning.search.cost_to_goal`),
+  run once per roadmap, gives each node its exact cost to the goal when nothing
   moves. Blocking edges only removes paths, so that cost is an admissible
   and consistent heuristic for the blocked graph (it is exact where the
   blockage does not matter), and A* expands little beyond the path it
@@ -51,7 +51,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
 from ..planning.query import PlanResult
-from ..planning.search import adjacency, astar, dijkstra, edge_keys
+from ..planning.search import adjacency, astar, cost_to_goal, edge_keys
 from .index import DEFAULT_CELL_M, EdgeIndex, edge_index, workspace_grid
 
 
@@ -108,9 +108,8 @@ class DynamicRoadmap:
         self.embedding = emb = np.vstack([roadmap.embedding, metric.embed(starts), metric.embed(goals)])
 
         # The ends' links, as the query makes them: k nearest nodes, statically checked; then start-goal direct edges.
-        ends = np.vstack([starts, goals])
         ends_ids = np.array(self.start_nodes + self.goal_nodes)
-        _, idx = metric.knn(roadmap.tree, metric.embed(ends), roadmap.k)
+        _, idx = metric.knn(roadmap.tree, emb[n:], roadmap.k)  # the ends' embedding: the rows after the roadmap's
         ea = np.repeat(ends_ids, idx.shape[1])
         eb = idx.ravel()
         si, gj = np.repeat(self.start_nodes, len(goals)), np.tile(self.goal_nodes, len(starts))
@@ -120,7 +119,8 @@ class DynamicRoadmap:
         a = np.concatenate([cand.a[cand.ok], ea[ok]])
         b = np.concatenate([cand.b[cand.ok], eb[ok]])
         self.edge_a, self.edge_b = a.astype(np.int64), b.astype(np.int64)
-        self.weight = metric.distance(emb[a], emb[b])
+        # The roadmap's edges keep the weights it holds; only the ends' links are measured here.
+        self.weight = np.concatenate([roadmap.weight[cand.ok], metric.distance(emb[ea[ok]], emb[eb[ok]])])
         self.n_edges = len(a)
         self.adjacency = adjacency(len(self.states), self.edge_a, self.edge_b)
         key = edge_keys(self.edge_a, self.edge_b)
@@ -132,6 +132,7 @@ class DynamicRoadmap:
         self._near: dict[int, list[int]] = {}
         self._h_distance = None
         self.cost_to_go = self._cost_to_go()
+        self._h_padded: dict[str, np.ndarray] = {}  # per heuristic kind, for astar (:meth:`search`)
 
         t0 = time.perf_counter()
         self.index: EdgeIndex = edge_index(space, self.states[a], self.states[b], workspace_grid(space, cell_m))
@@ -216,14 +217,14 @@ class DynamicRoadmap:
         ``source`` to a virtual goal joined to every goal node, both at no
         cost, on the arcs of the unblocked edges.
         """
-        if heuristic == "cost-to-go":
-            h = self.cost_to_go
-        elif heuristic == "distance":
-            h = self._distance_heuristic()
-        else:
+        if heuristic not in ("cost-to-go", "distance"):
             raise ValueError(f"heuristic must be 'cost-to-go' or 'distance', got {heuristic!r}")
-        # The virtual start's heuristic is the source's; the virtual goal's is 0.
-        h_all = np.concatenate([h, [h[source], 0.0]])
+        if heuristic not in self._h_padded:
+            h = self.cost_to_go if heuristic == "cost-to-go" else self._distance_heuristic()
+            # Slots n and n + 1, the virtual start's and goal's: astar asks the heuristic at the graph's nodes and
+            # the virtual goal only (its 0 here), never at the virtual start, whose slot holds an unread 0.
+            self._h_padded[heuristic] = np.concatenate([h, [0.0, 0.0]])
+        h_all = self._h_padded[heuristic]
         arc_weight = self.adjacency.arc_weights(self.weight, ~self.blocked)
         route = astar(self.adjacency, arc_weight, [(int(source), 0.0)], [(g, 0.0) for g in self.goal_nodes],
                       lambda ids: h_all[ids])
@@ -238,12 +239,11 @@ class DynamicRoadmap:
         return bool(np.any(label[self.goal_nodes] == label[source]))
 
     def _cost_to_go(self) -> np.ndarray:
-        """(N,) each node's cheapest cost to any goal node over every edge (inf where none): Dijkstra from the goal
-        nodes on the (symmetric) arcs."""
-        if not self.goal_nodes:
-            return np.full(len(self.states), np.inf)
-        matrix = self.adjacency.matrix(self.adjacency.arc_weights(self.weight))
-        return dijkstra(matrix, self.goal_nodes, min_only=True)
+        """(N,) each node's cheapest cost to any goal node over every edge (inf where none, everywhere if there is no
+        goal node): :func:`scara.planning.search.cost_to_goal`, a virtual goal joined to every goal node at no cost,
+        without its two virtual nodes."""
+        goals = np.asarray(self.goal_nodes, dtype=np.int64)
+        return cost_to_goal(self.adjacency, self.adjacency.arc_weights(self.weight), goals, np.zeros(len(goals)))[:-2]
 
     def _distance_heuristic(self) -> np.ndarray:
         if self._h_distance is None:
