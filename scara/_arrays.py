@@ -1,4 +1,4 @@
-"""Input checks that every layer uses: arrays of pairs, positive integers, seeds."""
+"""Input checks that every layer uses (arrays of pairs, positive integers, seeds), and one index expansion."""
 
 from __future__ import annotations
 
@@ -35,3 +35,11 @@ def check_seed(seed, name: str = "seed") -> None:
         return
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise ValueError(f"{name} must be a non-negative integer or a numpy Generator, got {seed!r}")
+
+
+def expand_counts(counts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """For ``counts`` (M,), the owner ``i`` and the index ``0 .. counts[i] - 1`` of every one of ``sum(counts)``
+    items, in order (int64 each): ``counts = [2, 1]`` gives owners ``[0, 0, 1]`` and indices ``[0, 1, 0]``."""
+    owner = np.repeat(np.arange(len(counts), dtype=np.int64), counts)
+    within = np.arange(len(owner), dtype=np.int64) - np.repeat(np.cumsum(counts) - counts, counts)
+    return owner, within

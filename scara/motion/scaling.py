@@ -81,9 +81,13 @@ def quintic_durations(lengths, speed_max: float, accel_max: float, duration_s: f
     per s^2). With ``duration_s``, all piece times are scaled by one factor
     so that they add up to it (the last knot is set to it exactly).
     """
+    return _knot_times(quintic_piece_times(lengths, speed_max, accel_max), duration_s)
+
+
+def quintic_piece_times(lengths, speed_max: float, accel_max: float) -> np.ndarray:
+    """Each piece's time ``T`` [s] of :func:`quintic_durations` (before any scaling to a duration), same shape."""
     lengths = np.asarray(lengths, dtype=float)
-    seg_t = np.maximum(_S1_PEAK * lengths / speed_max, np.sqrt(_S2_PEAK * lengths / accel_max))
-    return _knot_times(seg_t, duration_s)
+    return np.maximum(_S1_PEAK * lengths / speed_max, np.sqrt(_S2_PEAK * lengths / accel_max))
 
 
 def quintic_durations_per_axis(deltas, speed_max, accel_max, duration_s: float | None = None) -> np.ndarray:
@@ -98,10 +102,14 @@ def quintic_durations_per_axis(deltas, speed_max, accel_max, duration_s: float |
     number or one per axis, shape (k,). ``duration_s`` scales all piece times
     by one factor, as in :func:`quintic_durations`.
     """
+    return _knot_times(quintic_piece_times_per_axis(deltas, speed_max, accel_max), duration_s)
+
+
+def quintic_piece_times_per_axis(deltas, speed_max, accel_max) -> np.ndarray:
+    """Each piece's time ``T`` [s] of :func:`quintic_durations_per_axis` (before any scaling), shape ``deltas.shape[:-1]``."""
     d = np.abs(np.asarray(deltas, dtype=float))
     speed_max, accel_max = np.asarray(speed_max, dtype=float), np.asarray(accel_max, dtype=float)
-    seg_t = np.max(np.maximum(_S1_PEAK * d / speed_max, np.sqrt(_S2_PEAK * d / accel_max)), axis=-1)
-    return _knot_times(seg_t, duration_s)
+    return np.max(np.maximum(_S1_PEAK * d / speed_max, np.sqrt(_S2_PEAK * d / accel_max)), axis=-1)
 
 
 def _knot_times(seg_t: np.ndarray, duration_s: float | None) -> np.ndarray:

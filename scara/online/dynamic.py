@@ -50,6 +50,7 @@ import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
+from ..planning.metrics import nearest_distance
 from ..planning.query import PlanResult
 from ..planning.search import adjacency, astar, cost_to_goal, edge_keys
 from .index import DEFAULT_CELL_M, EdgeIndex, edge_index, workspace_grid
@@ -247,8 +248,7 @@ class DynamicRoadmap:
 
     def _distance_heuristic(self) -> np.ndarray:
         if self._h_distance is None:
-            emb = self.embedding
-            self._h_distance = np.min([self.metric.distance(emb, emb[g]) for g in self.goal_nodes], axis=0)
+            self._h_distance = nearest_distance(self.metric, self.embedding, self.embedding[self.goal_nodes])
         return self._h_distance
 
     def near(self, node: int, count: int) -> list[int]:

@@ -89,7 +89,7 @@ import math
 
 import numpy as np
 
-from .._arrays import as_pairs
+from .._arrays import as_pairs, expand_counts
 
 #: The grid's cell side [m]: about the longest edge of a 1000-node hand roadmap. Measured on circles
 #: (n = 1000, seed 0: 5799 edges, mean 2.2 cm, longest 5.2 cm) over 100 random boxes: at 0.05 m the hand
@@ -272,13 +272,6 @@ def _spans(counts: np.ndarray, budget: int) -> list[tuple[int, int]]:
     return spans
 
 
-def _expand(counts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """For ``counts`` (M,), the owner ``i`` and the index ``0 .. counts[i] - 1`` of every one of ``sum(counts)`` items."""
-    owner = np.repeat(np.arange(len(counts), dtype=np.int64), counts)
-    within = np.arange(len(owner), dtype=np.int64) - np.repeat(np.cumsum(counts) - counts, counts)
-    return owner, within
-
-
 def _swept_keys(a: np.ndarray, b: np.ndarray, r: np.ndarray, owner: np.ndarray, grid: CellGrid) -> np.ndarray:
     """Sorted unique keys ``owner * n_cells + cell`` (int64) of the cells within Chebyshev distance ``r + GUARD_M``
     of the segments ``a[i] b[i]`` ((M, 2) [m], ``r`` (M,) [m]); the column-by-column rule of the module docstring."""
@@ -289,7 +282,7 @@ def _swept_keys(a: np.ndarray, b: np.ndarray, r: np.ndarray, owner: np.ndarray, 
     ncols = np.maximum(col1 - col0 + 1, 0)
     keys = []
     for s0, s1 in _spans(ncols, PAIRS_PER_CHUNK):
-        seg, k = _expand(ncols[s0:s1])
+        seg, k = expand_counts(ncols[s0:s1])
         seg += s0
         col = col0[seg] + k
         gs = g[seg]
@@ -307,7 +300,7 @@ def _swept_keys(a: np.ndarray, b: np.ndarray, r: np.ndarray, owner: np.ndarray, 
         nrows = np.maximum(row1 - row0 + 1, 0)
         del t_a, t_b, t_lo, t_hi, y_lo, y_hi, dx, dy, safe, flat, gs
         for p0, p1 in _spans(nrows, PAIRS_PER_CHUNK):
-            pair, j = _expand(nrows[p0:p1])
+            pair, j = expand_counts(nrows[p0:p1])
             pair += p0
             cell = col[pair] * grid.ny + row0[pair] + j
             keys.append(np.unique(owner[seg[pair]] * n_cells + cell))

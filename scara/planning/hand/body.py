@@ -84,10 +84,8 @@ def speed_bound(delta: np.ndarray) -> np.ndarray:
 
 def quintic_durations_s(qa: np.ndarray, qb: np.ndarray, speed_max: float, accel_max: float) -> np.ndarray:
     """(N,) the shortest rest-to-rest quintic [s] along each segment ``qa[i] qb[i]`` [m] (N, 2) (module docstring):
-    the piece time of :func:`scara.motion.scaling.quintic_durations`, per segment (that function returns the
-    pieces' cumulative knot times, from which the piece times do not come back bit for bit)."""
-    from ...motion.scaling import _S1_PEAK, _S2_PEAK  # the motion code loads when a motion is timed
+    :func:`scara.motion.scaling.quintic_piece_times` of the segments' lengths."""
+    from ...motion.scaling import quintic_piece_times  # the motion code loads when a motion is timed
 
     d = np.asarray(qb, dtype=float) - np.asarray(qa, dtype=float)
-    length = np.hypot(d[:, 0], d[:, 1])
-    return np.maximum(_S1_PEAK * length / speed_max, np.sqrt(_S2_PEAK * length / accel_max))
+    return quintic_piece_times(np.hypot(d[:, 0], d[:, 1]), speed_max, accel_max)

@@ -36,6 +36,7 @@ import dataclasses
 
 import numpy as np
 
+from ..._arrays import expand_counts
 from ...geometry.links import capsules_blocker, link_points, segments_distance
 from ..interfaces import FREE
 from .edges import CertifiedJointEdges, motion_bounds
@@ -88,8 +89,7 @@ def swept_capsules(space, qa: np.ndarray, qb: np.ndarray, spacing_m: float, radi
     owner, a, b, r = [], [], [], []
     for j, bj in enumerate(bounds):
         nj = np.maximum(1, np.ceil(bj / spacing_m)).astype(np.int64)
-        e = np.repeat(np.arange(len(nj), dtype=np.int64), nj)
-        k = np.arange(len(e), dtype=np.int64) - np.repeat(np.cumsum(nj) - nj, nj)
+        e, k = expand_counts(nj)
         h = 1.0 / nj[e]
         q = qa[e] + ((k + 0.5) * h)[:, None] * dq[e]
         base, elbow, hand = link_points(q, arm)
@@ -109,11 +109,8 @@ def speed_bound(arm, delta: np.ndarray) -> np.ndarray:
 
 def quintic_durations_s(space, qa: np.ndarray, qb: np.ndarray, speed_max, accel_max) -> np.ndarray:
     """(N,) the shortest rest-to-rest quintic [s] from each ``qa[i]`` to ``qb[i]`` [rad] (N, 2), each joint within
-    the limits (one number, or one per joint) (module docstring): the piece time of
-    :func:`scara.motion.scaling.quintic_durations_per_axis`, per move (that function returns the pieces' cumulative
-    knot times, from which the piece times do not come back bit for bit)."""
-    from ...motion.scaling import _S1_PEAK, _S2_PEAK  # the motion code loads when a motion is timed
+    the limits (one number, or one per joint) (module docstring):
+    :func:`scara.motion.scaling.quintic_piece_times_per_axis` of the moves' displacements."""
+    from ...motion.scaling import quintic_piece_times_per_axis  # the motion code loads when a motion is timed
 
-    d = np.abs(space.displacement(qa, qb))
-    speed_max, accel_max = np.asarray(speed_max, dtype=float), np.asarray(accel_max, dtype=float)
-    return np.max(np.maximum(_S1_PEAK * d / speed_max, np.sqrt(_S2_PEAK * d / accel_max)), axis=-1)
+    return quintic_piece_times_per_axis(space.displacement(qa, qb), speed_max, accel_max)

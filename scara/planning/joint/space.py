@@ -42,7 +42,7 @@ import math
 
 import numpy as np
 
-from ..._arrays import as_pairs
+from ..._arrays import as_pairs, expand_counts
 from ...geometry.links import link_points
 from ...model.arm import inverse_kinematics
 from ...world.scenario import Scenario
@@ -199,8 +199,8 @@ class JointSpace:
         if len(path) < 2:
             return self.hand_path(path)
         pieces = np.maximum(np.ceil(self.edge_length(path[:-1], path[1:]) / HAND_TRACE_STEP_RAD).astype(int), 1)
-        edge = np.repeat(np.arange(len(pieces)), pieces)
-        t = (np.arange(edge.size) - np.repeat(np.cumsum(pieces) - pieces, pieces)) / np.repeat(pieces, pieces)
+        edge, k = expand_counts(pieces)
+        t = k / np.repeat(pieces, pieces)
         states = np.vstack([self.interpolate(path[edge], path[edge + 1], t), path[-1:]])
         return self.hand_path(states)
 
