@@ -39,8 +39,8 @@ reproduce: $(MADE)/results-index.done  ## Run the notebooks whose sources change
 	@echo "results/ regenerated: see results/README.md"
 
 # Which package modules each notebook imports (parsed, not run): a changed module reruns those notebooks only.
-$(MADE)/deps.mk: $(NOTEBOOKS) $(PACKAGE) scara/replication/notebook_deps.py | $(MADE)
-	$(PYTHON) scara/replication/notebook_deps.py $(MADE) $(NOTEBOOKS) > $@
+$(MADE)/deps.mk: $(NOTEBOOKS) $(PACKAGE) tools/notebook_deps.py | $(MADE)
+	$(PYTHON) tools/notebook_deps.py $(MADE) $(NOTEBOOKS) > $@
 
 ifneq ($(filter reproduce $(MADE)/%,$(MAKECMDGOALS)),)
 include $(MADE)/deps.mk
@@ -58,12 +58,12 @@ $(MADE)/%.done: notebooks/%.py $(DATA) $(STAMP) | $(MADE)
 	  notebooks/$*.ipynb
 	touch $@
 
-$(MADE)/results-index.done: $(RUNS) scara/replication/results_index.py scara/paths.py
-	$(PY) -m scara.replication.results_index
+$(MADE)/results-index.done: $(RUNS) tools/results_index.py scara/paths.py
+	$(PY) -m tools.results_index
 	touch $@
 
 bench: $(STAMP)  ## Time the PRM (n = 100 ... 100 000, 20 repetitions) against a minimal floor pipeline
-	$(PY) -m scara.bench
+	$(PY) -m benchmarks.bench
 
 clean:  ## Remove the virtual environment, the notebook-run stamps and caches
 	rm -rf $(VENV) $(MADE) .pytest_cache .hypothesis

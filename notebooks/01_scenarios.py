@@ -27,7 +27,7 @@
 import matplotlib.pyplot as plt
 
 import scara
-from scara.plotting import scenario_figure
+from scara.plots.maps import scenario_figure
 from scara.replication.experiments import save_figure, scenario_reach_table, shortest_path_reach_table
 
 circles = scara.load_scenario("circles")

@@ -34,7 +34,7 @@
 import matplotlib.pyplot as plt
 
 import scara
-from scara.plotting import paths_figure, plan_figure
+from scara.plots.maps import paths_figure, plan_figure
 from scara.replication.experiments import (FIGURE_RUNS, FIGURE_SEED, RATE_SEEDS, collision_rates, edge_check_panels,
                                            figure_plans, figure_runs_table, save_figure, save_table,
                                            summarize_collision_runs)

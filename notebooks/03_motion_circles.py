@@ -17,7 +17,7 @@
 # From the collision-free 100-point path of Fig. 4 (the figure run of
 # notebook 2: exact edges, seed `FIGURE_SEED`, the direct start-goal edge
 # tried first as by default and blocked by the obstacles), as in the paper. The paper
-# does not say how it times the path; our choice (`scara.trajectory`):
+# does not say how it times the path; our choice (`scara.motion`):
 #
 # * the hand follows the planned polyline exactly, by inverse kinematics at
 #   every instant (elbow branch "down", `q2 >= 0`, the arccos branch of
@@ -39,7 +39,7 @@ import matplotlib.pyplot as plt
 
 import scara
 from scara.motion.trajectory import HAND_ACCEL_MAX_MPS2, HAND_SPEED_MAX_MPS
-from scara.plotting import motion_figures
+from scara.plots.maps import motion_figures
 from scara.replication.experiments import FIGURE_SEED, max_end_rate, motion_page, save_figure, save_table
 
 page = motion_page(scara.load_scenario("circles"), n=100, seed=FIGURE_SEED)  # figure run, motion, report, peaks

@@ -32,7 +32,7 @@
 import pandas as pd
 
 import scara
-from scara.bench import machine_info
+from scara.machine import machine_info
 from scara.replication.experiments import (PAPER_MACHINE, TABLE_SEEDS, growth_table, paper_table_files, save_table,
                                            summarize_timings, timing_runs)
 

@@ -39,7 +39,7 @@ import scara
 from scara.model import symbolic
 from scara.model.dynamics import PAPER_PRINTED_COEFFICIENTS, gravity_torque, model_coefficients
 from scara.planning.hand.base_placement import place_base
-from scara.plotting import (collision_examples_figure, eq1_error_map_figure, gap_figure, placement_failures_figure,
+from scara.plots.maps import (collision_examples_figure, eq1_error_map_figure, gap_figure, placement_failures_figure,
                             printed_torques_figure)
 from scara.replication import discussion
 from scara.replication.experiments import (FIGURE_SEED, PAPER_TABLES, collision_rates, figure_motion, save_figure,
@@ -234,7 +234,7 @@ print(f"truncated, not rounded: {', '.join(not_rounded['term'])} ({not_rounded['
 # ### What the misprints cost along the paper's figure trajectories
 #
 # The figure runs of notebooks 03-04 (`scara.replication.experiments.figure_motion`:
-# n = 100, `FIGURE_SEED`, timed by `scara.trajectory.time_path` with its
+# n = 100, `FIGURE_SEED`, timed by `scara.motion.time_path` with its
 # defaults, sampled at 1 kHz) on both maps. The torque
 # of eqs. (6)-(7) as printed is compared with the model's, split into the
 # part due to the two misprints and the part due to truncation. Since the
@@ -276,7 +276,7 @@ assert np.allclose(figure["circles"][2]["vertical"]["tau1"] - figure["circles"][
                    gravity_torque(figure["circles"][2]["vertical"][["q1", "q2"]].to_numpy(), circles.arm)[:, 0])
 assert (gravity_table["RMS horizontal [N m]"] < gravity_table["RMS vertical [N m]"]).all()
 assert (gravity_table.loc[gravity_table["joint"] == 2, "horizontal / vertical, RMS [%]"] < 10).all()
-sq_run = scara.trajectory.report(figure["squares"][1], figure["squares"][2]["vertical"], squares)
+sq_run = scara.motion.report(figure["squares"][1], figure["squares"][2]["vertical"], squares)
 print(f"squares figure run: nearest approach to a reach limit {sq_run.min_reach_margin_m * 1e3:.2f} mm, "
       f"peak |q1'| {sq_run.peak_qd_radps[0]:.3f} rad/s, peak |q1''| {sq_run.peak_qdd_radps2[0]:.2f} rad/s^2")
 

@@ -55,7 +55,7 @@
 # %%
 import pandas as pd
 
-from scara.convergence_plots import convergence_figure, passage_figure, time_figure
+from scara.plots.convergence import convergence_figure, passage_figure, time_figure
 from scara.replication.convergence import (first_within, lazy_twins, paper_claim, passage_table, runs_path, slopes,
                                            spec_path, summary)
 from scara.replication.experiments import save_figure, save_table

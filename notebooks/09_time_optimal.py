@@ -42,13 +42,13 @@
 # whole-arm plans in joint space (certified edges, the whole-arm base), as in
 # notebook 7. Both gravity choices: `vertical` as published, `horizontal` a
 # real SCARA. The computations live in `scara.replication.time_optimal`, the
-# figures in `scara.timing_plots`.
+# figures in `scara.plots.timing`.
 
 # %%
 from scara.motion import DEFAULT_LIMITS
 from scara.replication.experiments import FIGURE_SEED, save_figure, save_table
 from scara.replication.time_optimal import FIGURE_N, duration_table, ratio_table, select, timing_cases
-from scara.timing_plots import limits_figure, phase_plane_figure
+from scara.plots.timing import limits_figure, phase_plane_figure
 
 print(DEFAULT_LIMITS)
 cases = timing_cases(FIGURE_N, FIGURE_SEED)

@@ -95,12 +95,12 @@
 # moving obstacle held where it is at t = 0; in both bundled scenarios that
 # is outside the arm's reach, so the frozen episode is the motion without
 # moving obstacles at the online limits. The computations live in
-# `scara.replication.online`, the pictures in `scara.online_plots`.
+# `scara.replication.online`, the pictures in `scara.plots.online`.
 
 # %%
 from scara.online.simulate import ONLINE_LIMITS, OnlineSettings
 from scara.online.study import episode_table, share_table
-from scara.online_plots import clearance_figure, motion_time_figure, update_histogram
+from scara.plots.online import clearance_figure, motion_time_figure, update_histogram
 from scara.replication import online
 from scara.replication.experiments import save_figure, save_table
 

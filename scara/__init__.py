@@ -18,7 +18,6 @@ newton metres):
   :func:`joint_reference`, the joint-space grid reference.
 """
 
-from . import collision
 from .model.arm import PAPER_ARM, Arm, UnreachableError, forward_kinematics, inverse_kinematics, is_reachable
 from .model.dynamics import (
     coriolis_matrix,
@@ -53,8 +52,7 @@ from .planning.joint.space import JointSpace
 from .planning.joint.validity import BaseInObstacleError
 
 __all__ = [
-    "collision",
-    "trajectory",
+    "motion",
     "PAPER_ARM",
     "Arm",
     "UnreachableError",
@@ -100,9 +98,9 @@ __all__ = [
 
 
 def __getattr__(name: str):
-    # scara.trajectory (the motion API) loads on first use: `import scara` stays light.
-    if name == "trajectory":
+    # scara.motion (the motion API) loads on first use: `import scara` stays light.
+    if name == "motion":
         import importlib
 
-        return importlib.import_module(".trajectory", __name__)
+        return importlib.import_module(".motion", __name__)
     raise AttributeError(f"module 'scara' has no attribute {name!r}")

@@ -63,7 +63,7 @@ EXIT_WRITE_FAILED = 1  # an output could not be written (full disk, ...): one li
 EXIT_BROKEN_PIPE = 128 + 13  # 128 + SIGPIPE
 
 #: Default sampling rate of ``trajectory`` tables [Hz]: the value of
-#: ``scara.trajectory.SAMPLE_RATE_HZ`` (tests/test_cli.py checks that they
+#: ``scara.motion.SAMPLE_RATE_HZ`` (tests/test_cli.py checks that they
 #: agree), written here so that building the parser does not import the motion code.
 DEFAULT_RATE_HZ = 1000.0
 
@@ -594,7 +594,7 @@ def _plan(args, problem, settings: PRMSettings) -> int:
         title = f"{scenario.name}: n = {args.n}, k = {args.k}, seed {args.seed}, {args.edge_check}"
 
         def draw():
-            from .arm_plots import plan_figure_of  # matplotlib only when a figure is asked for
+            from .plots.arm import plan_figure_of  # matplotlib only when a figure is asked for
 
             return plan_figure_of(result, optimum, title, pyplot=False)
 
@@ -722,7 +722,7 @@ def _animate(args) -> int:
     problems = [_problem(args, scenario, space) for space in spaces]
     for problem in problems:
         _check_size(settings, problem)
-    from .animation import animate_arms, motion_panel  # here: building the parser does not import matplotlib
+    from .plots.animation import animate_arms, motion_panel  # here: building the parser does not import matplotlib
     from .motion import link_intrusion
 
     try:
@@ -846,7 +846,7 @@ def _simulate(args) -> int:
             return EXIT_WRITE_FAILED
         summary["csv"] = args.csv
     if args.gif:
-        from .online_plots import online_gif  # written beside this command; matplotlib only when a GIF is asked for
+        from .plots.online import online_gif  # written beside this command; matplotlib only when a GIF is asked for
 
         def write_gif():
             online_gif(episode, args.gif)
@@ -1000,11 +1000,11 @@ def _simulate_text(s: dict) -> str:
 
 
 def _figure():
-    """:mod:`scara.plotting`, imported only when a figure is asked for (matplotlib takes 0.3 s to load).
+    """:mod:`scara.plots.maps`, imported only when a figure is asked for (matplotlib takes 0.3 s to load).
 
     Its figures are drawn with ``pyplot=False``: a bare Figure needs no
     backend, so the command line chooses none for the process.
     """
-    from . import plotting
+    from .plots import maps as plotting
 
     return plotting

@@ -11,8 +11,8 @@ from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
 from PIL import Image, ImageSequence
 
-from scara import arm_plots as ap
-from scara.animation import animate_arms, frame_times
+from scara.plots import arm as ap
+from scara.plots.animation import animate_arms, frame_times
 from scara.geometry.links import capsules_blocker, link_points
 from scara.geometry.segments import FREE
 from scara.model.arm import inverse_kinematics

@@ -6,7 +6,7 @@ import pandas as pd
 import pytest
 
 import scara
-from scara.bench import check_targets, floor_plan, run
+from benchmarks.bench import check_targets, floor_plan, run
 
 
 @pytest.mark.parametrize("name", ["circles", "squares"])
@@ -63,7 +63,7 @@ FAKE_JOINT = pd.DataFrame([{"map": "circles", "n": 1000, "ratio_to_hand": 2.0, "
 
 
 def test_joint_targets_compare_ratio_memory_and_the_dense_recheck():
-    from scara.bench import check_joint_targets
+    from benchmarks.bench import check_joint_targets
 
     ok = check_joint_targets(FAKE_JOINT)
     assert ok["met"].all() and len(ok) == 6
@@ -74,7 +74,7 @@ def test_joint_targets_compare_ratio_memory_and_the_dense_recheck():
 
 
 def test_joint_run_times_both_spaces_and_rechecks_the_paths():
-    from scara.bench import joint_run
+    from benchmarks.bench import joint_run
 
     table = joint_run(sizes=(200,), reps=2, maps=("circles",))
     row = table.iloc[0]
@@ -83,7 +83,7 @@ def test_joint_run_times_both_spaces_and_rechecks_the_paths():
 
 
 def test_bench_check_flag_sets_the_exit_code(monkeypatch, capsys):
-    import scara.bench as bench
+    import benchmarks.bench as bench
 
     fake = pd.DataFrame([{"map": "circles", "n": 1000, "median_ms": 7.0, "ratio_to_floor": 2.1, "peak_mb": 3.0,
                           "floor_ms": 3.3}])
@@ -133,7 +133,7 @@ def test_bench_check_flag_sets_the_exit_code(monkeypatch, capsys):
 
 
 def test_reference_run_reports_time_and_memory():
-    from scara.bench import reference_run
+    from benchmarks.bench import reference_run
 
     table = reference_run(counts=(10,), seeds=(0, 1))
     row = table.iloc[0]
@@ -141,7 +141,7 @@ def test_reference_run_reports_time_and_memory():
 
 
 def test_planners_run_and_its_targets_on_a_small_case():
-    from scara.bench import check_planner_targets, planners_run
+    from benchmarks.bench import check_planner_targets, planners_run
 
     table = planners_run(n=600, reps=2, maps=("squares",))
     row = table.iloc[0]
@@ -153,7 +153,7 @@ def test_planners_run_and_its_targets_on_a_small_case():
 
 
 def test_timing_run_times_both_spaces_within_the_limits():
-    from scara.bench import timing_run
+    from benchmarks.bench import timing_run
 
     table = timing_run(n=400, reps=2, maps=("squares",))
     assert list(table["space"]) == ["hand", "hand", "joint", "joint"]
@@ -163,14 +163,14 @@ def test_timing_run_times_both_spaces_within_the_limits():
 
 
 def test_sweep_speedup_gives_the_same_table_with_one_and_two_workers():
-    from scara.bench import sweep_speedup
+    from benchmarks.bench import sweep_speedup
 
     row = sweep_speedup(runs=40).iloc[0]
     assert row["runs"] == 40 and row["same_table"] and row["jobs1_s"] > 0 and row["jobs2_s"] > 0
 
 
 def test_online_run_pools_the_ticks_and_takes_its_ratios_from_the_same_run():
-    from scara.bench import ONLINE_REFERENCE_COLUMNS, ONLINE_UPDATE_COLUMNS, check_online_targets, online_run
+    from benchmarks.bench import ONLINE_REFERENCE_COLUMNS, ONLINE_UPDATE_COLUMNS, check_online_targets, online_run
 
     table = online_run(n=200, episodes={"hand": 1, "joint": 1}, maps=("squares",), max_time_s=8.0,
                        scratch_per_episode=1, search_samples=2)
@@ -191,7 +191,7 @@ def test_online_run_pools_the_ticks_and_takes_its_ratios_from_the_same_run():
 
 
 def test_online_targets_and_the_online_only_flag(monkeypatch, capsys):
-    import scara.bench as bench
+    import benchmarks.bench as bench
 
     fake = pd.DataFrame([{"map": m, "space": s, "update_p50_ms": 0.5 if s == "hand" else 6.0, "update_p99_ms": 4.0,
                           "scratch_over_update": 20.0} for s in ("hand", "joint") for m in ("circles", "squares")])
@@ -212,7 +212,7 @@ def test_online_targets_and_the_online_only_flag(monkeypatch, capsys):
 
 
 def test_loaded_roadmaps_answer_as_built_and_the_core_table_checks_each_target():
-    from scara.bench import JOINT_TARGETS, TARGETS, core_table, import_run, loaded_run
+    from benchmarks.bench import JOINT_TARGETS, TARGETS, core_table, import_run, loaded_run
 
     loaded = loaded_run(n=300, reps=2, maps=("circles",))
     assert loaded["same_answers"].all() and (loaded[["build_ms", "load_ms", "loaded_query_ms"]] > 0).all().all()

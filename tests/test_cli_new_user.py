@@ -469,7 +469,7 @@ def test_a_scenario_with_a_byte_order_mark(capsys, tmp_path):
 
 
 def test_the_default_rate_is_the_motion_codes():
-    assert scara.cli.DEFAULT_RATE_HZ == scara.trajectory.SAMPLE_RATE_HZ
+    assert scara.cli.DEFAULT_RATE_HZ == scara.motion.SAMPLE_RATE_HZ
 
 
 def fresh_python(code: str) -> dict:
@@ -487,7 +487,7 @@ def test_plan_imports_no_matplotlib_pandas_or_motion_code():
         "with contextlib.redirect_stdout(io.StringIO()):\n"
         "    code = scara.cli.main(['plan', 'circles', '--json'])\n"
         "heavy = sorted(m for m in sys.modules if m.split('.')[0] in ('matplotlib', 'pandas')\n"
-        "               or m.startswith('scara.motion') or m in ('scara.trajectory', 'scara.plotting'))\n"
+        "               or m.startswith('scara.motion') or m in ('scara.plots.maps',))\n"
         "print(json.dumps({'code': code, 'heavy': heavy}))\n")
     assert got == {"code": 0, "heavy": []}
 

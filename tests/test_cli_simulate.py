@@ -148,7 +148,7 @@ def test_the_flags_defaults_are_online_settings_defaults():
 
 
 def test_gif(capsys, tmp_path):
-    pytest.importorskip("scara.online_plots")  # written beside this command (the one skip, until it is merged)
+    pytest.importorskip("scara.plots.online")  # written beside this command (the one skip, until it is merged)
     gif = tmp_path / "episode.gif"
     code, out, err = run(capsys, "circles_parked", "--n", "300", "--gif", str(gif), "--json")
     assert code == 0 and strict(out)["gif"] == str(gif)

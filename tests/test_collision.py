@@ -1,4 +1,4 @@
-"""Exact segment-collision tests (:mod:`scara.collision`) against independent oracles.
+"""Exact segment-collision tests (:mod:`scara.geometry.segments`) against independent oracles.
 
 Semantics under test (module docstrings): obstacles are open sets; a segment
 collides only if it enters an obstacle deeper than ``CONTACT_TOL_M`` (1e-9 m),

@@ -148,7 +148,7 @@ def test_torque_summary():
 
 
 def test_results_index_lists_every_paper_figure(tmp_path, monkeypatch):
-    from scara.replication import results_index
+    from tools import results_index
 
     monkeypatch.setenv("SCARA_RESULTS_DIR", str(tmp_path))
     text = results_index.build()

@@ -16,25 +16,23 @@ from pathlib import Path
 import networkx as nx
 import pytest
 
-from scara.replication.notebook_deps import ROOT, imported_names, module_file, module_name
+from tools.notebook_deps import ROOT, imported_names, module_file, module_name
 
 #: The layers, lowest first, written once: a module may import its own layer and the layers below it, never
 #: those above. An entry is a subpackage or a top-level module of ``scara`` (with everything under it).
 LAYERS = (
-    ("scara._arrays", "scara.paths"),
+    ("scara._arrays", "scara.paths", "scara.machine"),
     ("scara.model",),
     ("scara.geometry",),
     ("scara.world",),
     ("scara.motion",),
     ("scara.planning",),
-    ("scara.plotting", "scara.arm_plots", "scara.animation", "scara.convergence_plots", "scara.timing_plots",
-     "scara.online_plots"),
+    ("scara.plots",),
     ("scara.online",),
     ("scara.study",),
     ("scara.replication",),
     ("scara.cli",),
-    ("scara.bench",),
-    ("scara", "scara.__main__", "scara.trajectory", "scara.collision"),
+    ("scara", "scara.__main__"),
 )
 LEVEL = {name: i for i, names in enumerate(LAYERS) for name in names}
 FILES = sorted((ROOT / "scara").rglob("*.py"))
@@ -101,10 +99,9 @@ def test_imports_run_downward():
 
 
 def test_only_the_notebooks_back_ends_import_them():
-    """Nothing outside ``scara.replication`` imports ``scara.replication`` (its helpers for make aside)."""
+    """Nothing outside ``scara.replication`` imports ``scara.replication``."""
     outside = [(a, b) for a, b in import_graph().edges
-               if b.startswith("scara.replication") and not a.startswith("scara.replication")
-               and b != "scara.replication.notebook_deps"]
+               if b.startswith("scara.replication") and not a.startswith("scara.replication")]
     assert not outside, outside
 
 

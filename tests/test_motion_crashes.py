@@ -13,7 +13,7 @@ import pytest
 import scara
 from scara.motion.limits import Limits
 from scara.motion.trajectory import MAX_TABLE_SAMPLES, MIN_SAMPLES_PER_EDGE
-from scara.trajectory import COLUMNS, check_limits, report, shortcut, time_path
+from scara.motion import COLUMNS, check_limits, report, shortcut, time_path
 
 CIRCLES = scara.load_scenario("circles")
 SQUARES = scara.load_scenario("squares")

@@ -184,9 +184,9 @@ def test_joint_path_hand_is_forward_kinematics_with_consistent_rates(joint_move)
 
 def test_joint_path_leaves_the_checked_edges_and_the_hand_path_does_not(joint_move):
     """The README's reason for timing the hand: straight joint motion bends the hand off the edges."""
-    rep_joint = scara.trajectory.report(joint_move, joint_move.table(), SQUARES)
+    rep_joint = scara.motion.report(joint_move, joint_move.table(), SQUARES)
     hand = time_path(PATH, ARM, gravity="horizontal")
-    rep_hand = scara.trajectory.report(hand, hand.table(), SQUARES)
+    rep_hand = scara.motion.report(hand, hand.table(), SQUARES)
     assert rep_hand.max_path_deviation_m < 1e-9 < 1e-3 < rep_joint.max_path_deviation_m
 
 
@@ -223,6 +223,6 @@ def test_at_arc_length_on_a_joint_path():
 
 
 def test_import_scara_does_not_import_pandas():
-    code = "import scara, scara.trajectory, scara.motion, sys; assert 'pandas' not in sys.modules, 'pandas imported'"
+    code = "import scara, scara.motion, sys; assert 'pandas' not in sys.modules, 'pandas imported'"
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert p.returncode == 0, p.stderr

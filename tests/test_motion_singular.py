@@ -15,7 +15,7 @@ from scipy.integrate import solve_ivp
 import scara
 from scara.geometry.polyline import distance_to_polyline
 from scara.motion.rates import SINGULAR_SIN_Q2, singular, solve_jacobian
-from scara.trajectory import time_path
+from scara.motion import time_path
 
 ARM = scara.load_scenario("circles").arm
 BASE = np.array(ARM.base_xy_m)

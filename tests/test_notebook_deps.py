@@ -7,7 +7,7 @@ import sys
 import pytest
 
 from scara.paths import NOTEBOOKS, ROOT
-from scara.replication.notebook_deps import dependencies
+from tools.notebook_deps import dependencies
 
 LOADED = ("import builtins, pathlib, runpy, sys; builtins.display = print; runpy.run_path(sys.argv[1], run_name='__main__'); "
           "pathlib.Path(sys.argv[2]).write_text('\\n'.join(sorted(m.__file__ for n, m in sys.modules.items() "
@@ -31,7 +31,7 @@ def test_the_modules_a_notebook_loads_are_among_its_parsed_dependencies(stem, tm
 def test_a_module_only_one_notebook_uses_is_a_dependency_of_that_one_only():
     deps = {p.stem: {str(d.relative_to(ROOT)) for d in dependencies(p)} for p in sorted(NOTEBOOKS.glob("0*.py"))}
     assert {stem for stem, d in deps.items() if "scara/model/symbolic.py" in d} == {"06_discussion"}
-    assert {stem for stem, d in deps.items() if "scara/bench.py" in d} == {"05_tables"}
+    assert {stem for stem, d in deps.items() if "scara/machine.py" in d} == {"05_tables"}
     assert all("scara/planning/prm.py" in d for d in deps.values())
-    # No notebook reaches the command line (the benchmark, whose machine_info notebook 5 prints, does not import it).
+    # No notebook reaches the command line.
     assert {stem for stem, d in deps.items() if "scara/cli.py" in d} == set()

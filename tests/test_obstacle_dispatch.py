@@ -105,7 +105,7 @@ def kind_tests(source: str) -> list[tuple[int, str]]:
 
 def test_there_are_modules_to_check():
     names = {p.relative_to(PACKAGE).as_posix() for p in OUTSIDE}
-    assert {"plotting.py", "online_plots.py", "world/moving.py", "motion/link_intrusion.py",
+    assert {"plots/maps.py", "plots/online.py", "world/moving.py", "motion/link_intrusion.py",
             "planning/hand/reference.py"} <= names
     assert not any(n.startswith("geometry/") for n in names)
 

@@ -1,4 +1,4 @@
-"""The pictures of online episodes (scara.online_plots): small roadmaps (n = 300), short episodes."""
+"""The pictures of online episodes (scara.plots.online): small roadmaps (n = 300), short episodes."""
 
 import matplotlib
 import numpy as np
@@ -8,7 +8,7 @@ from matplotlib.colors import to_rgb, to_rgba
 from PIL import Image
 
 from scara.online.simulate import simulate
-from scara.online_plots import (FLASH_COLOR, FLASH_S, OnlineFrames, clearance_figure, flashed, motion_time_figure,
+from scara.plots.online import (FLASH_COLOR, FLASH_S, OnlineFrames, clearance_figure, flashed, motion_time_figure,
                                 online_gif, replay, update_histogram)
 from scara.world.scenario import load_scenario
 

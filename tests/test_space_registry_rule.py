@@ -16,7 +16,7 @@ import pytest
 
 from scara.planning.registry import SPACES
 from scara.planning.spaces import space_names
-from scara.replication.notebook_deps import ROOT, module_name
+from tools.notebook_deps import ROOT, module_name
 
 #: Where a space's name may be compared: the registry and the factory.
 ALLOWED = {"scara.planning.registry", "scara.planning.spaces", "scara.planning.problem"}

@@ -57,7 +57,7 @@ def test_hand_stays_on_random_polylines():
         r = rng.uniform(0.2, 0.55, 6)
         phi = np.sort(rng.uniform(-1.0, 1.0, 6))  # a fan in front of the base, away from the inner disc
         pts = np.asarray(arm.base_xy_m) + np.c_[r * np.cos(phi), r * np.sin(phi)]
-        if not np.all(scara.collision.segments_in_reach(pts[:-1], pts[1:], arm)):
+        if not np.all(scara.geometry.segments.segments_in_reach(pts[:-1], pts[1:], arm)):
             continue
         traj = time_path(pts, arm, elbow="up")
         tab = traj.table(200.0)
@@ -197,7 +197,7 @@ def test_shortcut_is_free_no_longer_and_keeps_the_ends():
                 continue
             short = shortcut(r.path, sc)
             assert np.array_equal(short[0], r.path[0]) and np.array_equal(short[-1], r.path[-1])
-            assert np.all(scara.collision.segments_free(short[:-1], short[1:], sc.obstacles, sc.arm))
+            assert np.all(scara.geometry.segments.segments_free(short[:-1], short[1:], sc.obstacles, sc.arm))
             length = np.sum(np.hypot(*np.diff(short, axis=0).T))
             assert length <= r.length_m + 1e-12
             assert length >= scara.shortest_path(sc).length_m - 1e-9

@@ -10,7 +10,7 @@ from ._checks import points
 
 def shortcut(path, scenario) -> np.ndarray:
     """Greedy shortcutting: from each kept point, jump to the farthest later point
-    that a straight edge reaches exactly free (:func:`scara.collision.segments_free`,
+    that a straight edge reaches exactly free (:func:`scara.geometry.segments.segments_free`,
     obstacles and reach). Deterministic; never longer than the input; start and
     goal kept. ``path`` (m, 2) [m], m >= 2."""
     pts = points("path", path)

@@ -196,7 +196,7 @@ def figure_motion(scenario, n: int = 100, seed: int = FIGURE_SEED, **timing):
     """The motion behind Figs. 8-11 (circles) and 12-15 (squares).
 
     The collision-free ``n``-point path of the figure run (exact edges), timed
-    by :func:`scara.trajectory.time_path` with its defaults (or ``timing``),
+    by :func:`scara.motion.time_path` with its defaults (or ``timing``),
     sampled at 1 kHz under both gravity choices. Returns the plan result, the
     trajectory (vertical gravity) and a dict of tables keyed by gravity.
     """
@@ -309,7 +309,7 @@ class MotionPage:
     """What notebooks 3 and 4 show for one map: the figure run, its motion, its checks and its peaks.
 
     ``tables`` maps each gravity choice to the 1 kHz trajectory table;
-    ``report`` is :func:`scara.trajectory.report` of the vertical-gravity
+    ``report`` is :func:`scara.motion.report` of the vertical-gravity
     table; ``peaks`` is :func:`torque_summary` rounded to 4 decimals, and
     ``gravity_share_rms_tau1_pct`` the share [%] of joint 1's RMS torque that
     vertical gravity accounts for (from the rounded peaks).

@@ -70,7 +70,7 @@ def run_cases(cases=CASES, n: int = ROADMAP_N, seed: int = ROADMAP_SEED, setting
 
 
 def episodes(cases) -> dict:
-    """Label -> online episode (what the figures of :mod:`scara.online_plots` take)."""
+    """Label -> online episode (what the figures of :mod:`scara.plots.online` take)."""
     return {c.label: c.online for c in cases}
 
 
@@ -124,11 +124,11 @@ def events_table(case) -> pd.DataFrame:
 
 
 def write_gifs(cases, out_dir=None, **options) -> pd.DataFrame:
-    """:func:`scara.online_plots.online_gif` of each case's online episode into ``out_dir`` (default
+    """:func:`scara.plots.online.online_gif` of each case's online episode into ``out_dir`` (default
     ``results/``); one row per GIF: file, frames drawn, frames stored, size [MB]."""
     from PIL import Image
 
-    from ..online_plots import online_gif
+    from ..plots.online import online_gif
 
     out_dir = Path(out_dir) if out_dir is not None else results_dir()
     rows = []

@@ -16,7 +16,7 @@ import dataclasses
 
 import numpy as np
 
-from ..animation import PANEL_RATE_HZ, motion_panel, samples
+from ..plots.animation import PANEL_RATE_HZ, motion_panel, samples
 from ..motion.link_intrusion import link_intrusion
 from ..planning.joint.base_placement import base_study, place_whole_arm_base
 from ..planning.joint.space import JointSpace
@@ -52,7 +52,7 @@ def plan_in_space(scenario, space: str, n: int, *, seed: int = 0, k: int = 10, m
 
 
 def animation_panels(plans, rate_hz: float = PANEL_RATE_HZ) -> list[tuple]:
-    """The panels of :func:`scara.animation.animate_arms`: one per found plan, each with its own scenario (base)."""
+    """The panels of :func:`scara.plots.animation.animate_arms`: one per found plan, each with its own scenario (base)."""
     return [motion_panel(p.label, p.trajectory, p.intrusion, p.scenario, rate_hz) for p in plans
             if p.trajectory is not None]
 
@@ -103,7 +103,7 @@ def roadmap_edges(result: PlanResult) -> np.ndarray:
 
 
 def cspace_box(reference) -> tuple[np.ndarray, np.ndarray]:
-    """``lower_rad``, ``upper_rad`` for :func:`scara.arm_plots.cspace_figure` of a reference's ``free`` grid.
+    """``lower_rad``, ``upper_rad`` for :func:`scara.plots.arm.cspace_figure` of a reference's ``free`` grid.
 
     The reference's cell ``i`` is centred at ``lower + (i + 1/2) h``; the
     figure puts cell ``i`` at ``lower + i h``: the box is shifted by half a cell.
@@ -183,7 +183,7 @@ class WholeArmPage:
 
     def hand_only_figure(self, pyplot: bool = True):
         """(a) Snapshots of the hand-only plan's arm, red where inside."""
-        from ..arm_plots import arm_snapshots_figure
+        from ..plots.arm import arm_snapshots_figure
 
         p = self.hand
         q = samples(p.trajectory)[1]
@@ -193,7 +193,7 @@ class WholeArmPage:
 
     def joint_path_figure(self, pyplot: bool = True):
         """(c) Snapshots of the whole-arm plan's arm."""
-        from ..arm_plots import arm_snapshots_figure
+        from ..plots.arm import arm_snapshots_figure
 
         p = self.joint
         q = samples(p.trajectory)[1]
@@ -205,7 +205,7 @@ class WholeArmPage:
     def cspace_figures(self, pyplot: bool = True) -> dict:
         """(b) File name -> figure: the C-space at the whole-arm base with the roadmap and path (and the hand-only
         curve where the bases coincide); where they differ, a second one at the hand-space base with the curve."""
-        from ..arm_plots import cspace_figure
+        from ..plots.arm import cspace_figure
 
         curve = hand_only_joint_curve(self.hand.trajectory)
         lower, upper = cspace_box(self.reference)
@@ -236,7 +236,7 @@ class WholeArmPage:
 
     def motion_figure(self, pyplot: bool = True):
         """(d) Joint angles, speeds, accelerations and torques of both motions, side by side (vertical gravity)."""
-        from ..arm_plots import joint_motion_figure
+        from ..plots.arm import joint_motion_figure
 
         panels = [(p.label, p.trajectory.table()) for p in (self.hand, self.joint)]
         return joint_motion_figure(panels, pyplot=pyplot,
@@ -246,7 +246,7 @@ class WholeArmPage:
         """(f) ``anim_<map>_joint.gif`` (both plans side by side) and ``anim_<map>_hand.gif`` (the hand-only plan)."""
         from pathlib import Path
 
-        from ..animation import animate_arms
+        from ..plots.animation import animate_arms
 
         both = animation_panels([self.hand, self.joint])
         lines = []
@@ -291,7 +291,7 @@ class BasePage:
         return name
 
     def figure(self, pyplot: bool = True):
-        from ..arm_plots import base_heatmap_figure
+        from ..plots.arm import base_heatmap_figure
 
         fig = base_heatmap_figure(self.table, self.scenario, chosen_xy_m=self.chosen.base_xy_m, pyplot=pyplot,
                                   title=f"{self.scenario.name}: whole-arm motion cost [rad] by base position")

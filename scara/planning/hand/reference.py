@@ -103,7 +103,7 @@ are dropped.
 
 Edge tests are exact and closed form:
 
-* straight segments: the predicate of :func:`scara.collision.segments_free`
+* straight segments: the predicate of :func:`scara.geometry.segments.segments_free`
   (obstacles and the reach annulus, touching allowed), in blocks of bounded
   size, each obstacle tested only against the segments still free whose
   bounding box meets its own (a segment whose box misses an obstacle's box

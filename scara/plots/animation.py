@@ -4,7 +4,7 @@ Built on a bare :class:`matplotlib.figure.Figure` (no pyplot, no backend
 chosen, no global settings changed) with
 :class:`matplotlib.animation.FuncAnimation` and
 :class:`matplotlib.animation.PillowWriter`. The links are drawn as in
-:func:`scara.arm_plots.draw_arm`: red where inside an obstacle.
+:func:`scara.plots.arm.draw_arm`: red where inside an obstacle.
 """
 
 from __future__ import annotations
@@ -15,8 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .arm_plots import INSIDE_COLOR, LINK_COLOR, arm_segments, fit_limits
-from .plotting import draw_path, draw_scenario
+from .arm import INSIDE_COLOR, LINK_COLOR, arm_segments, fit_limits
+from .maps import draw_path, draw_scenario
 
 #: Default cap on the number of frames (see :func:`frame_times`).
 MAX_FRAMES = 400

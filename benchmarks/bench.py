@@ -16,7 +16,7 @@ one is built, for the garbage collector to scan and to hold its memory).
 
 The path length is the median over the repetitions that found a path
 (``found`` says how many did). Usage:
-``python -m scara.bench [--n 100 1000 ...] [--reps 20] [--csv FILE] [--check]``;
+``python -m benchmarks.bench [--n 100 1000 ...] [--reps 20] [--csv FILE] [--check]``;
 after the table it prints each of :data:`TARGETS` that the sizes run cover,
 measured and met or not (``--check``: exit code 1 if one is missed).
 
@@ -31,7 +31,6 @@ import argparse
 import dataclasses
 import math
 import os
-import platform
 import re
 import time
 import tracemalloc
@@ -42,18 +41,19 @@ from scipy.sparse import csr_array
 from scipy.sparse.csgraph import dijkstra
 from tqdm import tqdm
 
-from ._arrays import check_positive_int
-from .geometry.segments import segments_free
-from .planning.hand.reference import shortest_path
-from .planning.hand.space import CartesianSpace
-from .planning.metrics import MetricSpace
-from .planning.neighbours import unique_pairs
-from .planning.problem import make_problem
-from .planning.prm import DEFAULT_K, PRMSettings, load_planner, make_planner, plan
-from .planning.samplers import sample_free
-from .planning.spaces import space_class
-from .world.generators import random_circles
-from .world.scenario import load_scenario
+from scara._arrays import check_positive_int
+from scara.geometry.segments import segments_free
+from scara.machine import machine_info
+from scara.planning.hand.reference import shortest_path
+from scara.planning.hand.space import CartesianSpace
+from scara.planning.metrics import MetricSpace
+from scara.planning.neighbours import unique_pairs
+from scara.planning.problem import make_problem
+from scara.planning.prm import DEFAULT_K, PRMSettings, load_planner, make_planner, plan
+from scara.planning.samplers import sample_free
+from scara.planning.spaces import space_class
+from scara.world.generators import random_circles
+from scara.world.scenario import load_scenario
 
 SIZES = (100, 1000, 10_000, 100_000)
 REPS = 20
@@ -103,21 +103,6 @@ def floor_plan(scenario, n: int, k: int = DEFAULT_K, seed: int = 0) -> tuple[flo
     t4 = time.perf_counter()
     return float(dist[n + 1]), {"sample": t1 - t0, "neighbours": t2 - t1, "edge_check": t3 - t2, "search": t4 - t3,
                                 "total": t4 - t0}
-
-
-def machine_info() -> dict[str, str]:
-    """The processor, core count and library versions, for stating beside timings."""
-    import networkx
-    import scipy
-
-    cpu = platform.processor() or platform.machine()
-    try:
-        with open("/proc/cpuinfo", encoding="utf-8") as f:
-            cpu = next(line.split(":", 1)[1].strip() for line in f if line.startswith("model name"))
-    except (OSError, StopIteration):
-        pass
-    return {"cpu": cpu, "cores": str(os.cpu_count()), "python": platform.python_version(), "numpy": np.__version__,
-            "scipy": scipy.__version__, "networkx": networkx.__version__, "pandas": pd.__version__}
 
 
 def peak_memory_mb(scenario, n: int, k: int = DEFAULT_K) -> float:
@@ -404,7 +389,7 @@ SWEEP_TARGET = 1.7  # at least this speed-up with two workers
 
 def sweep_speedup(runs: int = SWEEP_RUNS) -> pd.DataFrame:
     """Wall time of one sweep of ``runs`` plans with one worker and with two, and the ratio (same run)."""
-    from .study.sweep import parse_spec, run_sweep
+    from scara.study.sweep import parse_spec, run_sweep
 
     spec = parse_spec({"sweep": {"maps": ["circles", "squares"], "n": [1000], "seeds": runs // 2, "seed": 1}})
     seconds, tables = {}, {}
@@ -478,8 +463,8 @@ def timing_run(n: int = TIMING_N, reps: int = REPS, maps=("circles", "squares"))
     of time with no limit within 2 %, and the largest excess over a limit on
     a 1 kHz resampling.
     """
-    from .motion.limits import share_none_active
-    from .motion.optimal import DEFAULT_LIMITS
+    from scara.motion.limits import share_none_active
+    from scara.motion.optimal import DEFAULT_LIMITS
 
     limits = DEFAULT_LIMITS
     rows = []
@@ -588,9 +573,9 @@ def online_run(n: int = ONLINE_N, episodes=None, maps=("circles", "squares"), sp
       (:meth:`~scara.online.dynamic.DynamicRoadmap.connected`), timed alone. Both heuristics
       are admissible: ``same_cost`` says whether every pair found paths of the same cost.
     """
-    from .online.episodes import random_crossings
-    from .online.simulate import OnlineSettings, build_online, run_episode
-    from .planning.prm import EndError
+    from scara.online.episodes import random_crossings
+    from scara.online.simulate import OnlineSettings, build_online, run_episode
+    from scara.planning.prm import EndError
 
     episodes = dict(ONLINE_EPISODES if episodes is None else episodes)
     settings = OnlineSettings() if max_time_s is None else OnlineSettings(max_time_s=max_time_s)
@@ -772,7 +757,7 @@ def _count(text: str) -> int:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m scara.bench", description=__doc__.split("\n\n")[0])
+    parser = argparse.ArgumentParser(prog="python -m benchmarks.bench", description=__doc__.split("\n\n")[0])
     parser.add_argument("--n", type=_count, nargs="+", default=list(SIZES), help="sample counts")
     parser.add_argument("--reps", type=_count, default=REPS, help="repetitions per case (default 20)")
     parser.add_argument("--csv", help="also write the table to this CSV file")

@@ -5,18 +5,18 @@ anything with ``optimal``, a :class:`~scara.motion.trajectory.Trajectory`
 timed by :class:`~scara.motion.optimal.OptimalScaling`, ``quintic``,
 ``phase`` and ``label``) and
 return a new figure (``pyplot=False``: a bare Figure, see
-:func:`scara.plotting.new_figure`).
+:func:`scara.plots.maps.new_figure`).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from .motion.limits import active_limits
-from .plotting import JOINT_QUANTITIES, new_figure
+from ..motion.limits import active_limits
+from .maps import JOINT_QUANTITIES, new_figure
 
 JOINT_COLORS = ("tab:blue", "tab:orange")
-#: The limit each row of :data:`scara.plotting.JOINT_QUANTITIES` is held to (angles: none).
+#: The limit each row of :data:`scara.plots.maps.JOINT_QUANTITIES` is held to (angles: none).
 ROW_LIMITS = {"angles": None, "speeds": "qd", "accelerations": "qdd", "torques": "tau"}
 
 

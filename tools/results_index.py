@@ -8,7 +8,7 @@ import sys
 
 import pandas as pd
 
-from ..paths import results_dir
+from scara.paths import results_dir
 
 FIGURES = [
     ("Fig. 2", "scenario with circular obstacles", "fig02_scenario_circles.png", "01_scenarios"),

@@ -1,10 +1,10 @@
 """Figures of the whole arm: its links over the map, the joint space (C-space), joint motions, base studies.
 
-Like :mod:`scara.plotting`, every ``draw_*`` function
+Like :mod:`scara.plots.maps`, every ``draw_*`` function
 draws on a given :class:`matplotlib.axes.Axes` and returns it, and every
 ``*_figure`` function returns a new figure (``pyplot=False``: a bare
 :class:`matplotlib.figure.Figure`, not registered with pyplot, see
-:func:`scara.plotting.new_figure`). Nothing here changes matplotlib's global
+:func:`scara.plots.maps.new_figure`). Nothing here changes matplotlib's global
 settings, and nothing plans: the inputs are configurations, grids and
 tables computed elsewhere.
 
@@ -28,12 +28,12 @@ from matplotlib.collections import LineCollection, PatchCollection
 from matplotlib.colors import ListedColormap
 from matplotlib.lines import Line2D
 
-from .geometry.links import capsules_blocker, link_points
-from .geometry.segments import FREE
-from .model.arm import Arm
-from .motion.link_intrusion import inside_intervals as link_inside_intervals
-from .motion.link_intrusion import merged_intervals
-from .plotting import JOINT_QUANTITIES, draw_obstacles, draw_path, draw_reach, draw_scenario, new_figure, plan_figure
+from ..geometry.links import capsules_blocker, link_points
+from ..geometry.segments import FREE
+from ..model.arm import Arm
+from ..motion.link_intrusion import inside_intervals as link_inside_intervals
+from ..motion.link_intrusion import merged_intervals
+from .maps import JOINT_QUANTITIES, draw_obstacles, draw_path, draw_reach, draw_scenario, new_figure, plan_figure
 
 #: Colours of a link outside and inside obstacles, and of the C-obstacles.
 LINK_COLOR = "0.2"
@@ -486,7 +486,7 @@ def arm_plan_figure(result, optimum=None, title: str | None = None, *, pyplot: b
 
 
 def paper_plan_figure(result, optimum=None, title: str | None = None, *, pyplot: bool = True):
-    """The paper's figure of a hand plan (:func:`scara.plotting.plan_figure`): the roadmap, the path and the exact
+    """The paper's figure of a hand plan (:func:`scara.plots.maps.plan_figure`): the roadmap, the path and the exact
     shortest path (``optimum``'s, if given)."""
     return plan_figure(result.problem.scenario, result, None if optimum is None else optimum.reference, title,
                        pyplot=pyplot)

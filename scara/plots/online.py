@@ -1,11 +1,11 @@
 """Pictures of online episodes (notebook 10): an animation, clearances, update times, motion times.
 
 Every function takes :class:`scara.online.simulate.Episode` objects, already
-run; nothing here runs an episode. Like :mod:`scara.animation`, the GIF
+run; nothing here runs an episode. Like :mod:`scara.plots.animation`, the GIF
 is drawn on a bare :class:`matplotlib.figure.Figure` (no pyplot, no backend
 chosen, no global settings changed); the figures follow
-:mod:`scara.plotting` (``pyplot=False``: a bare Figure, see
-:func:`scara.plotting.new_figure`). :func:`replay` reads off the episode's
+:mod:`scara.plots.maps` (``pyplot=False``: a bare Figure, see
+:func:`scara.plots.maps.new_figure`). :func:`replay` reads off the episode's
 record which edges are blocked and which plan the arm follows at each frame.
 """
 
@@ -18,8 +18,8 @@ from collections.abc import Mapping
 import numpy as np
 
 from .animation import _check_path, frame_times
-from .arm_plots import INSIDE_COLOR, LINK_COLOR, arm_segments, fit_limits
-from .plotting import OBSTACLE_STYLE, draw_scenario, new_figure
+from .arm import INSIDE_COLOR, LINK_COLOR, arm_segments, fit_limits
+from .maps import OBSTACLE_STYLE, draw_scenario, new_figure
 
 #: Edges that became blocked within this time before a frame flash in it [s].
 FLASH_S = 0.2
@@ -229,10 +229,10 @@ def online_gif(episode, path, fps: float = 20, max_frames: int = 400, dpi: float
     by the distance the planner lets it travel within the horizon: what
     blocks edges), the arm's remaining plan in blue, the hand's trail in
     orange, and the arm: both links (in the hand space from the log's
-    inverse kinematics, as in :mod:`scara.animation`), tab:red where inside
+    inverse kinematics, as in :mod:`scara.plots.animation`), tab:red where inside
     an obstacle where it is then, the hand a dot. The title gives the time
     and the arm's state. Frames are taken at ``fps`` over the episode
-    (:func:`scara.animation.frame_times`, at most ``max_frames``, so the GIF
+    (:func:`scara.plots.animation.frame_times`, at most ``max_frames``, so the GIF
     plays in real time), each at the last tick at or before its time
     (:class:`OnlineFrames`).
 

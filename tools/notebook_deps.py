@@ -3,7 +3,7 @@
 Run as a plain script (standard library only, so that make needs no
 virtual environment to read it)::
 
-    python3 scara/replication/notebook_deps.py STAMP_DIR notebooks/01_scenarios.py ...
+    python3 tools/notebook_deps.py STAMP_DIR notebooks/01_scenarios.py ...
 
 For each notebook it prints ``STAMP_DIR/<stem>.done: <every scara module it
 imports, transitively>``. Imports are found by parsing, not by running: every
@@ -23,7 +23,7 @@ import re
 import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = "scara"
 
 
@@ -74,7 +74,7 @@ def imported_names(source: str, module: str, is_package: bool, attribute_paths: 
               and node.args and isinstance(node.args[0], ast.Constant) and isinstance(node.args[0].value, str)):
             literal = node.args[0].value
             names.add(_resolve(module, len(literal) - len(literal.lstrip(".")), literal.lstrip(".") or None, is_package))
-    if attribute_paths:  # attribute paths such as scara.trajectory.time_path
+    if attribute_paths:  # attribute paths such as scara.motion.time_path
         names.update(re.findall(r"\bscara(?:\.\w+)+", source))
     return names
 

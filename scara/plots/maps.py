@@ -11,7 +11,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.collections import LineCollection
 
-from .model.arm import Arm
+from ..model.arm import Arm
 
 OBSTACLE_STYLE = dict(facecolor="0.55", edgecolor="0.2", linewidth=0.8, zorder=2)
 
@@ -119,7 +119,7 @@ JOINT_QUANTITIES = {
 def trajectory_figure(table, title: str | None = None, *, pyplot: bool = True):
     """Joint angles, speeds, accelerations and torques against time, in one figure.
 
-    ``table`` has the columns of :data:`scara.trajectory.COLUMNS`; ``pyplot``: see :func:`new_figure`.
+    ``table`` has the columns of :data:`scara.motion.COLUMNS`; ``pyplot``: see :func:`new_figure`.
     """
     fig, axes = new_figure((7.0, 9.0), 4, 1, pyplot=pyplot, sharex=True)
     t = table["t"].to_numpy()
@@ -134,7 +134,7 @@ def joint_figure(tables: dict, quantity: str, title: str | None = None):
     """One of Figs. 8-15: a joint quantity against time, one panel per joint.
 
     ``tables`` maps a label (for example the gravity choice) to a trajectory
-    table (:data:`scara.trajectory.COLUMNS`); each is drawn in both panels.
+    table (:data:`scara.motion.COLUMNS`); each is drawn in both panels.
     """
     cols, label = JOINT_QUANTITIES[quantity]
     fig, axes = plt.subplots(2, 1, figsize=(7.0, 5.0), sharex=True)

@@ -3,15 +3,15 @@
 Each ``*_figure`` function takes the per-cell table of
 :func:`scara.replication.convergence.summary` and returns a new figure
 (``pyplot=False``: a bare :class:`matplotlib.figure.Figure`, see
-:func:`scara.plotting.new_figure`).
+:func:`scara.plots.maps.new_figure`).
 """
 
 from __future__ import annotations
 
 import pandas as pd
 
-from .planning.spaces import space_class
-from .plotting import new_figure
+from ..planning.spaces import space_class
+from .maps import new_figure
 
 SAMPLER_COLORS = {"uniform": "tab:blue", "halton": "tab:orange", "gaussian": "tab:green", "bridge": "tab:red"}
 PLANNER_STYLES = {"prm": "-", "prm*": "--", "lazy-prm": "-.", "lazy-prm*": ":"}
