@@ -13,6 +13,7 @@ import sys
 import pytest
 
 from scara.cli import main
+from scara.cli.schema import PLAN_KEYS
 from cli_errors import assert_one_line_error
 
 
@@ -47,13 +48,12 @@ def test_json_output_parses_and_has_the_fields(capsys):
     code, out, err = cli(capsys, "plan", "circles", "--n", "200", "--seed", "3", "--json")
     assert code == 0, err
     s = json.loads(out)
-    for key in ("found", "path", "length", "optimal_length", "n_nodes", "n_edges", "seconds"):
-        assert key in s
-    assert s["found"] is True and s["n_nodes"] == 200
+    assert tuple(s) == PLAN_KEYS
+    assert s["found"] is True and s["roadmap_nodes"] == 200
     assert s["path"][0] == [0.4, 0.7] and s["path"][-1] == [0.4, 0.1]
-    assert s["optimal_length"] == pytest.approx(0.8924858515, abs=1e-9)
-    assert s["length"] >= s["optimal_length"]
-    assert s["ratio_to_optimal"] == pytest.approx(s["length"] / s["optimal_length"], rel=1e-15)
+    assert s["optimum"] == pytest.approx(0.8924858515, abs=1e-9)
+    assert s["path_length_m"] >= s["optimum"]
+    assert s["ratio_to_optimal"] == pytest.approx(s["path_length_m"] / s["optimum"], rel=1e-15)
     assert out.count("\n") == 1 and err == ""
 
 
@@ -77,7 +77,7 @@ def test_scenario_file_path_and_no_path_exit_code(capsys, tmp_path):
     code, out, err = cli(capsys, "plan", str(walled_scenario(tmp_path)), "--n", "300", "--json")
     assert code == 1, err
     s = json.loads(out)
-    assert s["found"] is False and s["path"] == [] and s["length"] is None and s["optimal_length"] is None
+    assert s["found"] is False and s["path"] is None and s["path_length_m"] is None and s["optimum"] is None
     assert s["ratio_to_optimal"] is None
 
 
@@ -88,7 +88,7 @@ def test_the_entry_point_and_its_exit_codes_through_the_shell(tmp_path):
     assert json.loads(out)["found"] is True
     code, out, err = run("plan", str(walled_scenario(tmp_path)), "--n", "300")
     assert (code, err) == (1, ""), err
-    assert "no path found; no collision-free path exists" in out
+    assert "no path found (the roadmap holds no path from start to goal); no collision-free path exists" in out
     code, out, err = run("plan", "circles", "--n", "0")
     assert (code, out) == (2, "")
     assert err == "python -m scara: error: argument --n: must be a positive integer, got '0'\n"
@@ -108,7 +108,7 @@ def test_the_entry_point_and_its_exit_codes_through_the_shell(tmp_path):
         (["plan", "circles", "--metric", "manhattan"], "--metric: invalid choice: 'manhattan'"),
         (["plan", "circles", "--sampler", "sobol"], "--sampler: invalid choice"),
         (["plan", "circles", "--edge-check", "fuzzy"], "--edge-check: invalid choice"),
-        (["plan", "circles", "--step", "-1"], "--step: must be a positive number"),
+        (["plan", "circles", "--step", "-1"], "--step: must be a positive finite number"),
         (["plan", "circles", "--seed", "x"], "--seed: must be an integer"),
         (["plan", "triangles"], "unknown scenario 'triangles'; bundled scenarios: circles, circles_crossing, circles_parked, narrow, squares"),
         (["plan", "no/such/file.toml"], "no/such/file.toml: no such scenario file"),

@@ -107,21 +107,21 @@ def test_no_optimum_skips_the_reference_in_plan(capsys, no_reference):
     code, out, err = cli(capsys, "plan", "circles", "--no-optimum", "--json")
     assert (code, err) == (0, "")
     s = strict(out)
-    assert s["found"] is True and s["length"] > 0
-    assert s["optimal_length"] is None and s["ratio_to_optimal"] is None and s["optimum_skipped"] is True
+    assert s["found"] is True and s["path_length_m"] > 0
+    assert s["optimum"] is None and s["ratio_to_optimal"] is None and s["optimum_skipped"] is True
     code, out, err = cli(capsys, "plan", "circles", "--no-optimum")
     assert code == 0
-    assert "; shortest possible: not computed (--no-optimum)\n" in out
+    assert "; optimum: not computed (--no-optimum)\n" in out
 
 
 def test_no_optimum_skips_the_reference_in_trajectory(capsys, no_reference):
     code, out, err = cli(capsys, "trajectory", "circles", "--no-optimum", "--rate", "100", "--json")
     assert (code, err) == (0, "")
     s = strict(out)
-    assert s["optimal_length"] is None and s["ratio_to_optimal"] is None and s["optimum_skipped"] is True
+    assert s["optimum"] is None and s["ratio_to_optimal"] is None and s["optimum_skipped"] is True
     code, out, err = cli(capsys, "trajectory", "circles", "--no-optimum", "--rate", "100")
     assert code == 0
-    assert "\nshortest possible: not computed (--no-optimum)\n" in out
+    assert "\noptimum: not computed (--no-optimum)\n" in out
 
 
 def test_trajectory_reports_the_optimum_by_default(capsys):
@@ -129,8 +129,8 @@ def test_trajectory_reports_the_optimum_by_default(capsys):
     assert code == 0, err
     s = strict(out)
     assert s["optimum_skipped"] is False
-    assert s["optimal_length"] == pytest.approx(0.8924858515, abs=1e-9)
-    assert s["ratio_to_optimal"] == pytest.approx(s["path_length_m"] / s["optimal_length"], rel=1e-15)
+    assert s["optimum"] == pytest.approx(0.8924858515, abs=1e-9)
+    assert s["ratio_to_optimal"] == pytest.approx(s["path_length_m"] / s["optimum"], rel=1e-15)
     assert s["ratio_to_optimal"] > 1
 
 
@@ -142,8 +142,8 @@ def test_start_equal_to_goal_plans_a_zero_length_path(capsys, same):
     assert (code, err) == (0, "")
     s = strict(out)
     assert s["found"] is True and s["direct"] is True
-    assert s["path"] == [[0.4, 0.7], [0.4, 0.7]] and s["length"] == 0.0
-    assert s["optimal_length"] == 0.0 and s["ratio_to_optimal"] is None
+    assert s["path"] == [[0.4, 0.7], [0.4, 0.7]] and s["path_length_m"] == 0.0
+    assert s["optimum"] == 0.0 and s["ratio_to_optimal"] is None
     code, out, err = cli(capsys, "plan", same)
     assert code == 0
     assert ("path: 2 points (the direct edge from start to goal), cost 0.000000 (metric euclidean), hand length "
@@ -158,15 +158,16 @@ def test_start_equal_to_goal_gives_a_trajectory_of_zero_duration(capsys, tmp_pat
     s = strict(out)
     assert s["duration_s"] == 0.0 and s["path_length_m"] == 0.0 and s["planned_length_m"] == 0.0
     assert s["columns"]["t"] == [0.0] and s["columns"]["q1d"] == [0.0]
-    assert s["optimal_length"] == 0.0 and s["ratio_to_optimal"] is None
+    assert s["optimum"] == 0.0 and s["ratio_to_optimal"] is None
     assert csv.read_text().splitlines()[0].startswith("t,x,y,q1,q2") and len(csv.read_text().splitlines()) == 2
     code, out, err = cli(capsys, "trajectory", same, *extra)
     assert code == 0
-    assert out.startswith("scenario circles: path 0.0000 m, 2 points, 0.000 s, 1 sample at 1000 Hz")
+    assert out.startswith("scenario circles, hand space: path 0.0000 m, 2 points, 0.000 s, 1 sample at 1000 Hz")
 
 
 def test_start_equal_to_goal_refuses_a_duration_before_planning(capsys, monkeypatch, same):
-    monkeypatch.setattr(scara.cli, "make_planner", lambda *a, **k: pytest.fail("planning started"))
+    for module in (scara.cli.plan, scara.cli.animate):
+        monkeypatch.setattr(module, "make_planner", lambda *a, **k: pytest.fail("planning started"))
     msg = one_error_line(*cli(capsys, "trajectory", same, "--duration", "2"))
     assert msg == ("--duration: the start equals the goal in scenario circles, so the path has no length and its "
                    "trajectory lasts zero seconds; leave --duration unset")
@@ -178,7 +179,8 @@ def test_start_equal_to_goal_refuses_a_duration_before_planning(capsys, monkeypa
 @pytest.fixture
 def no_work(monkeypatch):
     """Planning must not start."""
-    monkeypatch.setattr(scara.cli, "make_planner", lambda *a, **k: pytest.fail("planning started"))
+    for module in (scara.cli.plan, scara.cli.animate):
+        monkeypatch.setattr(module, "make_planner", lambda *a, **k: pytest.fail("planning started"))
 
 
 @pytest.mark.parametrize("args, message", [
@@ -267,18 +269,15 @@ def test_too_many_rows_is_exit_2(capsys, tmp_path):
     assert not csv.exists()
 
 
-def test_a_step_without_the_discrete_check_is_ignored_with_a_warning(capsys):
-    code, out, err = cli(capsys, "plan", "circles", "--step", "0.01", "--json")
-    assert code == 0
-    assert err == ("python -m scara: warning: --step applies to --edge-check discrete only; ignored with "
-                   "--edge-check exact\n")
-    assert strict(out)["settings"]["step_m"] is None
+def test_a_step_without_the_discrete_check_is_refused(capsys):
+    assert one_error_line(*cli(capsys, "plan", "circles", "--step", "0.01", "--json")) == (
+        "--step: applies to --edge-check discrete only; leave it out with --edge-check exact")
 
 
 def test_the_discrete_step_reaches_the_planner(capsys):
     code, out, err = cli(capsys, "plan", "circles", "--edge-check", "discrete", "--step", "0.02", "--json")
     assert (code, err) == (0, "")
-    assert strict(out)["settings"]["step_m"] == 0.02
+    assert strict(out)["step"] == 0.02
 
 
 # ---- 4. no free point to sample ------------------------------------------------------------------
@@ -299,7 +298,8 @@ def test_no_free_space_is_no_path_in_one_line(full_runs):
     code, out, err = full_runs["plan"]
     assert (code, err) == (1, "")
     assert out.count("\n") == 1
-    assert out.startswith("scenario full: no path found (sampling found no free point: no valid configuration in ")
+    assert out.startswith("scenario full, hand space: no path found (sampling found no free state: no valid "
+                          "configuration in ")
     assert out.endswith(" draws: the free space seems empty); shortest possible 0.300000 m\n")
 
 
@@ -309,11 +309,11 @@ def test_no_free_space_is_one_json_object_with_the_reason(full_runs, command):
     assert (code, err) == (1, "")
     assert out.count("\n") == 1
     s = strict(out)
-    assert s["found"] is False and s["path"] == [] and s["n_nodes"] == 0
-    assert s["reason"].startswith("sampling found no free point: no valid configuration in ")
+    assert s["found"] is False and s["path"] is None and s["roadmap_nodes"] == 0
+    assert s["reason"].startswith("sampling found no free state: no valid configuration in ")
     assert s["reason"].endswith(" draws: the free space seems empty")
     if command == "plan":
-        assert s["optimal_length"] == pytest.approx(0.3, abs=1e-12) and s["ratio_to_optimal"] is None
+        assert s["optimum"] == pytest.approx(0.3, abs=1e-12) and s["ratio_to_optimal"] is None
 
 
 # ---- 5. strict JSON ------------------------------------------------------------------------------------
@@ -335,17 +335,21 @@ def test_no_obstacles_gives_null_clearance_not_infinity(capsys, tmp_path):
 
 
 def test_json_dumps_refuse_non_finite_numbers_if_they_slip_through(monkeypatch):
-    got = scara.cli._json({"a": [float("inf"), 1.0], "b": {"c": float("nan")}})
+    from scara.cli import output
+
+    got = output.as_json({"a": [float("inf"), 1.0], "b": {"c": float("nan")}})
     assert got == '{"a": [null, 1.0], "b": {"c": null}}\n'
-    monkeypatch.setattr(scara.cli, "_finite", lambda value: value)  # a regression of the replacement...
+    monkeypatch.setattr(output, "finite", lambda value: value)  # a regression of the replacement...
     with pytest.raises(ValueError, match="Out of range float values are not JSON compliant"):
-        scara.cli._json({"a": float("inf")})  # ...fails loudly
+        output.as_json({"a": float("inf")})  # ...fails loudly
 
 
 def test_numpy_values_become_plain_json():
     import numpy as np
 
-    assert strict(scara.cli._json({"a": np.array([1.0, np.inf]), "b": np.float32(2.5), "c": np.int64(3)})) == {
+    from scara.cli.output import as_json
+
+    assert strict(as_json({"a": np.array([1.0, np.inf]), "b": np.float32(2.5), "c": np.int64(3)})) == {
         "a": [1.0, None], "b": 2.5, "c": 3}
 
 
@@ -377,23 +381,23 @@ def test_head_through_the_shell(unbuffered):
     cmd = f"{sys.executable} -m scara trajectory circles --json | head -c 20; echo \" ${{PIPESTATUS[0]}}\""
     p = subprocess.run(["bash", "-c", cmd], capture_output=True, text=True, env=subprocess_env(unbuffered))
     assert p.stderr == ""
-    assert p.stdout[:20] == '{"found": true, "sce'
+    assert p.stdout[:20] == '{"command": "traject'
     assert p.stdout[20:] in (" 141\n", " 0\n")
 
 
 @pytest.mark.parametrize("args", [["plan", "circles"], ["trajectory", "circles", "--json"], ["plan", "--help"]])
 @pytest.mark.parametrize("unbuffered", [False, True], ids=["buffered", "unbuffered"])
-def test_a_full_disk_is_one_line_and_exit_1(args, unbuffered):
+def test_a_full_disk_is_one_line_and_exit_3(args, unbuffered):
     with open("/dev/full", "w") as full:
         p = subprocess.run([sys.executable, "-m", "scara", *args], stdout=full, stderr=subprocess.PIPE, text=True,
                            env=subprocess_env(unbuffered))
-    assert p.returncode == 1
+    assert p.returncode == 3
     assert p.stderr == "python -m scara: error: cannot write to standard output: No space left on device\n"
 
 
-def test_a_full_disk_under_the_csv_is_one_line_and_exit_1(capsys):
+def test_a_full_disk_under_the_csv_is_one_line_and_exit_3(capsys):
     code, out, err = cli(capsys, "trajectory", "circles", "--rate", "100", "--csv", "/dev/full")
-    assert (code, out) == (1, "")
+    assert (code, out) == (3, "")
     assert err == "python -m scara: error: --csv: cannot write '/dev/full': No space left on device\n"
 
 
@@ -462,14 +466,14 @@ def test_a_scenario_with_a_byte_order_mark(capsys, tmp_path):
     path.write_bytes(b"\xef\xbb\xbf" + CIRCLES.encode())
     code, out, err = cli(capsys, "plan", str(path), "--json")
     assert (code, err) == (0, "")
-    assert strict(out)["optimal_length"] == pytest.approx(0.8924858515, abs=1e-9)
+    assert strict(out)["optimum"] == pytest.approx(0.8924858515, abs=1e-9)
 
 
 # ---- 12. what the command line imports, and matplotlib's backend ---------------------------------------
 
 
 def test_the_default_rate_is_the_motion_codes():
-    assert scara.cli.DEFAULT_RATE_HZ == scara.motion.SAMPLE_RATE_HZ
+    assert scara.cli.parser().parse_args(['trajectory', 'circles']).rate == scara.motion.SAMPLE_RATE_HZ
 
 
 def fresh_python(code: str) -> dict:
@@ -480,14 +484,14 @@ def fresh_python(code: str) -> dict:
     return json.loads(p.stdout.splitlines()[-1])
 
 
-def test_plan_imports_no_matplotlib_pandas_or_motion_code():
+def test_plan_imports_no_matplotlib_pandas_or_toppra():
     got = fresh_python(
         "import contextlib, io, json, sys\n"
         "import scara.cli\n"
         "with contextlib.redirect_stdout(io.StringIO()):\n"
         "    code = scara.cli.main(['plan', 'circles', '--json'])\n"
-        "heavy = sorted(m for m in sys.modules if m.split('.')[0] in ('matplotlib', 'pandas')\n"
-        "               or m.startswith('scara.motion') or m in ('scara.plots.maps',))\n"
+        "heavy = sorted(m for m in sys.modules if m.split('.')[0] in ('matplotlib', 'pandas', 'toppra')\n"
+        "               or m.startswith('scara.plots'))\n"
         "print(json.dumps({'code': code, 'heavy': heavy}))\n")
     assert got == {"code": 0, "heavy": []}
 
@@ -516,8 +520,8 @@ def test_the_direct_edge_is_tried_unless_no_direct(capsys, tmp_path):
     code, out, _ = cli(capsys, "plan", str(open_map), "--n", "100", "--json")
     s = strict(out)
     assert code == 0 and s["direct"] is True and s["path"] == [[0.4, 0.7], [0.4, 0.1]]
-    assert s["length"] == s["optimal_length"] == pytest.approx(0.6, abs=1e-15) and s["ratio_to_optimal"] == 1.0
+    assert s["path_length_m"] == s["optimum"] == pytest.approx(0.6, abs=1e-15) and s["ratio_to_optimal"] == 1.0
     code, out, _ = cli(capsys, "plan", str(open_map), "--n", "100", "--json", "--no-direct")
     s = strict(out)
-    assert code == 0 and s["direct"] is False and len(s["path"]) > 2 and s["length"] > 0.6
-    assert s["settings"]["try_direct"] is False
+    assert code == 0 and s["direct"] is False and len(s["path"]) > 2 and s["path_length_m"] > 0.6
+    assert s["try_direct"] is False

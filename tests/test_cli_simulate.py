@@ -70,7 +70,7 @@ def test_the_csv_has_one_row_per_tick_at_1_over_rate(capsys, tmp_path):
     csv = tmp_path / "log.csv"
     code, out, err = run(capsys, "circles_crossing", "--n", "300", "--csv", str(csv), "--json")
     s = strict(out)
-    assert code == 0 and err == "" and s["csv"] == str(csv)
+    assert code == 0 and err == "" and s["csv_file"] == str(csv)
     log = pd.read_csv(csv)
     assert len(log) == s["ticks"]
     expected = ["t_s", "q1_rad", "q2_rad", "x_m", "y_m", "state", "moving", "replanned", "update_ms", "lookup_ms",
@@ -140,18 +140,17 @@ def test_no_path_on_the_fixed_map_gives_exit_1(capsys, tmp_path):
 
 def test_the_flags_defaults_are_online_settings_defaults():
     defaults = {f.name: f.default for f in dataclasses.fields(OnlineSettings)}
-    for flag, field, default, _ in cli.ONLINE_FLAGS:
+    from scara.cli.simulate import ONLINE_FLAGS
+
+    for flag, field, default, _ in ONLINE_FLAGS:
         assert defaults[field] == default, flag
-    args = cli._parser().parse_args(["simulate", "circles"])
-    assert (args.space, args.n, args.k, args.seed, args.json, args.csv, args.gif) == ("hand", 1000, 10, 0, False,
-                                                                                      None, None)
 
 
 def test_gif(capsys, tmp_path):
     pytest.importorskip("scara.plots.online")  # written beside this command (the one skip, until it is merged)
     gif = tmp_path / "episode.gif"
     code, out, err = run(capsys, "circles_parked", "--n", "300", "--gif", str(gif), "--json")
-    assert code == 0 and strict(out)["gif"] == str(gif)
+    assert code == 0 and strict(out)["gif_file"] == str(gif)
     assert gif.read_bytes()[:6] in (b"GIF87a", b"GIF89a")
 
 

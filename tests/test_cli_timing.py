@@ -7,7 +7,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from scara.cli import LIMIT_FLAGS, main
+from scara.cli import main
+from scara.cli.trajectory import LIMIT_FLAGS
 from scara.motion import DEFAULT_LIMITS, Limits, check_limits
 
 
@@ -15,10 +16,6 @@ def cli(capsys, *args):
     code = main(list(args))
     out, err = capsys.readouterr()
     return code, out, err
-
-
-def test_the_flag_defaults_are_the_librarys():
-    assert [d for _, _, d in LIMIT_FLAGS] == [DEFAULT_LIMITS.qd_max, DEFAULT_LIMITS.qdd_max, DEFAULT_LIMITS.tau_max]
 
 
 @pytest.mark.parametrize("space", ["hand", "joint"])

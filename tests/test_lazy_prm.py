@@ -170,8 +170,8 @@ def test_cli_planner_option(capsys):
     import json
 
     s = json.loads(capsys.readouterr().out)
-    assert s["planner"] == "lazy-prm*" and s["k_used"] == KStar(2).k_for(800)
-    assert 0 < s["edges_checked"] < s["n_edges"] / 10
+    assert s["planner"] == "lazy-prm*" and s["k_in_effect"] == KStar(2).k_for(800)
+    assert 0 < s["edges_checked"] < s["roadmap_edges"] / 10
     assert s["ratio_to_optimal"] >= 1 - 1e-12
 
 

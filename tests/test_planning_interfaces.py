@@ -60,13 +60,13 @@ def test_edge_checkers_own_their_labels_and_default_step():
     assert space.edge_checker("discrete", 0.05).label == "discrete 5 cm"
     assert space.edge_checker("discrete", 0.0025).label == "discrete 0.25 cm"
     r = plan(CIRCLES, 100, edge_check="discrete", step=0.05)
-    assert r.roadmap.edges.label == "discrete 5 cm" and r.summary()["settings"]["edge_label"] == "discrete 5 cm"
-    assert r.summary()["settings"]["step_m"] == 0.05
+    assert r.roadmap.edges.label == "discrete 5 cm" and r.summary()["edge_label"] == "discrete 5 cm"
+    assert r.summary()["step"] == 0.05
     joint = JointSpace(CIRCLES)
     assert joint.edge_checker("discrete").step == joint.default_step == 0.01 and joint.step_unit == "rad"
     assert joint.edge_checker("discrete", 0.05).label == "discrete 0.05 rad"
     r = plan(CIRCLES, 100, space="joint", edge_check="discrete", step=0.05)
-    assert r.summary()["settings"]["edge_label"] == "discrete 0.05 rad" and r.summary()["settings"]["step_rad"] == 0.05
+    assert r.summary()["edge_label"] == "discrete 0.05 rad" and r.summary()["step"] == 0.05
     # The problem's step is in the space's unit, and the check's default where none is given.
     assert make_problem(CIRCLES, edge_check="discrete").step == 0.01
     assert make_problem(CIRCLES, "joint", edge_check="discrete").step == 0.01

@@ -436,7 +436,7 @@ def test_no_path_when_the_goal_is_walled_off():
     assert np.all(scara.is_reachable(np.array([sc.start, sc.goal]), sc.arm))
     r = plan(sc, 400, seed=0)
     assert not r.found and r.length_m == math.inf and r.path.shape == (0, 2) and r.node_path == []
-    assert r.summary()["found"] is False and r.summary()["length"] is None
+    assert r.summary()["found"] is False and r.summary()["path_length_m"] is None
 
 
 # ---- collisions: exact never, nodes-only and coarse discrete sometimes ---------------------------
@@ -527,4 +527,4 @@ def test_exact_paths_on_random_maps_are_free_in_reach_and_not_shorter_than_optim
 def test_summary_is_json_ready():
     s = plan(CIRCLES, 100, seed=0).summary()
     back = json.loads(json.dumps(s))
-    assert back["found"] and len(back["path"]) >= 2 and back["n_nodes"] == 100
+    assert back["found"] and len(back["path"]) >= 2 and back["roadmap_nodes"] == 100

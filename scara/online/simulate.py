@@ -66,7 +66,8 @@ import numpy as np
 
 from ..geometry.obstacles import CONTACT_TOL_M
 from ..motion.scaling import quintic
-from ..planning.prm import PRMSettings, make_planner
+from ..planning.prm import PLANNERS, make_planner
+from ..planning.settings import DEFAULT_K, DEFAULT_N, PRMSettings, SettingsError
 from ..planning.problem import make_problem
 from ..planning.spaces import SPACES
 from .dynamic import DynamicRoadmap
@@ -226,33 +227,48 @@ def limits_for(space, settings: OnlineSettings) -> tuple[float, float]:
             float(settings.accel_max if settings.accel_max is not None else accel))
 
 
-def simulate(scenario, rate_hz: float = 100.0, *, space: str = DEFAULT_SPACE, n: int = 1000, k: int = 10,
-             seed: int = 0, settings: OnlineSettings | None = None, **options) -> Episode:
+def simulate(scenario, rate_hz: float = 100.0, *, space: str = DEFAULT_SPACE, n: int = DEFAULT_N, k: int = DEFAULT_K,
+             seed: int = 0, settings: OnlineSettings | None = None, metric: str = "euclidean",
+             edge_check: str | None = None, step: float | None = None, elbow: str = "down", sampler: str = "uniform",
+             planner: str = "prm", **options) -> Episode:
     """One online episode on ``scenario`` (the module docstring); returns an :class:`Episode`.
 
     The roadmap is built once (:func:`build_online`) with ``n``, ``k`` and
     ``seed`` on the scenario's fixed obstacles, as the registered ``space``
     sees them (the joint space at the whole-arm base), and the arm starts at
-    the start configuration that plan leaves from. ``options`` are
+    the start configuration that plan leaves from. ``metric``, ``edge_check``,
+    ``step``, ``elbow``, ``sampler`` and ``planner`` are the roadmap's, as
+    :func:`build_online` takes them. ``options`` are
     :class:`OnlineSettings` fields (``horizon_s``, ``threat_s``,
     ``max_time_s``, ``speed_max``, ...).
     """
     settings = dataclasses.replace(settings or OnlineSettings(), rate_hz=rate_hz, **options)
-    static, dyn = build_online(scenario, space, n, k, seed)
+    static, dyn = build_online(scenario, space, n, k, seed, metric=metric, edge_check=edge_check, step=step,
+                               elbow=elbow, sampler=sampler, planner=planner)
     return run_episode(scenario, dyn, static, settings)
 
 
-def build_online(scenario, space: str = DEFAULT_SPACE, n: int = 1000, k: int = 10, seed: int = 0):
+def build_online(scenario, space: str = DEFAULT_SPACE, n: int = DEFAULT_N, k: int = DEFAULT_K, seed: int = 0, *,
+                 metric: str = "euclidean", edge_check: str | None = None, step: float | None = None,
+                 elbow: str = "down", sampler: str = "uniform", planner: str = "prm"):
     """The static plan on ``scenario``'s fixed obstacles and its :class:`DynamicRoadmap`: what episodes share.
 
     The plan is the PRM's (:func:`scara.planning.prm.make_planner`, ``n``
     samples, ``k`` neighbours, ``seed``) on the problem of ``scenario`` in the
-    registered ``space`` (:func:`scara.planning.problem.make_problem`, the
-    space's default metric and certified edge check); bad query ends are
+    registered ``space`` (:func:`scara.planning.problem.make_problem` with
+    ``metric``, ``edge_check``, ``step`` and ``elbow``; by default the
+    space's certified edge check), sampled by ``sampler``; bad query ends are
     refused before any sampling (:class:`scara.planning.problem.EndError`).
+    ``planner`` must check every edge when it builds (``prm``, ``prm*``): the
+    online update re-checks the accepted edges, and a lazy roadmap has not
+    checked them (:class:`~scara.planning.settings.SettingsError` naming
+    ``planner``).
     """
-    problem = make_problem(scenario, space)
-    settings = PRMSettings(n, k)
+    settings = PRMSettings(n, k, sampler, planner=planner)
+    if not PLANNERS[planner].eager:
+        raise SettingsError("planner", f"the online update re-checks every roadmap edge, which the {planner} "
+                                       f"planner leaves unchecked; choose an eager planner (prm, prm*)")
+    problem = make_problem(scenario, space, metric=metric, edge_check=edge_check, step=step, elbow=elbow)
     problem.check_ends()
     static = make_planner(problem, settings, seed).solve()
     return static, DynamicRoadmap(static)

@@ -85,6 +85,8 @@ class PRM:
         return neighbour_rule(self.name, self.k, self.problem.space.dim)
 
     search = staticmethod(link_search)
+    #: Whether the planner's neighbour count is ``k`` as given (the starred planners set ``k(n)`` themselves).
+    fixed_k = True
 
     # ---- building ----------------------------------------------------------------------------
 
@@ -161,6 +163,7 @@ class PRMStar(PRM):
     ``k`` is not used."""
 
     name = "prm*"
+    fixed_k = False
 
 
 class LazyPRM(PRM):
@@ -176,6 +179,7 @@ class LazyPRMStar(LazyPRM):
     """Lazy PRM*: PRM*'s roadmap, checked lazily."""
 
     name = "lazy-prm*"
+    fixed_k = False
 
 
 #: The planners by name (:data:`scara.planning.settings.PLANNER_NAMES`).

@@ -34,6 +34,18 @@ from .settings import SettingsError
 from .spaces import SPACES, space_class
 
 ELBOWS = ("down", "up")
+#: :meth:`Problem.path_collision` measures depth on states this many times finer than the default discrete step.
+PATH_CHECK_SUBSTEPS = 10
+
+
+@dataclasses.dataclass(frozen=True)
+class PathCollision:
+    """A path's verdict under the certified edge check (``collides``), and its body's deepest point inside an
+    obstacle (``depth_m`` [m], by dense states; 0 where the body stays out), for the check named ``check``."""
+
+    collides: bool
+    depth_m: float
+    check: str
 
 
 class EndError(ValueError):
@@ -112,14 +124,46 @@ class Problem:
         """The hand's positions [m] along a planned ``path``, fine enough for its length."""
         return self.space.hand_curve(path)
 
+    def path_collision(self, path: np.ndarray) -> PathCollision:
+        """Whether a planned ``path`` leaves the valid set, by the space's certified edge check (its first,
+        :attr:`StateSpace.edge_checks`), and how deep its body goes into an obstacle.
+
+        A roadmap built with an unchecked (``nodes-only``) or coarse
+        (``discrete``) edge check can return a path that crosses an obstacle
+        between its states; this is the check that says so. The depth [m] is
+        the largest penetration of the body (:meth:`StateSpace.body_penetration`)
+        over states at most :data:`PATH_CHECK_SUBSTEPS`
+        times finer than the space's default discrete step along each edge:
+        a measure for reports, the verdict being the certified check's.
+        """
+        path = np.asarray(path, dtype=float)
+        space = self.space
+        if len(path) < 2:
+            return PathCollision(False, 0.0, space.edge_checks[0])
+        certified = space.edge_checker(space.edge_checks[0])
+        blocked = ~np.asarray(certified.check(path[:-1], path[1:]).ok, dtype=bool)
+        depth_m = 0.0
+        obstacles = self.scenario.obstacles
+        if obstacles:
+            step = space.default_step / PATH_CHECK_SUBSTEPS
+            pieces = []
+            for a, b in zip(path[:-1], path[1:]):
+                count = max(2, int(np.ceil(float(space.edge_length(a[None], b[None])[0]) / step)) + 1)
+                t = np.linspace(0.0, 1.0, count)
+                pieces.append(space.interpolate(np.repeat(a[None], count, 0), np.repeat(b[None], count, 0), t))
+            states = np.concatenate(pieces)
+            depth_m = float(np.max(space.body_penetration(space.body_points(states), obstacles)))
+        return PathCollision(bool(blocked.any()), depth_m, space.edge_checks[0])
+
     def configurations(self, path: np.ndarray) -> np.ndarray:
         """The joint angles [rad] along a planned ``path`` (in the hand space: on :attr:`elbow`'s branch)."""
         return self.space.configurations(path, self.elbow)
 
     def settings(self) -> dict:
-        """The problem's choices, for reports: the space, metric, edge check, its step (keyed by unit) and label."""
-        return {"space": self.name, "metric": self.metric_name, "edge_check": self.edge_check,
-                f"step_{self.space.step_unit}": self.step, "edge_label": self.edges.label, "elbow": self.elbow}
+        """The problem's choices, for reports: the metric, the edge check, its step (None for a check without one)
+        in ``step_unit``, its label, and the elbow branch."""
+        return {"metric": self.metric_name, "edge_check": self.edge_check, "step": self.step,
+                "step_unit": self.space.step_unit, "edge_label": self.edges.label, "elbow": self.elbow}
 
     @functools.cached_property
     def fingerprint(self) -> str:

@@ -78,27 +78,38 @@ class PlanResult:
         return time_path(self.geometric_path(), self.problem.scenario.arm, **timing)
 
     def summary(self) -> dict:
-        """A JSON-ready dict of the result (without the roadmap)."""
+        """A JSON-ready dict of the result (without the roadmap), in the command line's vocabulary
+        (:data:`scara.cli.schema.PLAN_KEYS`): units in the key names, or beside them (``state_unit``, ``step_unit``).
+
+        A query that found no path has the same keys, with None where a path's figure would be.
+        """
+        rm, problem = self.roadmap, self.roadmap.problem
+        found = self.found
         return {
-            "found": self.found,
             "space": self.space,
-            "path": self.path.tolist(),
-            "length": self.length_m if self.found else None,
-            "cost": self.cost if self.found else None,
+            "found": found,
             "direct": self.direct,
-            "start_branch": self.start_branch if self.found else None,
-            "goal_branch": self.goal_branch if self.found else None,
-            "n_nodes": self.n_nodes,
-            "n_edges": self.n_edges,
-            "planner": self.roadmap.settings.planner,
-            "k_used": self.roadmap.k,
-            "edges_checked": self.edges_checked,
-            "validity_checks": self.roadmap.validity_checks,
-            "searches": self.searches,
+            "path": self.path.tolist() if found else None,
+            "state_unit": problem.space.step_unit,
+            "start_branch": self.start_branch if found else None,
+            "goal_branch": self.goal_branch if found else None,
+            "path_length_m": self.length_m if found else None,
+            "cost": self.cost if found else None,
+            "planner": rm.settings.planner,
+            "n": rm.settings.n,
+            "k": rm.settings.k,
+            "k_in_effect": rm.k_in_effect,
+            "sampler": rm.settings.sampler,
+            "try_direct": rm.settings.try_direct,
             "seed": self.seed,
-            "seconds": self.seconds["total"],
-            "seconds_by_phase": {k: v for k, v in self.seconds.items() if k != "total"},
-            "settings": dataclasses.asdict(self.roadmap.settings) | self.roadmap.problem.settings(),
+            **problem.settings(),
+            "roadmap_nodes": self.n_nodes,
+            "roadmap_edges": self.n_edges,
+            "edges_checked": self.edges_checked,
+            "validity_checks": rm.validity_checks,
+            "searches": self.searches,
+            "plan_time_s": self.seconds["total"],
+            "plan_time_by_phase_s": {k: v for k, v in self.seconds.items() if k != "total"},
         }
 
 

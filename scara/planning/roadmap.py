@@ -150,8 +150,13 @@ class Roadmap:
 
     @property
     def k(self) -> int:
-        """The neighbour count in effect."""
+        """The neighbour rule's count at this size (what each node and each query end asks the KD-tree for)."""
         return self.neighbours.k_for(self.n_nodes)
+
+    @property
+    def k_in_effect(self) -> int:
+        """The neighbours each node actually tries: :attr:`k`, but at most ``n - 1`` (there are no more others)."""
+        return max(0, min(self.k, self.n_nodes - 1))
 
     def edge_ids(self, u: np.ndarray, v: np.ndarray) -> np.ndarray:
         """The candidate ids of the edges ``u[i] - v[i]`` (each must be a candidate)."""

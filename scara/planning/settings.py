@@ -18,6 +18,8 @@ from .samplers import check_sampler
 
 #: Default neighbour count k [-]; the benchmark and the notebooks use it too.
 DEFAULT_K = 10
+#: The roadmap's sample count where none is given (the command line's ``--n``, online replanning).
+DEFAULT_N = 1000
 #: Largest roadmap accepted [nodes]: a plan takes about 1 kB per node at its peak (93-107 MB at n = 100 000 in
 #: ``make bench``), so this is about 2 GB.
 MAX_NODES = 2_000_000
@@ -54,7 +56,7 @@ class PRMSettings:
     shortest path uses them (:mod:`scara.planning.lazy`).
     """
 
-    n: int
+    n: int = DEFAULT_N
     k: int = DEFAULT_K
     sampler: str = "uniform"
     try_direct: bool = True

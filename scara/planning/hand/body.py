@@ -49,6 +49,16 @@ def body_clearance(points, obstacles) -> np.ndarray:
     return np.stack([ob.signed_distance(hand) for ob in obstacles], axis=-1)
 
 
+def body_penetration(points, obstacles) -> np.ndarray:
+    """(N,) how deep [m] each hand position in ``points`` (``(hand,)``) lies inside an obstacle: the largest
+    ``-signed distance`` over the obstacles, 0 where it is outside them all."""
+    (hand,) = points
+    depth = np.zeros(len(hand))
+    for ob in obstacles:
+        depth = np.maximum(depth, -ob.signed_distance(hand))
+    return depth
+
+
 def body_contact(points, obstacles) -> np.ndarray:
     """(N,) bool: the hand position lies in the interior of an obstacle."""
     (hand,) = points

@@ -181,6 +181,10 @@ class CartesianSpace:
         signed distance (negative inside)."""
         return body.body_clearance(points, obstacles)
 
+    def body_penetration(self, points, obstacles) -> np.ndarray:
+        """(N,) how deep [m] the hand at ``points`` (:meth:`body_points`) lies inside an obstacle (0 outside)."""
+        return body.body_penetration(points, obstacles)
+
     def body_contact(self, points, obstacles) -> np.ndarray:
         """(N,) bool: the body at ``points`` (:meth:`body_points`) meets an obstacle's interior (the hand in it)."""
         return body.body_contact(points, obstacles)

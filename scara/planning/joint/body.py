@@ -64,6 +64,18 @@ def body_clearance(radius_m: float, points, obstacles) -> np.ndarray:
                      for ob in obstacles], axis=-1)
 
 
+def body_penetration(radius_m: float, points, obstacles) -> np.ndarray:
+    """(N,) how deep [m] either link's capsule of radius ``radius_m`` reaches into an obstacle: the largest
+    ``radius_m - d(p)`` over the links' points ``p`` and the obstacles (``d`` the signed distance,
+    :meth:`scara.geometry.obstacles.Obstacle.penetration`), 0 where both capsules stay out."""
+    base, elbow, hand = points
+    depth = np.zeros(len(base))
+    for ob in obstacles:
+        for a, b in ((base, elbow), (elbow, hand)):
+            depth = np.fmax(depth, ob.penetration(a, b, radius_m))
+    return depth
+
+
 def body_contact(radius_m: float, points, obstacles) -> np.ndarray:
     """(N,) bool: a link's capsule of radius ``radius_m`` meets the interior of an obstacle."""
     base, elbow, hand = points

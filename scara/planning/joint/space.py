@@ -299,6 +299,11 @@ class JointSpace:
         distance of either segment to it less the scenario's link radius."""
         return body.body_clearance(self.scenario.link_radius_m, points, obstacles)
 
+    def body_penetration(self, points, obstacles) -> np.ndarray:
+        """(N,) how deep [m] a link's capsule at ``points`` (:meth:`body_points`) reaches into an obstacle
+        (0 where both stay out)."""
+        return body.body_penetration(self.scenario.link_radius_m, points, obstacles)
+
     def body_contact(self, points, obstacles) -> np.ndarray:
         """(N,) bool: a link's capsule (the scenario's link radius) at ``points`` meets an obstacle's interior."""
         return body.body_contact(self.scenario.link_radius_m, points, obstacles)
