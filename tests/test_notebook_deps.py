@@ -34,4 +34,4 @@ def test_a_module_only_one_notebook_uses_is_a_dependency_of_that_one_only():
     assert {stem for stem, d in deps.items() if "scara/machine.py" in d} == {"05_tables"}
     assert all("scara/planning/prm.py" in d for d in deps.values())
     # No notebook reaches the command line.
-    assert {stem for stem, d in deps.items() if "scara/cli.py" in d} == set()
+    assert {stem for stem, d in deps.items() if any(p.startswith("scara/cli/") for p in d)} == set()
