@@ -11,7 +11,7 @@ MADE   := .make
 
 .DEFAULT_GOAL := help
 
-.PHONY: help venv test reproduce bench clean
+.PHONY: help venv test reproduce bench docs clean
 
 help:  ## List the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-10s %s\n", $$1, $$2}'
@@ -65,5 +65,8 @@ $(MADE)/results-index.done: $(RUNS) tools/results_index.py scara/paths.py
 bench: $(STAMP)  ## Time the PRM (n = 100 ... 100 000, 20 repetitions) against a minimal floor pipeline
 	$(PY) -m benchmarks.bench
 
-clean:  ## Remove the virtual environment, the notebook-run stamps and caches
-	rm -rf $(VENV) $(MADE) .pytest_cache .hypothesis
+docs: $(STAMP)  ## Build the API reference from the docstrings (pdoc) into build/docs; fails on any warning
+	$(PY) -m tools.api_docs build/docs
+
+clean:  ## Remove the virtual environment, the notebook-run stamps, caches and build/ (the API reference)
+	rm -rf $(VENV) $(MADE) .pytest_cache .hypothesis build

@@ -10,12 +10,16 @@ newton metres):
 * :func:`inverse_dynamics`, :func:`forward_dynamics`, :func:`mass_matrix`
   (eqs. (3)-(5)) and :func:`paper_printed_torques` (eqs. (6)-(7) as printed).
 * :func:`load_scenario`, :class:`Scenario`, :class:`ScenarioError`.
-* :func:`plan` (build a PRM roadmap and query it, paper section 3),
-  :func:`build_roadmap`, :func:`query`, and :func:`shortest_path`, the exact
-  shortest collision-free path that PRM results are measured against.
+* :func:`plan` (build a PRM roadmap and query it, paper section 3) and its
+  steps: :func:`make_problem` (a scenario seen through a state space),
+  :class:`PRM`, :class:`PRMStar`, :class:`LazyPRM`, :class:`LazyPRMStar`
+  (:func:`make_planner`, :data:`PLANNERS`), :class:`PlanResult`,
+  :func:`load_planner`; and :func:`shortest_path`, the exact shortest
+  collision-free path that PRM results are measured against.
 * The whole arm (beyond the paper): ``plan(..., space="joint")``,
-  :class:`JointSpace`, :class:`BaseInObstacleError`, :class:`EndError`, and
-  :func:`joint_reference`, the joint-space grid reference.
+  :class:`JointSpace`, :class:`BaseInObstacleError`, :class:`EndError`; the
+  joint-space grid reference is ``make_problem(scenario, "joint").optimum()``.
+* :mod:`scara.motion`: from a path to a timed motion (loaded on first use).
 """
 
 from .model.arm import PAPER_ARM, Arm, UnreachableError, forward_kinematics, inverse_kinematics, is_reachable

@@ -1,7 +1,7 @@
 """Circular arcs and straight segments as path pieces, and exact arc tests.
 
 The exact shortest path of a point among discs and polygons
-(:mod:`scara.planning.reference`) is a chain of straight :class:`Segment`
+(:mod:`scara.planning.hand.reference`) is a chain of straight :class:`Segment`
 pieces and circular :class:`Arc` pieces. This module holds the two piece
 types and the closed-form tests that decide whether an arc stays clear of an
 obstacle, inside a disc or inside a box.

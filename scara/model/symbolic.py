@@ -2,7 +2,7 @@
 
 Paper section 2.3 states eqs. (4)-(5) (the Lagrange equations of the arm) and
 their numeric form eqs. (6)-(7), without the derivation. Here they are derived
-independently of :mod:`scara.dynamics`:
+independently of :mod:`scara.model.dynamics`:
 
 1. the point-mass model: mass ``m1`` at the elbow
    ``p1 = (l1 c1, l1 s1)``, mass ``m2`` at the hand
@@ -49,7 +49,7 @@ _C1, _S1, _C2, _S2 = sp.symbols("C1 S1 C2 S2", real=True)
 _C12 = _C1 * _C2 - _S1 * _S2
 
 #: The terms of eqs. (6)-(7), as monomials in the paper's notation; keys as in
-#: :data:`scara.dynamics.PAPER_PRINTED_COEFFICIENTS`.
+#: :data:`scara.model.dynamics.PAPER_PRINTED_COEFFICIENTS`.
 TERMS: dict[str, sp.Expr] = {
     "tau1_q1dd": q1dd,
     "tau1_C2_q1dd": _C2 * q1dd,
@@ -109,7 +109,7 @@ def lagrange_torques(gravity: str = "vertical") -> tuple[sp.Expr, sp.Expr]:
 def symbolic_coefficients(gravity: str = "vertical") -> dict[str, sp.Expr]:
     """The coefficient of each term of eqs. (6)-(7), as formulas in ``l1, l2, m1, m2, g``.
 
-    Keys as in :data:`scara.dynamics.PAPER_PRINTED_COEFFICIENTS`; for example
+    Keys as in :data:`scara.model.dynamics.PAPER_PRINTED_COEFFICIENTS`; for example
     ``"tau1_S2_q1d_q2d"`` maps to ``-2 l1 l2 m2``. Signs included. Raises
     ``ArithmeticError`` if the derived torques are not of the form of
     eqs. (4)-(5) (a term the template lacks).
@@ -133,7 +133,7 @@ def numeric_coefficients(arm: Arm = PAPER_ARM, gravity: str = "vertical") -> dic
 
     With :data:`scara.PAPER_ARM` (l1 = 0.35 m, l2 = 0.30 m, m1 = 7.872 kg,
     m2 = 4.277 kg, g = 9.8 m/s^2) these are the numbers eqs. (6)-(7) should
-    print: compare :data:`scara.dynamics.PAPER_PRINTED_COEFFICIENTS`.
+    print: compare :data:`scara.model.dynamics.PAPER_PRINTED_COEFFICIENTS`.
     """
     values = {l1: arm.l1_m, l2: arm.l2_m, m1: arm.m1_kg, m2: arm.m2_kg, g: arm.g_mps2}
     return {key: float(expr.subs(values)) for key, expr in symbolic_coefficients(gravity).items()}

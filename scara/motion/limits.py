@@ -78,7 +78,7 @@ _COLUMNS = {"qd": ("q1d", "q2d"), "qdd": ("q1dd", "q2dd"), "tau": ("tau1", "tau2
 
 
 def check_limits(table, qd_max=None, qdd_max=None, tau_max=None) -> list[LimitViolation]:
-    """Which joint limits the sampled trajectory ``table`` (:meth:`Trajectory.table`) exceeds, and where.
+    """Which joint limits the sampled trajectory ``table`` (:meth:`~scara.motion.trajectory.Trajectory.table`) exceeds, and where.
 
     Each limit is ``None`` (unchecked), one number for both joints, or a pair
     (joint 1, joint 2), in rad/s, rad/s^2 and N m (:class:`Limits`). Returns

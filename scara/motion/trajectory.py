@@ -12,7 +12,7 @@ and torques but does not say how the path is timed. The choice here, and why:
   waypoint; passing a kink at non-zero speed needs an infinite acceleration.
   Stopping there is the only way to keep both the path and the accelerations
   exact and finite without leaving the checked path. (Optional shortcutting,
-  :func:`shortcut`, removes corners that are not needed.)
+  :func:`~scara.motion.shortcut.shortcut`, removes corners that are not needed.)
 * **Each edge is a minimum-jerk (quintic) rest-to-rest motion:**
   ``s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5``, so the hand's speed and
   acceleration are zero at both ends of every edge, and the joint speeds and

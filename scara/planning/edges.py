@@ -33,9 +33,9 @@ from .interfaces import FREE, EdgeVerdict
 class DiscreteEdges:
     """States at most ``step`` apart along each straight edge, ends included, must all be valid.
 
-    ``step`` is in the space's own unit (:attr:`StateSpace.step_unit`: metres
+    ``step`` is in the space's own unit (:attr:`~scara.planning.interfaces.StateSpace.step_unit`: metres
     in the hand space, radians in the joint space); None takes the space's
-    :attr:`~StateSpace.default_step`. The work is done in chunks of at most
+    :attr:`~scara.planning.interfaces.StateSpace.default_step`. The work is done in chunks of at most
     :data:`CHUNK_STATES` states, so memory stays bounded whatever the step;
     :data:`MIN_STEP` bounds the work.
     """
@@ -54,7 +54,7 @@ class DiscreteEdges:
 
     @property
     def label(self) -> str:
-        """For tables and figures: ``"discrete 1 cm"``, ``"discrete 0.01 rad"`` (:meth:`StateSpace.step_text`)."""
+        """For tables and figures: ``"discrete 1 cm"``, ``"discrete 0.01 rad"`` (:meth:`~scara.planning.interfaces.StateSpace.step_text`)."""
         return f"discrete {self.space.step_text(self.step)}"
 
     def check(self, a: np.ndarray, b: np.ndarray) -> EdgeVerdict:
@@ -113,7 +113,7 @@ UNIT_WORDS = {"m": "metres", "rad": "radians"}
 def check_discrete_step(step, unit: str, instead: str) -> None:
     """A ``ValueError`` unless ``step`` is a finite number of at least :data:`DiscreteEdges.MIN_STEP`.
 
-    ``unit``: the step's unit in messages (the space's :attr:`step_unit`);
+    ``unit``: the step's unit in messages (the space's :attr:`~scara.planning.interfaces.StateSpace.step_unit`);
     ``instead``: the space's certified check, advised for finer steps.
     """
     words = UNIT_WORDS.get(unit, unit)

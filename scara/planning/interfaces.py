@@ -67,7 +67,7 @@ class Optimum:
 
     ``value``: the optimum in ``unit`` (None where the method finds that no
     path exists); ``kind``: short (``"exact"``, ``"grid upper bound"``) and
-    ``description``: for reports. ``measure``: the :class:`PlanResult`
+    ``description``: for reports. ``measure``: the :class:`~scara.planning.prm.PlanResult`
     attribute that compares with it (``"length_m"``, ``"cost"``);
     ``metrics``: the metrics under which a plan's measure is in the optimum's
     terms (the joint grid's cost is a Euclidean joint-space length).

@@ -17,7 +17,7 @@ checked: every one is assumed free. A query then
    free path is found or no path is left.
 
 What a query learns of the roadmap's edges stays in the roadmap: a later
-query does not check them again (:attr:`Candidates.checked`). The links of
+query does not check them again (:attr:`~scara.planning.roadmap.Candidates.checked`). The links of
 the query's ends are the query's own.
 
 **The same path as the eager twin.** The eager planner searches the graph

@@ -26,10 +26,14 @@ from __future__ import annotations
 
 import functools
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..model.arm import Arm, Elbow, elbow_position, inverse_kinematics
+
+if TYPE_CHECKING:  # scipy loads where a tree is first built
+    from scipy.spatial import cKDTree
 
 METRICS = ("euclidean", "chebyshev", "arm-sum", "arm-max")
 

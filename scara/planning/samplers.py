@@ -3,7 +3,7 @@
 ``while |V| < n: repeat q <- a random configuration until q is collision free``.
 Candidates are drawn in batches from the space's sampling box and filtered by
 the validity checker; the first ``n`` valid ones, in draw order, are
-returned (:func:`scara.planning.roadmap.build_roadmap` then numbers them for
+returned (:func:`scara.planning.roadmap.build` then numbers them for
 memory locality). Batching changes nothing but speed: the accepted points
 are those a one-at-a-time loop over the same stream would accept, and a
 batch never exceeds :data:`MAX_BATCH` draws, so memory stays bounded however
@@ -203,7 +203,7 @@ class PairSampler(Stream):
 
     ``rng`` spawns two child generators (:meth:`numpy.random.Generator.spawn`):
     :attr:`uniform_rng` gives the first state of each pair (uniform in the
-    sampling box, as :meth:`StateSpace.sample_uniform`), :attr:`normal_rng`
+    sampling box, as :meth:`~scara.planning.interfaces.StateSpace.sample_uniform`), :attr:`normal_rng`
     the Gaussian offsets ``N(0, sigma^2 I)`` of the second, with ``sigma`` =
     :data:`GAUSSIAN_SIGMA_FRACTION` times :func:`space_extent`. A batch of
     ``count`` pairs reads the same numbers, in the same order, as ``count``

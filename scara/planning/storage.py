@@ -107,7 +107,7 @@ def _differences(saved: dict, here: dict) -> str:
 
 
 def _readable(value):
-    """A float written as ``float.hex`` (:meth:`Problem.identity`) as a float again."""
+    """A float written as ``float.hex`` (:meth:`~scara.planning.problem.Problem.identity`) as a float again."""
     if isinstance(value, str) and value.startswith(("0x", "-0x")):
         return float.fromhex(value)
     return value

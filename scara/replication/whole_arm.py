@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import dataclasses
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from ..plots.animation import PANEL_RATE_HZ, motion_panel, samples
@@ -21,6 +23,9 @@ from ..motion.link_intrusion import link_intrusion
 from ..planning.joint.base_placement import base_study, place_whole_arm_base
 from ..planning.joint.space import JointSpace
 from ..planning.prm import PlanResult, plan
+
+if TYPE_CHECKING:  # pandas loads where a table is first built
+    import pandas as pd
 
 
 

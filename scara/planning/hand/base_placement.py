@@ -58,7 +58,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import NamedTuple
 
 import numpy as np
 import pandas as pd
@@ -81,7 +80,8 @@ COLUMNS = ["x_m", "y_m", "clearance_m", "clear", "path_found", "path_length_m", 
            "margin_m", "rank", "ties_winner"]
 
 
-class BasePlacement(NamedTuple):
+@dataclasses.dataclass(frozen=True)
+class BasePlacement:
     """The chosen base [m] and the table of every candidate (columns :data:`COLUMNS`, best first)."""
 
     base_xy_m: tuple[float, float]

@@ -9,7 +9,7 @@ Free space
 ----------
 The hand is a point. It may be anywhere in the closed sampling box, in the
 arm's reachable annulus ``r_min <= |p - base| <= r_max`` and outside every
-obstacle. Obstacles are open sets (see :data:`scara.obstacles.CONTACT_TOL_M`):
+obstacle. Obstacles are open sets (see :data:`scara.geometry.contact.CONTACT_TOL_M`):
 a path may touch a boundary, pass through a corner or run along an edge.
 The inner unreachable disc (radius ``r_min`` about the base) is treated as
 one more circular obstacle.
