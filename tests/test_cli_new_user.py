@@ -509,7 +509,7 @@ def test_plots_choose_no_backend_and_leave_no_pyplot_figure(tmp_path):
 
 
 def test_the_direct_edge_is_tried_unless_no_direct(capsys, tmp_path):
-    """A map without obstacles, n = 100: the 0.6 m straight line (it was a 0.622 m detour), or the paper's roadmap-only path."""
+    """A map without obstacles, n = 100: the 0.6 m straight line (not a 0.622 m detour), or the paper's roadmap-only path."""
     open_map = tmp_path / "open.toml"
     open_map.write_text('name = "open"\ndescription = "no obstacles"\nstart = [0.4, 0.7]\ngoal = [0.4, 0.1]\nobstacles = []\n'
                         '[bounds]\nx = [0.0, 0.8]\ny = [0.0, 0.8]\n[base]\nposition = [-0.05, 0.4]\nreason = "test"\n')

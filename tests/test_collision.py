@@ -620,8 +620,8 @@ def test_convex_corner_clip_resolves_tolerance(ob, depth, expected):
 def test_nonconvex_corner_clip_just_beyond_tolerance_collides():
     """The deepest point of the clip is neither an end nor a midpoint of a piece between cuts.
 
-    An earlier version judged pieces by their midpoint depth only and called
-    this free; the capsule-gap test sees the true depth.
+    A test of the pieces' midpoint depth only would call this free; the
+    capsule-gap test sees the true depth.
     """
     a, b = _corner_clip(2.25e-9)  # penetration depth 1.5e-9 m > CONTACT_TOL_M
     a2, b2 = np.array([a]), np.array([b])

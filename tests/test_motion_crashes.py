@@ -1,4 +1,4 @@
-"""Inputs that used to crash or mislead: start equal to goal, under-sampled tables, bad arguments.
+"""Inputs that could crash or mislead: start equal to goal, under-sampled tables, bad arguments.
 
 Each bad input gives a ``ValueError`` that names the argument (the command
 line turns it into exit code 2), never numpy's own error.

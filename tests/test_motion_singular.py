@@ -1,9 +1,9 @@
 """The singular arm: moves that start or end on a reach circle (det J = l1 l2 sin q2 = 0).
 
 Fully stretched (outer circle, q2 = 0) or fully folded (inner circle,
-q2 = pi), the Jacobian has rank one. Before the fix, a start on the outer
-circle raised ``LinAlgError: Singular matrix`` from ``table()``. Now the
-joint rates are finite everywhere; q'' is unbounded like t^(-1/2) near the
+q2 = pi), the Jacobian has rank one, and a start on the outer circle must
+not make ``table()`` solve a singular system. The joint rates are finite
+everywhere; q'' is unbounded like t^(-1/2) near the
 instant of rest, and these tests show it rather than hide it, beside the same
 move started 1 mm away from the circle.
 """

@@ -225,8 +225,8 @@ def test_rule_lets_calls_asserts_and_displays_through(name):
     assert logic_in(NOT_LOGIC[name]) == [], f"{name!r} should not count as logic"
 
 
-#: Three code cells of notebook 6 before its logic moved into scara/ (abridged, from commit 417ae77).
-OLD_DISCUSSION_CELLS = [
+#: Three code cells that compute a discussion table inside the notebook (abridged): logic the rule must reject.
+LOGIC_CELLS = [
     """rows = []
 for name, sc in MAPS.items():
     for label, p in (("start", sc.start), ("goal", sc.goal)):
@@ -259,7 +259,7 @@ gap_usage = pd.DataFrame(gap_rows)
 ]
 
 
-@pytest.mark.parametrize("index", range(len(OLD_DISCUSSION_CELLS)))
-def test_rule_rejects_the_discussion_notebook_as_it_was(index):
-    """Notebook 6 as it was (every one of these cells re-implemented a table in the notebook) fails the rule."""
-    assert logic_in(OLD_DISCUSSION_CELLS[index])
+@pytest.mark.parametrize("index", range(len(LOGIC_CELLS)))
+def test_rule_rejects_cells_that_compute_a_table(index):
+    """Cells that build a table in the notebook (a loop filling rows, a hand-made mask) fail the rule."""
+    assert logic_in(LOGIC_CELLS[index])

@@ -224,7 +224,7 @@ def test_interleaved_queries_return_what_sequential_ones_return():
 
 
 def test_the_direct_edge_is_tried_first_when_allowed():
-    """A map without obstacles: the straight line, not a detour through samples (it was 0.622 m for 0.600 m)."""
+    """A map without obstacles: the straight line, not a detour through samples (0.622 m for 0.600 m)."""
     sc = open_map()
     r = plan(sc, 100, seed=0)
     assert r.found and r.direct and r.length_m == math.dist(sc.start, sc.goal) == pytest.approx(0.6, abs=1e-15)

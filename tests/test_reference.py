@@ -1,7 +1,7 @@
 """The exact shortest-path reference (scara.planning.hand.reference): closed-form answers on
 simple maps, the paper's two maps, freeness of every returned path, exact arc
 tests against dense sampling, a brute-force grid comparison on random maps, and
-the tangent-segment graph against the old all-pairs graph (a test-only oracle
+the tangent-segment graph against an all-pairs graph (a test-only oracle
 below): the same length on random maps, the same path to the bit on the
 bundled maps; and 200 small circles in bounded memory, with a path that an
 independent check finds free."""
@@ -609,12 +609,12 @@ def test_random_maps_against_a_grid(sc):
 
 # ---- the all-pairs construction, kept as a brute-force oracle ------------------------
 #
-# The reference as it was before the tangent-segment edge set: every node pair
-# is a candidate straight edge, arcs join consecutive free nodes, and every arc
+# A second construction of the reference, without the tangent-segment restriction: every
+# node pair is a candidate straight edge, arcs join consecutive free nodes, and every arc
 # is tested with scalar code, one obstacle at a time, in a Python loop. It needs
 # memory quadratic in the number of nodes (quartic in the number of circles), so
-# it only runs on small maps. Its arc tests are the old scalar ones, not the
-# vectorised tests of scara.geometry.arcs that the package now uses.
+# it only runs on small maps. Its arc tests are scalar, independent of the
+# vectorised tests of scara.geometry.arcs that the package uses.
 
 
 def oracle_arc_min_distance(arc: Arc, point) -> float:
@@ -715,7 +715,7 @@ def _oracle_bitangents(c1, r1, c2, r2):
 
 
 def oracle_shortest_path(sc: Scenario) -> ReferencePath:
-    """The old reference: all node pairs as candidate segments, networkx Dijkstra."""
+    """The all-pairs reference: all node pairs as candidate segments, networkx Dijkstra."""
     start, goal = tuple(map(float, sc.start)), tuple(map(float, sc.goal))
     if not np.all(sc.is_free(np.array([start, goal]))):
         return ReferencePath(False, math.inf, ())
@@ -997,7 +997,7 @@ def test_200_circle_path_is_free_by_an_independent_check(two_hundred_circles):
 @settings(max_examples=60, deadline=None)
 @given(st.lists(arcs, min_size=1, max_size=6), points)
 def test_arc_batches_match_the_scalar_oracle(batch, q):
-    """Each row of a batch gives what the old scalar code gives for that arc alone."""
+    """Each row of a batch gives what the scalar oracle gives for that arc alone."""
     b = ArcBatch.of(batch)
     lo, hi, ext = arcs_min_distance(b, q), arcs_max_distance(b, q), arcs_extent(b)
     for k, arc in enumerate(batch):

@@ -287,5 +287,5 @@ def test_the_cli_warns_before_it_drops_rows_of_another_spec(small, tmp_path, cap
     assert code == 0
     assert "holds 2 rows that are not runs of" in err and err.count("\n") == 1
     same_but_timing(one, pd.read_parquet(out))
-    code, _, err = cli(capsys, spec, "--out", out)  # nothing stray any more: no warning
+    code, _, err = cli(capsys, spec, "--out", out)  # the stray rows are gone: no warning
     assert code == 0 and err == ""

@@ -31,7 +31,7 @@ same cost, and the same path unless two shortest paths tie.
 **Several goals.** Each end configuration keeps its own links, and the goal
 is the best of all the goal configurations' links that are not known to be
 blocked: a blocked link of one configuration falls back to the others'
-(OMPL's LazyPRM aims at its first goal only, ompl issue 776).
+(OMPL's LazyPRM aims at its first goal only).
 
 **Search.** A* with the metric distance to the nearest goal configuration
 ``h`` as heuristic, run as Dijkstra's algorithm on reduced weights
