@@ -58,8 +58,9 @@ $(MADE)/%.done: notebooks/%.py $(DATA) $(STAMP) | $(MADE)
 	  notebooks/$*.ipynb
 	touch $@
 
-$(MADE)/results-index.done: $(RUNS) tools/results_index.py scara/paths.py
+$(MADE)/results-index.done: $(RUNS) tools/results_index.py tools/readme.py scara/paths.py
 	$(PY) -m tools.results_index
+	$(PY) -m tools.readme
 	touch $@
 
 bench: $(STAMP)  ## Time the PRM (n = 100 ... 100 000, 20 repetitions) against a minimal floor pipeline

@@ -18,7 +18,7 @@ newton metres):
   collision-free path that PRM results are measured against.
 * The whole arm (beyond the paper): ``plan(..., space="joint")``,
   :class:`JointSpace`, :class:`BaseInObstacleError`, :class:`EndError`; the
-  joint-space grid reference is ``make_problem(scenario, "joint").optimum()``.
+  joint-space grid reference is ``make_problem(scenario, "joint").optimum``.
 * :mod:`scara.motion`: from a path to a timed motion (loaded on first use).
 """
 

@@ -120,14 +120,16 @@ def test_every_page_the_readme_maps_exists_and_every_page_is_mapped():
 
 
 TOP = ("scara", "data", "results", "notebooks", "tests", "tools", "benchmarks", "docs", ".ci")
-PATH = re.compile(r"(?<![\w/.-])(?:\.\./)?((?:" + "|".join(re.escape(t) for t in TOP) + r")/[\w./*-]*\w)")
+PATH = re.compile(r"(?<![\w/.-])(?:\.\./)?((?:" + "|".join(re.escape(t) for t in TOP) + r")/[\w./*-]*[\w*])")
+#: Options whose value is a file a command writes, which need not exist.
+WRITES = re.compile(r"--(?:out|save-roadmap|csv|gif|plot)\s+$")
 
 
 def quoted_paths(path: Path) -> list[str]:
     found = []
     for m in PATH.finditer(text(path)):
         end = text(path)[m.end():m.end() + 1]
-        if end in "<{":  # a pattern such as results/anim_<map>_joint.gif
+        if end in "<{" or WRITES.search(text(path)[:m.start()]):  # a pattern (anim_<map>.gif) or an output
             continue
         found.append(m.group(1))
     return found

@@ -9,7 +9,7 @@
 * wrap-around on the torus, and the long way round in a box of limits;
 * the query's cost over several start and goal configurations equals a
   networkx shortest path over a graph built here (OMPL's LazyPRM aims at its
-  first goal only, ompl#776; this planner must not), including a case where
+  first goal only; this planner must not), including a case where
   an accepted direct edge is not the cheapest and a roadmap path must win;
 * the hand space is unchanged, and the errors are the documented ones.
 """
@@ -528,7 +528,7 @@ def test_the_cheapest_pair_may_be_the_second_configuration_of_each_end():
     """Both configurations of both ends are valid, and the cheapest path is elbow up to elbow up.
 
     Aiming at the first configurations only (elbow down, as OMPL's LazyPRM
-    aims at its first goal, ompl#776) would cost more.
+    aims at its first goal) would cost more.
     """
     rng = np.random.default_rng(122)
     sc = random_map(rng, limits=False, rho=0.01)
