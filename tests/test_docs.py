@@ -44,8 +44,7 @@ def text(path: Path) -> str:
 
 def test_readme_generated_blocks_match_the_committed_notebooks_and_results():
     assert readme.render(text(README)) == text(README), "README.md is out of date: run python -m tools.readme"
-    assert set(readme.BLOCK.findall(text(README)) and [m["name"] for m in readme.BLOCK.finditer(text(README))]) == \
-        set(readme.GENERATORS)
+    assert sorted(m["name"] for m in readme.BLOCK.finditer(text(README))) == sorted(readme.GENERATORS)
 
 
 def test_notebook_table_lists_exactly_the_notebooks():
