@@ -17,7 +17,7 @@ checked: every one is assumed free. A query then
    free path is found or no path is left.
 
 What a query learns of the roadmap's edges stays in the roadmap: a later
-query does not check them again (:attr:`Candidates.checked`). The links of
+query does not check them again (:attr:`~scara.planning.roadmap.Candidates.checked`). The links of
 the query's ends are the query's own.
 
 **The same path as the eager twin.** The eager planner searches the graph
@@ -31,7 +31,7 @@ same cost, and the same path unless two shortest paths tie.
 **Several goals.** Each end configuration keeps its own links, and the goal
 is the best of all the goal configurations' links that are not known to be
 blocked: a blocked link of one configuration falls back to the others'
-(OMPL's LazyPRM aims at its first goal only, ompl issue 776).
+(OMPL's LazyPRM aims at its first goal only).
 
 **Search.** A* with the metric distance to the nearest goal configuration
 ``h`` as heuristic, run as Dijkstra's algorithm on reduced weights
