@@ -12,7 +12,7 @@ from matplotlib.figure import Figure
 from PIL import Image, ImageSequence
 
 from scara.plots import arm as ap
-from scara.plots.animation import animate_arms, frame_times
+from scara.plots.animation import MIN_DELAY_CS, ArmFrames, animate_arms, frame_schedule
 from scara.geometry.links import capsules_blocker, link_points
 from scara.geometry.segments import FREE
 from scara.model.arm import inverse_kinematics
@@ -135,9 +135,9 @@ def test_gif_frames_size_and_hold(tmp_path):
     panels = [("long", np.linspace(0.0, 1.0, 21), q, None),
               ("short", np.linspace(0.0, 0.55, 21), q, link_points(q, sc.arm)[2])]
     path, n = animate_arms(sc, panels, tmp_path / "arm.gif", fps=10, dpi=40, panel_size_in=2.0)
-    assert n == 11  # t = 0, 0.1, ..., 1.0
+    assert n == 10  # t = 0, 0.1, ..., 0.8, then the end, 1.0, each held 0.1 s
     with Image.open(path) as im:
-        assert im.size == (160, 92)  # (2 panels x 2 in, 2.3 in) at 40 dpi
+        assert im.size[0] == 160  # 2 panels x 2 in at 40 dpi
         frames = [np.asarray(f.convert("RGB"), dtype=int) for f in ImageSequence.Iterator(im)]
     assert len(frames) == n
     # The GIF's palette changes from frame to frame, so compare where the dark links are, not colours.
@@ -159,10 +159,78 @@ def test_gif_frames_size_and_hold(tmp_path):
     # The frame cap lowers the rate, not the duration.
     _, capped = animate_arms(sc, panels, tmp_path / "capped.gif", fps=50, max_frames=4, dpi=20, panel_size_in=2.0)
     with Image.open(tmp_path / "capped.gif") as im:
-        assert capped == 4 and sum(1 for _ in ImageSequence.Iterator(im)) == 4
-    np.testing.assert_allclose(frame_times(1.0, 50, 4), [0, 1 / 3, 2 / 3, 1])
-    np.testing.assert_allclose(frame_times(0.25, 10), [0, 0.1, 0.2, 0.25])
-    assert len(frame_times(0.0, 10)) == 1
+        durations = [f.info["duration"] for f in ImageSequence.Iterator(im)]
+    assert capped == 4 and durations == [250, 250, 250, 250]
+
+
+def _delays_ms(path) -> list[int]:
+    with Image.open(path) as im:
+        return [f.info["duration"] for f in ImageSequence.Iterator(im)]
+
+
+@pytest.mark.parametrize("duration_s", [0.0, 0.004, 0.013, 0.25, 1.0, 1.387, 9.463, 13.878, 61.234])
+@pytest.mark.parametrize("fps", [7, 10, 20, 30, 60, 1000])
+def test_frame_schedule_plays_in_real_time(duration_s, fps):
+    """Whole-centisecond delays that sum to the duration rounded to a centisecond (within 0.5 cs of it, at any
+    rate), none under MIN_DELAY_CS, at most max_frames; each frame but the last shows the time at which it is
+    shown (the sum of the delays before it), the last the motion's end."""
+    max_frames = 50
+    times, delays = frame_schedule(duration_s, fps, max_frames)
+    assert len(times) == len(delays) <= max_frames and delays.dtype.kind == "i"
+    assert times[-1] == duration_s and np.all(delays >= MIN_DELAY_CS)
+    if duration_s >= MIN_DELAY_CS / 100:
+        assert delays.sum() == round(100 * duration_s) and abs(delays.sum() / 100 - duration_s) <= 0.005
+        shown_at_cs = np.concatenate([[0], np.cumsum(delays)[:-1]])
+        np.testing.assert_allclose(100 * times[:-1], shown_at_cs[:-1], atol=1e-9)
+        step = delays[0]
+        assert step >= min(round(100 / fps), 100 * duration_s) or step == MIN_DELAY_CS or len(delays) == max_frames
+        assert np.all(delays[:-1] == step) and delays[-1] <= step + MIN_DELAY_CS - 1
+    else:
+        assert len(times) == 1
+
+
+def test_gif_lasts_as_long_as_the_motion(tmp_path):
+    """A 1.387 s motion at 20 fps: the GIF's frame delays, read back with PIL, sum to 1.39 s (within 0.5 cs of the
+    motion's duration), where delays truncated to whole centiseconds (49.5 ms to 40 ms) would give 1.16 s."""
+    sc = SCENARIOS["circles"]
+    qa = inverse_kinematics(np.array(sc.start), sc.arm, "down")
+    qb = inverse_kinematics(np.array(sc.goal), sc.arm, "down")
+    t = np.linspace(0.0, 1.387, 40)
+    q = qa + (t / t[-1])[:, None] * (qb - qa)
+    path, n = animate_arms(sc, [("p", t, q, None)], tmp_path / "a.gif", fps=20, dpi=20, panel_size_in=2.0)
+    delays = _delays_ms(path)
+    assert sum(delays) == 1390 and abs(sum(delays) / 1000 - 1.387) <= 0.005
+    assert n == len(delays) == 28 and set(delays[:-1]) == {50} and delays[-1] == 40
+
+
+def test_gif_is_legible_and_panels_share_the_scale():
+    """The notebook's and the command line's GIF (default size): 4.2 in per panel at 100 dpi (420 px), text of 8 pt
+    (11 px) or more; the hand-only panel and the whole-arm one (another base, other limits) draw at the same metres
+    per pixel, in x and in y, and the frames are the figure's size."""
+    import dataclasses
+
+    sc = SCENARIOS["circles"]
+    other = dataclasses.replace(sc, arm=dataclasses.replace(sc.arm, base_xy_m=(0.4, 0.4)))
+    t = np.linspace(0.0, 1.0, 11)
+    panels = []
+    for own in (sc, other):
+        qa = inverse_kinematics(np.array(own.start), own.arm, "down")
+        qb = inverse_kinematics(np.array(own.goal), own.arm, "down")
+        panels.append((own.arm.base_xy_m, t, qa + t[:, None] * (qb - qa), None, own))
+    frames = ArmFrames(sc, panels, fps=10)
+    fig = frames.figure
+    assert fig.get_size_inches()[0] == pytest.approx(8.4) and fig.dpi == 100
+    width_px, height_px = (fig.get_size_inches() * fig.dpi).round().astype(int)
+    assert frames[0].shape == (height_px, width_px, 3)
+    texts = [tx for ax in frames.axes for tx in (*ax.get_legend().get_texts(), ax.title, *ax.get_xticklabels())]
+    assert min(tx.get_fontsize() for tx in texts) * fig.dpi / 72 >= 11
+    per_px = []
+    for ax in frames.axes:
+        box = ax.get_window_extent()
+        (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+        per_px.append(((x1 - x0) / box.width, (y1 - y0) / box.height))
+    np.testing.assert_allclose(per_px, per_px[0][0], rtol=1e-9)
+    assert frames.axes[0].get_xlim() != frames.axes[1].get_xlim()  # each panel centred on its own arm
 
 
 def test_gif_bad_input(tmp_path):

@@ -1,11 +1,13 @@
 """The pictures of online episodes (scara.plots.online): small roadmaps (n = 300), short episodes."""
 
+import math
+
 import matplotlib
 import numpy as np
 import pandas as pd
 import pytest
 from matplotlib.colors import to_rgb, to_rgba
-from PIL import Image
+from PIL import Image, ImageSequence
 
 from scara.online.simulate import simulate
 from scara.plots.online import (FLASH_COLOR, FLASH_S, OnlineFrames, clearance_figure, flashed, motion_time_figure,
@@ -26,18 +28,34 @@ def crossing_joint():
     return simulate(load_scenario("circles_crossing"), space="joint", n=N, max_time_s=1.5)
 
 
-def test_gif_is_written_with_many_frames(crossing, tmp_path):
+def test_gif_is_written_with_many_frames_in_real_time(crossing, tmp_path):
+    """The frame delays read back with PIL sum to the episode's duration (its last tick's time) rounded to a
+    centisecond, so within 0.5 cs of it, though Pillow merges identical frames."""
+    duration_s = float(crossing.log["t_s"].iloc[-1])
     path, frames = online_gif(crossing, tmp_path / "online.gif", fps=10, dpi=50)
-    assert path.is_file() and frames == 31  # 0 .. 3 s at 10 fps
+    assert path.is_file() and frames == math.ceil(round(100 * duration_s) / 10)  # 0 .. 3 s at 10 fps
     with Image.open(path) as im:
         assert im.format == "GIF"
         assert 1 < im.n_frames <= frames
+        delays = [f.info["duration"] for f in ImageSequence.Iterator(im)]
+    assert sum(delays) == 10 * round(100 * duration_s) and abs(sum(delays) / 1000 - duration_s) <= 0.005
+
+
+def test_gif_default_size_is_legible(crossing):
+    """5.2 in at 100 dpi (520 px wide), the legend and title 8 pt (11 px) or more."""
+    frames = OnlineFrames(crossing, fps=2)
+    fig = frames.figure
+    assert frames[0].shape[1] == 520 and fig.dpi == 100
+    ax = fig.axes[0]
+    assert min(t.get_fontsize() for t in (*ax.get_legend().get_texts(), ax.title)) * fig.dpi / 72 >= 11
 
 
 def test_gif_joint_space(crossing_joint, tmp_path):
     path, frames = online_gif(crossing_joint, tmp_path / "joint.gif", fps=5, dpi=40)
     with Image.open(path) as im:
         assert im.format == "GIF" and im.n_frames > 1
+        delays = [f.info["duration"] for f in ImageSequence.Iterator(im)]
+    assert sum(delays) == 10 * round(100 * float(crossing_joint.log["t_s"].iloc[-1]))
 
 
 @pytest.mark.parametrize("bad", [dict(fps=0), dict(max_frames=0)])

@@ -214,7 +214,7 @@ def test_cli_animate_writes_a_gif_of_both_plans(capsys, tmp_path):
     assert code == 0 and err == "" and gif.is_file()
     assert "hand only (the paper)" in out and "whole arm (joint space)" in out and "0.0 % of the time" in out
     with Image.open(gif) as im:
-        assert im.n_frames > 5 and im.size[0] > 1.8 * im.size[1]  # two panels side by side
+        assert im.n_frames > 5 and im.size[0] == 2 * 420  # two panels side by side, 4.2 in each at 100 dpi
 
 
 @pytest.mark.parametrize("args, words", [

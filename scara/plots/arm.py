@@ -137,12 +137,19 @@ def _configurations(q, what: str = "configurations") -> np.ndarray:
     return q
 
 
-def fit_limits(ax, scenario, points: np.ndarray, margin_m: float = 0.05) -> None:
-    """Limits holding the sampling bounds and ``points`` (…, 2) [m], with a margin."""
+def limits_box(scenario, points: np.ndarray, margin_m: float = 0.05) -> tuple[tuple[float, float], tuple[float, float]]:
+    """``((xmin, xmax), (ymin, ymax))`` [m]: the box holding the sampling bounds and ``points`` (…, 2) [m], with a margin."""
     b = scenario.bounds
     p = np.asarray(points, dtype=float).reshape(-1, 2)
-    ax.set_xlim(min(b.xmin, p[:, 0].min()) - margin_m, max(b.xmax, p[:, 0].max()) + margin_m)
-    ax.set_ylim(min(b.ymin, p[:, 1].min()) - margin_m, max(b.ymax, p[:, 1].max()) + margin_m)
+    return ((min(b.xmin, p[:, 0].min()) - margin_m, max(b.xmax, p[:, 0].max()) + margin_m),
+            (min(b.ymin, p[:, 1].min()) - margin_m, max(b.ymax, p[:, 1].max()) + margin_m))
+
+
+def fit_limits(ax, scenario, points: np.ndarray, margin_m: float = 0.05) -> None:
+    """Set the limits of ``ax`` to :func:`limits_box`."""
+    xlim, ylim = limits_box(scenario, points, margin_m)
+    ax.set_xlim(*xlim)
+    ax.set_ylim(*ylim)
 
 
 def snapshot_indices(m: int, n_snapshots: int) -> np.ndarray:
@@ -458,7 +465,7 @@ def base_heatmap_figure(df, scenario, *, chosen_xy_m=None, chosen_label: str = "
 
 
 __all__ = ["INSIDE_COLOR", "LINK_COLOR", "MOTION_COLUMNS", "arm_segments", "arm_snapshots_figure", "base_heatmap_figure",
-           "cspace_centres", "cspace_figure", "cspace_free_grid", "draw_arm", "fit_limits", "inside_intervals",
+           "cspace_centres", "cspace_figure", "cspace_free_grid", "draw_arm", "fit_limits", "inside_intervals", "limits_box",
            "joint_motion_figure", "snapshot_indices", "split_segment", "torus_segments"]
 
 

@@ -17,7 +17,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from .animation import _check_path, frame_times
+from .animation import _check_path, frame_schedule, write_gif
 from .arm import INSIDE_COLOR, LINK_COLOR, arm_segments, fit_limits
 from .maps import OBSTACLE_STYLE, draw_scenario, new_figure
 
@@ -33,8 +33,6 @@ TRAIL_COLOR = "tab:orange"
 #: Colours of the phases in :func:`update_histogram` and of the states shaded in :func:`clearance_figure`.
 PHASE_COLORS = {"update": "0.2", "lookup": "tab:green", "recheck": "tab:orange", "search": "tab:blue"}
 STATE_SHADES = {"waiting": ("0.5", 0.25), "evading": ("tab:orange", 0.2)}
-#: Frames sampled to choose the GIF's palette.
-PALETTE_SAMPLES = 12
 
 
 # ---- what the log does not hold: the blocked edges and the plan, per tick --------------------------------
@@ -107,8 +105,10 @@ def plan_trace(episode, q_now, route) -> np.ndarray:
 class OnlineFrames:
     """The frames of :func:`online_gif`, drawn one at a time: :meth:`render` gives frame ``j`` as an RGB array.
 
-    :attr:`ticks` (F,) is the tick each frame shows, :attr:`play_fps` the
-    frame rate at which they play in real time, :attr:`figure` the bare
+    :attr:`times_s` (F,) is the time each frame shows and :attr:`delays_cs`
+    how long it is held (:func:`scara.plots.animation.frame_schedule`: the
+    GIF plays in real time), :attr:`ticks` (F,) the tick each frame shows
+    (the last at or before its time), :attr:`figure` the bare
     Figure, :attr:`artists` the artists that change from frame to frame
     (``"blocked"``, ``"flash"``, ``"plan"``, ``"trail"``, ``"links"``,
     ``"links_inside"``, ``"elbow"``, ``"hand"``, ``"title"``, and
@@ -116,7 +116,7 @@ class OnlineFrames:
     ``ValueError`` for ``fps <= 0`` or ``max_frames < 1``.
     """
 
-    def __init__(self, episode, fps: float = 20, max_frames: int = 400, dpi: float = 80, size_in: float = 5.2):
+    def __init__(self, episode, fps: float = 20, max_frames: int = 400, dpi: float = 100, size_in: float = 5.2):
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.collections import LineCollection
         from matplotlib.figure import Figure
@@ -129,10 +129,8 @@ class OnlineFrames:
         self.episode = episode
         log, sc = episode.log, episode.scenario
         self._t = log["t_s"].to_numpy()
-        duration_s = float(self._t[-1])
-        times = frame_times(duration_s, float(fps), int(max_frames))
-        self.play_fps = float(fps) if len(times) < 2 else (len(times) - 1) / duration_s
-        self.ticks = np.minimum(np.floor(times * episode.settings.rate_hz + 1e-9).astype(np.int64), len(log) - 1)
+        self.times_s, self.delays_cs = frame_schedule(float(self._t[-1]), float(fps), int(max_frames))
+        self.ticks = np.minimum(np.floor(self.times_s * episode.settings.rate_hz + 1e-9).astype(np.int64), len(log) - 1)
         self._blocked, self._plans = replay(episode, self.ticks)
         self.traces = edge_traces(episode)
         self._states = log[list(episode.roadmap.space.coordinate_names)].to_numpy()
@@ -156,9 +154,9 @@ class OnlineFrames:
                    Line2D([], [], color=PLAN_COLOR, lw=1.6, label="plan"),
                    Line2D([], [], color=TRAIL_COLOR, lw=1.6, label="hand's trail"),
                    Line2D([], [], color=MOVING_COLOR, marker="o", lw=0, alpha=0.6, label="moving obstacle")]
-        ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=3, fontsize=6.5,
+        ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=3, fontsize=8,
                   frameon=False)
-        title = ax.set_title(f"{sc.name}, {episode.space} space: t = 00.00 s, at goal", fontsize=9)
+        title = ax.set_title(f"{sc.name}, {episode.space} space: t = 00.00 s, at goal", fontsize=10)
         fig.tight_layout()
 
         # What changes: drawn in this order over the static picture, in each frame (so no zorder).
@@ -190,6 +188,11 @@ class OnlineFrames:
     def __len__(self) -> int:
         return len(self.ticks)
 
+    def __getitem__(self, j: int) -> np.ndarray:
+        if not 0 <= j < len(self):
+            raise IndexError(f"frame {j} of {len(self)}")
+        return self.render(j)
+
     def render(self, j: int) -> np.ndarray:
         """Frame ``j`` as an (H, W, 3) uint8 array: the static picture, then what changes at its tick."""
         a, ep = self.artists, self.episode
@@ -217,7 +220,7 @@ class OnlineFrames:
         return np.asarray(self._canvas.buffer_rgba())[..., :3].copy()
 
 
-def online_gif(episode, path, fps: float = 20, max_frames: int = 400, dpi: float = 80, *,
+def online_gif(episode, path, fps: float = 20, max_frames: int = 400, dpi: float = 100, *,
                size_in: float = 5.2) -> tuple[object, int]:
     """Write a GIF of an online episode; returns ``(path, number of frames drawn)``.
 
@@ -231,33 +234,24 @@ def online_gif(episode, path, fps: float = 20, max_frames: int = 400, dpi: float
     orange, and the arm: both links (in the hand space from the log's
     inverse kinematics, as in :mod:`scara.plots.animation`), tab:red where inside
     an obstacle where it is then, the hand a dot. The title gives the time
-    and the arm's state. Frames are taken at ``fps`` over the episode
-    (:func:`scara.plots.animation.frame_times`, at most ``max_frames``, so the GIF
-    plays in real time), each at the last tick at or before its time
-    (:class:`OnlineFrames`).
+    and the arm's state. Frames are taken at whole centiseconds, about ``fps``
+    a second (at most ``max_frames``), and held so that the GIF lasts the
+    episode to within half a centisecond
+    (:func:`scara.plots.animation.frame_schedule`), each at the last tick at
+    or before its time (:class:`OnlineFrames`).
 
     The static picture is drawn once and each frame only adds what changes
-    (blitting on a bare Figure's Agg canvas); every frame is quantized to one
-    palette, taken from a sample of frames, so that the GIF stores only what
-    changes from frame to frame (Pillow's delta frames): an episode of 12 s
-    at 20 fps takes under a megabyte. Pillow merges identical consecutive
-    frames (adding their durations), so the file may hold fewer frames.
+    (blitting on a bare Figure's Agg canvas); Pillow writes the frames with
+    one palette (:func:`scara.plots.animation.write_gif`), so that the GIF
+    stores only what changes from frame to frame: an episode of 12 s at
+    20 fps takes under a megabyte. Pillow merges identical consecutive
+    frames (adding their delays), so the file may hold fewer frames.
     ``ValueError`` for ``fps <= 0``, ``max_frames < 1``, or a path that does
     not end in ``.gif`` or cannot be written.
     """
-    from PIL import Image
-
     path = _check_path(path)
     frames = OnlineFrames(episode, fps, max_frames, dpi, size_in)
-    # One palette for every frame, from a sample of them, so that unchanged pixels keep their index.
-    n = len(frames)
-    sample = np.unique(np.linspace(0, n - 1, min(n, PALETTE_SAMPLES)).round().astype(int))
-    palette = Image.fromarray(np.concatenate([frames.render(int(j)) for j in sample])).quantize(
-        256, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE)
-    images = [Image.fromarray(frames.render(j)).quantize(palette=palette, dither=Image.Dither.NONE) for j in range(n)]
-    images[0].save(path, save_all=True, append_images=images[1:], duration=1000.0 / frames.play_fps, loop=0,
-                   optimize=True)
-    return path, n
+    return path, write_gif(path, frames, frames.delays_cs)
 
 
 # ---- figures -----------------------------------------------------------------------------------------------
