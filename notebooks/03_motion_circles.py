@@ -40,32 +40,32 @@ import matplotlib.pyplot as plt
 import scara
 from scara.motion.trajectory import HAND_ACCEL_MAX_MPS2, HAND_SPEED_MAX_MPS
 from scara.plots.maps import motion_figures
-from scara.replication.experiments import FIGURE_SEED, max_end_rate, motion_page, save_figure, save_table
+from scara.replication.experiments import FIGURE_SEED, max_end_rate, timed_figure_run, save_figure, save_table
 
-page = motion_page(scara.load_scenario("circles"), n=100, seed=FIGURE_SEED)  # figure run, motion, report, peaks
-print(f"path: {len(page.result.path)} waypoints, {page.result.length_m:.5f} m; timed for "
-      f"{page.trajectory.duration_s:.4f} s with the hand limited to {HAND_SPEED_MAX_MPS} m/s and "
+run = timed_figure_run(scara.load_scenario("circles"), n=100, seed=FIGURE_SEED)  # figure run, motion, report, peaks
+print(f"path: {len(run.result.path)} waypoints, {run.result.length_m:.5f} m; timed for "
+      f"{run.trajectory.duration_s:.4f} s with the hand limited to {HAND_SPEED_MAX_MPS} m/s and "
       f"{HAND_ACCEL_MAX_MPS2} m/s^2")
 
 # %% [markdown]
 # ## Checks the trajectory reports about itself
 
 # %%
-page.report.rounded()
+run.report.rounded()
 
 # %%
-assert page.report.max_path_deviation_m < 1e-9  # the hand stays on the checked path
-assert page.report.min_obstacle_clearance_m >= 0 and page.report.min_reach_margin_m >= 0
+assert run.report.max_path_deviation_m < 1e-9  # the hand stays on the checked path
+assert run.report.min_obstacle_clearance_m >= 0 and run.report.min_reach_margin_m >= 0
 # The hand is free, the links are not (the paper plans the hand alone): notebook 07 plans for the whole arm.
-assert page.report.link_inside_fraction_of_time > 0.3 and page.report.link_inside_max_length_m > 0.2
-assert max_end_rate(page.tables) < 1e-9  # at rest at both ends, under both gravity choices
-assert all(t.notna().all().all() for t in page.tables.values())
+assert run.report.link_inside_fraction_of_time > 0.3 and run.report.link_inside_max_length_m > 0.2
+assert max_end_rate(run.tables) < 1e-9  # at rest at both ends, under both gravity choices
+assert all(t.notna().all().all() for t in run.tables.values())
 
 # %% [markdown]
 # ## Figures 8-11
 
 # %%
-for name, fig in motion_figures(page.scenario.name, page.tables, first_figure=8).items():
+for name, fig in motion_figures(run.scenario.name, run.tables, first_figure=8).items():
     print("wrote", save_figure(fig, name))
     plt.show()
 
@@ -73,10 +73,10 @@ for name, fig in motion_figures(page.scenario.name, page.tables, first_figure=8)
 # ## Peaks, under both gravity choices
 
 # %%
-save_table(page.peaks.reset_index(names="quantity"), "torque_peaks_circles")
-page.peaks
+save_table(run.peaks.reset_index(names="quantity"), "torque_peaks_circles")
+run.peaks
 
 # %%
-assert (page.peaks.loc["peak |tau1| [N m]", "vertical"] > page.peaks.loc["peak |tau1| [N m]", "horizontal"])
-print(f"gravity accounts for {page.gravity_share_rms_tau1_pct:.1f}% of the RMS torque at joint 1 "
+assert (run.peaks.loc["peak |tau1| [N m]", "vertical"] > run.peaks.loc["peak |tau1| [N m]", "horizontal"])
+print(f"gravity accounts for {run.gravity_share_rms_tau1_pct:.1f}% of the RMS torque at joint 1 "
       f"in the published model")

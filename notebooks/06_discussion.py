@@ -436,10 +436,11 @@ plt.show()
 #
 # Squares 1 and 3 overlap in y and leave a vertical gap between them, whose
 # width and extent follow from their bounding boxes. The exact
-# shortest path runs through it. A PRM path uses the gap if it crosses the
-# line y = 0.55 m with x inside the gap (the squares block that line
-# elsewhere near the gap; `discussion.uses_gap`). Exact edge checks, the 30
-# seeds of point 7.
+# shortest path runs through it. A PRM path uses the gap if it crosses or
+# touches the gap's width at y = 0.55 m (the squares block that line
+# elsewhere near the gap): the segment that the scenario file marks as the
+# map's `[passage]` (`scara.world.passage.Passage.crosses`). Exact edge
+# checks, the 30 seeds of point 7.
 
 # %%
 sq1, sq2, sq3 = squares.obstacles
@@ -449,10 +450,12 @@ print(f"gap: x from {gap.x_m[0]:.6g} to {gap.x_m[1]:.6g} m ({gap.width_mm:.3f} m
       f"y from {gap.y_m[0]:.4g} to {gap.y_m[1]:.4g} m")
 print("exact shortest path waypoints [m]:\n", waypoints.round(6))
 assert round(gap.width_mm, 3) == 17.845
+passage = gap.across(0.55)
+assert (passage.from_xy_m, passage.to_xy_m) == (squares.passage.from_xy_m, squares.passage.to_xy_m)
 assert np.allclose(waypoints[1], (gap.x_m[0], sq1.bbox[3])) and np.allclose(waypoints[2], (gap.x_m[1], sq3.bbox[2]))
 
 # %%
-gap_usage = discussion.gap_usage_table(runs, gap, name="squares", n_values=(100, 1000))
+gap_usage = discussion.gap_usage_table(runs, squares.passage, name="squares", n_values=(100, 1000))
 print("wrote", save_table(gap_usage, "discussion_gap_usage"))
 gap_usage
 

@@ -35,7 +35,8 @@
 # Seeds: every PRM run is seeded by its own seed (`FIGURE_SEED` = 0 for the
 # figures, 0-19 for the ratio table). Sizes: n = 1000, the benchmark's.
 # The computations live in `scara.replication.whole_arm`,
-# `scara.planning.joint.reference` and `scara.planning.joint.base_placement`.
+# `scara.planning.joint.reference` and `scara.planning.joint.base_placement`;
+# the figures in `scara.plots.whole_arm`.
 
 # %%
 import matplotlib.pyplot as plt
@@ -44,15 +45,16 @@ import pandas as pd
 import scara
 from scara.paths import results_dir
 from scara.replication.experiments import FIGURE_SEED, save_figure, save_table
-from scara.replication.whole_arm import (FIGURE_N, base_page, intrusion_table, motion_table, reference_ratios,
-                                         whole_arm_page)
+from scara.plots.whole_arm import (bases_figure, comparison_gifs, cspace_figures, hand_only_figure,
+                                   joint_path_figure, motions_figure)
+from scara.replication.whole_arm import (FIGURE_N, compare_spaces, intrusion_table, motion_table, reference_ratios,
+                                         study_bases)
 
 MAPS = ("circles", "squares")
 scenarios = [scara.load_scenario(name) for name in MAPS]
-pages = [whole_arm_page(sc, FIGURE_N, FIGURE_SEED) for sc in scenarios]
-for page in pages:
-    print(f"{page.name}: hand-space base {page.scenario.arm.base_xy_m}, whole-arm base "
-          f"{page.joint.scenario.arm.base_xy_m}")
+comparisons = [compare_spaces(sc, FIGURE_N, FIGURE_SEED) for sc in scenarios]
+for c in comparisons:
+    print(f"{c.name}: hand-space base {c.scenario.arm.base_xy_m}, whole-arm base {c.joint.scenario.arm.base_xy_m}")
 
 # %% [markdown]
 # ## (a) The hand-only plan, drawn as an arm
@@ -65,7 +67,7 @@ for page in pages:
 # inside obstacles at one instant (`scara.motion.link_intrusion`).
 
 # %%
-intrusion = intrusion_table(pages)
+intrusion = intrusion_table(comparisons)
 save_table(intrusion, "whole_arm_intrusion")
 intrusion.round(3)
 
@@ -75,9 +77,9 @@ assert intrusion.query("map == 'squares' and elbow == 'down'")["fraction_of_time
 assert (intrusion["max_inside_length_m"] > 0.25).all()
 
 # %%
-for page in pages:
-    fig = page.hand_only_figure()
-    save_figure(fig, f"whole_arm_a_hand_only_{page.name}.png")
+for c in comparisons:
+    fig = hand_only_figure(c)
+    save_figure(fig, f"whole_arm_a_hand_only_{c.name}.png")
     plt.show()
 
 # %% [markdown]
@@ -92,27 +94,27 @@ for page in pages:
 # a second figure.
 
 # %%
-for page in pages:
-    names = page.save_cspace_figures(save_figure)
+for c in comparisons:
+    names = [save_figure(fig, name) for name, fig in cspace_figures(c).items()]
     plt.show()
-    print(f"{page.name}: {', '.join(names)}; the hand-only joint curve lies in C-obstacle cells for "
-          f"{100 * page.curve_inside_share():.1f} % of its samples")
+    print(f"{c.name}: {', '.join(names)}; the hand-only joint curve lies in C-obstacle cells for "
+          f"{100 * c.curve_inside_share():.1f} % of its samples")
 
 # %%
-assert all(page.curve_inside_share() > 0.3 for page in pages)
+assert all(c.curve_inside_share() > 0.3 for c in comparisons)
 
 # %% [markdown]
 # ## (c) The joint-space path in the workspace
 
 # %%
-for page in pages:
-    fig = page.joint_path_figure()
-    save_figure(fig, f"whole_arm_c_joint_path_{page.name}.png")
+for c in comparisons:
+    fig = joint_path_figure(c)
+    save_figure(fig, f"whole_arm_c_joint_path_{c.name}.png")
     plt.show()
 
 # %%
-assert all(page.joint.result.found and page.joint.intrusion.fraction_of_time == 0.0 for page in pages)
-assert all(page.joint.result.roadmap.edges.kind == "certified" for page in pages)
+assert all(c.joint.result.found and c.joint.intrusion.fraction_of_time == 0.0 for c in comparisons)
+assert all(c.joint.result.roadmap.edges.kind == "certified" for c in comparisons)
 
 # %% [markdown]
 # ## (d) Joint motion and torques, both plans
@@ -125,14 +127,14 @@ assert all(page.joint.result.roadmap.edges.kind == "certified" for page in pages
 # in the figures; the table gives both gravity choices.
 
 # %%
-motions = pd.concat([motion_table((page.hand, page.joint)) for page in pages], ignore_index=True)
+motions = pd.concat([motion_table((c.hand, c.joint)) for c in comparisons], ignore_index=True)
 save_table(motions, "whole_arm_motion")
 motions.round(3)
 
 # %%
-for page in pages:
-    fig = page.motion_figure()
-    save_figure(fig, f"whole_arm_d_motion_{page.name}.png")
+for c in comparisons:
+    fig = motions_figure(c)
+    save_figure(fig, f"whole_arm_d_motion_{c.name}.png")
     plt.show()
 
 # %% [markdown]
@@ -147,7 +149,7 @@ for page in pages:
 # 20 seeds, at the whole-arm bases.
 
 # %%
-ratios = pd.concat([reference_ratios(page.joint.scenario, page.reference) for page in pages], ignore_index=True)
+ratios = pd.concat([reference_ratios(c.joint.scenario, c.reference) for c in comparisons], ignore_index=True)
 save_table(ratios, "whole_arm_reference_ratios")
 ratios.round(4)
 
@@ -168,11 +170,11 @@ assert (ratios["ratio_min"] > 1 / ratios["grid_factor"]).all()  # no PRM path be
 # `[base.whole_arm]`, which the assert below checks.
 
 # %%
-bases = [base_page(sc) for sc in scenarios]
+bases = [study_bases(sc) for sc in scenarios]
 for b in bases:
     b.save_table(results_dir())
     print(b.summary())
-    fig = b.figure()
+    fig = bases_figure(b)
     save_figure(fig, f"whole_arm_e_bases_{b.scenario.name}.png")
     plt.show()
 
@@ -184,10 +186,12 @@ assert all(b.chosen.base_xy_m == b.scenario.whole_arm_base_xy_m for b in bases)
 #
 # `results/anim_<map>_joint.gif`: the hand-only plan (left) and the
 # whole-arm plan (right) side by side, links red where inside an obstacle.
-# `results/anim_<map>_hand.gif`: the hand-only plan alone. The command line
-# makes the same: `python -m scara animate circles --gif anim.gif`.
+# `results/anim_<map>_hand.gif`: the hand-only plan alone. Both panels are
+# drawn at the same scale, and the GIFs play in real time (10 frames a
+# second). The command line makes the same: `python -m scara animate
+# circles --gif anim.gif`.
 
 # %%
-for page in pages:
-    written = page.animate(results_dir())
+for c in comparisons:
+    written = comparison_gifs(c, results_dir())
     print("; ".join(written))

@@ -9,7 +9,7 @@ import pytest
 import scara
 from scara.replication.experiments import (EDGE_CHECKS, FIGURE_RUNS, PAPER_TABLES, collides, collision_rates,
                                            dense_points, edge_check_panels, figure_plans, figure_runs_table, growth_table,
-                                           motion_page, paper_table_files, path_penetration_m, scenario_reach_table,
+                                           timed_figure_run, paper_table_files, path_penetration_m, scenario_reach_table,
                                            shortest_path_reach_table, summarize_collision_runs, summarize_timings,
                                            timing_runs, torque_summary)
 
@@ -106,16 +106,16 @@ def test_figure_runs_and_edge_check_panels():
     assert np.array_equal(again.path, nodes_only.path)
 
 
-def test_motion_page_matches_its_parts():
+def test_timed_figure_run_matches_its_parts():
     sc = scara.load_scenario("circles")
-    page = motion_page(sc)
-    assert page.result.found and page.result.seed == 0
-    assert set(page.tables) == {"vertical", "horizontal"}
-    peaks = page.peaks
-    assert peaks.equals(torque_summary(page.tables).round(4))
+    run = timed_figure_run(sc)
+    assert run.result.found and run.result.seed == 0
+    assert set(run.tables) == {"vertical", "horizontal"}
+    peaks = run.peaks
+    assert peaks.equals(torque_summary(run.tables).round(4))
     share = 100 * (1 - peaks.loc["rms tau1 [N m]", "horizontal"] / peaks.loc["rms tau1 [N m]", "vertical"])
-    assert page.gravity_share_rms_tau1_pct == pytest.approx(share)
-    assert page.report.max_path_deviation_m < 1e-9
+    assert run.gravity_share_rms_tau1_pct == pytest.approx(share)
+    assert run.report.max_path_deviation_m < 1e-9
 
 
 def test_scenario_tables_of_notebook_1():

@@ -148,12 +148,33 @@ def test_gap_and_paths_through_it():
     gap = discussion.gap_between(MAPS["squares"].obstacles[0], MAPS["squares"].obstacles[2])
     assert gap.x_m == pytest.approx((0.34841, 0.366255)) and round(gap.width_mm, 3) == 17.845
     assert gap.y_m == pytest.approx((0.45, 0.7))
+    mouth = gap.across(0.55)
+    assert (mouth.from_xy_m, mouth.to_xy_m) == (MAPS["squares"].passage.from_xy_m, MAPS["squares"].passage.to_xy_m)
     mid = sum(gap.x_m) / 2
-    assert discussion.uses_gap([[mid, 0.8], [mid, 0.3]], gap)  # straight down through it
-    assert not discussion.uses_gap([[0.2, 0.8], [0.2, 0.3]], gap)  # down to its left
-    assert not discussion.uses_gap([[mid, 0.8], [mid, 0.6]], gap)  # stops above y = 0.55
-    assert not discussion.uses_gap([[0.3, 0.55], [0.4, 0.55]], gap)  # along the line: does not cross it
-    assert discussion.uses_gap([[0.1, 0.8], [mid, 0.55], [0.6, 0.2]], gap)  # a vertex on the line, inside the gap
+    assert mouth.crosses([[mid, 0.8], [mid, 0.3]])  # straight down through it
+    assert not mouth.crosses([[0.2, 0.8], [0.2, 0.3]])  # down to its left
+    assert not mouth.crosses([[mid, 0.8], [mid, 0.6]])  # stops above y = 0.55
+    assert not mouth.crosses([[0.1, 0.55], [0.3, 0.55]])  # along the line, left of the gap
+    assert mouth.crosses([[0.1, 0.8], [mid, 0.55], [0.6, 0.2]])  # a vertex on the line, inside the gap
+    with pytest.raises(ValueError, match="y_m"):
+        gap.across(0.3)
+
+
+def test_gap_usage_counts_the_paths_through_the_passage():
+    """Two of three found exact runs at n = 100 go through (one touches the passage's end), the nodes-only run and
+    the run at n = 1000 are not counted: the counts and mean lengths by hand."""
+    mouth = MAPS["squares"].passage
+    x0, x1 = mouth.from_xy_m[0], mouth.to_xy_m[0]
+    through, touching, around = [[0.36, 0.8], [0.36, 0.3]], [[x0, 0.8], [x0, 0.55], [0.2, 0.2]], [[0.2, 0.8], [0.2, 0.3]]
+    rows = [("squares", "exact", 100, True, through, 0.5), ("squares", "exact", 100, True, touching, 0.7),
+            ("squares", "exact", 100, True, around, 0.9), ("squares", "exact", 100, False, None, np.nan),
+            ("squares", "nodes-only", 100, True, through, 0.1), ("squares", "exact", 1000, True, around, 0.8)]
+    runs = pd.DataFrame(rows, columns=["map", "edge_check", "n", "found", "path", "length_m"])
+    table = discussion.gap_usage_table(runs, mouth, n_values=(100,))
+    assert table.to_dict("records") == [{"n": 100, "runs": 4, "found": 3, "through the gap": 2,
+                                         "through the gap [%]": 66.67, "mean length through the gap [m]": 0.6,
+                                         "mean length around [m]": 0.9}]
+    assert x1 > 0.36 > x0
 
 
 def test_collision_examples_pick_the_shortest_colliding_run_and_its_exact_twin():

@@ -395,13 +395,15 @@ def test_the_narrow_map_without_a_whole_arm_base():
 
 def test_the_squares_gap_is_marked_and_its_shortest_path_uses_it():
     from scara.planning.hand.reference import shortest_path
-    from scara.replication.discussion import Gap, uses_gap
+    from scara.replication.discussion import gap_between
 
     sc = scara.load_scenario("squares")
     assert sc.passage.from_xy_m == (0.34841, 0.55) and sc.passage.to_xy_m == (0.366255, 0.55)
     assert math.isclose(sc.passage.width_m, 0.017845, abs_tol=1e-12)
     path = shortest_path(sc).waypoints()
-    assert sc.passage.crosses(path) and uses_gap(path, Gap((0.34841, 0.366255), (0.45, 0.7)))
+    assert sc.passage.crosses(path)
+    mouth = gap_between(sc.obstacles[0], sc.obstacles[2]).across(0.55)  # the gap between squares 1 and 3
+    assert (mouth.from_xy_m, mouth.to_xy_m) == (sc.passage.from_xy_m, sc.passage.to_xy_m)
     assert scara.load_scenario("circles").passage is None
 
 

@@ -28,6 +28,7 @@ from ..planning.hand.base_placement import reach_margin_m
 from ..planning.problem import make_problem
 from ..planning.prm import PRMSettings
 from ..planning.hand.reference import shortest_path
+from ..world.passage import Passage
 from .experiments import EDGE_CHECKS, FIGURE_SEED, PAPER_TABLES, TABLE_SEEDS, collision_rates
 
 #: Seed of the random joint configurations of discrepancy 2 (eq. (1)).
@@ -455,28 +456,27 @@ class Gap:
     def width_mm(self) -> float:
         return (self.x_m[1] - self.x_m[0]) * 1e3
 
+    def across(self, y_m: float) -> Passage:
+        """The gap's width at height ``y_m`` [m] as a :class:`~scara.world.passage.Passage`, from the left obstacle to the
+        right one: a path goes through the gap there if :meth:`~scara.world.passage.Passage.crosses` says so."""
+        if not self.y_m[0] <= y_m <= self.y_m[1]:
+            raise ValueError(f"y_m must lie in the gap's y extent {self.y_m} m, got {y_m!r}")
+        return Passage((self.x_m[0], y_m), (self.x_m[1], y_m), "gap")
+
 
 def gap_between(left, right) -> Gap:
     """The gap between ``left`` and ``right`` (bounding boxes ``(xmin, xmax, ymin, ymax)``), where they overlap in y."""
     return Gap((left.bbox[1], right.bbox[0]), (max(left.bbox[2], right.bbox[2]), min(left.bbox[3], right.bbox[3])))
 
 
-def uses_gap(path, gap: Gap, y_m: float = 0.55) -> bool:
-    """True if the polyline crosses the line ``y = y_m`` with x inside the gap (the squares block that line elsewhere near it)."""
-    p = np.asarray(path, dtype=float)
-    a, b = p[:-1], p[1:]
-    crosses = ((a[:, 1] - y_m) * (b[:, 1] - y_m) <= 0) & (a[:, 1] != b[:, 1])
-    x_at = a[:, 0] + (y_m - a[:, 1]) / np.where(crosses, b[:, 1] - a[:, 1], 1.0) * (b[:, 0] - a[:, 0])
-    return bool(np.any(crosses & (x_at >= gap.x_m[0]) & (x_at <= gap.x_m[1])))
-
-
-def gap_usage_table(runs: pd.DataFrame, gap: Gap, name: str = "squares", n_values=(100, 1000)) -> pd.DataFrame:
-    """How many exactly checked PRM paths on map ``name`` go through the gap, and their mean lengths [m]."""
+def gap_usage_table(runs: pd.DataFrame, passage: Passage, name: str = "squares", n_values=(100, 1000)) -> pd.DataFrame:
+    """How many exactly checked PRM paths on map ``name`` go through ``passage`` (cross or touch it), and their mean
+    lengths [m]."""
     rows = []
     for n in n_values:
         case_all = runs[(runs["map"] == name) & (runs["edge_check"] == "exact") & (runs["n"] == n)]
         case = case_all[case_all["found"]]
-        uses = np.array([uses_gap(p, gap) for p in case["path"]])
+        uses = np.array([passage.crosses(p) for p in case["path"]])
         rows.append({"n": n, "runs": len(case_all), "found": len(case), "through the gap": int(uses.sum()),
                      "through the gap [%]": round(100 * uses.mean(), 2),
                      "mean length through the gap [m]": round(float(case["length_m"][uses].mean()), 5),

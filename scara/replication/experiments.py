@@ -305,8 +305,8 @@ def edge_check_panels(scenario, n: int, seed: int = FIGURE_SEED, exact=None) -> 
 
 
 @dataclasses.dataclass(frozen=True)
-class MotionPage:
-    """What notebooks 3 and 4 show for one map: the figure run, its motion, its checks and its peaks.
+class TimedFigureRun:
+    """The figure run on one map timed (notebooks 3 and 4): the plan, its motion, its checks and its torque peaks.
 
     ``tables`` maps each gravity choice to the 1 kHz trajectory table;
     ``report`` is :func:`scara.motion.report` of the vertical-gravity
@@ -324,12 +324,12 @@ class MotionPage:
     gravity_share_rms_tau1_pct: float
 
 
-def motion_page(scenario, n: int = 100, seed: int = FIGURE_SEED) -> MotionPage:
+def timed_figure_run(scenario, n: int = 100, seed: int = FIGURE_SEED) -> TimedFigureRun:
     """The motion of the figure run on ``scenario`` (:func:`figure_motion`), with its report and torque peaks."""
     result, traj, tables = figure_motion(scenario, n=n, seed=seed)
     peaks = torque_summary(tables).round(4)
     share = 100 * (1 - peaks.loc["rms tau1 [N m]", "horizontal"] / peaks.loc["rms tau1 [N m]", "vertical"])
-    return MotionPage(scenario, result, traj, tables, report(traj, tables["vertical"], scenario), peaks, float(share))
+    return TimedFigureRun(scenario, result, traj, tables, report(traj, tables["vertical"], scenario), peaks, float(share))
 
 
 # ---- notebook 5: Tables 1-2 ---------------------------------------------------------------------

@@ -7,7 +7,7 @@ certified joint-space edges, from the scenario's whole-arm base
 (``[base.whole_arm]``). Either plan is timed the way it was checked
 (:meth:`scara.planning.query.PlanResult.trajectory`: the hand on its
 straight hand edges, or the arm on its straight joint edges); this module
-gathers what the notebook shows.
+gathers what the notebook shows; :mod:`scara.plots.whole_arm` draws it.
 """
 
 from __future__ import annotations
@@ -67,21 +67,21 @@ RATIO_SEEDS = tuple(range(20))
 REFERENCE_CELLS = 1024
 
 
-def intrusion_table(pages) -> "pd.DataFrame":
-    """How much the links of each page's hand-only plan are inside obstacles, per elbow branch (1 kHz samples).
+def intrusion_table(comparisons) -> "pd.DataFrame":
+    """How much the links of each comparison's hand-only plan are inside obstacles, per elbow branch (1 kHz samples).
 
-    The plan is the page's own (:func:`whole_arm_page`), timed on each branch
-    (the page's motion is the elbow-down one).
+    The plan is the comparison's own (:func:`compare_spaces`), timed on each
+    branch (the comparison's motion is the elbow-down one).
     """
     import pandas as pd
 
     rows = []
-    for page in pages:
-        p = page.hand
+    for comparison in comparisons:
+        p = comparison.hand
         for elbow in ("down", "up"):
             traj = p.trajectory if elbow == p.trajectory.elbow else p.result.trajectory(elbow=elbow)
             li = p.intrusion if elbow == p.trajectory.elbow else link_intrusion(traj, p.scenario)
-            rows.append({"map": page.name, "elbow": elbow, "duration_s": traj.duration_s,
+            rows.append({"map": comparison.name, "elbow": elbow, "duration_s": traj.duration_s,
                          "time_inside_s": li.time_inside_s, "fraction_of_time": li.fraction_of_time,
                          "fraction_link1": li.fraction_of_time_per_link[0],
                          "fraction_link2": li.fraction_of_time_per_link[1],
@@ -94,23 +94,6 @@ def hand_only_joint_curve(trajectory, rate_hz: float = PANEL_RATE_HZ) -> np.ndar
     """The hand-only motion's configurations [rad], wrapped to ``[-pi, pi)``, for drawing over the C-obstacles."""
     q = samples(trajectory, rate_hz)[1]
     return (q + np.pi) % (2 * np.pi) - np.pi
-
-
-def roadmap_edges(result: PlanResult) -> np.ndarray:
-    """The accepted roadmap edges as pairs of configurations (E, 2, 2) [rad]."""
-    c, pts = result.roadmap.candidates, result.roadmap.points
-    return np.stack([pts[c.a[c.ok]], pts[c.b[c.ok]]], axis=1)
-
-
-def cspace_box(reference) -> tuple[np.ndarray, np.ndarray]:
-    """``lower_rad``, ``upper_rad`` for :func:`scara.plots.arm.cspace_figure` of a reference's ``free`` grid.
-
-    The reference's cell ``i`` is centred at ``lower + (i + 1/2) h``; the
-    figure puts cell ``i`` at ``lower + i h``: the box is shifted by half a cell.
-    """
-    h = np.asarray(reference.resolution_rad)
-    lower = np.asarray(reference.lower_rad) + h / 2
-    return lower, lower + h * reference.cells
 
 
 def reference_ratios(scenario, reference, ns=RATIO_NS, seeds=RATIO_SEEDS) -> "pd.DataFrame":
@@ -158,16 +141,16 @@ def motion_table(plans) -> "pd.DataFrame":
     return pd.DataFrame(rows)
 
 
-# ---- notebook 07's pages: one per map -------------------------------------------------------------------------
+# ---- notebook 07's comparisons: one per map -------------------------------------------------------------------
 
 
 @dataclasses.dataclass
-class WholeArmPage:
+class SpaceComparison:
     """One map's hand-only and whole-arm plans, and the joint-space references behind the C-space figures.
 
     ``reference``: the grid reference at the whole-arm base; ``at_hand_base``:
     the grid (free cells only matter) at the hand-space base, or None where
-    the two bases coincide.
+    the two bases coincide. :mod:`scara.plots.whole_arm` draws it.
     """
 
     name: str
@@ -181,95 +164,36 @@ class WholeArmPage:
     def same_base(self) -> bool:
         return self.at_hand_base is None
 
-    def hand_only_figure(self, pyplot: bool = True):
-        """(a) Snapshots of the hand-only plan's arm, red where inside."""
-        from ..plots.arm import arm_snapshots_figure
-
-        p = self.hand
-        q = samples(p.trajectory)[1]
-        return arm_snapshots_figure(p.scenario, q, title=f"{self.name}: the hand-only plan as an arm (elbow down)\n"
-                                    f"a link inside an obstacle {100 * p.intrusion.fraction_of_time:.0f} % of the time",
-                                    n_snapshots=12, hand_path=p.result.path, pyplot=pyplot)
-
-    def joint_path_figure(self, pyplot: bool = True):
-        """(c) Snapshots of the whole-arm plan's arm."""
-        from ..plots.arm import arm_snapshots_figure
-
-        p = self.joint
-        q = samples(p.trajectory)[1]
-        return arm_snapshots_figure(p.scenario, q, title=f"{self.name}: the whole-arm plan ({p.result.start_branch} to "
-                                    f"{p.result.goal_branch})\na link inside an obstacle "
-                                    f"{100 * p.intrusion.fraction_of_time:.0f} % of the time", n_snapshots=12,
-                                    pyplot=pyplot)
-
-    def cspace_figures(self, pyplot: bool = True) -> dict:
-        """(b) File name -> figure: the C-space at the whole-arm base with the roadmap and path (and the hand-only
-        curve where the bases coincide); where they differ, a second one at the hand-space base with the curve."""
-        from ..plots.arm import cspace_figure
-
-        curve = hand_only_joint_curve(self.hand.trajectory)
-        lower, upper = cspace_box(self.reference)
-        figures = {f"whole_arm_b_cspace_{self.name}.png": cspace_figure(
-            self.reference.free, lower_rad=lower, upper_rad=upper, roadmap_edges=roadmap_edges(self.joint.result),
-            path=self.joint.result.path, hand_only_curve=curve if self.same_base else None, pyplot=pyplot,
-            periodic=self.reference.topology == "torus",
-            title=f"{self.name}: C-space at the whole-arm base {self.joint.scenario.arm.base_xy_m}")}
-        if not self.same_base:
-            lower, upper = cspace_box(self.at_hand_base)
-            figures[f"whole_arm_b_cspace_{self.name}_hand_base.png"] = cspace_figure(
-                self.at_hand_base.free, lower_rad=lower, upper_rad=upper, hand_only_curve=curve, pyplot=pyplot,
-                periodic=self.at_hand_base.topology == "torus",
-                title=f"{self.name}: C-space at the hand-space base {self.scenario.arm.base_xy_m}")
-        return figures
-
-    def save_cspace_figures(self, save) -> list[str]:
-        """Draw :meth:`cspace_figures` (with pyplot, for display) and write each with ``save(fig, name)``; the names."""
-        return [save(fig, name) for name, fig in self.cspace_figures().items()]
+    def hand_curve_rad(self) -> np.ndarray:
+        """The hand-only motion's joint curve (:func:`hand_only_joint_curve`, 200 Hz) [rad]."""
+        return hand_only_joint_curve(self.hand.trajectory)
 
     def curve_inside_share(self) -> float:
         """The share of the hand-only plan's joint samples (200 Hz) that lie in C-obstacle cells of their base's grid."""
         grid = self.reference if self.same_base else self.at_hand_base
-        curve = hand_only_joint_curve(self.hand.trajectory)
+        curve = self.hand_curve_rad()
         h = np.asarray(grid.resolution_rad)
         cell = np.floor((curve - np.asarray(grid.lower_rad)) / h).astype(int) % grid.cells
         return float(np.mean(~grid.free[cell[:, 0], cell[:, 1]]))
 
-    def motion_figure(self, pyplot: bool = True):
-        """(d) Joint angles, speeds, accelerations and torques of both motions, side by side (vertical gravity)."""
-        from ..plots.arm import joint_motion_figure
-
-        panels = [(p.label, p.trajectory.table()) for p in (self.hand, self.joint)]
-        return joint_motion_figure(panels, pyplot=pyplot,
-                                   title=f"{self.name}: hand-only plan against whole-arm plan (vertical gravity)")
-
-    def animate(self, out_dir, fps: float = 10, dpi: float = 60) -> list[str]:
-        """(f) ``anim_<map>_joint.gif`` (both plans side by side) and ``anim_<map>_hand.gif`` (the hand-only plan)."""
-        from pathlib import Path
-
-        from ..plots.animation import animate_arms
-
-        both = animation_panels([self.hand, self.joint])
-        lines = []
-        for suffix, panels in (("joint", both), ("hand", both[:1])):
-            path, frames = animate_arms(self.scenario, panels, Path(out_dir) / f"anim_{self.name}_{suffix}.gif",
-                                        fps=fps, dpi=dpi)
-            lines.append(f"{path.name}: {frames} frames")
-        return lines
+    def animation_panels(self) -> list[tuple]:
+        """The GIF's panels (:func:`animation_panels`): the hand-only plan, then the whole-arm plan."""
+        return animation_panels([self.hand, self.joint])
 
 
-def whole_arm_page(scenario, n: int = FIGURE_N, seed: int = 0, cells: int = REFERENCE_CELLS) -> WholeArmPage:
+def compare_spaces(scenario, n: int = FIGURE_N, seed: int = 0, cells: int = REFERENCE_CELLS) -> SpaceComparison:
     """Plan ``scenario`` in both spaces (:func:`plan_in_space`) and compute the grid references of the C-space figures."""
     hand = plan_in_space(scenario, "hand", n, seed=seed)
     joint = plan_in_space(scenario, "joint", n, seed=seed)
     whole = joint.scenario
     reference = joint.result.problem.space.reference(cells)  # the joint plan's space, on ``whole``
     at_hand = None if whole.arm.base_xy_m == scenario.arm.base_xy_m else JointSpace(scenario).reference(cells)
-    return WholeArmPage(scenario.name, scenario, hand, joint, reference, at_hand)
+    return SpaceComparison(scenario.name, scenario, hand, joint, reference, at_hand)
 
 
 @dataclasses.dataclass
-class BasePage:
-    """(e) One map's base study, the rule's choice, and what the notebook prints and draws."""
+class BaseStudy:
+    """(e) One map's base study and the rule's choice of the whole-arm base."""
 
     scenario: object
     table: object  # pandas.DataFrame, scara.planning.joint.base_placement.base_study
@@ -290,18 +214,8 @@ class BasePage:
         self.table.to_csv(Path(out_dir) / name, index=False)
         return name
 
-    def figure(self, pyplot: bool = True):
-        from ..plots.arm import base_heatmap_figure
 
-        fig = base_heatmap_figure(self.table, self.scenario, chosen_xy_m=self.chosen.base_xy_m, pyplot=pyplot,
-                                  title=f"{self.scenario.name}: whole-arm motion cost [rad] by base position")
-        ax = fig.axes[0]
-        ax.plot(*self.scenario.arm.base_xy_m, "s", color="tab:blue", markersize=7, label="hand-space base", zorder=9)
-        ax.legend(loc="lower left", fontsize=7)
-        return fig
-
-
-def base_page(scenario) -> BasePage:
+def study_bases(scenario) -> BaseStudy:
     """The base study of ``scenario`` (:func:`~scara.planning.joint.base_placement.base_study`) and the rule's choice."""
     table = base_study(scenario)
-    return BasePage(scenario, table, place_whole_arm_base(scenario, table=table))
+    return BaseStudy(scenario, table, place_whole_arm_base(scenario, table=table))
