@@ -40,7 +40,7 @@ import matplotlib.pyplot as plt
 import scara
 from scara.motion.trajectory import HAND_ACCEL_MAX_MPS2, HAND_SPEED_MAX_MPS
 from scara.plots.maps import motion_figures
-from scara.replication.experiments import FIGURE_SEED, max_end_rate, timed_figure_run, save_figure, save_table
+from scara.replication.experiments import FIGURE_SEED, max_end_rate, save_figure, save_table, timed_figure_run
 
 run = timed_figure_run(scara.load_scenario("squares"), n=100, seed=FIGURE_SEED)  # figure run, motion, report, peaks
 print(f"path: {len(run.result.path)} waypoints, {run.result.length_m:.5f} m; timed for "
