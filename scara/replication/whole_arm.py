@@ -1,4 +1,4 @@
-"""The whole arm beside the hand alone (notebook 07 and ``python -m scara animate``): plans, motions, comparisons.
+"""The whole arm beside the hand alone (notebook 07): plans, motions, comparisons, the base study.
 
 The paper plans for the hand as a point (:func:`scara.plan` with
 ``space="hand"``); its links then cross the obstacles for much of the
