@@ -99,7 +99,7 @@
 
 # %%
 from scara.online.simulate import ONLINE_LIMITS, OnlineSettings
-from scara.online.study import episode_table, share_table
+from scara.study.episodes import episode_table, share_table
 from scara.plots.online import clearance_figure, motion_time_figure, update_histogram
 from scara.replication import online
 from scara.replication.experiments import save_figure, save_table

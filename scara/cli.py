@@ -248,6 +248,8 @@ def _parser() -> _Parser:
     w.add_argument("--out", metavar="FILE.parquet", default=None,
                    help="the table to write, and to resume from (default: the spec's path with .parquet); "
                         "a CSV with the same stem is written beside it")
+    w.add_argument("--force", action="store_true",
+                   help="replace an --out that holds rows of another spec (without it, such a file is an error)")
     return parser
 
 
@@ -753,45 +755,70 @@ def _sweep(args) -> int:
     """``sweep``: check the spec and the outputs, run the grid (resuming from ``--out``), write the table.
 
     Exit codes: 0 every run done and written; 1 the table could not be
-    written; 2 a bad spec, output path or unreachable scheduler; 130 interrupted
-    (the runs so far are written; run the same command again to resume).
+    written; 2 a bad spec, output path or unreachable scheduler, or an
+    ``--out`` with rows of another spec (without ``--force``); 130
+    interrupted, in one line that says what the file holds (run the same
+    command again to resume).
     """
-    from .study.sweep import (KEY_COLUMNS, SchedulerError, SpecError, TableWriteError, csv_path, load_spec, read_table,
-                              run_sweep)
+    started = False  # has the sweep begun writing --out?
+    try:
+        from .study.runner import (Interrupted, SchedulerError, TableWriteError, cap_jobs, cores, csv_path,
+                                   probe_scheduler)
+        from .study.sweep import SpecError, StrayRowsError, execute, load_spec, resume
 
-    try:
-        spec = load_spec(args.spec)
-    except SpecError as exc:
-        raise UsageError(str(exc)) from None
-    if args.out is None:
-        spec_path = Path(args.spec)
-        args.out = str(spec_path.with_name(spec_path.stem + ".parquet"))
-    _check_output("--out", args.out, ".parquet")
-    _check_output("--out", str(csv_path(args.out)), ".csv")
-    try:
-        old = read_table(args.out)
-    except ValueError as exc:
-        raise UsageError(f"--out: {exc}") from None
-    if old is not None:
-        keys = {run.key for run in spec.runs()}
-        stray = sum(key not in keys for key in zip(*(old[c].tolist() for c in KEY_COLUMNS)))
-        if stray:
-            _warning(f"--out {args.out} holds {stray} rows that are not runs of {args.spec}: the table written "
-                     f"in their place leaves them out")
-    t0 = time.perf_counter()
-    try:
-        table = run_sweep(spec, jobs=args.jobs, scheduler=args.scheduler, out=args.out)
+        if args.scheduler is not None:  # first: a wrong address fails in seconds, before the maps load
+            probe_scheduler(args.scheduler)
+        try:
+            spec = load_spec(args.spec)
+        except SpecError as exc:
+            raise UsageError(str(exc)) from None
+        if args.out is None:
+            spec_path = Path(args.spec)
+            args.out = str(spec_path.with_name(spec_path.stem + ".parquet"))
+        for target in (args.out, str(csv_path(args.out))):
+            if os.path.realpath(target) == os.path.realpath(args.spec):
+                raise UsageError(f"--out: the table would be written over the spec {args.spec!r} itself "
+                                 f"({target!r}); give another --out")
+        _check_output("--out", args.out, ".parquet")
+        _check_output("--out", str(csv_path(args.out)), ".csv")
+        try:
+            plan = resume(spec, args.out)
+        except ValueError as exc:
+            raise UsageError(f"--out: {exc}") from None
+        if plan.stray and not args.force:
+            raise UsageError(f"--out: {StrayRowsError(args.out, plan.stray, args.spec)}")
+        if plan.stray:
+            _warning(f"--force: the {plan.stray} rows of {args.out} that are not runs of {args.spec} are left out "
+                     f"of the table written there")
+        jobs = cap_jobs(args.jobs, len(plan.todo))
+        if args.scheduler is None and jobs < args.jobs:
+            _warning(f"--jobs {args.jobs}: capped at {jobs} ({len(plan.todo)} runs to do, {cores()} cores)")
+        capped = [run for run in plan.runs if run.k < run.k_spec and not run.planner.endswith("*")]
+        if capped:
+            _warning(f"{args.spec}: k = {capped[0].k_spec} exceeds n - 1 for n = "
+                     f"{', '.join(map(str, sorted({run.n for run in capped})))}: a node has at most n - 1 "
+                     f"neighbours; the k column holds the k in effect")
+        t0 = time.perf_counter()
+        started = True
+        table = execute(spec, plan, jobs=jobs, scheduler=args.scheduler, out=args.out, force=args.force)
     except SchedulerError as exc:
         raise UsageError(str(exc)) from None
-    except KeyboardInterrupt:
-        _error(f"interrupted; the runs done so far are in {args.out}: run the same command again to resume")
-        return 130
     except TableWriteError as exc:
         _error(f"--out: {exc}")
         return EXIT_WRITE_FAILED
+    except KeyboardInterrupt as exc:
+        if isinstance(exc, Interrupted) and exc.saved:
+            _error(f"interrupted; {exc.saved} of {exc.total} runs are in {exc.path}: run the same command again to "
+                   f"resume")
+        else:
+            when = "before any run was saved" if started else "before the runs began"
+            kept = f"{args.out} is as it was" if args.out is not None and os.path.exists(args.out) else "nothing written"
+            _error(f"interrupted {when}; {kept}")
+        return 130
     found = int(table["found"].sum())
-    text = (f"{len(table)} runs ({found} found a path) in {time.perf_counter() - t0:.1f} s; "
-            f"written to {args.out} and {csv_path(args.out)}\n")
+    read = f", {len(plan.done)} read from {args.out}" if plan.done else ""
+    text = (f"{len(table)} runs, {len(table) - len(plan.done)} new{read} ({found} found a path) in "
+            f"{time.perf_counter() - t0:.1f} s; written to {args.out} and {csv_path(args.out)}\n")
     return EXIT_FOUND if _emit(text) else EXIT_WRITE_FAILED
 
 

@@ -28,7 +28,7 @@ from scara.online.episodes import RING_M, frozen, random_crossings, sweeps_base
 from scara.motion.scaling import quintic, quintic_durations, quintic_durations_per_axis
 from scara.online.simulate import ONLINE_LIMITS, OnlineSettings, build_online, passive_safe, run_episode, simulate
 from scara.world.moving import MovingObstacle
-from scara.online.study import TIMING_COLUMNS, episode_table
+from scara.study.episodes import TIMING_COLUMNS, episode_table
 from scara.planning.prm import plan
 from scara.world.scenario import load_scenario
 from shapely_oracle import obstacle_shape

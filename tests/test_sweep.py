@@ -10,11 +10,12 @@ import pandas as pd
 import pytest
 
 from scara.cli import main
+from cli_errors import assert_one_line_error
 from scara.geometry.polyline import polyline_length
 from scara.planning.prm import plan
 from scara.planning.hand.reference import shortest_path
 from scara.planning.interfaces import Optimum
-from scara.study.sweep import KEY_COLUMNS, load_spec, run_one, run_sweep
+from scara.study.sweep import KEY_COLUMNS, StrayRowsError, load_spec, run_one, run_sweep
 from scara.world.scenario import load_scenario
 
 SMALL = """[sweep]
@@ -127,11 +128,15 @@ def test_a_resumed_sweep_keeps_the_runs_done_and_gives_the_same_table(small, tmp
     out = tmp_path / "resumed.parquet"
     half = run_sweep(load_spec(write_spec(tmp_path / "half.toml", SMALL.format(seeds=1))), out=out, progress=False)
     assert len(half) == 16
-    # a row of another spec in the file (another root seed): not a run of this spec, so it is dropped
+    # a row of another spec in the file (another root seed): not a run of this spec, an error unless forced
     stray = half.iloc[:1].copy()
     stray["seed"] += 1
     pd.concat([half, stray]).to_parquet(out)
-    full = run_sweep(load_spec(write_spec(tmp_path / "full.toml", SMALL.format(seeds=2))), out=out, progress=False)
+    spec = load_spec(write_spec(tmp_path / "full.toml", SMALL.format(seeds=2)))
+    with pytest.raises(StrayRowsError) as err:
+        run_sweep(spec, out=out, progress=False)
+    assert err.value.stray == 1 and len(pd.read_parquet(out)) == 17  # refused before any work: the file as it was
+    full = run_sweep(spec, out=out, progress=False, force=True)
     same_but_timing(fresh, full)
     same_but_timing(full, pd.read_parquet(out))
     kept = full.merge(half, on=list(KEY_COLUMNS), suffixes=("", "_half"))
@@ -277,15 +282,59 @@ def test_several_grids_run_into_one_table_with_their_own_seeds(tmp_path):
     assert "sweep[1].n" in str(err.value)
 
 
-def test_the_cli_warns_before_it_drops_rows_of_another_spec(small, tmp_path, capsys):
+def test_the_cli_refuses_an_out_with_rows_of_another_spec_unless_forced(small, tmp_path, capsys):
     spec, one = small
     out = tmp_path / "other.parquet"
     stray = one.iloc[:2].copy()
     stray["seed"] += 1  # not runs of this spec
     pd.concat([one, stray]).to_parquet(out)
-    code, _, err = cli(capsys, spec, "--out", out)
+    before = out.read_bytes()
+    code, out_text, err = cli(capsys, spec, "--out", out)
+    assert_one_line_error(out_text, err, "holds 2 rows that are not runs of")
+    assert code == 2 and "--force" in err and out.read_bytes() == before
+    code, _, err = cli(capsys, spec, "--out", out, "--force")
     assert code == 0
-    assert "holds 2 rows that are not runs of" in err and err.count("\n") == 1
+    assert "2 rows" in err and err.count("\n") == 1 and "warning" in err
     same_but_timing(one, pd.read_parquet(out))
-    code, _, err = cli(capsys, spec, "--out", out)  # nothing stray any more: no warning
+    code, _, err = cli(capsys, spec, "--out", out)  # nothing stray any more: no error, no warning
     assert code == 0 and err == ""
+
+
+def test_rows_stored_with_other_column_types_still_count_as_runs_of_the_spec(small, tmp_path, capsys):
+    """A table whose integer key columns were written as strings (or floats) holds runs of the spec all the
+    same: compared after the types are brought to the table's, no row is stray and none is run again."""
+    spec, one = small
+    for convert in (str, float):
+        out = tmp_path / f"typed_{convert.__name__}.parquet"
+        stored = one.copy()
+        for c in ("n", "k", "replicate"):
+            stored[c] = stored[c].map(convert)
+        stored.to_parquet(out)
+        assert pd.read_parquet(out)["n"].dtype != one["n"].dtype
+        code, text, err = cli(capsys, spec, "--out", out)
+        assert code == 0 and err == "", err
+        assert text.startswith(f"{len(one)} runs, 0 new, {len(one)} read from {out}")
+        again = pd.read_parquet(out)
+        same_but_timing(one, again)
+        assert (again["seconds"] == one["seconds"]).all()  # read back, not run again
+
+
+def test_a_resumed_sweep_says_how_many_runs_were_new(small, tmp_path, capsys):
+    spec, one = small
+    out = tmp_path / "part.parquet"
+    one.iloc[:12].to_parquet(out)
+    code, text, err = cli(capsys, spec, "--out", out)
+    assert code == 0, err
+    assert text.startswith(f"32 runs, 20 new, 12 read from {out} (")
+    code, text, _ = cli(capsys, spec, "--out", tmp_path / "fresh.parquet")
+    assert code == 0 and text.startswith("32 runs, 32 new (")
+
+
+def test_the_table_is_never_written_over_the_spec(tmp_path, capsys):
+    text = "[sweep]\n" + "".join(f"{k} = {v}\n" for k, v in GOOD.items())
+    for name, args in (("s.csv", []), ("s.toml", ["--out", "{d}/s.toml"]), ("t.parquet", ["--out", "{d}/t.parquet"])):
+        spec = write_spec(tmp_path / name, text)
+        code, out, err = cli(capsys, spec, *[a.format(d=tmp_path) for a in args])
+        assert code == 2
+        assert_one_line_error(out, err, "over the spec")
+        assert spec.read_text() == text

@@ -1,7 +1,7 @@
 """Notebook 10's computations: online replanning around moving obstacles (beyond the paper, its future work).
 
-The loop itself is :mod:`scara.online` (:func:`scara.online.simulate.simulate`,
-the episode table of :mod:`scara.online.study`). Here: the bundled moving
+The loop itself is :mod:`scara.online` (:func:`scara.online.simulate.simulate`;
+the episode table is :mod:`scara.study.episodes`). Here: the bundled moving
 scenarios run once each, beside the same scenario with its moving obstacles
 frozen where they are at ``t = 0`` (:func:`scara.online.episodes.frozen`);
 what the notebook tabulates about them; the GIFs; the episode tables saved
@@ -18,7 +18,7 @@ import pandas as pd
 
 from ..online.episodes import frozen
 from ..online.simulate import DEFAULT_SPACE, OnlineSettings, simulate
-from ..online.study import TIMING_COLUMNS, holds_base
+from ..study.episodes import TIMING_COLUMNS, holds_base
 from ..paths import results_dir
 from ..world.scenario import load_scenario
 
@@ -150,7 +150,7 @@ def save_episodes(table: pd.DataFrame, stem: str) -> str:
 
 
 def without_timings(table: pd.DataFrame) -> pd.DataFrame:
-    """``table`` without its timing columns (:data:`scara.online.study.TIMING_COLUMNS`, :data:`CASE_TIMING_COLUMNS`):
+    """``table`` without its timing columns (:data:`scara.study.episodes.TIMING_COLUMNS`, :data:`CASE_TIMING_COLUMNS`):
     what is the same from run to run."""
     drop = [c for c in table.columns if c in TIMING_COLUMNS or c in CASE_TIMING_COLUMNS]
     return table.drop(columns=drop)

@@ -71,28 +71,34 @@ free state at all has zero counters too.
 
 Running
 -------
-Runs go to :class:`joblib.Parallel` in chunks (several runs per task, so that
-each task's overhead is spread), with a tqdm bar on stderr. ``jobs > 1`` uses
-joblib's process backend (loky) with ``inner_max_num_threads=1``: each worker's
-BLAS and OpenMP pools get one thread, set in the workers only. (The planner's
-KD-tree queries are single-threaded below
-:data:`scara.planning.metrics.PARALLEL_QUERIES` queries, i.e. n < 4000; above
-it they use every core, which two workers on two cores oversubscribe mildly.)
-``scheduler="tcp://host:8786"`` runs the tasks on a dask.distributed cluster
-(``joblib.parallel_config(backend="dask")`` with a client of its own, not set
-as the process's default). The optima are computed once per (map, space), as
-tasks of the same pool, before the runs.
+Runs go to the study runner (:class:`scara.study.runner.Runner`) in chunks
+(several runs per task, so that each task's overhead is spread), with a tqdm
+bar on stderr. ``jobs > 1`` uses joblib's process backend (loky), one BLAS
+and OpenMP thread per worker; ``jobs`` is capped at the runs to do and the
+cores (:func:`scara.study.runner.cap_jobs`). (The planner's KD-tree queries
+are single-threaded below :data:`scara.planning.metrics.PARALLEL_QUERIES`
+queries, i.e. n < 4000; above it they use every core, which two workers on
+two cores oversubscribe mildly.) ``scheduler="tcp://host:8786"`` runs the
+tasks on a dask.distributed cluster, which must answer within
+``connect_timeout_s`` (:func:`scara.study.runner.connect`). The optima are
+computed once per (map, space), as tasks of the same pool, before the runs.
+
+A spec has at most :data:`MAX_RUNS` runs, counted from the fields before any
+list of runs is made.
 
 Resuming
 --------
 With ``out``, the table is written (Parquet, and a CSV with the same stem next
 to it) every :data:`SAVE_EVERY_S` seconds while the runs come in, and at the
-end, also when interrupted. A sweep whose ``out`` already holds rows skips
-every run whose key columns (:data:`KEY_COLUMNS`, the seed included) match a
-row there, and keeps that row; rows of the file that are not runs of this
-spec are dropped (``python -m scara sweep`` says how many, on stderr, before
-it starts). An interrupted sweep run again therefore finishes the work
-and gives the same table (but for the timing columns) as an uninterrupted one.
+end, also when interrupted (:class:`scara.study.runner.Interrupted` then says
+how many rows the file holds). A sweep whose ``out`` already holds rows skips
+every run whose key columns (:data:`KEY_COLUMNS`, the seed included, compared
+after the columns are brought to the table's types) match a row there, and
+keeps that row. Rows of the file that are not runs of this spec are an error
+(:class:`StrayRowsError`, before any work), unless ``force`` is given: then
+the table written leaves them out. An interrupted sweep run again therefore
+finishes the work and gives the same table (but for the timing columns) as an
+uninterrupted one.
 """
 
 from __future__ import annotations
@@ -116,6 +122,8 @@ from ..planning.prm import DEFAULT_K, PLANNERS, PRMSettings, SettingsError, plan
 from ..planning.samplers import SAMPLERS, NoFreeSpaceError
 from ..planning.spaces import space_class, space_names
 from ..world.scenario import ScenarioError, load_scenario
+from .runner import (Interrupted, Runner, SchedulerError, TableWriteError, chunk_size, chunks, csv_path,  # noqa: F401
+                     progress_bar, write_table)
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -133,10 +141,11 @@ _DTYPES = {**{c: "string" for c in ("map", "space", "planner", "sampler", "metri
            **{c: "float64" for c in ("length_m", "cost", "optimum", "ratio", "seconds")},
            "found": "bool", "uses_passage": "boolean"}
 _FIELDS = ("maps", "spaces", "planners", "samplers", "n", "seeds", "k", "metric", "seed")
-#: Each task is a chunk of consecutive runs (the table does not depend on it): about this many chunks per worker,
-#: so that the last ones finish close together, and at most :data:`MAX_CHUNK` runs per chunk.
-CHUNKS_PER_WORKER = 32
-MAX_CHUNK = 32
+#: Most runs in a spec (all its grids): each run's key and row take about 1 kB while the sweep runs, so this is
+#: about 200 MB; the largest bundled spec has about 40 000 runs.
+MAX_RUNS = 200_000
+#: Largest spec file read [bytes]: a spec is a few lines.
+MAX_SPEC_BYTES = 1 << 20
 
 
 class SpecError(ValueError):
@@ -147,12 +156,14 @@ class SpecError(ValueError):
         self.field = field
 
 
-class SchedulerError(ConnectionError):
-    """The dask scheduler cannot be reached, or has no workers; the message names its address."""
+class StrayRowsError(ValueError):
+    """The output file holds rows that are not runs of the spec (the table written would leave them out)."""
 
-
-class TableWriteError(OSError):
-    """The table could not be written (a full disk, ...); the message names the file."""
+    def __init__(self, out, stray: int, source: str):
+        rows = "1 row" if stray == 1 else f"{stray} rows"
+        super().__init__(f"{out} holds {rows} that are not runs of {source}; give another --out, or --force to "
+                         f"replace them with this spec's table")
+        self.stray = stray
 
 
 @dataclasses.dataclass(frozen=True)
@@ -184,7 +195,7 @@ class SweepSpec:
                 for planner in self.planners:
                     for l, sampler in enumerate(self.samplers):
                         for m, n in enumerate(self.n):
-                            k = PRMSettings(n, self.k, sampler, planner=planner).k_for(n, space_class(space).dim)
+                            k = k_in_effect(n, self.k, planner, space)
                             for r in range(self.seeds):
                                 out.append(Run(map_name, space, planner, sampler, self.metric, n, k, r,
                                                run_seed(root, grid + (i, j, l, m, r)), self.k, map_offset + i))
@@ -235,6 +246,19 @@ class Run:
         return (self.map, self.space, self.planner, self.sampler, self.metric, self.n, self.k, self.replicate, self.seed)
 
 
+def k_in_effect(n: int, k: int, planner: str, space: str) -> int:
+    """The neighbours each node of an ``n``-node roadmap tries: the planner's rule's k(n) (``k`` itself for the
+    unstarred planners, :meth:`scara.planning.settings.PRMSettings.k_for`), at most ``n - 1``: the other nodes
+    (:func:`scara.planning.neighbours.candidate_pairs` asks for the k + 1 nearest, clipped to the n there)."""
+    return min(PRMSettings(n, k, planner=planner).k_for(n, space_class(space).dim), n - 1)
+
+
+def grid_size(spec: SweepSpec | SweepGrids) -> int:
+    """The number of runs of ``spec`` (all its grids), by arithmetic."""
+    grids = spec.grids if isinstance(spec, SweepGrids) else (spec,)
+    return sum(len(g.maps) * len(g.spaces) * len(g.planners) * len(g.samplers) * len(g.n) * g.seeds for g in grids)
+
+
 def run_seed(root: int, spawn_key: tuple[int, ...]) -> int:
     """The int seed of the run at ``spawn_key`` = (map, space, sampler, n, replicate) indices (module docstring)."""
     state = np.random.SeedSequence(root, spawn_key=tuple(spawn_key)).generate_state(1, dtype=np.uint64)[0]
@@ -249,11 +273,14 @@ def load_spec(path: str | os.PathLike) -> SweepSpec | SweepGrids:
     path = Path(path)
     source = str(path)
     try:
-        data = path.read_bytes()
+        with open(path, "rb") as f:
+            data = f.read(MAX_SPEC_BYTES + 1)
     except IsADirectoryError:
         raise SpecError(source, "file", "is a directory, not a sweep spec") from None
     except OSError as exc:
         raise SpecError(source, "file", f"cannot read the file: {exc.strerror or exc}") from None
+    if len(data) > MAX_SPEC_BYTES:
+        raise SpecError(source, "file", f"larger than {MAX_SPEC_BYTES} bytes: not a sweep spec")
     try:
         doc = tomllib.loads(data.decode("utf-8-sig"))
     except UnicodeDecodeError as exc:
@@ -276,14 +303,19 @@ def parse_spec(doc: dict, source: str = "spec", base_dir: str | os.PathLike = ".
     if isinstance(table, list):
         if not table or not all(isinstance(t, dict) for t in table):
             raise SpecError(source, "sweep", "[[sweep]] must be one or more tables")
-        return SweepGrids(tuple(_parse_grid(t, source, base_dir, f"sweep[{g}]") for g, t in enumerate(table)), source)
+        grids, total = [], 0
+        for g, t in enumerate(table):
+            grids.append(_parse_grid(t, source, base_dir, f"sweep[{g}]", MAX_RUNS - total))
+            total += grid_size(grids[-1])
+        return SweepGrids(tuple(grids), source)
     if not isinstance(table, dict):
         raise SpecError(source, "sweep", "missing: a spec needs a [sweep] table")
-    return _parse_grid(table, source, base_dir, "sweep")
+    return _parse_grid(table, source, base_dir, "sweep", MAX_RUNS)
 
 
-def _parse_grid(table: dict, source: str, base_dir, prefix: str) -> SweepSpec:
-    """One grid's table, checked; errors name ``prefix.field``."""
+def _parse_grid(table: dict, source: str, base_dir, prefix: str, room: int = MAX_RUNS) -> SweepSpec:
+    """One grid's table, checked; errors name ``prefix.field``. ``room``: the runs it may have (of
+    :data:`MAX_RUNS`, after the grids before it), checked by arithmetic before any list is made."""
     unknown = sorted(set(table) - set(_FIELDS))
     if unknown:
         raise SpecError(source, f"{prefix}.{unknown[0]}", f"unknown field; the fields are: {', '.join(_FIELDS)}")
@@ -312,11 +344,18 @@ def _parse_grid(table: dict, source: str, base_dir, prefix: str) -> SweepSpec:
     planners = names("planners", ["prm"], PLANNERS)
     samplers = names("samplers", ["uniform"], tuple(SAMPLERS))
     metric = table.get("metric", "euclidean")
-    if metric not in METRICS:
+    if not isinstance(metric, str) or metric not in METRICS:
         fail("metric", f"must be one of: {', '.join(METRICS)}; got {metric!r}")
     k = _int(table.get("k", DEFAULT_K), 1, lambda m: fail("k", m))
     seeds = _int(table["seeds"], 1, lambda m: fail("seeds", m))
     seed = _int(table.get("seed", 0), 0, lambda m: fail("seed", m))
+    n_count = _count_of_n(table["n"], lambda m: fail("n", m))
+    size = len(maps) * len(spaces) * len(planners) * len(samplers) * n_count * seeds
+    if size > room:
+        field = "n" if n_count > seeds else "seeds"
+        fail(field, f"the grid has {size} runs ({len(maps)} maps x {len(spaces)} spaces x {len(planners)} planners x "
+                    f"{len(samplers)} samplers x {n_count} n x {seeds} seeds); a spec may have at most "
+                    f"{MAX_RUNS} runs{'' if room == MAX_RUNS else f' ({room} left after the grids before it)'}")
     n = _sample_counts(table["n"], lambda m: fail("n", m))
     for planner in planners:
         for n_i in n:
@@ -347,6 +386,14 @@ def _int(value, least: int, fail) -> int:
     return value
 
 
+def _count_of_n(value, fail) -> int:
+    """How many sample counts ``n`` gives (the log grid's ``count``, the list's length), before any is made."""
+    if isinstance(value, dict):  # a bad shape or count: 1 here, and _sample_counts says what is wrong
+        count = value.get("count")
+        return count if isinstance(count, int) and not isinstance(count, bool) and count >= 1 else 1
+    return len(value) if isinstance(value, list) else 1
+
+
 def _sample_counts(value, fail) -> tuple[int, ...]:
     """``n``: an int, a list of ints, or ``{from, to, count}`` (a log grid rounded to ints); distinct, each >= 1."""
     if isinstance(value, dict):
@@ -358,6 +405,8 @@ def _sample_counts(value, fail) -> tuple[int, ...]:
         count = _int(value["count"], 1, lambda m: fail(f"count {m}"))
         if count == 1 and hi != lo:
             fail(f"count = 1 needs from = to, got {value!r}")
+        if count > hi - lo + 1:
+            fail(f"{count} distinct counts do not fit in {lo} .. {hi}; use fewer points or a wider range")
         counts = [int(round(v)) for v in np.geomspace(lo, hi, count)]
         counts[0], counts[-1] = lo, hi
         if len(set(counts)) < len(counts):
@@ -443,13 +492,9 @@ def make_table(rows: list[dict], order: dict | None = None) -> pd.DataFrame:
     return table.reset_index(drop=True)
 
 
-def csv_path(out: str | os.PathLike) -> Path:
-    """The CSV written beside the Parquet file ``out``: the same stem, ``.csv``."""
-    return Path(out).with_suffix(".csv")
-
-
 def read_table(out: str | os.PathLike) -> pd.DataFrame | None:
-    """The table already in ``out`` (None if there is no file); ``ValueError`` if it is not a sweep's table."""
+    """The table already in ``out`` (None if there is no file), with the table's column types; ``ValueError`` if it
+    is not a sweep's table (a column missing, or of values that are not of its type)."""
     import pandas as pd
 
     out = Path(out)
@@ -462,93 +507,126 @@ def read_table(out: str | os.PathLike) -> pd.DataFrame | None:
     missing = [c for c in COLUMNS if c not in table.columns]
     if missing:
         raise ValueError(f"{out} exists but is not a sweep table (no column {missing[0]!r}); give another --out")
-    return table
+    return normalise(table, out)
 
 
-def write_table(table: pd.DataFrame, out: str | os.PathLike) -> None:
-    """Write ``table`` to ``out`` (Parquet) and its CSV twin, each through a temporary file (never half-written)."""
-    out = Path(out)
-    for path, write in ((out, lambda p: table.to_parquet(p, engine="pyarrow", index=False)),
-                        (csv_path(out), lambda p: table.to_csv(p, index=False))):
-        tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
+def normalise(table: pd.DataFrame, where="the table") -> pd.DataFrame:
+    """``table`` with every column of :data:`COLUMNS` of the table's type (module docstring): an integer column
+    stored as strings or floats of whole values, say, compares with the spec's runs as the integers it holds.
+    ``ValueError`` naming the column if a value is not of its type."""
+    import pandas as pd
+
+    out = table.copy()
+    for c in COLUMNS:
+        dtype = _DTYPES[c]
         try:
-            write(tmp)
-            os.replace(tmp, path)
-        except OSError as exc:
-            raise TableWriteError(f"cannot write {str(path)!r}: {exc.strerror or exc}") from None
-        finally:
-            if tmp.exists():
-                tmp.unlink()
+            if dtype == "int64":
+                values = pd.to_numeric(out[c], errors="raise")
+                if values.isna().any() or not (values == values.round()).all():
+                    raise ValueError("not whole numbers")
+                out[c] = values.astype("int64")
+            elif dtype == "float64":
+                out[c] = pd.to_numeric(out[c], errors="raise").astype("float64")
+            elif dtype == "string":
+                out[c] = out[c].astype("string")
+            elif dtype == "bool":
+                if not out[c].map(lambda v: isinstance(v, (bool, np.bool_))).all():
+                    raise ValueError("not True or False")
+                out[c] = out[c].astype("bool")
+        except (ValueError, TypeError) as exc:
+            raise ValueError(f"{where} exists but its column {c!r} does not hold {dtype} values ({exc}); "
+                             f"give another --out") from None
+    return out
+
+
+@dataclasses.dataclass(frozen=True)
+class Resume:
+    """What a sweep into ``out`` has to do: ``runs`` (all, in grid order), ``done`` (the rows of ``out`` that are
+    runs of the spec), ``todo`` (the runs not done) and ``stray`` (the rows of ``out`` that are not runs of the
+    spec)."""
+
+    runs: list
+    done: list
+    todo: list
+    stray: int
+
+
+def resume(spec: SweepSpec | SweepGrids, out: str | os.PathLike | None) -> Resume:
+    """The runs of ``spec`` already in ``out`` and those still to do (:class:`Resume`; the module docstring)."""
+    runs = spec.runs()
+    keys = {run.key for run in runs}
+    old = None if out is None else read_table(out)
+    done, stray = [], 0
+    if old is not None:
+        for row in make_table(old.to_dict("records")).to_dict("records"):
+            if tuple(row[c] for c in KEY_COLUMNS) in keys:
+                done.append(row)
+            else:
+                stray += 1
+    have = {tuple(row[c] for c in KEY_COLUMNS) for row in done}
+    return Resume(runs, done, [run for run in runs if run.key not in have], stray)
 
 
 # ---- the sweep -----------------------------------------------------------------------------
 
 
 def run_sweep(spec: SweepSpec | SweepGrids, jobs: int = 1, scheduler: str | None = None, out: str | os.PathLike | None = None,
-              progress: bool | None = None, connect_timeout_s: float = 3.0) -> pd.DataFrame:
+              progress: bool | None = None, connect_timeout_s: float = 3.0, force: bool = False) -> pd.DataFrame:
     """Run every run of ``spec`` not already in ``out``; return the whole table (module docstring).
 
-    ``jobs``: worker processes (1: in this process). ``scheduler``: a
-    dask.distributed scheduler address (``tcp://host:8786``); ``jobs`` is then
-    ignored and the cluster's workers run the tasks. Raises
-    :class:`SchedulerError` naming the address if it cannot be reached within
-    ``connect_timeout_s``. ``out``: the Parquet file to resume from and to write
-    (with its CSV twin); None writes nothing. ``progress``: a tqdm bar on
-    stderr; None shows it only on a terminal. On an interrupt the rows so far
-    are written before the exception goes on.
+    ``jobs``: worker processes (1: in this process), capped at the runs to do
+    and the cores. ``scheduler``: a dask.distributed scheduler address
+    (``tcp://host:8786``); ``jobs`` is then ignored and the cluster's workers
+    run the tasks. Raises :class:`SchedulerError` naming the address if it
+    cannot be reached within ``connect_timeout_s``. ``out``: the Parquet file
+    to resume from and to write (with its CSV twin); None writes nothing; a
+    file with rows that are not runs of ``spec`` raises
+    :class:`StrayRowsError`, unless ``force``. ``progress``: a tqdm bar on
+    stderr; None shows it only on a terminal. On Ctrl-C the rows so far are
+    written, and :class:`~scara.study.runner.Interrupted` (a
+    ``KeyboardInterrupt``) says how many the file holds.
     """
-    import joblib
-    from tqdm import tqdm
+    return execute(spec, resume(spec, out), jobs=jobs, scheduler=scheduler, out=out, progress=progress,
+                   connect_timeout_s=connect_timeout_s, force=force)
 
-    runs = spec.runs()
+
+def execute(spec: SweepSpec | SweepGrids, plan: Resume, *, jobs: int = 1, scheduler: str | None = None,
+            out: str | os.PathLike | None = None, progress: bool | None = None, connect_timeout_s: float = 3.0,
+            force: bool = False) -> pd.DataFrame:
+    """:func:`run_sweep` with the file's rows read already (``plan``, :func:`resume` of ``spec`` and ``out``)."""
+    if plan.stray and not force:
+        raise StrayRowsError(out, plan.stray, spec.source)
+    runs, done, todo = plan.runs, plan.done, plan.todo
     order = {run.key: i for i, run in enumerate(runs)}
-    done = []
-    if out is not None:
-        old = read_table(out)
-        if old is not None:
-            done = [row for row in make_table(old.to_dict("records")).to_dict("records")
-                    if tuple(row[c] for c in KEY_COLUMNS) in order]
-    have = {tuple(row[c] for c in KEY_COLUMNS) for row in done}
-    todo = [run for run in runs if run.key not in have]
     rows = list(done)
-    client = None
-    if scheduler is not None:
-        client = _connect(scheduler, connect_timeout_s)
-        config = joblib.parallel_config(backend="dask", client=client)
-        workers = max(1, sum(client.nthreads().values()))
-    elif jobs > 1:
-        config = joblib.parallel_config(backend="loky", n_jobs=jobs, inner_max_num_threads=1)
-        workers = jobs
-    else:
-        config = joblib.parallel_config(backend="sequential")
-        workers = 1
+    saved = len(done) if out is not None and not plan.stray else 0  # the file's rows that are runs of the spec
     saved_at = time.monotonic()
+
+    def save(table):
+        nonlocal saved, saved_at
+        write_table(table, out)
+        saved, saved_at = len(table), time.monotonic()
+
     try:
-        with config, joblib.Parallel(n_jobs=-1 if client is not None else jobs, return_as="generator_unordered",
-                                     batch_size=1, pre_dispatch="2*n_jobs") as parallel:
+        with Runner(jobs, scheduler, n_tasks=len(todo), connect_timeout_s=connect_timeout_s) as runner:
             needed = sorted({(run.map_index, run.space) for run in todo})
-            bests = parallel(joblib.delayed(_optimum_task)(i, space, spec.scenarios[i]) for i, space in needed)
-            worlds = {(i, space): (spec.scenarios[i], best) for i, space, best in bests}
-            size = max(1, min(MAX_CHUNK, len(todo) // (CHUNKS_PER_WORKER * workers)))
-            chunks = [todo[a:a + size] for a in range(0, len(todo), size)]
-            bar = tqdm(total=len(runs), initial=len(done), unit="run", file=sys.stderr,
-                       disable=None if progress is None else not progress, desc="sweep")
-            with bar:
-                for got in parallel(joblib.delayed(_run_chunk)(chunk, {key: worlds[key] for key in
-                                                                      {(r.map_index, r.space) for r in chunk}})
-                                    for chunk in chunks):
+            worlds = {(i, space): (spec.scenarios[i], best) for _, (i, space, best) in
+                      runner.map(_optimum_task, [(i, space, spec.scenarios[i]) for i, space in needed])}
+            pieces = chunks(todo, chunk_size(len(todo), runner.workers))
+            calls = [(piece, {key: worlds[key] for key in {(r.map_index, r.space) for r in piece}}) for piece in pieces]
+            with progress_bar(len(runs), initial=len(done), unit="run", desc="sweep", progress=progress) as bar:
+                for _, got in runner.map(_run_chunk, calls):
                     rows.extend(got)
                     bar.update(len(got))
                     if out is not None and time.monotonic() - saved_at >= SAVE_EVERY_S:
-                        write_table(make_table(rows, order), out)
-                        saved_at = time.monotonic()
-    except BaseException:
-        if out is not None and len(rows) > len(done):
-            write_table(make_table(rows, order), out)
-        raise
-    finally:
-        if client is not None:
-            client.close()
+                        save(make_table(rows, order))
+    except KeyboardInterrupt:
+        if out is not None and len(rows) > saved:
+            try:
+                save(make_table(rows, order))
+            except KeyboardInterrupt:  # a second Ctrl-C: the file holds what the last whole write left there
+                pass
+        raise Interrupted(saved, len(runs), None if out is None else str(out)) from None
     table = make_table(rows, order)
     if out is not None:
         write_table(table, out)
@@ -557,21 +635,3 @@ def run_sweep(spec: SweepSpec | SweepGrids, jobs: int = 1, scheduler: str | None
 
 def _optimum_task(i: int, space: str, scenario) -> tuple[int, str, Optimum]:
     return i, space, optimum(scenario, space)
-
-
-def _connect(address: str, timeout_s: float):
-    """A dask.distributed client of ``address``, not the process's default; :class:`SchedulerError` if unreachable."""
-    from distributed import Client
-
-    try:
-        client = Client(address, timeout=f"{timeout_s}s", set_as_default=False)
-    except (OSError, TimeoutError, ValueError, TypeError) as exc:
-        raise SchedulerError(f"--scheduler: cannot reach the dask scheduler at {address!r} within {timeout_s:g} s "
-                             f"({type(exc).__name__}: {exc})") from None
-    try:
-        client.wait_for_workers(1, timeout=timeout_s)
-    except (OSError, TimeoutError) as exc:
-        client.close()
-        raise SchedulerError(f"--scheduler: the dask scheduler at {address!r} has no workers after {timeout_s:g} s "
-                             f"(start some: dask worker {address})") from None
-    return client

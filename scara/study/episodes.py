@@ -4,9 +4,11 @@
 episodes of :func:`scara.online.episodes.random_crossings` on it for seeds ``0 .. episodes - 1``, and
 returns one row per episode: the outcome, contacts, waits, replans and update-time percentiles, and whether
 a circle passes over the arm's base (:func:`scara.online.episodes.sweeps_base`: unavoidable for the whole arm).
-:func:`share_table` summarises it per map and speed set. The episodes run in chunks on
-:class:`joblib.Parallel` (loky, one thread per worker); each depends only on its seed, so the table,
-timing columns aside, is the same bits for any number of workers.
+:func:`share_table` summarises it per map and speed set. The episodes run in chunks (about
+:data:`CHUNKS_PER_SET` per map and speed set: each chunk builds its roadmap once) on the study runner
+(:class:`scara.study.runner.Runner`: joblib's loky, one thread per worker, the workers capped at the chunks
+and the cores); each depends only on its seed, and the rows are put in task order, so the table, timing
+columns aside, is the same bits for any number of workers.
 """
 
 from __future__ import annotations
@@ -15,14 +17,17 @@ import dataclasses
 
 import numpy as np
 
+from ..online.episodes import random_crossings, sweeps_base
+from ..online.simulate import DEFAULT_SPACE, OnlineSettings, build_online, run_episode
 from ..planning.spaces import space_class
 from ..world.scenario import load_scenario
-from .episodes import random_crossings, sweeps_base
-from .simulate import DEFAULT_SPACE, OnlineSettings, build_online, run_episode
+from .runner import Runner, chunks, progress_bar
 
 #: The columns that hold timings (they differ from run to run; everything else is the same bits).
 TIMING_COLUMNS = ("update_p50_ms", "update_p99_ms", "update_max_ms", "lookup_p50_ms", "recheck_p50_ms",
                   "search_median_ms")
+#: Chunks per map and speed set (each builds the map's roadmap once, so few and large).
+CHUNKS_PER_SET = 10
 
 
 def _chunk(map_name: str, space: str, speed_max_mps: float, seeds, settings: OnlineSettings | None, n: int, seed: int):
@@ -62,23 +67,18 @@ def episode_table(maps=("circles", "squares"), speeds_mps=(0.3, 0.5), episodes: 
     first + episodes - 1`` (a set of episodes other than the notebook's). ``jobs``: worker processes.
     ``progress``: a tqdm bar over the chunks.
     """
-    import joblib
     import pandas as pd
 
-    chunk = max(1, episodes // 10)
-    tasks = [(m, v, range(lo, min(lo + chunk, first + episodes))) for m in maps for v in speeds_mps
-             for lo in range(first, first + episodes, chunk)]
-    calls = (joblib.delayed(_chunk)(m, space, v, seeds, settings, n, seed) for m, v, seeds in tasks)
-    config = (joblib.parallel_config(backend="loky", n_jobs=jobs, inner_max_num_threads=1) if jobs > 1
-              else joblib.parallel_config(backend="sequential"))
-    with config:
-        results = joblib.Parallel(return_as="generator")(calls)
-        if progress:
-            from tqdm.auto import tqdm
-
-            results = tqdm(results, total=len(tasks), desc="episodes", unit="chunk")
-        rows = [row for got in results for row in got]
-    return pd.DataFrame(rows)
+    size = max(1, episodes // CHUNKS_PER_SET)
+    tasks = [(m, space, v, seeds, settings, n, seed) for m in maps for v in speeds_mps
+             for seeds in chunks(range(first, first + episodes), size)]
+    parts = [None] * len(tasks)
+    with Runner(jobs, n_tasks=len(tasks)) as runner, \
+            progress_bar(len(tasks), desc="episodes", unit="chunk", progress=bool(progress)) as bar:
+        for i, got in runner.map(_chunk, tasks):
+            parts[i] = got
+            bar.update(1)
+    return pd.DataFrame([row for got in parts for row in got])
 
 
 def share_table(table):
