@@ -795,9 +795,9 @@ def _sweep(args) -> int:
             _warning(f"--jobs {args.jobs}: capped at {jobs} ({len(plan.todo)} runs to do, {cores()} cores)")
         capped = [run for run in plan.runs if run.k < run.k_spec and not run.planner.endswith("*")]
         if capped:
-            _warning(f"{args.spec}: k = {capped[0].k_spec} exceeds n - 1 for n = "
-                     f"{', '.join(map(str, sorted({run.n for run in capped})))}: a node has at most n - 1 "
-                     f"neighbours; the k column holds the k in effect")
+            _warning(f"{args.spec}: k = {capped[0].k_spec} exceeds n for n = "
+                     f"{', '.join(map(str, sorted({run.n for run in capped})))}: capped at n (a roadmap of n nodes "
+                     f"has no more neighbours), which the k column holds")
         t0 = time.perf_counter()
         started = True
         table = execute(spec, plan, jobs=jobs, scheduler=args.scheduler, out=args.out, force=args.force)

@@ -247,10 +247,16 @@ class Run:
 
 
 def k_in_effect(n: int, k: int, planner: str, space: str) -> int:
-    """The neighbours each node of an ``n``-node roadmap tries: the planner's rule's k(n) (``k`` itself for the
-    unstarred planners, :meth:`scara.planning.settings.PRMSettings.k_for`), at most ``n - 1``: the other nodes
-    (:func:`scara.planning.neighbours.candidate_pairs` asks for the k + 1 nearest, clipped to the n there)."""
-    return min(PRMSettings(n, k, planner=planner).k_for(n, space_class(space).dim), n - 1)
+    """The neighbour count in effect in an ``n``-node roadmap: the planner's rule's k(n) (``k`` itself for the
+    unstarred planners, :meth:`scara.planning.settings.PRMSettings.k_for`), at most ``n``.
+
+    The k-nearest queries are clipped to the nodes there
+    (:meth:`scara.planning.metrics.Metric.knn`): a node tries its
+    ``min(k, n - 1)`` nearest other nodes, the start and the goal their
+    ``min(k, n)`` nearest nodes. So ``min(k, n)`` is the least k that plans
+    the same as ``k``: a plan with the column's k is the plan of the row.
+    """
+    return min(PRMSettings(n, k, planner=planner).k_for(n, space_class(space).dim), n)
 
 
 def grid_size(spec: SweepSpec | SweepGrids) -> int:
@@ -309,7 +315,8 @@ def parse_spec(doc: dict, source: str = "spec", base_dir: str | os.PathLike = ".
             total += grid_size(grids[-1])
         return SweepGrids(tuple(grids), source)
     if not isinstance(table, dict):
-        raise SpecError(source, "sweep", "missing: a spec needs a [sweep] table")
+        raise SpecError(source, "sweep", "missing: a spec needs a [sweep] table" if table is None else
+                        f"must be a table ([sweep] or [[sweep]]), got {table!r}")
     return _parse_grid(table, source, base_dir, "sweep", MAX_RUNS)
 
 
