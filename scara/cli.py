@@ -61,6 +61,7 @@ PROG = "python -m scara"
 EXIT_FOUND, EXIT_NOT_FOUND, EXIT_USAGE = 0, 1, 2
 EXIT_WRITE_FAILED = 1  # an output could not be written (full disk, ...): one line on stderr
 EXIT_BROKEN_PIPE = 128 + 13  # 128 + SIGPIPE
+EXIT_INTERRUPTED = 128 + 2  # 128 + SIGINT: Ctrl-C
 
 #: Default sampling rate of ``trajectory`` tables [Hz]: the value of
 #: ``scara.motion.SAMPLE_RATE_HZ`` (tests/test_cli.py checks that they
@@ -279,6 +280,9 @@ def main(argv: list[str] | None = None) -> int:
     except (UsageError, ScenarioError) as exc:
         _error(str(exc))
         return EXIT_USAGE
+    except KeyboardInterrupt:  # Ctrl-C before the command's work (a command that writes says what it kept)
+        _error("interrupted")
+        return EXIT_INTERRUPTED
     if args.step is not None and args.edge_check != "discrete":
         _warning(f"--step applies to --edge-check discrete only; ignored with --edge-check {args.edge_check}")
     _warn_base(problem)
@@ -761,6 +765,9 @@ def _sweep(args) -> int:
     command again to resume).
     """
     started = False  # has the sweep begun writing --out?
+    if args.out is None:
+        spec_path = Path(args.spec)
+        args.out = str(spec_path.with_name(spec_path.stem + ".parquet"))
     try:
         from .study.runner import (Interrupted, SchedulerError, TableWriteError, cap_jobs, cores, csv_path,
                                    probe_scheduler)
@@ -772,9 +779,6 @@ def _sweep(args) -> int:
             spec = load_spec(args.spec)
         except SpecError as exc:
             raise UsageError(str(exc)) from None
-        if args.out is None:
-            spec_path = Path(args.spec)
-            args.out = str(spec_path.with_name(spec_path.stem + ".parquet"))
         for target in (args.out, str(csv_path(args.out))):
             if os.path.realpath(target) == os.path.realpath(args.spec):
                 raise UsageError(f"--out: the table would be written over the spec {args.spec!r} itself "
@@ -812,9 +816,9 @@ def _sweep(args) -> int:
                    f"resume")
         else:
             when = "before any run was saved" if started else "before the runs began"
-            kept = f"{args.out} is as it was" if args.out is not None and os.path.exists(args.out) else "nothing written"
-            _error(f"interrupted {when}; {kept}")
-        return 130
+            _error(f"interrupted {when}; {args.out} is as it was" if os.path.exists(args.out) else
+                   f"interrupted {when}; nothing written")
+        return EXIT_INTERRUPTED
     found = int(table["found"].sum())
     read = f", {len(plan.done)} read from {args.out}" if plan.done else ""
     text = (f"{len(table)} runs, {len(table) - len(plan.done)} new{read} ({found} found a path) in "

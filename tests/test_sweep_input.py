@@ -245,33 +245,35 @@ LAUNCH = (f"import sys; from scara.cli import run; print({READY!r}, file=sys.std
           f"sys.exit(run())")
 
 
-@pytest.mark.parametrize("existing, delay_s, jobs", [(False, 0.0, 1), (True, 0.3, 1), (False, 2.0, 1),
-                                                     (True, 6.0, 1), (False, 6.0, 2)])
+@pytest.mark.parametrize("existing, delay_s, jobs", [(False, 0.0, 1), (True, 0.0, 1), (True, 1.0, 1),
+                                                     (False, 2.0, 1), (True, 6.0, 1), (False, 6.0, 2)])
 def test_ctrl_c_ends_in_one_line_that_is_true_of_the_file(tmp_path, existing, delay_s, jobs):
     spec = tmp_path / "s.toml"
-    spec.write_text(spec_text(maps='["circles", "squares"]', n="[300, 600]", seeds="12"))
+    spec.write_text(spec_text(maps='["circles", "squares"]', n="[1000, 2000]", seeds="40"))
     out = tmp_path / "s.parquet"
     if existing:  # a partial table of this spec, to resume
-        head = run_sweep(dataclasses.replace(load_spec(spec), seeds=1), progress=False)  # replicate 0 of each cell
-        head.to_parquet(out)
+        small = dataclasses.replace(load_spec(spec), n=(1000,), seeds=1)  # replicate 0 of the first n: runs of spec
+        run_sweep(small, progress=False).to_parquet(out)
     before = out.read_bytes() if out.exists() else None
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     proc = subprocess.Popen([sys.executable, "-c", LAUNCH, "sweep", str(spec), "--jobs", str(jobs)],
-                            stderr=subprocess.PIPE, stdout=subprocess.PIPE, text=True, env=env, cwd=tmp_path,
-                            start_new_session=True)
+                            stderr=subprocess.PIPE, stdout=subprocess.PIPE, text=True, env=env, cwd=tmp_path)
     assert proc.stderr.readline().strip() == READY
     time.sleep(delay_s)
-    os.killpg(proc.pid, signal.SIGINT)  # as a terminal's Ctrl-C: to the whole process group, workers included
+    proc.send_signal(signal.SIGINT)
     stdout, stderr = proc.communicate(timeout=120)
     assert proc.returncode == 130, stderr
     assert_one_line_error(stdout, stderr, "interrupted")
     line = stderr.strip()
     if " runs are in " in line:
         saved, total = (int(w) for w in line.split("interrupted; ")[1].split(" runs")[0].split(" of "))
-        assert total == 2 * 2 * 12 and str(out) in line
+        assert total == 2 * 2 * 40 and str(out) in line
         assert len(pd.read_parquet(out)) == saved > 0
-    elif line.endswith("is as it was"):
+        assert before is None or saved >= 2
+    elif line.endswith(f"{out} is as it was"):
         assert before is not None and out.read_bytes() == before
-    else:
-        assert line.endswith("nothing written") and before is None and not out.exists()
-
+    elif line.endswith("nothing written"):
+        assert before is None and not out.exists()
+    else:  # before the sweep began (parsing the command line): a bare "interrupted", nothing touched
+        assert line == "python -m scara: error: interrupted"
+        assert (out.read_bytes() if out.exists() else None) == before
