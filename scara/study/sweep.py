@@ -1,6 +1,6 @@
 """Sweeps: a grid of PRM plans described by a TOML spec, run in parallel, one table row per run.
 
-Command line: ``python -m scara sweep SPEC.toml [--jobs N] [--scheduler ADDRESS] [--out FILE.parquet]``
+Command line: ``python -m scara sweep SPEC.toml [--jobs N] [--scheduler ADDRESS] [--out FILE.parquet] [--force]``
 (:mod:`scara.cli`). Python: ``run_sweep(load_spec("SPEC.toml"), jobs=2, out="study.parquet")``
 returns the table as a :class:`pandas.DataFrame`; a notebook reads the file back
 with ``pandas.read_parquet``.
@@ -54,7 +54,7 @@ The table
 ---------
 One row per run: ``map`` (as the spec names it), ``space``, ``planner``,
 ``sampler``, ``metric``, ``n``, ``k`` (the neighbour count in effect,
-``k(n)`` for the starred planners), ``replicate``, ``seed``, ``found``,
+``k(n)`` for the starred planners, at most ``n``: :func:`k_in_effect`), ``replicate``, ``seed``, ``found``,
 ``length_m`` (the hand's path length), ``cost`` (under the metric; rad in the
 joint space), ``optimum``, ``optimum_unit`` (``"m"`` or ``"rad"``),
 ``optimum_kind`` (``"exact"``: :func:`scara.planning.hand.reference.shortest_path`;
