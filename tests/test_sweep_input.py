@@ -249,7 +249,7 @@ LAUNCH = (f"import sys; from scara.cli import run; print({READY!r}, file=sys.std
                                                      (False, 2.0, 1), (True, 6.0, 1), (False, 6.0, 2)])
 def test_ctrl_c_ends_in_one_line_that_is_true_of_the_file(tmp_path, existing, delay_s, jobs):
     spec = tmp_path / "s.toml"
-    spec.write_text(spec_text(maps='["circles", "squares"]', n="[1000, 2000]", seeds="40"))
+    spec.write_text(spec_text(maps='["circles", "squares"]', n="[1000, 2000]", seeds="400"))
     out = tmp_path / "s.parquet"
     if existing:  # a partial table of this spec, to resume
         small = dataclasses.replace(load_spec(spec), n=(1000,), seeds=1)  # replicate 0 of the first n: runs of spec
@@ -267,7 +267,7 @@ def test_ctrl_c_ends_in_one_line_that_is_true_of_the_file(tmp_path, existing, de
     line = stderr.strip()
     if " runs are in " in line:
         saved, total = (int(w) for w in line.split("interrupted; ")[1].split(" runs")[0].split(" of "))
-        assert total == 2 * 2 * 40 and str(out) in line
+        assert total == 2 * 2 * 400 and str(out) in line
         assert len(pd.read_parquet(out)) == saved > 0
         assert before is None or saved >= 2
     elif line.endswith(f"{out} is as it was"):

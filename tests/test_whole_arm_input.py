@@ -193,17 +193,17 @@ def test_cli_joint_json_names_space_branches_and_configurations(capsys):
     code, out, _ = cli(capsys, "plan", "circles", "--space", "joint", "--n", "300", "--json", "--no-optimum")
     s = json.loads(out)
     assert code == 0 and s["space"] == "joint" and s["found"]
-    assert s["configurations"] == s["path"]
+    assert s["configurations_rad"] == s["path"]
     assert s["start_branch"] in ("elbow down", "elbow up") and s["goal_branch"] in ("elbow down", "elbow up")
-    q = np.array(s["configurations"])
+    q = np.array(s["configurations_rad"])
     sc = scara.load_scenario("circles").for_whole_arm()
     assert np.allclose(scara.forward_kinematics(q[[0, -1]], sc.arm), [sc.start, sc.goal], atol=1e-9)
     code, out, _ = cli(capsys, "plan", "circles", "--n", "100", "--json", "--no-optimum")
     s = json.loads(out)
     assert s["space"] == "hand" and s["start_branch"] == "hand"
-    assert np.allclose(scara.forward_kinematics(np.array(s["configurations"]), scara.load_scenario("circles").arm),
+    assert np.allclose(scara.forward_kinematics(np.array(s["configurations_rad"]), scara.load_scenario("circles").arm),
                        s["path"], atol=1e-9)
-    assert math.isfinite(s["length"])
+    assert math.isfinite(s["path_length_m"])
 
 
 def test_cli_animate_writes_a_gif_of_both_plans(capsys, tmp_path):
@@ -235,8 +235,8 @@ def test_cli_joint_trajectory_reports_no_link_inside_and_the_hand_plan_does(caps
     code, out, _ = cli(capsys, "trajectory", "squares", "--space", "joint", "--n", "400", "--json", "--no-optimum")
     s = json.loads(out)
     assert code == 0 and s["space"] == "joint" and s["link_inside_fraction_of_time"] == 0.0
-    assert s["base"] == [0.775, 0.625] and s["elbow"] is None
-    q = np.array(s["configurations"])
+    assert s["base_xy_m"] == [0.775, 0.625] and s["elbow"] is None
+    q = np.array(s["configurations_rad"])
     # The motion starts and ends at the plan's end configurations (the end up to whole turns: angles are lifted).
     first = np.array([s["columns"]["q1"][0], s["columns"]["q2"][0]])
     last = np.array([s["columns"]["q1"][-1], s["columns"]["q2"][-1]])
@@ -256,9 +256,9 @@ def test_cli_animate_machine_limits_are_one_line_exit_2(capsys, tmp_path):
 @pytest.mark.parametrize("flag, words", [("--shortcut", "--shortcut: shortcutting is exact for straight hand edges"),
                                          (("--elbow", "up"), "--elbow: a path in the joint space fixes the elbow")])
 def test_cli_joint_trajectory_refuses_hand_only_options_before_any_work(capsys, monkeypatch, flag, words):
-    import scara.cli as cli_module
+    import scara.cli.plan as plan_module
 
-    monkeypatch.setattr(cli_module, "make_planner", lambda *a, **k: pytest.fail("planned before refusing the option"))
+    monkeypatch.setattr(plan_module, "make_planner", lambda *a, **k: pytest.fail("planned before refusing the option"))
     flags = [flag] if isinstance(flag, str) else list(flag)
     code, out, err = cli(capsys, "trajectory", "circles", "--space", "joint", *flags)
     assert code == 2 and out == "" and words in err and err.count("\n") == 1
