@@ -2,6 +2,10 @@
 
 import sys
 
-from .cli import run
+try:
+    from .cli import run
+except KeyboardInterrupt:  # Ctrl-C while the command line loads: the same one line as during the work
+    print("python -m scara: error: interrupted", file=sys.stderr)
+    sys.exit(130)
 
 sys.exit(run())
