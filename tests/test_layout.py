@@ -18,22 +18,20 @@ import pytest
 
 from tools.notebook_deps import ROOT, imported_names, module_file, module_name
 
-#: The layers, lowest first, written once: a module may import its own layer and the layers below it, never
-#: those above. An entry is a subpackage or a top-level module of ``scara`` (with everything under it).
-LAYERS = (
-    ("scara._arrays", "scara.paths", "scara.machine"),
-    ("scara.model",),
-    ("scara.geometry",),
-    ("scara.world",),
-    ("scara.motion",),
-    ("scara.planning",),
-    ("scara.plots",),
-    ("scara.online",),
-    ("scara.study",),
-    ("scara.replication",),
-    ("scara.cli",),
-    ("scara", "scara.__main__"),
-)
+#: The layers, lowest first, as docs/layout.md states the design (its table "Layers" is read here, so the
+#: rule is written once): a module may import its own layer and the layers below it, never those above. An entry is
+#: a subpackage or a top-level module of ``scara`` (with everything under it).
+def documented_layers() -> tuple[tuple[str, ...], ...]:
+    text = (ROOT / "docs" / "layout.md").read_text(encoding="utf-8")
+    table = text.split("## Layers", 1)[1]
+    rows = [line for line in table.splitlines() if line.startswith("| ") and line[2:3].isdigit()]
+    return tuple(tuple(name.strip(" `") for name in row.split("|")[2].split(",")) for row in rows)
+
+
+LAYERS = documented_layers()
+#: The front ends: each is a leaf of the import graph for the other (the notebooks' back-ends and the command line
+#: do not import each other), and nothing else imports them.
+FRONT_ENDS = ("scara.replication", "scara.cli")
 LEVEL = {name: i for i, names in enumerate(LAYERS) for name in names}
 FILES = sorted((ROOT / "scara").rglob("*.py"))
 
@@ -98,11 +96,18 @@ def test_imports_run_downward():
     assert not upward, f"imports of a higher layer: {upward}"
 
 
-def test_only_the_notebooks_back_ends_import_them():
-    """Nothing outside ``scara.replication`` imports ``scara.replication``."""
+@pytest.mark.parametrize("front", FRONT_ENDS)
+def test_only_a_front_end_imports_itself(front):
+    """Nothing outside ``scara.replication`` imports it, nor anything outside ``scara.cli`` (but ``python -m
+    scara``) the command line: no library module reaches a CLI private."""
     outside = [(a, b) for a, b in import_graph().edges
-               if b.startswith("scara.replication") and not a.startswith("scara.replication")]
+               if b.startswith(front) and not a.startswith(front) and a != "scara.__main__"]
     assert not outside, outside
+
+
+def test_the_layers_are_few_and_the_front_ends_share_the_top_one():
+    assert len(LAYERS) <= 7
+    assert {layer(f) for f in FRONT_ENDS} == {len(LAYERS) - 2}  # below only the package's own face
 
 
 def test_the_checks_see_a_violation(tmp_path):

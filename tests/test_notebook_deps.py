@@ -35,3 +35,12 @@ def test_a_module_only_one_notebook_uses_is_a_dependency_of_that_one_only():
     assert all("scara/planning/prm.py" in d for d in deps.values())
     # No notebook reaches the command line.
     assert {stem for stem, d in deps.items() if any(p.startswith("scara/cli/") for p in d)} == set()
+
+def test_no_notebook_imports_the_benchmark_or_the_tools():
+    from tools.notebook_deps import imported_names
+
+    found = {p.stem: sorted(n for n in imported_names(p.read_text(encoding="utf-8"), "notebook", False)
+                            if n.split(".")[0] in ("benchmarks", "tools"))
+             for p in sorted(NOTEBOOKS.glob("[0-9][0-9]_*.py"))}
+    assert not any(found.values()), found
+    assert imported_names("from benchmarks.bench import machine_info\n", "notebook", False) >= {"benchmarks.bench"}
