@@ -23,7 +23,9 @@ def add_parser(sub) -> None:
                                        "(every space's plan side by side by default)")
     options.add_planning_options(a, many_spaces=True)
     a.add_argument("--gif", metavar="FILE.gif", required=True, help="the GIF file to write")
-    a.add_argument("--fps", type=options.positive_float, default=20.0, help="frames per second (default 20)")
+    a.add_argument("--fps", type=options.positive_float, default=20.0,
+                   help="frames per second, at most 50: a GIF's frame delays are whole centiseconds, at least 2 "
+                        "(default 20)")
 
 
 def gif_duration_s(path) -> float:
@@ -39,6 +41,11 @@ def gif_duration_s(path) -> float:
 
 
 def run(args) -> int:
+    from ..plots.animation import MIN_DELAY_CS
+
+    if args.fps > 100 / MIN_DELAY_CS:
+        raise UsageError(f"--fps: a GIF's frame delays are whole centiseconds, at least {MIN_DELAY_CS} (browsers show "
+                         f"shorter ones as 10): at most {100 / MIN_DELAY_CS:g} frames per second, got {args.fps:g}")
     options.fill_defaults(args, many_spaces=True)
     args.space = list(dict.fromkeys(args.space))
     args.no_optimum, args.roadmap, args.save_roadmap, args.no_direct = True, None, None, False

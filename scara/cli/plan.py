@@ -61,7 +61,8 @@ def prepare(args, outputs=()):
     else:
         settings = options.settings(args)
     if args.roadmap is not None and not os.path.isfile(args.roadmap):
-        raise UsageError(f"--roadmap: no such file: {args.roadmap!r}")
+        what = "not a regular file" if os.path.exists(args.roadmap) else "no such file"
+        raise UsageError(f"--roadmap: {what}: {args.roadmap!r}")
     options.check_outputs([("--save-roadmap", args.save_roadmap, ".npz"), ("--plot", args.plot, ".png"),
                            *outputs])
     scenario = options.scenario(args)
