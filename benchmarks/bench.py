@@ -41,7 +41,7 @@ from scipy.sparse import csr_array
 from scipy.sparse.csgraph import dijkstra
 from tqdm import tqdm
 
-from scara._arrays import check_positive_int
+from scara.cli.options import positive_int
 from scara.geometry.segments import segments_free
 from scara.machine import machine_info
 from scara.planning.hand.reference import shortest_path
@@ -748,18 +748,10 @@ def check_targets(table: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=["target", "map", "n", "measured", "limit", "met"])
 
 
-def _count(text: str) -> int:
-    """A positive integer from the command line (argparse's ``type``)."""
-    try:
-        return check_positive_int(int(text), "count")
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}") from None
-
-
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m benchmarks.bench", description=__doc__.split("\n\n")[0])
-    parser.add_argument("--n", type=_count, nargs="+", default=list(SIZES), help="sample counts")
-    parser.add_argument("--reps", type=_count, default=REPS, help="repetitions per case (default 20)")
+    parser.add_argument("--n", type=positive_int, nargs="+", default=list(SIZES), help="sample counts")
+    parser.add_argument("--reps", type=positive_int, default=REPS, help="repetitions per case (default 20)")
     parser.add_argument("--csv", help="also write the table to this CSV file")
     parser.add_argument("--check", action="store_true", help="exit with code 1 if a target is missed")
     parser.add_argument("--joint-only", action="store_true", help="only the joint-space plan against the hand-space plan")

@@ -98,11 +98,6 @@ class LinkContacts:
         first = np.argmax(self.meets, axis=2).astype(np.int16)
         return np.where(np.any(self.meets, axis=2), first, np.int16(FREE))
 
-    def parts_at(self, i: int) -> list[tuple[int, np.ndarray, np.ndarray]]:
-        """The inside sub-segments at sample ``i``: ``(link, start [m], end [m])`` for each."""
-        rows = np.flatnonzero(self.part_sample == i)
-        return [(int(self.part_link[r]), self.part_start_m[r], self.part_end_m[r]) for r in rows]
-
     def weights_s(self) -> np.ndarray:
         """(N,) the time each sample stands for [s]: half the gaps to its neighbours (they add up to the duration)."""
         t = self.t_s
