@@ -32,6 +32,20 @@ corners changes. Blended corners are not offered: a blend leaves the
 checked edges, and would need its own exact (hand) or certified (joint)
 check.
 
+**Time scale.** Each piece is solved in a normalised form: path coordinate
+``u = s / L_i in [0, 1]`` and time in units of ``T_i``
+(:func:`piece_time_units`, the largest of the least durations each limit
+alone allows), so that the limits become ``qd_max T``, ``qdd_max T^2`` and
+``tau_max T^2`` (and gravity ``c T^2``), the squared path speeds toppra
+works with are of order one whatever the limits, and the time is scaled
+back after. Without gravity in the plane the equations are homogeneous in
+time, and speed limits x c with acceleration and torque limits x c^2 give
+the same normalised problem, hence exactly the duration / c (a test checks
+c from 1e-3 to 1e4). Each piece's solution is then checked at its grid
+points (:func:`_check_grid_limits`): a limit broken there by more than
+:data:`GRID_LIMIT_TOLERANCE` means the solver failed, and the timing is
+refused (:class:`InfeasibleLimitsError`) rather than returned.
+
 **Discretization.** TOPP-RA enforces the limits at grid points and holds
 ``s''`` constant between them. Each piece gets equal intervals, at least
 :data:`GRID_INTERVALS_PER_EDGE` and enough that none moves the joints by
@@ -203,58 +217,134 @@ def optimal_scaling(path, arm: Arm, elbow: Elbow, gravity: Gravity, limits: Limi
                          f"no time-optimal timing is defined there")
     coefficients = torque_coefficients(q, q_s, q_ss, arm, gravity)
     _check_static_torque(coefficients[2], q, pieces, u, arm, limits, path)
+    time_units = piece_time_units(q_s * length, coefficients[0] * length, limits, pieces, n_pieces)
 
-    constraints = []
     interp = tc.DiscretizationType.Interpolation
-    if limits.qd_max is not None:
-        v = np.array(limits.qd_max)
-        constraints.append(tc.JointVelocityConstraint(np.column_stack([-v, v])))
-    if limits.qdd_max is not None:
-        a = np.array(limits.qdd_max)
-        constraints.append(tc.JointAccelerationConstraint(np.column_stack([-a, a]), discretization_scheme=interp))
-    tau_lim = None if limits.tau_max is None else np.column_stack([-np.array(limits.tau_max), limits.tau_max])
     offsets = np.concatenate([[0], np.cumsum(sizes + 1)])
     knot_times = [0.0]
     t0s, u0s, ud0s, udds, limits_curve = [], [], [], [], []
     for i in range(n_pieces):
         rows = slice(offsets[i], offsets[i + 1])
-        L = float(path.lengths[i])
+        L, T = float(path.lengths[i]), float(time_units[i])
         grid_u = u[rows]
-        grid_s = grid_u * L
-        piece = _piece_class(toppra)(L, grid_s, q[rows], q_s[rows], q_ss[rows])
-        torque = [] if tau_lim is None else [_torque_constraint(tc)(tuple(x[rows] for x in coefficients), tau_lim)]
-        problem = toppra.algorithm.TOPPRA(constraints + torque, piece, gridpoints=grid_s, solver_wrapper="seidel")
-        _, sd, _ = problem.compute_parameterization(0.0, 0.0)
-        if sd is None or not np.all(np.isfinite(sd)):
+        # The piece in its normalised form (module docstring): path coordinate u in [0, 1], time in units of T.
+        q_u_i, q_uu_i = q_s[rows] * L, q_ss[rows] * L**2
+        constraints = []
+        if limits.qd_max is not None:
+            v = np.array(limits.qd_max) * T
+            constraints.append(tc.JointVelocityConstraint(np.column_stack([-v, v])))
+        if limits.qdd_max is not None:
+            acc = np.array(limits.qdd_max) * T**2
+            constraints.append(tc.JointAccelerationConstraint(np.column_stack([-acc, acc]),
+                                                              discretization_scheme=interp))
+        a, b, c = (x[rows] for x in coefficients)
+        tau_rows = limits.tau_max is not None
+        if tau_rows:
+            tau = np.array(limits.tau_max) * T**2
+            constraints.append(_torque_constraint(tc)((a * L, b * L**2, c * T**2), np.column_stack([-tau, tau])))
+        piece = _piece_class(toppra)(1.0, grid_u, q[rows], q_u_i, q_uu_i)
+        problem = toppra.algorithm.TOPPRA(constraints, piece, gridpoints=grid_u, solver_wrapper="seidel")
+        _, ud_n, _ = problem.compute_parameterization(0.0, 0.0)
+        if ud_n is None or not np.all(np.isfinite(ud_n)):
             raise InfeasibleLimitsError(
                 f"TOPP-RA found no timing of piece {i} of {n_pieces} (return code "
                 f"{problem.problem_data.return_code}) under {_limits_text(limits)}")
-        sd = np.array(sd, dtype=float)  # toppra's sqrt of the squared speeds: >= 0, or NaN (refused above)
-        sd[0] = sd[-1] = 0.0  # rest at both corners, as asked
-        ds = np.diff(grid_s)
-        moving = sd[1:] + sd[:-1]
+        ud_n = np.array(ud_n, dtype=float)  # toppra's sqrt of the squared speeds: >= 0, or NaN (refused above)
+        ud_n[0] = ud_n[-1] = 0.0  # rest at both corners, as asked
+        du = np.diff(grid_u)
+        moving = ud_n[1:] + ud_n[:-1]
         if np.any(moving <= 0.0):
             k = int(np.flatnonzero(moving <= 0.0)[0])
             raise InfeasibleLimitsError(f"the limits allow no motion on piece {i} of {n_pieces} near s = "
-                                        f"{grid_s[k]:.6g} of {L:.6g} (the path speed is zero there) under "
+                                        f"{grid_u[k] * L:.6g} of {L:.6g} (the path speed is zero there) under "
                                         f"{_limits_text(limits)}")
-        dt = 2.0 * ds / moving
-        sdd = (sd[1:] ** 2 - sd[:-1] ** 2) / (2.0 * ds)
+        dt = T * (2.0 * du / moving)
+        ud = ud_n / T
+        udd = (ud[1:] ** 2 - ud[:-1] ** 2) / (2.0 * du)
+        _check_grid_limits(ud_n, udd * T**2, q_u_i, q_uu_i, [a * L, b * L**2, c * T**2] if tau_rows else None,
+                           limits, T, i, n_pieces, grid_u * L, L)
         start = knot_times[-1]
         t0s.append(start + np.concatenate([[0.0], np.cumsum(dt)[:-1]]))
         u0s.append(grid_u[:-1])
-        ud0s.append(sd[:-1] / L)
-        udds.append(sdd / L)
+        ud0s.append(ud[:-1])
+        udds.append(udd)
         knot_times.append(start + float(np.sum(dt)))
         if speed_limit:
             feasible = problem.compute_feasible_sets()
-            limits_curve.append(np.sqrt(np.maximum(feasible[:, 1], 0.0)))
+            limits_curve.append(np.sqrt(np.maximum(feasible[:, 1], 0.0)) * L / T)
     solve_s = time.perf_counter() - t_start
     return OptimalScaling(
         knot_times_s=np.array(knot_times), interval_piece=np.repeat(np.arange(n_pieces), sizes),
         interval_t0_s=np.concatenate(t0s), interval_u0=np.concatenate(u0s), interval_ud0=np.concatenate(ud0s),
         interval_udd=np.concatenate(udds), lengths=np.asarray(path.lengths, dtype=float), limits=limits,
         solve_time_s=solve_s, speed_limit=tuple(limits_curve) if speed_limit else None)
+
+
+
+#: The largest excess over a limit, relative, that :func:`optimal_scaling` accepts at the grid points of its
+#: own solution, where TOPP-RA enforces the limits (between grid points the tests allow 1 %). Beyond it the
+#: solver has failed numerically, and the timing is refused rather than returned.
+GRID_LIMIT_TOLERANCE = 1e-6
+
+
+def piece_time_units(q_u, a_u, limits: Limits, pieces, n_pieces: int) -> np.ndarray:
+    """The time unit ``T_i`` [s] each piece is solved in (module docstring, "Time scale"), (n_pieces,).
+
+    ``q_u`` (N, 2) is ``dq/du`` and ``a_u`` (N, 2) the inertial torque per unit of ``u''`` (``M dq/du``) at
+    every grid point of every piece (``pieces`` (N,) names each one's piece). ``T_i`` is the largest of the
+    least durations that each limit alone would allow: ``max |dq_j/du| / qd_max_j`` and the bang-bang
+    rest-to-rest ``2 sqrt(max |dq_j/du| / qdd_max_j)`` and ``2 sqrt(max |a_j| / tau_max_j)``. Each is of degree
+    -1 in a time scale ``c`` (speeds x c, accelerations and torques x c^2), so the normalised problem is the
+    same for every ``c`` up to rounding, and its squared path speeds are of order one.
+    """
+    starts = np.flatnonzero(np.r_[True, np.diff(pieces) != 0])
+    peak_q_u = np.maximum.reduceat(np.abs(q_u), starts, axis=0)
+    units = []
+    if limits.qd_max is not None:
+        units.append(np.max(peak_q_u / np.array(limits.qd_max), axis=1))
+    if limits.qdd_max is not None:
+        units.append(2.0 * np.sqrt(np.max(peak_q_u / np.array(limits.qdd_max), axis=1)))
+    if limits.tau_max is not None:
+        peak_a = np.maximum.reduceat(np.abs(a_u), starts, axis=0)
+        units.append(2.0 * np.sqrt(np.max(peak_a / np.array(limits.tau_max), axis=1)))
+    T = np.max(units, axis=0)
+    bad = ~(np.isfinite(T) & (T > 0.0))
+    if len(T) != n_pieces or np.any(bad):
+        i = int(np.flatnonzero(bad)[0]) if np.any(bad) else 0
+        raise InfeasibleLimitsError(f"no time scale can be set for piece {i} of {n_pieces} under "
+                                    f"{_limits_text(limits)} (its least duration is {T[i]!r} s): the limits are "
+                                    f"too far apart for double precision")
+    return T
+
+
+def _check_grid_limits(ud_n, udd_n, q_u, q_uu, torque, limits: Limits, T: float, piece: int, n_pieces: int,
+                       grid_s, length: float) -> None:
+    """``InfeasibleLimitsError`` unless the normalised solution of one piece keeps every limit within
+    :data:`GRID_LIMIT_TOLERANCE` at both ends of every grid interval (with that interval's constant ``u''``).
+
+    ``ud_n`` (K+1,) and ``udd_n`` (K,) are the path speed and acceleration in the time unit ``T`` [s], ``q_u``
+    and ``q_uu`` (K+1, 2) the joint geometry in ``u``, ``torque`` the normalised ``(a, b, c)`` or ``None``."""
+    checks = []
+    for end in (slice(None, -1), slice(1, None)):
+        ud, qu = ud_n[end, None], q_u[end]
+        if limits.qd_max is not None:
+            checks.append(("qd_max", "rad/s", np.abs(qu * ud), np.array(limits.qd_max) * T, 1.0 / T))
+        if limits.qdd_max is not None:
+            checks.append(("qdd_max", "rad/s^2", np.abs(qu * udd_n[:, None] + q_uu[end] * ud**2),
+                           np.array(limits.qdd_max) * T**2, 1.0 / T**2))
+        if torque is not None:
+            a, b, c = (x[end] for x in torque)
+            checks.append(("tau_max", "N m", np.abs(a * udd_n[:, None] + b * ud**2 + c),
+                           np.array(limits.tau_max) * T**2, 1.0 / T**2))
+    for name, unit, value, limit, to_si in checks:
+        ratio = value / limit
+        if not np.all(ratio <= 1.0 + GRID_LIMIT_TOLERANCE):
+            k, j = np.unravel_index(int(np.nanargmax(np.where(np.isfinite(ratio), ratio, np.inf))), ratio.shape)
+            raise InfeasibleLimitsError(
+                f"the time-optimal timing of piece {piece} of {n_pieces} breaks {name} for joint {j + 1} near "
+                f"s = {grid_s[k]:.6g} of {length:.6g} ({value[k, j] * to_si:.6g} {unit} against "
+                f"{limit[j] * to_si:.6g}): TOPP-RA did not converge under {_limits_text(limits)}, "
+                f"so no timing is returned")
 
 
 def grid_sizes(path, arm: Arm, elbow: Elbow, min_intervals: int = GRID_INTERVALS_PER_EDGE) -> np.ndarray:

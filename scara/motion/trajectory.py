@@ -203,18 +203,22 @@ class Trajectory:
         """
         rate_hz = positive_number("rate_hz", rate_hz, "a positive number of samples per second")
         edge_s = np.diff(self.times_s)
-        if len(edge_s):
-            shortest = float(np.min(edge_s))
-            if shortest * rate_hz < MIN_SAMPLES_PER_EDGE:
-                need = _round_up(MIN_SAMPLES_PER_EDGE / shortest)
-                raise ValueError(f"rate_hz={rate_hz:g} Hz puts {shortest * rate_hz:.3g} samples on the shortest edge, "
-                                 f"which lasts {shortest:.6g} s; at least {MIN_SAMPLES_PER_EDGE} are needed for "
-                                 f"meaningful peaks, so rate_hz must be at least {need:g} Hz")
+        shortest = float(np.min(edge_s)) if len(edge_s) else math.inf
+        most_hz = (MAX_TABLE_SAMPLES - 2) / self.duration_s if self.duration_s > 0 else math.inf
+        least_hz = MIN_SAMPLES_PER_EDGE / shortest
+        if least_hz > most_hz:
+            raise ValueError(f"no rate_hz fits this motion: its shortest edge lasts {shortest:.6g} s, which needs at "
+                             f"least {_round_up(least_hz):g} Hz for {MIN_SAMPLES_PER_EDGE} samples, and its "
+                             f"{self.duration_s:.6g} s allow at most {_round_down(most_hz):g} Hz for "
+                             f"{MAX_TABLE_SAMPLES} rows")
+        if rate_hz < least_hz:
+            raise ValueError(f"rate_hz={rate_hz:g} Hz puts {shortest * rate_hz:.3g} samples on the shortest edge, "
+                             f"which lasts {shortest:.6g} s; at least {MIN_SAMPLES_PER_EDGE} are needed for "
+                             f"meaningful peaks, so rate_hz must be at least {_round_up(least_hz):g} Hz")
         n_float = self.duration_s * rate_hz
-        if n_float + 2 > MAX_TABLE_SAMPLES:
+        if rate_hz > most_hz:
             raise ValueError(f"rate_hz={rate_hz:g} Hz gives {n_float:.3g} samples over {self.duration_s:.6g} s, "
-                             f"more than {MAX_TABLE_SAMPLES}: rate_hz must be at most "
-                             f"{(MAX_TABLE_SAMPLES - 2) / self.duration_s:.6g} Hz")
+                             f"more than {MAX_TABLE_SAMPLES}: rate_hz must be at most {_round_down(most_hz):g} Hz")
         n = int(math.floor(n_float + 1e-9)) + 1
         t = np.arange(n) / rate_hz
         if t[-1] < self.duration_s:
@@ -342,6 +346,12 @@ def _times(t) -> np.ndarray:
     if not np.all(np.isfinite(t)):
         raise ValueError("t must hold finite times [s]")
     return t
+
+
+def _round_down(x: float, digits: int = 4) -> float:
+    """``x`` rounded down to ``digits`` significant digits (so that the rounded value still qualifies)."""
+    scale = 10.0 ** (math.floor(math.log10(x)) - digits + 1)
+    return math.floor(x / scale) * scale
 
 
 def _round_up(x: float, digits: int = 4) -> float:

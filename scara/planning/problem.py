@@ -32,6 +32,7 @@ from .interfaces import EdgeChecker, Metric, Optimum, StateSpace, ValidityChecke
 from .metrics import check_metric
 from .settings import SettingsError
 from .spaces import SPACES, space_class
+from ..world.scenario import as_scenario
 
 ELBOWS = ("down", "up")
 
@@ -161,6 +162,7 @@ def make_problem(scenario, space: str = "hand", *, metric: str = "euclidean", ed
     a space that cannot stand in the scenario raises its own ``ValueError``
     (the joint space: a base inside an obstacle).
     """
+    scenario = as_scenario(scenario)
     try:
         cls = space_class(space)
     except ValueError as exc:

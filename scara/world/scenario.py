@@ -212,6 +212,21 @@ def _decode(data: bytes, path: Path) -> str:
                             f"(line {line}) cannot be decoded ({exc.reason}); save the file as UTF-8") from None
 
 
+def as_scenario(value, name: str = "scenario") -> Scenario:
+    """``value`` as a :class:`Scenario`: itself, or the bundled scenario it names (``"circles"``, see
+    :func:`bundled_scenarios`) or the scenario file at its path (:func:`load_scenario`).
+
+    Raises ``TypeError`` naming ``name`` for anything else, and :class:`ScenarioError` (a ``ValueError``) for
+    a name or file that is not a scenario.
+    """
+    if isinstance(value, Scenario):
+        return value
+    if isinstance(value, (str, os.PathLike)):
+        return load_scenario(value)
+    raise TypeError(f"{name} must be a scara.Scenario, a bundled scenario name ({', '.join(bundled_scenarios())}) "
+                    f"or a path to a scenario file, got {type(value).__name__} {value!r}")
+
+
 def _resolve(name_or_path: str | os.PathLike) -> Path:
     given_a_path = isinstance(name_or_path, os.PathLike)
     if given_a_path:

@@ -153,7 +153,7 @@ from ...geometry.arcs import (
 from ...geometry.obstacles import CONTACT_TOL_M
 from ...geometry.segments import segments_hit_obstacle, segments_in_reach
 from ...model.arm import REACH_TOL_M, is_reachable
-from ...world.scenario import Scenario
+from ...world.scenario import Scenario, as_scenario
 
 __all__ = [
     "ON_CIRCLE_TOL_M",
@@ -682,7 +682,9 @@ def _simplify(pieces: list[Piece]) -> list[Piece]:
 
 def shortest_path(scenario: Scenario, start=None, goal=None) -> ReferencePath:
     """The exact shortest collision-free, reachable path of the hand from
-    ``start`` to ``goal`` (default: the scenario's) [m]; see the module docstring."""
+    ``start`` to ``goal`` (default: the scenario's) [m]; see the module docstring. ``scenario`` may be a
+    bundled scenario's name or a scenario file's path (:func:`scara.world.scenario.as_scenario`)."""
+    scenario = as_scenario(scenario)
     start = _pair(scenario.start if start is None else start)
     goal = _pair(scenario.goal if goal is None else goal)
     if not np.all(_points_free(scenario, np.array([start, goal]))):
