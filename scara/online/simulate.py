@@ -127,10 +127,12 @@ class Move:
     def rates(self, t_s) -> tuple[np.ndarray, np.ndarray]:
         """Velocity and acceleration at times ``t_s`` (state units per s and per s^2)."""
         _, s1, s2 = quintic(self._tau(t_s))
+        if self.duration_s <= 0.0:  # no displacement: at rest throughout
+            return np.zeros(s1.shape + (2,)), np.zeros(s1.shape + (2,))
         return s1[..., None] / self.duration_s * self.delta, s2[..., None] / self.duration_s ** 2 * self.delta
 
     def _tau(self, t_s) -> np.ndarray:
-        return np.clip((np.asarray(t_s, dtype=float) - self.t0_s) / self.duration_s, 0.0, 1.0)
+        return _fraction(np.asarray(t_s, dtype=float) - self.t0_s, self.duration_s)
 
     @property
     def end_s(self) -> float:
@@ -281,7 +283,9 @@ def _run(scenario, settings: OnlineSettings, static, dyn: DynamicRoadmap) -> Epi
     dt = 1.0 / settings.rate_hz
     n_ticks = int(math.floor(settings.max_time_s * settings.rate_hz + 1e-9)) + 1
     margin = v_bound * settings.horizon_s
-    goals = set(dyn.goal_nodes)
+    # The arm is at the goal at any node in the goal's place (start = goal: an episode of zero length).
+    goals = set(dyn.goal_nodes) | {a for a in dyn.start_nodes for g in dyn.goal_nodes
+                                   if not np.any(_displacement(dyn, dyn.states[a], dyn.states[g][None]))}
     names = [f"fixed{i}" for i in range(len(scenario.obstacles))] + [f"moving{i}" for i in range(len(moving))]
 
     if static.found:
@@ -527,7 +531,7 @@ def _timed_clear(dyn, here, targets, durations_s, obstacle, v_bound) -> np.ndarr
     states = here + s[None, :, None] * delta[:, None, :]  # (N, K+1, 2)
     c = space.body_clearance(space.body_points(states.reshape(-1, 2)), (obstacle,))[:, 0]
     f = c.reshape(len(targets), -1) - v_bound * T[:, None] * tau[None]
-    lipschitz = v_bound + 1.875 * space.speed_bound(delta) / T
+    lipschitz = v_bound + 1.875 * space.speed_bound(delta) / np.where(T > 0.0, T, math.inf)  # T = 0: no motion
     slack = lipschitz * (T / SAFE_SAMPLES) / 2.0
     return np.all((f[:, :-1] + f[:, 1:]) / 2.0 > slack[:, None], axis=1) & np.all(f > 0, axis=1)
 
@@ -608,6 +612,16 @@ def _evasion(dyn, node, now, velocity, v_bound, threat_s, durations, arm_clearan
                    f"they do, stay {score[best]:.3f} m away over {horizon:g} s (staying: {max(stay, 0.0):.3f} m)")
 
 
+def _fraction(elapsed_s, duration_s) -> np.ndarray:
+    """How far through a move of ``duration_s`` [s] the arm is ``elapsed_s`` [s] after its start, in [0, 1]
+    (broadcast); a move of duration 0 (no displacement) is done from its start."""
+    elapsed_s, duration_s = np.broadcast_arrays(np.asarray(elapsed_s, dtype=float), np.asarray(duration_s, dtype=float))
+    done = np.where(elapsed_s >= 0.0, 1.0, 0.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(duration_s > 0.0, np.clip(elapsed_s / np.where(duration_s > 0.0, duration_s, 1.0), 0.0, 1.0),
+                        done)
+
+
 def _displacement(dyn, here: np.ndarray, targets: np.ndarray) -> np.ndarray:
     """(N, 2) the straight moves from ``here`` to each of ``targets`` (N, 2), the space's ``displacement``: the
     difference in the hand space, the short way round the torus in the joint space."""
@@ -622,7 +636,7 @@ def _move_outlook(dyn, here, targets, durations_s, now, velocity, times_s) -> np
     space = dyn.space
     times = np.asarray(times_s, dtype=float)  # (K,)
     delta = _displacement(dyn, here, dyn.states[targets])
-    s, _, _ = quintic(np.clip(times[None] / np.asarray(durations_s)[:, None], 0.0, 1.0))  # (N, K)
+    s, _, _ = quintic(_fraction(times[None], np.asarray(durations_s, dtype=float)[:, None]))  # (N, K)
     points = space.body_points((here + s[..., None] * delta[:, None, :]).reshape(-1, 2))
     least = np.full((len(targets), len(times)), np.inf)
     for ob, v in zip(now, velocity):
