@@ -854,6 +854,8 @@ def _simulate(args) -> int:
         if not _save("--gif", args.gif, write_gif):
             return EXIT_WRITE_FAILED
         summary["gif"] = args.gif
+    for text in summary["warnings"]:
+        _warning(text)
     if summary["contacts_moving"]:
         _warning(f"{summary['contacts_moving']} ticks with a contact while the arm was moving: passive safety "
                  f"should rule that out (a bug)")

@@ -182,6 +182,13 @@ class Episode:
         log = self.log
         contact = log["contact"].to_numpy()
         moving = log["moving"].to_numpy()
+        # A contact inside an interval between ticks that neither tick shows (the arm moves during the interval
+        # if it moves at either end).
+        interval = log["contact_interval"].to_numpy()
+        missed = interval & ~contact & ~np.r_[contact[1:], False]
+        missed_moving = missed & (moving | np.r_[moving[1:], False])
+        top_speed = max((m.max_speed_mps for m in self.scenario.moving), default=0.0)
+        outrun = [f"moving{i}" for i, m in enumerate(self.scenario.moving) if m.max_speed_mps > self.speed_bound_mps]
         waiting = (log["state"] == "waiting").to_numpy()
         dt = 1.0 / self.settings.rate_hz
         upd = log["update_ms"].to_numpy()
@@ -191,10 +198,17 @@ class Episode:
             "space": self.space,
             "reached_goal": self.reached_goal,
             "time_to_goal_s": goal_t[0] if goal_t else None,
-            "contacts": int(np.count_nonzero(contact)),
-            "contacts_moving": int(np.count_nonzero(contact & moving)),
-            "contacts_standing": int(np.count_nonzero(contact & ~moving)),
+            "contacts": int(np.count_nonzero(contact) + np.count_nonzero(missed)),
+            "contacts_moving": int(np.count_nonzero(contact & moving) + np.count_nonzero(missed_moving)),
+            "contacts_standing": int(np.count_nonzero(contact & ~moving) + np.count_nonzero(missed & ~missed_moving)),
+            "contacts_between_ticks": int(np.count_nonzero(missed)),
             "min_clearance_m": float(log["clearance_m"].min()),
+            "min_clearance_between_ticks_m": float(log["clearance_interval_m"].min()),
+            "obstacle_top_speed_mps": top_speed,
+            "speed_bound_exceeded_by": outrun,
+            "warnings": ([f"{', '.join(outrun)} moves faster than the speed bound of {self.speed_bound_mps:g} m/s "
+                          f"(up to {top_speed:g} m/s) that passive safety rests on: the arm is not safe from it"]
+                         if outrun else []),
             "replans": int(log["replanned"].sum()),
             "waited": bool(waiting.any()),
             "wait_time_s": float(np.count_nonzero(waiting) * dt),
@@ -431,6 +445,7 @@ def _run(scenario, settings: OnlineSettings, static, dyn: DynamicRoadmap) -> Epi
     qs = np.array(qs)
     t_s = np.array(cols["t_s"])
     clear, contact = tick_check(space, scenario, qs, t_s)
+    between = between_ticks(space, scenario, qs, t_s, moves, clear, contact)
     hand = space.hand_path(qs)
     joints = space.joint_angles(qs, static.problem.elbow)
     log = pd.DataFrame(cols)
@@ -440,6 +455,8 @@ def _run(scenario, settings: OnlineSettings, static, dyn: DynamicRoadmap) -> Epi
     log.insert(4, "y_m", hand[:, 1])
     log["clearance_m"] = clear.min(axis=1) if clear.shape[1] else math.inf
     log["contact"] = contact
+    log["clearance_interval_m"] = between.least_bound_m
+    log["contact_interval"] = between.contact
     for name, col in zip(names, clear.T):
         log[f"clearance_{name}_m"] = col
     return Episode(scenario, space.name, settings, log, events, flashes, dyn, static, v_bound, moves, freed_at, routes)
@@ -465,6 +482,108 @@ def tick_check(space, scenario, states: np.ndarray, t_s: np.ndarray) -> tuple[np
         columns.append(c)
         contact |= _contacts(space, shifted, (m.obstacle,), c)
     return np.hstack(columns), contact
+
+
+#: How close the least clearance over the intervals between ticks is bracketed [m] (:func:`between_ticks`): the
+#: certified lower bound on the least clearance over the whole episode is within this of a sampled clearance.
+CLEARANCE_TOL_M = 1e-4
+#: The deepest bisection of one interval between ticks (:func:`between_ticks`): 2^-40 of a tick.
+MAX_BISECTIONS = 40
+
+
+@dataclasses.dataclass(frozen=True)
+class BetweenTicks:
+    """The arm against the obstacles over each interval ``[t_k, t_k+1]`` between ticks (the last row: its tick).
+
+    ``least_bound_m`` (N,): a certified lower bound on the least clearance over the interval [m]; ``least_m``
+    (N,): the least clearance sampled in it (ticks and bisection points), so the truth lies between the two;
+    ``contact`` (N,) bool: a contact (an obstacle's interior meets the arm) at some instant of the interval,
+    ticks included.
+    """
+
+    least_bound_m: np.ndarray
+    least_m: np.ndarray
+    contact: np.ndarray
+
+
+def between_ticks(space, scenario, states: np.ndarray, t_s: np.ndarray, moves, clear: np.ndarray,
+                  contact: np.ndarray) -> BetweenTicks:
+    """The arm against every obstacle over the whole of each interval between ticks (:class:`BetweenTicks`).
+
+    ``states``, ``t_s`` (N,): the arm at each tick; ``moves``: the episode's :class:`Move` list, which gives
+    the arm's motion between ticks (a move starts at a tick, so each interval is on at most one, along a
+    straight line in the space's coordinates); ``clear`` (N, M) and ``contact`` (N,): :func:`tick_check`.
+
+    **The bound.** Over ``[a, b]`` every point of the arm's body moves at most ``l_arm`` (the space's
+    ``speed_bound`` of the state's change: the sub-path is straight and monotone) and an obstacle at most
+    ``l_ob = v_top (b - a)`` (its top speed), so the clearance ``f`` (1-Lipschitz in every body point and in
+    the obstacle's place) has ``min f >= (f(a) + f(b) - l_arm - l_ob) / 2`` on ``[a, b]``. An interval whose
+    bound allows a contact deeper than the contact tolerance, or lies more than :data:`CLEARANCE_TOL_M` below
+    the least clearance sampled so far (branch and bound on the least clearance), is bisected, the midpoint
+    checked exactly (clearance and, where it is at most the tolerance, the exact contact test), until the
+    bound clears it, a contact is found, or :data:`MAX_BISECTIONS` are reached (then its bound stands). So a
+    contact at any instant is found, whatever the obstacle's speed, down to the tolerance.
+    """
+    n = len(t_s)
+    least_bound = clear.min(axis=1) if clear.shape[1] else np.full(n, np.inf)
+    least = least_bound.copy()
+    hit = contact.copy()
+    if n < 2 or not clear.shape[1]:
+        return BetweenTicks(least_bound, least, hit)
+    # The arm's motion on each interval: q(t) = q0 + s((t - t0) / T) d (a move), or q0 at rest (T = 0).
+    k = np.arange(n - 1)
+    q0, d = states[:-1].copy(), np.zeros((n - 1, 2))
+    t0, dur = t_s[:-1].copy(), np.zeros(n - 1)
+    if moves:
+        starts = np.array([m.t0_s for m in moves])
+        which = np.searchsorted(starts, t_s[:-1] + 1e-12, side="right") - 1
+        for i in np.flatnonzero(which >= 0):
+            m = moves[which[i]]
+            if t_s[i] < m.end_s - 1e-12:
+                q0[i], d[i], t0[i], dur[i] = m.qa, m.delta, m.t0_s, m.duration_s
+
+    def state(rows, t):
+        s, _, _ = quintic(_fraction(t - t0[rows], dur[rows]))
+        return q0[rows] + s[:, None] * d[rows]
+
+    tracks = [(ob, None, 0.0) for ob in scenario.obstacles] + [(m.obstacle, m, m.max_speed_mps)
+                                                               for m in scenario.moving]
+    hit_between = hit[:-1] | hit[1:]
+    best = float(np.min(least))
+    for j, (ob, motion, v_top) in enumerate(tracks):
+        def clearance(rows, t):
+            points = space.body_points(state(rows, t))
+            if motion is not None:
+                offset = motion.anchor_at(t) - ob.anchor
+                points = tuple(p - offset for p in points)
+            c = space.body_clearance(points, (ob,))[:, 0]
+            touch = np.zeros(len(rows), dtype=bool)
+            near = np.flatnonzero(c <= CONTACT_TOL_M)
+            if len(near):
+                touch[near] = space.body_contact(tuple(p[near] for p in points), (ob,))
+            return c, touch
+
+        rows, a, b = k, t_s[:-1], t_s[1:]
+        fa, fb = clear[:-1, j], clear[1:, j]
+        for depth in range(MAX_BISECTIONS + 1):
+            path = space.speed_bound(state(rows, b) - state(rows, a)) + v_top * (b - a)
+            bound = (fa + fb - path) / 2.0
+            split = ((bound < -CONTACT_TOL_M) & ~hit_between[rows]) | (bound < best - CLEARANCE_TOL_M)
+            if depth == MAX_BISECTIONS:
+                split[:] = False
+            done = ~split
+            np.minimum.at(least_bound, rows[done], bound[done])
+            if not np.any(split):
+                break
+            rows, a, b, fa, fb = rows[split], a[split], b[split], fa[split], fb[split]
+            mid = (a + b) / 2.0
+            fm, touch = clearance(rows, mid)
+            hit_between[rows[touch]] = True
+            np.minimum.at(least, rows, fm)
+            best = min(best, float(np.min(fm)))
+            rows, a, b, fa, fb = (np.r_[rows, rows], np.r_[a, mid], np.r_[mid, b], np.r_[fa, fm], np.r_[fm, fb])
+    hit[:-1] |= hit_between
+    return BetweenTicks(np.minimum(least_bound, least), least, hit)
 
 
 def _contacts(space, points, obstacles, clear) -> np.ndarray:
