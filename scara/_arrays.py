@@ -2,15 +2,21 @@
 
 from __future__ import annotations
 
+import math
+import numbers
+
 import numpy as np
 
 
 def as_pairs(a, name: str) -> np.ndarray:
     """``a`` as a float array of shape (..., 2) with only finite values.
 
-    Raises ``ValueError`` naming ``name`` otherwise, so that no NaN or
-    infinity enters a computation unnoticed.
+    Raises ``TypeError`` naming ``name`` for booleans or text (``True`` is
+    not an angle, nor ``"0.4"`` a length) and ``ValueError`` naming it
+    otherwise, so that no NaN or infinity enters a computation unnoticed.
     """
+    if _has_bool_or_text(a):
+        raise TypeError(f"{name} must be numbers of shape (..., 2) (not booleans or text), got {a!r}")
     try:
         arr = np.asarray(a, dtype=float)
     except (TypeError, ValueError):
@@ -20,6 +26,60 @@ def as_pairs(a, name: str) -> np.ndarray:
     if not np.all(np.isfinite(arr)):
         raise ValueError(f"{name} contains non-finite values")
     return arr
+
+
+def is_real(value) -> bool:
+    """A real number that is not a boolean (``True`` is an ``int`` to Python, not a length or a duration)."""
+    return isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_))
+
+
+def positive_number(name: str, value, what: str = "a positive number") -> float:
+    """``value`` as a float if it is a finite real number > 0, else ``ValueError`` naming ``name``."""
+    if not (is_real(value) and math.isfinite(value) and value > 0):
+        raise ValueError(f"{name} must be {what}, got {value!r}")
+    return float(value)
+
+
+def as_point(value, name: str) -> tuple[float, float]:
+    """``value`` as one point ``(x, y)`` of two finite floats: ``TypeError`` naming ``name`` for booleans or text,
+    ``ValueError`` for another shape or a non-finite value."""
+    p = as_pairs(value, name)
+    if p.shape != (2,):
+        raise ValueError(f"{name} must be one point (x, y), got shape {p.shape}")
+    return float(p[0]), float(p[1])
+
+
+def _has_bool_or_text(a) -> bool:
+    """Whether ``a`` (an array-like) holds a boolean or a string anywhere."""
+    if isinstance(a, (bool, np.bool_, str, bytes)):
+        return True
+    if isinstance(a, np.ndarray) and a.dtype.kind != "O":
+        return a.dtype.kind in "bUS"
+    if isinstance(a, (list, tuple, np.ndarray)):
+        return any(_has_bool_or_text(x) for x in a)
+    return False
+
+
+def broadcast_pairs(**arrays) -> list[np.ndarray]:
+    """Each named array as :func:`as_pairs`, and a ``ValueError`` naming them all unless their shapes broadcast
+    together (one state per row: ``q`` and ``qd`` of shapes (3, 2) and (2, 2) are not a motion)."""
+    out = [as_pairs(a, name) for name, a in arrays.items()]
+    try:
+        np.broadcast_shapes(*(a.shape for a in out))
+    except ValueError:
+        shapes = ", ".join(f"{name} {a.shape}" for name, a in zip(arrays, out))
+        raise ValueError(f"{', '.join(arrays)} must have the same shape (..., 2), got {shapes}") from None
+    return out
+
+
+def check_time(value, name: str = "t_s") -> float:
+    """``value`` as a float: ``TypeError`` naming ``name`` unless it is a real number (not a bool or text),
+    ``ValueError`` unless it is finite."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise TypeError(f"{name} must be a number [s], got {type(value).__name__} {value!r}")
+    if not np.isfinite(value):
+        raise ValueError(f"{name} must be a finite time [s], got {value!r}")
+    return float(value)
 
 
 def check_positive_int(value, name: str) -> int:

@@ -30,7 +30,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from .._arrays import as_pairs
+from .._arrays import as_pairs, as_point, positive_number
 from .arcs import ArcBatch, arcs_enter_polygon, arcs_min_distance
 from .contact import CONTACT_TOL_M
 from .intervals import convex_depth, disc_interval, polygon_intervals
@@ -163,10 +163,7 @@ class Obstacle(abc.ABC):
 
 
 def _finite_pair(value, what: str) -> tuple[float, float]:
-    arr = np.asarray(value, dtype=float)
-    if arr.shape != (2,) or not np.all(np.isfinite(arr)):
-        raise ValueError(f"{what} must be two finite numbers, got {value!r}")
-    return float(arr[0]), float(arr[1])
+    return as_point(value, what)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -180,10 +177,7 @@ class Circle(Obstacle):
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "center", _finite_pair(self.center, "center"))
-        r = float(self.radius)
-        if not (math.isfinite(r) and r > 0):
-            raise ValueError(f"radius must be a positive finite number, got {self.radius!r}")
-        object.__setattr__(self, "radius", r)
+        object.__setattr__(self, "radius", positive_number("radius", self.radius, "a positive finite number"))
 
     def signed_distance(self, points) -> np.ndarray:
         """Distance [m] from the boundary, negative inside: the distance from the centre less the radius."""

@@ -25,7 +25,7 @@ from typing import Literal
 
 import numpy as np
 
-from .._arrays import as_pairs
+from .._arrays import as_pairs, as_point, broadcast_pairs, is_real, positive_number
 
 Elbow = Literal["up", "down"]
 
@@ -58,14 +58,10 @@ class Arm:
     def __post_init__(self) -> None:
         for name in ("l1_m", "l2_m", "m1_kg", "m2_kg"):
             value = getattr(self, name)
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-                raise ValueError(f"Arm.{name} must be a positive finite number, got {value!r}")
-        if not (isinstance(self.g_mps2, (int, float)) and math.isfinite(self.g_mps2) and self.g_mps2 >= 0):
+            object.__setattr__(self, name, positive_number(f"Arm.{name}", value, "a positive finite number"))
+        if not (is_real(self.g_mps2) and math.isfinite(self.g_mps2) and self.g_mps2 >= 0):
             raise ValueError(f"Arm.g_mps2 must be a finite number >= 0, got {self.g_mps2!r}")
-        base = tuple(float(v) for v in self.base_xy_m)
-        if len(base) != 2 or not all(math.isfinite(v) for v in base):
-            raise ValueError(f"Arm.base_xy_m must be two finite numbers, got {self.base_xy_m!r}")
-        object.__setattr__(self, "base_xy_m", base)
+        object.__setattr__(self, "base_xy_m", as_point(self.base_xy_m, "Arm.base_xy_m"))
 
     @property
     def r_min_m(self) -> float:
@@ -86,8 +82,18 @@ class Arm:
 PAPER_ARM = Arm()
 
 
+def check_arm(arm, name: str = "arm") -> Arm:
+    """``arm`` itself, or a ``TypeError`` naming ``name`` unless it is an :class:`Arm` (e.g. a scenario's
+    ``scenario.arm``, or :data:`PAPER_ARM`)."""
+    if not isinstance(arm, Arm):
+        raise TypeError(f"{name} must be a scara.Arm (for example scara.PAPER_ARM or a scenario's .arm), got "
+                        f"{type(arm).__name__} {arm!r}")
+    return arm
+
+
 def distance_from_base(xy, arm: Arm) -> np.ndarray:
     """Distance [m] of points ``xy`` (shape (..., 2), map frame) from the base."""
+    check_arm(arm)
     p = as_pairs(xy, "xy")
     return np.hypot(p[..., 0] - arm.base_xy_m[0], p[..., 1] - arm.base_xy_m[1])
 
@@ -103,6 +109,7 @@ def forward_kinematics(q, arm: Arm = PAPER_ARM) -> np.ndarray:
 
     ``x = bx + L1 cos q1 + L2 cos(q1 + q2)``, ``y = by + L1 sin q1 + L2 sin(q1 + q2)``.
     """
+    check_arm(arm)
     q = as_pairs(q, "q")
     q1, q2 = q[..., 0], q[..., 1]
     x = arm.base_xy_m[0] + arm.l1_m * np.cos(q1) + arm.l2_m * np.cos(q1 + q2)
@@ -112,6 +119,7 @@ def forward_kinematics(q, arm: Arm = PAPER_ARM) -> np.ndarray:
 
 def elbow_position(q, arm: Arm = PAPER_ARM) -> np.ndarray:
     """Elbow position [m] in the map frame (end of link 1)."""
+    check_arm(arm)
     q = as_pairs(q, "q")
     x = arm.base_xy_m[0] + arm.l1_m * np.cos(q[..., 0])
     y = arm.base_xy_m[1] + arm.l1_m * np.sin(q[..., 0])
@@ -129,7 +137,8 @@ def inverse_kinematics(xy, arm: Arm = PAPER_ARM, elbow: Elbow = "down") -> np.nd
     or nearer than ``|L1 - L2|`` to the base; the message gives the first such
     point, its distance from the base and the reachable interval.
     """
-    if elbow not in ("up", "down"):
+    check_arm(arm)
+    if not isinstance(elbow, str) or elbow not in ("up", "down"):
         raise ValueError(f"elbow must be 'up' or 'down', got {elbow!r}")
     p = as_pairs(xy, "xy")
     px = p[..., 0] - arm.base_xy_m[0]
@@ -160,7 +169,8 @@ def inverse_kinematics(xy, arm: Arm = PAPER_ARM, elbow: Elbow = "down") -> np.nd
 
 def jacobian(q, arm: Arm) -> np.ndarray:
     """Hand Jacobian ``dx/dq`` [m/rad], shape (..., 2, 2); ``det J = l1 l2 sin q2``."""
-    q = np.asarray(q, dtype=float)
+    check_arm(arm)
+    q = as_pairs(q, "q")
     s1, c1 = np.sin(q[..., 0]), np.cos(q[..., 0])
     s12, c12 = np.sin(q[..., 0] + q[..., 1]), np.cos(q[..., 0] + q[..., 1])
     l1, l2 = arm.l1_m, arm.l2_m
@@ -171,7 +181,8 @@ def jacobian(q, arm: Arm) -> np.ndarray:
 
 def jacobian_dot_qd(q, qd, arm: Arm) -> np.ndarray:
     """``J'(q, q') q'`` [m/s^2], the hand acceleration at zero joint acceleration."""
-    q, qd = np.asarray(q, dtype=float), np.asarray(qd, dtype=float)
+    check_arm(arm)
+    q, qd = broadcast_pairs(q=q, qd=qd)
     w1, w12 = qd[..., 0], qd[..., 0] + qd[..., 1]
     c1, s1 = np.cos(q[..., 0]), np.sin(q[..., 0])
     c12, s12 = np.cos(q[..., 0] + q[..., 1]), np.sin(q[..., 0] + q[..., 1])
@@ -185,6 +196,7 @@ def paper_eq1_q1(xy, q2, arm: Arm = PAPER_ARM) -> np.ndarray:
     Kept only to show the misprint (README, discrepancy 2); never
     used for planning. ``xy`` is relative to the base.
     """
+    check_arm(arm)
     p = as_pairs(xy, "xy")
     px, py = p[..., 0], p[..., 1]
     k1 = arm.l1_m + arm.l2_m * np.cos(q2)

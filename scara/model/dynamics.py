@@ -27,8 +27,8 @@ from typing import Literal
 
 import numpy as np
 
-from .._arrays import as_pairs
-from .arm import PAPER_ARM, Arm
+from .._arrays import as_pairs, broadcast_pairs
+from .arm import PAPER_ARM, Arm, check_arm
 
 Gravity = Literal["vertical", "horizontal"]
 GRAVITY_CHOICES = ("vertical", "horizontal")
@@ -36,6 +36,7 @@ GRAVITY_CHOICES = ("vertical", "horizontal")
 
 def mass_matrix(q, arm: Arm = PAPER_ARM) -> np.ndarray:
     """Inertia matrix ``M(q)`` of eqs. (3)-(5) [kg m^2], shape (..., 2, 2)."""
+    check_arm(arm)
     q = as_pairs(q, "q")
     l1, l2, m1, m2 = arm.l1_m, arm.l2_m, arm.m1_kg, arm.m2_kg
     c2 = np.cos(q[..., 1])
@@ -47,7 +48,8 @@ def mass_matrix(q, arm: Arm = PAPER_ARM) -> np.ndarray:
 
 def coriolis_matrix(q, qd, arm: Arm = PAPER_ARM) -> np.ndarray:
     """Christoffel-form ``C(q, q')`` of eq. (3) [kg m^2 / s], shape (..., 2, 2)."""
-    q, qd = as_pairs(q, "q"), as_pairs(qd, "qd")
+    check_arm(arm)
+    q, qd = broadcast_pairs(q=q, qd=qd)
     h = arm.m2_kg * arm.l1_m * arm.l2_m * np.sin(q[..., 1])
     q1d, q2d = qd[..., 0], qd[..., 1]
     zero = np.zeros_like(h)
@@ -58,7 +60,8 @@ def coriolis_matrix(q, qd, arm: Arm = PAPER_ARM) -> np.ndarray:
 
 def coriolis_torque(q, qd, arm: Arm = PAPER_ARM) -> np.ndarray:
     """Centripetal and Coriolis torque ``C(q, q') q'`` [N m], shape (..., 2)."""
-    q, qd = as_pairs(q, "q"), as_pairs(qd, "qd")
+    check_arm(arm)
+    q, qd = broadcast_pairs(q=q, qd=qd)
     h = arm.m2_kg * arm.l1_m * arm.l2_m * np.sin(q[..., 1])
     q1d, q2d = qd[..., 0], qd[..., 1]
     return np.stack([-h * (2.0 * q1d * q2d + q2d**2), h * q1d**2], -1)
@@ -70,6 +73,7 @@ def gravity_torque(q, arm: Arm = PAPER_ARM, gravity: Gravity = "vertical") -> np
     ``"vertical"`` is the published model (gravity along the map's -y axis);
     ``"horizontal"`` is a real SCARA, for which it is zero.
     """
+    check_arm(arm)
     q = as_pairs(q, "q")
     _check_gravity(gravity)
     if gravity == "horizontal":
@@ -82,7 +86,9 @@ def gravity_torque(q, arm: Arm = PAPER_ARM, gravity: Gravity = "vertical") -> np
 
 def inverse_dynamics(q, qd, qdd, arm: Arm = PAPER_ARM, gravity: Gravity = "vertical") -> np.ndarray:
     """Joint torques ``tau = M q'' + C q' + G`` [N m] (eqs. (3)-(5)), shape (..., 2)."""
-    qdd = as_pairs(qdd, "qdd")
+    check_arm(arm)
+    _check_gravity(gravity)
+    q, qd, qdd = broadcast_pairs(q=q, qd=qd, qdd=qdd)
     m = mass_matrix(q, arm)
     return (
         np.einsum("...ij,...j->...i", m, qdd)
@@ -93,14 +99,17 @@ def inverse_dynamics(q, qd, qdd, arm: Arm = PAPER_ARM, gravity: Gravity = "verti
 
 def forward_dynamics(q, qd, tau, arm: Arm = PAPER_ARM, gravity: Gravity = "vertical") -> np.ndarray:
     """Joint accelerations ``q'' = M^-1 (tau - C q' - G)`` [rad/s^2], shape (..., 2)."""
-    tau = as_pairs(tau, "tau")
+    check_arm(arm)
+    _check_gravity(gravity)
+    q, qd, tau = broadcast_pairs(q=q, qd=qd, tau=tau)
     rhs = tau - coriolis_torque(q, qd, arm) - gravity_torque(q, arm, gravity)
     return np.linalg.solve(mass_matrix(q, arm), rhs[..., None])[..., 0]
 
 
 def kinetic_energy(q, qd, arm: Arm = PAPER_ARM) -> np.ndarray:
     """Kinetic energy ``T = q'^T M(q) q' / 2`` [J]."""
-    qd = as_pairs(qd, "qd")
+    check_arm(arm)
+    q, qd = broadcast_pairs(q=q, qd=qd)
     return 0.5 * np.einsum("...i,...ij,...j->...", qd, mass_matrix(q, arm), qd)
 
 
@@ -110,6 +119,7 @@ def potential_energy(q, arm: Arm = PAPER_ARM, gravity: Gravity = "vertical") -> 
     ``V = m1 g y1 + m2 g y2`` with ``y1 = l1 sin q1`` and
     ``y2 = l1 sin q1 + l2 sin(q1 + q2)``, so that ``G = dV/dq``.
     """
+    check_arm(arm)
     q = as_pairs(q, "q")
     _check_gravity(gravity)
     if gravity == "horizontal":
@@ -126,6 +136,7 @@ def model_coefficients(arm: Arm = PAPER_ARM) -> dict[str, float]:
     coefficient of ``S2 q1' q2'`` in tau1 (printed as ``-0.769``; it must be
     ``-2 m2 l1 l2 = -0.898``). Signs are included.
     """
+    check_arm(arm)
     l1, l2, m1, m2, g = arm.l1_m, arm.l2_m, arm.m1_kg, arm.m2_kg, arm.g_mps2
     return {
         "tau1_q1dd": (m1 + m2) * l1**2 + m2 * l2**2,
@@ -202,5 +213,5 @@ def paper_printed_torques(q, qd, qdd) -> np.ndarray:
 
 
 def _check_gravity(gravity: str) -> None:
-    if gravity not in GRAVITY_CHOICES:
+    if not isinstance(gravity, str) or gravity not in GRAVITY_CHOICES:
         raise ValueError(f"gravity must be one of {GRAVITY_CHOICES}, got {gravity!r}")

@@ -7,22 +7,9 @@ code 2.
 
 from __future__ import annotations
 
-import math
-import numbers
-
 import numpy as np
 
-
-def is_real(value) -> bool:
-    """A real number that is not a boolean (``True`` is an ``int`` to Python, not a duration)."""
-    return isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_))
-
-
-def positive_number(name: str, value, what: str = "a positive number") -> float:
-    """``value`` as a float if it is a finite real number > 0, else ``ValueError`` naming ``name``."""
-    if not (is_real(value) and math.isfinite(value) and value > 0):
-        raise ValueError(f"{name} must be {what}, got {value!r}")
-    return float(value)
+from .._arrays import is_real, positive_number  # noqa: F401  (the motion modules' checks, shared with the model)
 
 
 def points(name: str, value, min_points: int = 2, unit: str = "m") -> np.ndarray:

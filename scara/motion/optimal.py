@@ -287,6 +287,11 @@ def optimal_scaling(path, arm: Arm, elbow: Elbow, gravity: Gravity, limits: Limi
 GRID_LIMIT_TOLERANCE = 1e-6
 
 
+#: The shortest time unit a piece may be solved in [s] (its inverse the longest): squared, it and its inverse stay
+#: far from double precision's overflow and underflow (1e-308).
+MIN_TIME_UNIT_S = 1e-100
+
+
 def piece_time_units(q_u, a_u, limits: Limits, pieces, n_pieces: int) -> np.ndarray:
     """The time unit ``T_i`` [s] each piece is solved in (module docstring, "Time scale"), (n_pieces,).
 
@@ -308,12 +313,13 @@ def piece_time_units(q_u, a_u, limits: Limits, pieces, n_pieces: int) -> np.ndar
         peak_a = np.maximum.reduceat(np.abs(a_u), starts, axis=0)
         units.append(2.0 * np.sqrt(np.max(peak_a / np.array(limits.tau_max), axis=1)))
     T = np.max(units, axis=0)
-    bad = ~(np.isfinite(T) & (T > 0.0))
+    bad = ~((T >= MIN_TIME_UNIT_S) & (T <= 1.0 / MIN_TIME_UNIT_S))
     if len(T) != n_pieces or np.any(bad):
         i = int(np.flatnonzero(bad)[0]) if np.any(bad) else 0
         raise InfeasibleLimitsError(f"no time scale can be set for piece {i} of {n_pieces} under "
-                                    f"{_limits_text(limits)} (its least duration is {T[i]!r} s): the limits are "
-                                    f"too far apart for double precision")
+                                    f"{_limits_text(limits)} (its least duration is {T[i]:.3g} s): the limits are "
+                                    f"beyond what double precision can time (a least duration from "
+                                    f"{MIN_TIME_UNIT_S:g} s to {1 / MIN_TIME_UNIT_S:g} s)")
     return T
 
 

@@ -23,6 +23,7 @@ from typing import Literal
 
 import numpy as np
 
+from .._arrays import check_time
 from ..geometry.obstacles import Obstacle
 
 MotionKind = Literal["velocity", "waypoints"]
@@ -80,8 +81,9 @@ class MovingObstacle:
         return np.stack([np.interp(t, times, p[:, 0]), np.interp(t, times, p[:, 1])], axis=-1)
 
     def at(self, t_s: float) -> Obstacle:
-        """The obstacle where it is at time ``t_s`` [s]."""
-        return self.obstacle.translated(self.anchor_at(float(t_s)) - self.obstacle.anchor)
+        """The obstacle where it is at time ``t_s`` [s] (``TypeError`` unless a number, ``ValueError`` unless
+        finite)."""
+        return self.obstacle.translated(self.anchor_at(check_time(t_s, "t_s")) - self.obstacle.anchor)
 
     @property
     def max_speed_mps(self) -> float:

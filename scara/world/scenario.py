@@ -61,6 +61,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .._arrays import check_time
 from ..model.arm import PAPER_ARM, Arm, distance_from_base, is_reachable
 from ..geometry.obstacles import Circle, Obstacle, Polygon, Rectangle
 from ..paths import SCENARIOS
@@ -121,7 +122,9 @@ class Scenario:
     moving: tuple[MovingObstacle, ...] = ()
 
     def obstacles_at(self, t_s: float) -> tuple[Obstacle, ...]:
-        """Every obstacle where it is at time ``t_s`` [s]: the fixed ones, then the moving ones in file order."""
+        """Every obstacle where it is at time ``t_s`` [s]: the fixed ones, then the moving ones in file order.
+        ``TypeError`` unless ``t_s`` is a number, ``ValueError`` unless it is finite."""
+        t_s = check_time(t_s, "t_s")
         return self.obstacles + tuple(m.at(t_s) for m in self.moving)
 
     def for_whole_arm(self) -> "Scenario":

@@ -153,6 +153,7 @@ from ...geometry.arcs import (
 from ...geometry.obstacles import CONTACT_TOL_M
 from ...geometry.segments import segments_hit_obstacle, segments_in_reach
 from ...model.arm import REACH_TOL_M, is_reachable
+from ..._arrays import as_point
 from ...world.scenario import Scenario, as_scenario
 
 __all__ = [
@@ -685,8 +686,8 @@ def shortest_path(scenario: Scenario, start=None, goal=None) -> ReferencePath:
     ``start`` to ``goal`` (default: the scenario's) [m]; see the module docstring. ``scenario`` may be a
     bundled scenario's name or a scenario file's path (:func:`scara.world.scenario.as_scenario`)."""
     scenario = as_scenario(scenario)
-    start = _pair(scenario.start if start is None else start)
-    goal = _pair(scenario.goal if goal is None else goal)
+    start = as_point(scenario.start if start is None else start, "start")
+    goal = as_point(scenario.goal if goal is None else goal, "goal")
     if not np.all(_points_free(scenario, np.array([start, goal]))):
         return _not_found()
 

@@ -24,7 +24,7 @@ import numpy as np
 
 from ..._arrays import as_pairs
 from ...model.arm import inverse_kinematics
-from ...world.scenario import Scenario
+from ...world.scenario import Scenario, as_scenario
 from ..edges import DiscreteEdges, NodesOnly
 from ..interfaces import Optimum
 from ..metrics import METRICS, MetricSpace
@@ -78,6 +78,7 @@ class CartesianSpace:
         return scenario
 
     def __init__(self, scenario: Scenario):
+        scenario = as_scenario(scenario)
         self.scenario = scenario
         self.arm = scenario.arm
         self.lower = scenario.bounds.lower

@@ -45,7 +45,7 @@ import numpy as np
 from ..._arrays import as_pairs, expand_counts
 from ...geometry.links import link_points
 from ...model.arm import inverse_kinematics
-from ...world.scenario import Scenario
+from ...world.scenario import Scenario, as_scenario
 from ..edges import DiscreteEdges, NodesOnly
 from ..interfaces import Optimum
 from ..metrics import METRICS, MetricSpace, kdtree_workers
@@ -150,6 +150,7 @@ class JointSpace:
         return scenario.for_whole_arm()
 
     def __init__(self, scenario: Scenario):
+        scenario = as_scenario(scenario)
         check_base_clear(scenario)  # BaseInObstacleError: no configuration could be valid
         self.scenario = scenario
         self.arm = scenario.arm
