@@ -54,7 +54,7 @@ print(f"path: {len(page.result.path)} waypoints, {page.result.length_m:.5f} m; t
 page.report.rounded()
 
 # %%
-assert page.report.max_path_deviation_m < 1e-9  # the hand stays on the checked path
+assert page.report.hand_chord_deviation_m < 1e-9  # the hand stays on the checked path
 assert page.report.min_obstacle_clearance_m >= 0 and page.report.min_reach_margin_m >= 0
 # The hand is free, the links are not (the paper plans the hand alone): notebook 07 plans for the whole arm.
 assert page.report.link_inside_fraction_of_time > 0.3 and page.report.link_inside_max_length_m > 0.2

@@ -827,7 +827,7 @@ def _simulate(args) -> int:
         raise UsageError(f"--gif: names the same file as --csv: {args.gif!r}")
     scenario = load_scenario(args.scenario)
     _warn_base(_problem(args, scenario))
-    from .online.simulate import simulate  # here: building the parser does not import the online code
+    from .online.simulate import MotionlessObstacleError, simulate  # here: the parser does not import online code
 
     t0 = time.perf_counter()
     try:
@@ -836,6 +836,9 @@ def _simulate(args) -> int:
     except NoFreeSpaceError as exc:
         _error(f"sampling found no free configuration: {exc}")
         return EXIT_NOT_FOUND
+    except MotionlessObstacleError as exc:
+        _error(f"{scenario.source or scenario.name}: {exc}")
+        return EXIT_USAGE
     seconds = time.perf_counter() - t0
     summary = episode.summary()
     summary.update(moving_obstacles=len(scenario.moving), static_path_found=bool(episode.static.found), n=args.n,
@@ -944,8 +947,8 @@ def _trajectory_text(s: dict, args, n_rows: int) -> str:
     lines.append(f"{_optimum_text(s)}{ratio}")
     clearance = s["min_obstacle_clearance_m"]
     clearance = "no obstacles" if not math.isfinite(clearance) else f"clearance {clearance:.4f} m to obstacles"
-    lines.append(f"hand off the path by at most {s['max_path_deviation_m']:.2e} m; {clearance}, "
-                 f"{s['min_reach_margin_m']:.4f} m to the reach limits")
+    lines.append(f"hand off the straight chords between waypoints by at most {s['hand_chord_deviation_m']:.2e} m; "
+                 f"{clearance}, {s['min_reach_margin_m']:.4f} m to the reach limits")
     lines.append(f"a link inside an obstacle for {100 * s['link_inside_fraction_of_time']:.1f} % of the motion time "
                  f"(at worst {s['link_inside_max_length_m']:.4f} m of link inside)")
     for key, unit in (("peak_qd_radps", "rad/s"), ("peak_qdd_radps2", "rad/s^2"), ("peak_tau_nm", "N m")):

@@ -115,7 +115,7 @@ def test_motion_page_matches_its_parts():
     assert peaks.equals(torque_summary(page.tables).round(4))
     share = 100 * (1 - peaks.loc["rms tau1 [N m]", "horizontal"] / peaks.loc["rms tau1 [N m]", "vertical"])
     assert page.gravity_share_rms_tau1_pct == pytest.approx(share)
-    assert page.report.max_path_deviation_m < 1e-9
+    assert page.report.hand_chord_deviation_m < 1e-9
 
 
 def test_scenario_tables_of_notebook_1():

@@ -42,7 +42,7 @@ def test_start_equal_to_goal_is_a_motion_of_zero_duration(path, gravity):
     x, xd, xdd = traj.hand(np.array([0.0, 1.0]))
     assert np.array_equal(x, [[0.4, 0.7]] * 2) and not np.any(xd) and not np.any(xdd)
     rep = report(traj, tab, CIRCLES)
-    assert rep.duration_s == 0.0 and rep.path_length_m == 0.0 and rep.max_path_deviation_m < 1e-15
+    assert rep.duration_s == 0.0 and rep.path_length_m == 0.0 and rep.hand_chord_deviation_m < 1e-15
     assert rep.peak_qd_radps == (0.0, 0.0) and check_limits(tab, qd_max=1.0, qdd_max=1.0) == []
 
 

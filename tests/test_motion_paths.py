@@ -187,7 +187,7 @@ def test_joint_path_leaves_the_checked_edges_and_the_hand_path_does_not(joint_mo
     rep_joint = scara.motion.report(joint_move, joint_move.table(), SQUARES)
     hand = time_path(PATH, ARM, gravity="horizontal")
     rep_hand = scara.motion.report(hand, hand.table(), SQUARES)
-    assert rep_hand.max_path_deviation_m < 1e-9 < 1e-3 < rep_joint.max_path_deviation_m
+    assert rep_hand.hand_chord_deviation_m < 1e-9 < 1e-3 < rep_joint.hand_chord_deviation_m
 
 
 def test_joint_path_torques_reproduce_the_motion(joint_move):

@@ -47,7 +47,7 @@ def test_hand_stays_on_the_planned_polyline(planned):
     assert np.max(distance_to_polyline(hand, r.path)) < 1e-9
     np.testing.assert_allclose(hand, tab[["x", "y"]].to_numpy(), atol=1e-9)
     rep = report(traj, tab, sc)
-    assert rep.max_path_deviation_m < 1e-9 and rep.min_obstacle_clearance_m >= 0 and rep.min_reach_margin_m >= 0
+    assert rep.hand_chord_deviation_m < 1e-9 and rep.min_obstacle_clearance_m >= 0 and rep.min_reach_margin_m >= 0
 
 
 def test_hand_stays_on_random_polylines():
@@ -252,7 +252,7 @@ def test_cli_trajectory_json_and_csv(tmp_path):
                        capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     s = json.loads(p.stdout)
-    assert s["duration_s"] == 4.0 and s["gravity"] == "horizontal" and s["max_path_deviation_m"] < 1e-9
+    assert s["duration_s"] == 4.0 and s["gravity"] == "horizontal" and s["hand_chord_deviation_m"] < 1e-9
     assert set(COLUMNS) <= set(s["columns"]) and len(s["columns"]["t"]) == 4001
     assert s["planned_duration_s"] == 4.0 and s["points"] <= s["planned_points"]
     assert s["path_length_m"] <= s["planned_length_m"] + 1e-12

@@ -22,7 +22,7 @@ if TYPE_CHECKING:  # pragma: no cover
 class MotionReport:
     """Checks the trajectory can report about itself (all from dense samples)."""
 
-    max_path_deviation_m: float  # largest distance of FK(q(t)) from the polyline through the waypoints
+    hand_chord_deviation_m: float  # largest distance of FK(q(t)) from the polyline through the waypoints
     min_obstacle_clearance_m: float  # smallest distance to any obstacle (inf with none)
     min_reach_margin_m: float  # smallest distance to either reach circle
     peak_qd_radps: tuple[float, float]
@@ -51,7 +51,7 @@ def report(traj: Trajectory, table, scenario=None) -> MotionReport:
     """Summary figures of a sampled trajectory ``table`` (:meth:`Trajectory.table` of ``traj``).
 
     The hand is recomputed from the table's joint angles by forward
-    kinematics, so ``max_path_deviation_m`` measures how far the joints put
+    kinematics, so ``hand_chord_deviation_m`` measures how far the joints put
     the hand from the straight edges between ``traj.waypoints`` (zero up to
     rounding for a hand path; the chords' sag for a joint-space path).
     Raises ``ValueError`` naming ``table`` if it is not a non-empty table
@@ -72,7 +72,7 @@ def report(traj: Trajectory, table, scenario=None) -> MotionReport:
         li = link_intrusion(table, scenario)
         inside = (li.fraction_of_time, li.max_inside_length_m)
     return MotionReport(
-        max_path_deviation_m=float(np.max(distance_to_polyline(hand, waypoints))),
+        hand_chord_deviation_m=float(np.max(distance_to_polyline(hand, waypoints))),
         min_obstacle_clearance_m=clearance,
         min_reach_margin_m=float(np.min(np.minimum(r - traj.arm.r_min_m, traj.arm.r_max_m - r))),
         peak_qd_radps=peak(["q1d", "q2d"]),

@@ -268,6 +268,7 @@ def build_online(scenario, space: str = DEFAULT_SPACE, n: int = 1000, k: int = 1
     refused before any sampling (:class:`scara.planning.problem.EndError`).
     """
     problem = make_problem(scenario, space)
+    check_motionless(problem.scenario, type(problem.space))
     settings = PRMSettings(n, k)
     problem.check_ends()
     static = make_planner(problem, settings, seed).solve()
@@ -282,7 +283,29 @@ def run_episode(scenario, dyn: DynamicRoadmap, static, settings: OnlineSettings 
     scenario = dyn.space.placed(scenario)  # where the roadmap's space stands the arm
     if (scenario.obstacles, scenario.arm, scenario.link_radius_m) != (built.obstacles, built.arm, built.link_radius_m):
         raise ValueError("the scenario's fixed obstacles or arm differ from those the roadmap was built on")
+    check_motionless(scenario, type(dyn.space))  # again: the scenario may differ from the one built on
     return _run(scenario, settings or OnlineSettings(), static, dyn)
+
+
+class MotionlessObstacleError(ValueError):
+    """A ``[[moving]]`` obstacle that never moves stands where the space refuses a fixed obstacle (the command
+    line gives exit 2)."""
+
+
+def check_motionless(scenario, space_class) -> None:
+    """A ``[[moving]]`` obstacle that never moves (top speed 0) is a fixed obstacle: :class:`MotionlessObstacleError`
+    at once, with the error the space gives that obstacle when fixed (the joint space: one over the base, as
+    :class:`~scara.planning.joint.validity.BaseInObstacleError` says), naming it ``moving[i]``, instead of an
+    episode that cannot end well."""
+    for j, m in enumerate(scenario.moving):
+        if m.max_speed_mps > 0.0:
+            continue
+        fixed = dataclasses.replace(scenario, obstacles=scenario.obstacles + (m.obstacle,), moving=())
+        try:
+            space_class(fixed)
+        except ValueError as exc:
+            text = str(exc).replace(f"obstacles[{len(scenario.obstacles)}]", f"moving[{j}] (which never moves)")
+            raise MotionlessObstacleError(text) from None
 
 
 def _run(scenario, settings: OnlineSettings, static, dyn: DynamicRoadmap) -> Episode:

@@ -373,6 +373,7 @@ def _parse(doc: dict, path: Path, arm: Arm) -> Scenario:
     base = ctx.pair(doc["base"]["position"], "base.position")
     base_reason = ctx.string(doc["base"]["reason"], "base.reason")
     arm = arm.at(base)
+    _check_bounds_reach(ctx, bounds, arm)
     whole_arm_base, whole_arm_reason = None, ""
     if "whole_arm" in doc["base"]:
         ctx.fields(doc["base"]["whole_arm"], "base.whole_arm", _WHOLE_ARM_FIELDS)
@@ -397,6 +398,14 @@ def _parse(doc: dict, path: Path, arm: Arm) -> Scenario:
                         whole_arm_base, whole_arm_reason, passage, moving)
     for field, point in (("start", start), ("goal", goal)):
         _check_query_point(ctx, scenario, field, point)
+    if whole_arm_base is not None:
+        whole_arm = arm.at(whole_arm_base)
+        for field, point in (("start", start), ("goal", goal)):
+            if not is_reachable(np.asarray(point), whole_arm):
+                r = float(distance_from_base(np.asarray(point), whole_arm))
+                raise ctx.fail("base.whole_arm.position",
+                               f"{tuple(whole_arm_base)} is out of the {field}'s reach: the {field} {point} is "
+                               f"{r:.6g} m from it, and the arm reaches [{arm.r_min_m:.6g}, {arm.r_max_m:.6g}] m")
     for i, m in enumerate(moving):
         if m.at(0.0).contains(np.asarray(start)):
             raise ctx.fail("start", f"{start} lies inside moving[{i}] ({type(m.obstacle).__name__.lower()}) at t = 0")
@@ -502,6 +511,31 @@ def _parse_moving(ctx: _Ctx, ob, where: str) -> MovingObstacle:
         if isinstance(exc, ScenarioError):
             raise
         raise ctx.fail(field, str(exc)) from None
+
+
+#: The least share of the sampling box that the arm's reach may cover (:func:`_check_bounds_reach`): below it,
+#: sampling would draw on average more than 1 / this many points per reachable one.
+MIN_REACH_SHARE = 1e-4
+
+
+def _check_bounds_reach(ctx: _Ctx, bounds: Bounds, arm: Arm) -> None:
+    """``bounds`` must have a finite area of which the arm's reach covers at least :data:`MIN_REACH_SHARE`
+    (bounded above by the box's overlap with the square ``base +- r_max``), else sampling in the box almost never
+    draws a reachable point: refused here, naming the field, rather than as an empty free space later."""
+    width, height = bounds.xmax - bounds.xmin, bounds.ymax - bounds.ymin
+    area = width * height
+    if not (math.isfinite(width) and math.isfinite(height) and math.isfinite(area)):
+        raise ctx.fail("bounds", f"the box x in [{bounds.xmin:g}, {bounds.xmax:g}], y in [{bounds.ymin:g}, "
+                                 f"{bounds.ymax:g}] m has no finite area: keep it near the arm's reach")
+    (bx, by), r = arm.base_xy_m, arm.r_max_m
+    overlap = max(0.0, min(bounds.xmax, bx + r) - max(bounds.xmin, bx - r)) * \
+        max(0.0, min(bounds.ymax, by + r) - max(bounds.ymin, by - r))
+    if overlap < MIN_REACH_SHARE * area:
+        raise ctx.fail("bounds", f"the box x in [{bounds.xmin:g}, {bounds.xmax:g}], y in [{bounds.ymin:g}, "
+                                 f"{bounds.ymax:g}] m ({area:.3g} m^2) is too large for the arm: its reach (within "
+                                 f"{r:g} m of the base at ({bx:g}, {by:g}) m) covers at most {overlap / area:.3g} "
+                                 f"of it, less than {MIN_REACH_SHARE:g}, so sampling would almost never draw a "
+                                 f"reachable point; keep the bounds near the arm's reach")
 
 
 def _check_query_point(ctx: _Ctx, sc: Scenario, field: str, point: tuple[float, float]) -> None:
