@@ -186,7 +186,9 @@ def optimal_scaling(path, arm: Arm, elbow: Elbow, gravity: Gravity, limits: Limi
     (without either, nothing bounds how fast a piece starts). With
     ``speed_limit=True`` the speed limit curve is computed too (for the phase
     plane; it costs about as much again). Raises
-    :class:`InfeasibleLimitsError` where no timing exists, and ``ValueError``
+    :class:`InfeasibleLimitsError` where no timing exists, where the limits
+    put a piece's time unit beyond double precision, or where the solver's
+    timing breaks a limit at its own grid points (never a wrong timing), and ``ValueError``
     if the joint geometry is not finite on the grid. A hand path may start or
     end on a reach circle (the singular arm, where ``dq/ds`` is infinite and
     :mod:`scara.motion.rates` takes the least-squares rate): from rest at
@@ -259,9 +261,9 @@ def optimal_scaling(path, arm: Arm, elbow: Elbow, gravity: Gravity, limits: Limi
                                         f"{grid_u[k] * L:.6g} of {L:.6g} (the path speed is zero there) under "
                                         f"{_limits_text(limits)}")
         dt = T * (2.0 * du / moving)
-        ud = ud_n / T
-        udd = (ud[1:] ** 2 - ud[:-1] ** 2) / (2.0 * du)
-        _check_grid_limits(ud_n, udd * T**2, q_u_i, q_uu_i, [a * L, b * L**2, c * T**2] if tau_rows else None,
+        udd_n = (ud_n[1:] ** 2 - ud_n[:-1] ** 2) / (2.0 * du)
+        ud, udd = ud_n / T, udd_n / T**2
+        _check_grid_limits(ud_n, udd_n, q_u_i, q_uu_i, [a * L, b * L**2, c * T**2] if tau_rows else None,
                            limits, T, i, n_pieces, grid_u * L, L)
         start = knot_times[-1]
         t0s.append(start + np.concatenate([[0.0], np.cumsum(dt)[:-1]]))
@@ -278,7 +280,6 @@ def optimal_scaling(path, arm: Arm, elbow: Elbow, gravity: Gravity, limits: Limi
         interval_t0_s=np.concatenate(t0s), interval_u0=np.concatenate(u0s), interval_ud0=np.concatenate(ud0s),
         interval_udd=np.concatenate(udds), lengths=np.asarray(path.lengths, dtype=float), limits=limits,
         solve_time_s=solve_s, speed_limit=tuple(limits_curve) if speed_limit else None)
-
 
 
 #: The largest excess over a limit, relative, that :func:`optimal_scaling` accepts at the grid points of its

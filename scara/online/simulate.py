@@ -23,7 +23,12 @@ At each tick ``t``:
 4. **The check**: the arm at ``t`` (its body in the roadmap's space: the hand
    in the hand space, both links in the joint space) against the exact
    geometry of every obstacle at ``t``; the clearances and any contact go in
-   the record.
+   the record. Then the whole interval to the next tick
+   (:func:`between_ticks`): the arm's motion over it against each obstacle's,
+   bisected under a certified bound on how fast the clearance can change, so
+   that an obstacle fast enough to cross the arm between two ticks is still a
+   contact in the record (``contact_interval``, ``clearance_interval_m``,
+   ``contacts_between_ticks``).
 
 Everything that differs between spaces, the loop asks of the roadmap's
 space: the body's points, clearances and contacts (``body_points``,
@@ -151,7 +156,9 @@ class Episode:
     the evasion and the checks before an edge starts), ``rechecked`` (edges),
     ``blocked`` (edges), ``clearance_m`` (the least over every obstacle) and
     one ``clearance_<obstacle>_m`` per obstacle (``fixed0``, ..., ``moving0``,
-    ...), ``contact``. ``events``: ``(t_s, kind, text)``, kinds ``"replan"``,
+    ...), ``contact``; ``clearance_interval_m`` and ``contact_interval``: the
+    same over the whole interval from the tick to the next (:func:`between_ticks`;
+    the clearance a certified lower bound). ``events``: ``(t_s, kind, text)``, kinds ``"replan"``,
     ``"wait"``, ``"evade"``, ``"goal"``, ``"timeout"``. ``flashes``: tick
     number -> ids of the edges that became blocked at that tick; ``freed``:
     likewise, those that became free (together they give the blocked set at
@@ -178,7 +185,15 @@ class Episode:
         return any(kind == "goal" for _, kind, _ in self.events)
 
     def summary(self) -> dict:
-        """A JSON-ready dict: the outcome, contacts, replans, waits and update-time percentiles [ms]."""
+        """A JSON-ready dict: the outcome, contacts, replans, waits and update-time percentiles [ms].
+
+        ``contacts`` counts the ticks in contact and the intervals between ticks with a contact that neither of
+        their ticks shows (``contacts_between_ticks``; ``contacts_moving`` and ``contacts_standing`` split both
+        the same way); ``min_clearance_m`` is the least at the ticks, ``min_clearance_between_ticks_m`` a
+        certified lower bound on the least over the whole motion (within :data:`CLEARANCE_TOL_M` of a sampled
+        one). ``speed_bound_exceeded_by`` names the moving obstacles faster than ``speed_bound_mps``, the speed
+        passive safety assumes (``obstacle_top_speed_mps``: the fastest); ``warnings`` says so in words.
+        """
         log = self.log
         contact = log["contact"].to_numpy()
         moving = log["moving"].to_numpy()
