@@ -72,6 +72,20 @@ def broadcast_pairs(**arrays) -> list[np.ndarray]:
     return out
 
 
+def as_times(value, name: str = "t") -> np.ndarray:
+    """``value`` (a time or an array of times [s]) as a float array: ``TypeError`` naming ``name`` for booleans
+    or text, ``ValueError`` for a non-numeric or non-finite value."""
+    if _has_bool_or_text(value):
+        raise TypeError(f"{name} must be times [s] (numbers, not booleans or text), got {value!r}")
+    try:
+        t = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be times [s] (numbers), got {value!r}") from None
+    if not np.all(np.isfinite(t)):
+        raise ValueError(f"{name} must hold finite times [s]")
+    return t
+
+
 def check_time(value, name: str = "t_s") -> float:
     """``value`` as a float: ``TypeError`` naming ``name`` unless it is a real number (not a bool or text),
     ``ValueError`` unless it is finite."""

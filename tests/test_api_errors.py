@@ -14,6 +14,10 @@ CROSSING = scara.load_scenario("circles_crossing")
 ARM = SC.arm
 Z = np.zeros((3, 2))
 
+def _trajectory():
+    return scara.plan(SC, 100, seed=0).trajectory()
+
+
 # (call, the argument's name in the message, the accepted error types)
 BAD = {
     "ik arm as text": (lambda: scara.inverse_kinematics([0.4, 0.7], "paper"), "arm", TypeError),
@@ -51,6 +55,12 @@ BAD = {
     "shortest_path start bool": (lambda: scara.shortest_path(SC, [True, False]), "start", TypeError),
     "shortest_path goal shape": (lambda: scara.shortest_path(SC, goal=[[0.4, 0.1]]), "goal", ValueError),
     "make_problem scenario": (lambda: scara.make_problem(1.5), "scenario", TypeError),
+    "make_planner problem": (lambda: scara.make_planner("circles", scara.PRMSettings(50)), "problem", TypeError),
+    "make_planner settings": (lambda: scara.make_planner(scara.make_problem(SC), 50), "settings", TypeError),
+    "load_planner problem": (lambda: scara.load_planner("roadmap.npz", SC), "problem", TypeError),
+    "trajectory times text": (lambda: _trajectory().hand("1"), "t", TypeError),
+    "trajectory times NaN": (lambda: _trajectory().joints([0.0, math.nan]), "t", ValueError),
+    "trajectory rate bool": (lambda: _trajectory().table(True), "rate_hz", ValueError),
     "CartesianSpace scenario": (lambda: scara.CartesianSpace(3), "scenario", TypeError),
     "JointSpace scenario": (lambda: scara.JointSpace([1, 2]), "scenario", TypeError),
     "Circle radius NaN": (lambda: scara.Circle((0, 0), math.nan), "radius", ValueError),
@@ -79,7 +89,8 @@ def test_the_cases_cover_the_public_functions_that_take_arrays_an_arm_or_a_scena
     """Every public function of the model, and every public entry point that takes a scenario, has a case."""
     covered = " ".join(BAD)
     for short in ("ik", "fk", "is_reachable", "id", "fd", "mass matrix", "coriolis", "gravity torque",
-                  "model coefficients", "obstacles_at", "plan", "shortest_path", "make_problem", "CartesianSpace",
+                  "model coefficients", "obstacles_at", "plan", "shortest_path", "make_problem", "make_planner",
+                  "load_planner", "trajectory", "CartesianSpace",
                   "JointSpace", "Circle", "Rectangle", "Arm", "load_scenario", "Limits"):
         assert short in covered
 

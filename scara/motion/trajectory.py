@@ -86,6 +86,7 @@ import math
 
 import numpy as np
 
+from .._arrays import as_times
 from ..model.arm import Arm, Elbow
 from ..model.dynamics import GRAVITY_CHOICES, Gravity, inverse_dynamics
 from ._checks import points, positive_number
@@ -342,10 +343,7 @@ def _check_model(arm, elbow, gravity) -> None:
 
 
 def _times(t) -> np.ndarray:
-    t = np.asarray(t, dtype=float)
-    if not np.all(np.isfinite(t)):
-        raise ValueError("t must hold finite times [s]")
-    return t
+    return as_times(t, "t")
 
 
 def _round_down(x: float, digits: int = 4) -> float:

@@ -36,7 +36,7 @@ import numpy as np
 from .._arrays import check_positive_int, check_seed
 from .lazy import lazy_search
 from .neighbours import neighbour_rule
-from .problem import EndError, Problem, make_problem  # noqa: F401  (EndError: public here too)
+from .problem import EndError, Problem, check_problem, make_problem  # noqa: F401  (EndError: public here too)
 from .query import PlanResult, link_search, query  # noqa: F401  (PlanResult: public here too)
 from .roadmap import Candidates, Roadmap, build  # noqa: F401  (Candidates: public here too)
 from .samplers import make_sampler
@@ -184,6 +184,9 @@ PLANNERS = {cls.name: cls for cls in (PRM, PRMStar, LazyPRM, LazyPRMStar)}
 
 def make_planner(problem: Problem, settings: PRMSettings, seed: int | np.random.Generator = 0) -> PRM:
     """The planner ``settings.planner`` on ``problem``, grown to ``settings.n`` samples."""
+    check_problem(problem)
+    if not isinstance(settings, PRMSettings):
+        raise TypeError(f"settings must be a scara.PRMSettings, got {type(settings).__name__} {settings!r}")
     planner = PLANNERS[settings.planner](problem, k=settings.k, sampler=settings.sampler,
                                          try_direct=settings.try_direct, seed=seed)
     planner.settings(settings.n)  # the machine's limits, before any work
@@ -194,6 +197,7 @@ def make_planner(problem: Problem, settings: PRMSettings, seed: int | np.random.
 def load_planner(path, problem: Problem) -> PRM:
     """The planner saved in ``path`` (:meth:`PRM.save`), on ``problem``; a ``ValueError`` saying what differs if the
     file was saved on another problem (another map, arm, space, metric or edge check)."""
+    check_problem(problem)
     return read_roadmap(path, problem, PLANNERS)
 
 

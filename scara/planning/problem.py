@@ -150,6 +150,15 @@ def _exact(value):
     return value
 
 
+def check_problem(problem, name: str = "problem") -> "Problem":
+    """``problem`` itself, or a ``TypeError`` naming ``name`` unless it is a :class:`Problem` (from
+    :func:`make_problem`; a scenario is not one)."""
+    if not isinstance(problem, Problem):
+        raise TypeError(f"{name} must be a scara.Problem (scara.make_problem(scenario, space)), got "
+                        f"{type(problem).__name__} {problem!r}")
+    return problem
+
+
 def make_problem(scenario, space: str = "hand", *, metric: str = "euclidean", edge_check: str | None = None,
                  step: float | None = None, elbow: str = "down") -> Problem:
     """The planning problem of ``scenario`` in the registered ``space`` (module docstring).
