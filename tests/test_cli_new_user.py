@@ -263,7 +263,7 @@ def test_too_many_rows_is_exit_2(capsys, tmp_path):
     msg = one_error_line(*cli(capsys, "trajectory", "circles", "--duration", "100000", "--rate", "1000000",
                               "--csv", str(csv)))
     assert msg == ("--rate: rate_hz=1e+06 Hz gives 1e+11 samples over 100000 s, more than 10000000: rate_hz must "
-                   "be at most 100 Hz")
+                   "be at most 99.99 Hz")
     assert not csv.exists()
 
 

@@ -75,7 +75,7 @@ def test_the_csv_has_one_row_per_tick_at_1_over_rate(capsys, tmp_path):
     assert len(log) == s["ticks"]
     expected = ["t_s", "q1_rad", "q2_rad", "x_m", "y_m", "state", "moving", "replanned", "update_ms", "lookup_ms",
                 "recheck_ms", "search_ms", "evade_ms", "rechecked", "blocked", "clearance_m", "contact", "clearance_fixed0_m",
-                "clearance_fixed1_m", "clearance_moving0_m"]
+                "clearance_fixed1_m", "clearance_moving0_m", "clearance_interval_m", "contact_interval"]
     assert list(log.columns) == expected
     np.testing.assert_allclose(np.diff(log["t_s"]), 0.01, atol=1e-12)
     assert log["t_s"].iloc[0] == 0.0

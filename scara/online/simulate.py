@@ -493,10 +493,10 @@ def _run(scenario, settings: OnlineSettings, static, dyn: DynamicRoadmap) -> Epi
     log.insert(4, "y_m", hand[:, 1])
     log["clearance_m"] = clear.min(axis=1) if clear.shape[1] else math.inf
     log["contact"] = contact
-    log["clearance_interval_m"] = between.least_bound_m
-    log["contact_interval"] = between.contact
     for name, col in zip(names, clear.T):
         log[f"clearance_{name}_m"] = col
+    log["clearance_interval_m"] = between.least_bound_m
+    log["contact_interval"] = between.contact
     return Episode(scenario, space.name, settings, log, events, flashes, dyn, static, v_bound, moves, freed_at, routes)
 
 
