@@ -245,7 +245,7 @@ def test_start_equal_to_goal_is_a_path_of_length_zero():
 @pytest.mark.parametrize("bad, fragment", [((0.4, 0.7, 0.0), "start must have shape"), ([[0.4, 0.7], [0.4, 0.6]], "start must be one"),
                                            ((math.nan, 0.7), "start contains non-finite"), ("here", "start")])
 def test_malformed_ends_are_named(bad, fragment):
-    with pytest.raises(ValueError, match=fragment):
+    with pytest.raises((ValueError, TypeError), match=fragment):  # text is a TypeError
         plan(CIRCLES, 50, start=bad)
 
 

@@ -525,8 +525,10 @@ def tick_check(space, scenario, states: np.ndarray, t_s: np.ndarray) -> tuple[np
 #: How close the least clearance over the intervals between ticks is bracketed [m] (:func:`between_ticks`): the
 #: certified lower bound on the least clearance over the whole episode is within this of a sampled clearance.
 CLEARANCE_TOL_M = 1e-4
-#: The deepest bisection of one interval between ticks (:func:`between_ticks`): 2^-40 of a tick.
+#: The deepest bisection of one interval between ticks (:func:`between_ticks`): 2^-40 of a tick; and the most
+#: sub-intervals checked at once (memory). At either limit a contact not ruled out is counted.
 MAX_BISECTIONS = 40
+MAX_LIVE_INTERVALS = 200_000
 
 
 @dataclasses.dataclass(frozen=True)
@@ -559,8 +561,9 @@ def between_ticks(space, scenario, states: np.ndarray, t_s: np.ndarray, moves, c
     bound allows a contact deeper than the contact tolerance, or lies more than :data:`CLEARANCE_TOL_M` below
     the least clearance sampled so far (branch and bound on the least clearance), is bisected, the midpoint
     checked exactly (clearance and, where it is at most the tolerance, the exact contact test), until the
-    bound clears it, a contact is found, or :data:`MAX_BISECTIONS` are reached (then its bound stands). So a
-    contact at any instant is found, whatever the obstacle's speed, down to the tolerance.
+    bound clears it or a contact is found; at :data:`MAX_BISECTIONS` or :data:`MAX_LIVE_INTERVALS` the bound
+    stands, and an interval whose bound still allows a contact counts as one (conservative). So a contact at
+    any instant is in the record, whatever the obstacle's speed, down to the tolerance.
     """
     n = len(t_s)
     least_bound = clear.min(axis=1) if clear.shape[1] else np.full(n, np.inf)
@@ -606,8 +609,10 @@ def between_ticks(space, scenario, states: np.ndarray, t_s: np.ndarray, moves, c
         for depth in range(MAX_BISECTIONS + 1):
             path = space.speed_bound(state(rows, b) - state(rows, a)) + v_top * (b - a)
             bound = (fa + fb - path) / 2.0
-            split = ((bound < -CONTACT_TOL_M) & ~hit_between[rows]) | (bound < best - CLEARANCE_TOL_M)
-            if depth == MAX_BISECTIONS:
+            possible = (bound < -CONTACT_TOL_M) & ~hit_between[rows]
+            split = possible | (bound < best - CLEARANCE_TOL_M)
+            if depth == MAX_BISECTIONS or 2 * np.count_nonzero(split) > MAX_LIVE_INTERVALS:
+                hit_between[rows[possible]] = True  # undecided at the limit: counted as a contact, never missed
                 split[:] = False
             done = ~split
             np.minimum.at(least_bound, rows[done], bound[done])
