@@ -54,7 +54,7 @@ print(f"path: {len(run.result.path)} waypoints, {run.result.length_m:.5f} m; tim
 run.report.rounded()
 
 # %%
-assert run.report.max_path_deviation_m < 1e-9  # the hand stays on the checked path
+assert run.report.hand_chord_deviation_m < 1e-9  # the hand stays on the checked path
 assert run.report.min_obstacle_clearance_m >= 0 and run.report.min_reach_margin_m >= 0
 # The hand is free, the links are not (the paper plans the hand alone): notebook 07 plans for the whole arm.
 assert run.report.link_inside_fraction_of_time > 0.3 and run.report.link_inside_max_length_m > 0.2

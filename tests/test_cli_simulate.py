@@ -75,7 +75,7 @@ def test_the_csv_has_one_row_per_tick_at_1_over_rate(capsys, tmp_path):
     assert len(log) == s["ticks"]
     expected = ["t_s", "q1_rad", "q2_rad", "x_m", "y_m", "state", "moving", "replanned", "update_ms", "lookup_ms",
                 "recheck_ms", "search_ms", "evade_ms", "rechecked", "blocked", "clearance_m", "contact", "clearance_fixed0_m",
-                "clearance_fixed1_m", "clearance_moving0_m"]
+                "clearance_fixed1_m", "clearance_moving0_m", "clearance_interval_m", "contact_interval"]
     assert list(log.columns) == expected
     np.testing.assert_allclose(np.diff(log["t_s"]), 0.01, atol=1e-12)
     assert log["t_s"].iloc[0] == 0.0
@@ -136,14 +136,6 @@ def test_no_path_on_the_fixed_map_gives_exit_1(capsys, tmp_path):
     s = strict(run(capsys, str(walled_scenario(tmp_path)), "--n", "300", "--max-time", "1", "--json")[1])
     assert s["reached_goal"] is False and s["time_to_goal_s"] is None and s["ticks"] == 101
     assert s["static_path_found"] is False
-
-
-def test_the_flags_defaults_are_online_settings_defaults():
-    defaults = {f.name: f.default for f in dataclasses.fields(OnlineSettings)}
-    from scara.cli.simulate import ONLINE_FLAGS
-
-    for flag, field, default, _ in ONLINE_FLAGS:
-        assert defaults[field] == default, flag
 
 
 def test_gif(capsys, tmp_path):

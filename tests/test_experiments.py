@@ -115,7 +115,7 @@ def test_timed_figure_run_matches_its_parts():
     assert peaks.equals(torque_summary(run.tables).round(4))
     share = 100 * (1 - peaks.loc["rms tau1 [N m]", "horizontal"] / peaks.loc["rms tau1 [N m]", "vertical"])
     assert run.gravity_share_rms_tau1_pct == pytest.approx(share)
-    assert run.report.max_path_deviation_m < 1e-9
+    assert run.report.hand_chord_deviation_m < 1e-9
 
 
 def test_scenario_tables_of_notebook_1():

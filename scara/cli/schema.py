@@ -42,7 +42,9 @@ MOTION_KEYS = PLAN_KEYS + ("duration_s", "link_inside_fraction_of_time", "link_i
 SIMULATE_KEYS = (
     "command", "scenario", "space", "planner", "n", "k", "k_in_effect", "sampler", "seed", "metric", "edge_check",
     "step", "step_unit", "elbow", "roadmap_nodes", "roadmap_edges", "static_path_found", "moving_obstacles",
-    "reached_goal", "time_to_goal_s", "contacts", "contacts_moving", "contacts_standing", "min_clearance_m",
+    "reached_goal", "time_to_goal_s", "contacts", "contacts_moving", "contacts_standing", "contacts_between_ticks",
+    "min_clearance_m", "min_clearance_between_ticks_m", "obstacle_top_speed_mps", "speed_bound_exceeded_by",
+    "warnings",
     "replans", "waited", "wait_time_s", "evasions", "ticks", "rate_hz", "horizon_s", "max_time_s",
     "speed_bound_mps", "update_ms", "phase_ms_median", "search_ms_when_searched", "index_entries",
     "index_build_s", "events", "run_time_s", "csv_file", "gif_file",

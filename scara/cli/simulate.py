@@ -10,21 +10,26 @@ are refused. The answer (text, or JSON with
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 
+from ..online.settings import OnlineSettings
 from ..planning.prm import PLANNERS
 from ..planning.samplers import NoFreeSpaceError
 from . import options
 from .output import EXIT_DONE, EXIT_NO_PATH, UsageError, as_json, error, finish, save, warning
 from .schema import SIMULATE_KEYS, filled
 
-#: ``simulate``'s flag of each :class:`scara.online.simulate.OnlineSettings` field it sets, and its default (the
-#: field's default: a test checks that they agree).
-ONLINE_FLAGS = (("--rate", "rate_hz", 100.0, "ticks per second [Hz]"),
-                ("--horizon", "horizon_s", 0.5, "planning horizon [s]: edges within the obstacles' speed bound times "
-                                                "this of an obstacle are blocked for the search"),
-                ("--max-time", "max_time_s", 60.0, "the episode stops here if the goal is not reached [s]"))
+#: ``simulate``'s flag of each :class:`scara.online.settings.OnlineSettings` field it sets, and what it is (the
+#: defaults are the field's).
+ONLINE_FLAGS = (("--rate", "rate_hz", "ticks per second [Hz]"),
+                ("--horizon", "horizon_s", "planning horizon [s]: edges within the obstacles' speed bound times "
+                                           "this of an obstacle are blocked for the search"),
+                ("--max-time", "max_time_s", "the episode stops here if the goal is not reached [s]"),
+                ("--speed-bound", "speed_bound_mps", "the obstacles' speed [m/s] the planner assumes, on which the "
+                                                     "arm's safety rests"))
+DEFAULTS = {f.name: f.default for f in dataclasses.fields(OnlineSettings)}
 #: At most this many ticks (``--max-time`` times ``--rate``) per episode: the log holds one row per tick.
 MAX_TICKS = 1_000_000
 
@@ -33,8 +38,10 @@ def add_parser(sub) -> None:
     s = sub.add_parser("simulate", help="one online episode: the moving obstacles move, the roadmap is updated and "
                                         "the arm replans, waits or moves away at every tick")
     options.add_planning_options(s)
-    for flag, field, default, what in ONLINE_FLAGS:
-        s.add_argument(flag, dest=field, type=float, default=default, help=f"{what} (default {default:g})")
+    for flag, field, what in ONLINE_FLAGS:
+        default = DEFAULTS[field]
+        shown = "the fastest obstacle's top speed" if default is None else f"{default:g}"
+        s.add_argument(flag, dest=field, type=float, default=default, help=f"{what} (default {shown})")
     s.add_argument("--csv", metavar="FILE", help="write the log, one row per tick, to this CSV file")
     s.add_argument("--gif", metavar="FILE.gif", help="write an animation of the episode to this GIF file")
 
@@ -42,14 +49,12 @@ def add_parser(sub) -> None:
 def online_settings(args):
     """``simulate``'s :class:`~scara.online.simulate.OnlineSettings`, checked by its own rule; a bad value names its
     flag, as does an episode of more than :data:`MAX_TICKS` ticks."""
-    from ..online.simulate import OnlineSettings
-
-    for flag, field, _, _ in ONLINE_FLAGS:
+    for flag, field, _ in ONLINE_FLAGS:
         try:
             OnlineSettings(**{field: getattr(args, field)})
         except ValueError as exc:
             raise UsageError(f"{flag}: {exc}") from None
-    settings = OnlineSettings(**{field: getattr(args, field) for _, field, _, _ in ONLINE_FLAGS})
+    settings = OnlineSettings(**{field: getattr(args, field) for _, field, _ in ONLINE_FLAGS})
     ticks = math.floor(settings.max_time_s * settings.rate_hz + 1e-9) + 1
     if ticks > MAX_TICKS:
         raise UsageError(f"--max-time: {settings.max_time_s:g} s at --rate {settings.rate_hz:g} Hz is {ticks:.3g} "
@@ -69,7 +74,7 @@ def run(args) -> int:
     scenario = options.scenario(args)
     problem = options.problem(args, scenario, args.space, prm)
     options.warn_base(problem)
-    from ..online.simulate import simulate  # here: building the parser does not import the online code
+    from ..online.simulate import MotionlessObstacleError, simulate  # here: the parser does not import online code
 
     t0 = time.perf_counter()
     try:
@@ -79,6 +84,8 @@ def run(args) -> int:
     except NoFreeSpaceError as exc:
         error(f"sampling found no free state: {exc}")
         return EXIT_NO_PATH
+    except MotionlessObstacleError as exc:
+        raise UsageError(f"{scenario.source or scenario.name}: {exc}") from None
     summary = episode.summary()
     static = episode.static.summary()
     s = {"command": "simulate", **summary, **{key: static[key] for key in (
@@ -95,6 +102,8 @@ def run(args) -> int:
         save("--gif", args.gif, lambda: online_gif(episode, args.gif))
         s["gif_file"] = args.gif
     s = filled(SIMULATE_KEYS, s)
+    for line in s["warnings"]:
+        warning(line)
     if s["contacts_moving"]:
         warning(f"{s['contacts_moving']} ticks with a contact while the arm was moving: passive safety "
                 f"should rule that out (a bug)")
@@ -121,10 +130,13 @@ def text(s: dict) -> str:
     dt = 1.0 / s["rate_hz"]
     standing = s["contacts_standing"]
     ok = "and is" if s["contacts_moving"] == 0 else "and is NOT: a bug"
-    lines.append(f"contacts while moving: {s['contacts_moving']} ticks (must be 0, {ok}: an edge is started only "
-                 f"when no obstacle can reach it before the arm is at rest at its end)")
-    lines.append(f"contacts while standing: {standing} ticks" + (
-        f" ({standing * dt:.2f} s: an obstacle ran into the arm at rest)" if standing else ""))
+    lines.append(f"contacts while moving: {s['contacts_moving']} (must be 0, {ok}: an edge is started only when no "
+                 f"obstacle can reach it before the arm is at rest at its end)")
+    lines.append(f"contacts while standing: {standing}" + (
+        f" (about {standing * dt:.2f} s: an obstacle ran into the arm at rest)" if standing else ""))
+    lines.append(f"contacts are counted at the ticks and over the intervals between them ({s['contacts_between_ticks']} "
+                 f"between ticks that neither tick shows); least clearance over the intervals "
+                 f"{s['min_clearance_between_ticks_m']:.4f} m")
     waits = [text for _, kind, text in s["events"] if kind == "wait"]
     wait_t = [t for t, kind, _ in s["events"] if kind == "wait"]
     if s["waited"] and waits:

@@ -109,14 +109,6 @@ def timing_fields(traj, table) -> dict:
             "active_share": {str(k): int(c) / len(active) for k, c in zip(names, counts) if k}}
 
 
-def motion_figures(report) -> dict:
-    """The motion report's figures under the command line's names."""
-    figures = report.as_dict()
-    if "max_path_deviation_m" in figures:
-        figures["hand_chord_deviation_m"] = figures.pop("max_path_deviation_m")
-    return figures
-
-
 def run(args) -> int:
     args.limits = limits(args)
     settings, problem = planning.prepare(args, [("--csv", args.csv, None)])
@@ -148,7 +140,7 @@ def run(args) -> int:
     except ValueError as exc:  # too few samples on the shortest edge, or too many rows
         error(f"--rate: {exc}")
         return EXIT_USAGE
-    s = {**plan, **base, **motion_figures(report(traj, table, sc)), **timing_fields(traj, table),
+    s = {**plan, **base, **report(traj, table, sc).as_dict(), **timing_fields(traj, table),
          "planned_length_m": result.length_m, "planned_points": len(result.path), "points": len(path),
          "samples": len(table), "elbow": args.elbow if problem.space.uses_elbow else None}
     if args.shortcut:  # what the shortcut saved: time the planned path the same way

@@ -23,7 +23,12 @@ At each tick ``t``:
 4. **The check**: the arm at ``t`` (its body in the roadmap's space: the hand
    in the hand space, both links in the joint space) against the exact
    geometry of every obstacle at ``t``; the clearances and any contact go in
-   the record.
+   the record. Then the whole interval to the next tick
+   (:func:`between_ticks`): the arm's motion over it against each obstacle's,
+   bisected under a certified bound on how fast the clearance can change, so
+   that an obstacle fast enough to cross the arm between two ticks is still a
+   contact in the record (``contact_interval``, ``clearance_interval_m``,
+   ``contacts_between_ticks``).
 
 Everything that differs between spaces, the loop asks of the roadmap's
 space: the body's points, clearances and contacts (``body_points``,
@@ -71,41 +76,7 @@ from ..planning.settings import DEFAULT_K, DEFAULT_N, PRMSettings, SettingsError
 from ..planning.problem import make_problem
 from ..planning.spaces import SPACES
 from .dynamic import DynamicRoadmap
-
-
-@dataclasses.dataclass(frozen=True)
-class OnlineSettings:
-    """The online loop's settings (the module docstring); ``None`` means the default named beside it.
-
-    ``speed_max``, ``accel_max``: the arm's limits along an edge, [m/s] and
-    [m/s^2] for the hand, [rad/s] and [rad/s^2] per joint for the whole arm
-    (default: the space's ``move_limits``, :data:`ONLINE_LIMITS`).
-    ``speed_bound_mps``: what the planner assumes of the obstacles' speed
-    (default: the fastest moving obstacle's top speed). ``horizon_s``: the
-    planning horizon; edges within ``speed_bound_mps * horizon_s`` of an
-    obstacle are blocked for the search. ``threat_s``: an arm at rest moves
-    away from an obstacle heading for it within this time (:func:`_evasion`).
-    ``max_time_s``: the episode stops there if the goal is not reached.
-    """
-
-    rate_hz: float = 100.0
-    horizon_s: float = 0.5
-    threat_s: float = 1.0
-    max_time_s: float = 60.0
-    speed_max: float | None = None
-    accel_max: float | None = None
-    speed_bound_mps: float | None = None
-
-    def __post_init__(self) -> None:
-        for name in ("rate_hz", "horizon_s", "threat_s", "max_time_s", "speed_max", "accel_max", "speed_bound_mps"):
-            value = getattr(self, name)
-            if value is None and name in ("speed_max", "accel_max", "speed_bound_mps"):
-                continue
-            positive = name != "speed_bound_mps"
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
-                    or value < 0 or (positive and value == 0):
-                raise ValueError(f"{name} must be a {'positive' if positive else 'non-negative'} finite number, "
-                                 f"got {value!r}")
+from .settings import OnlineSettings  # noqa: F401  (public here too)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -128,10 +99,12 @@ class Move:
     def rates(self, t_s) -> tuple[np.ndarray, np.ndarray]:
         """Velocity and acceleration at times ``t_s`` (state units per s and per s^2)."""
         _, s1, s2 = quintic(self._tau(t_s))
+        if self.duration_s <= 0.0:  # no displacement: at rest throughout
+            return np.zeros(s1.shape + (2,)), np.zeros(s1.shape + (2,))
         return s1[..., None] / self.duration_s * self.delta, s2[..., None] / self.duration_s ** 2 * self.delta
 
     def _tau(self, t_s) -> np.ndarray:
-        return np.clip((np.asarray(t_s, dtype=float) - self.t0_s) / self.duration_s, 0.0, 1.0)
+        return _fraction(np.asarray(t_s, dtype=float) - self.t0_s, self.duration_s)
 
     @property
     def end_s(self) -> float:
@@ -150,7 +123,9 @@ class Episode:
     the evasion and the checks before an edge starts), ``rechecked`` (edges),
     ``blocked`` (edges), ``clearance_m`` (the least over every obstacle) and
     one ``clearance_<obstacle>_m`` per obstacle (``fixed0``, ..., ``moving0``,
-    ...), ``contact``. ``events``: ``(t_s, kind, text)``, kinds ``"replan"``,
+    ...), ``contact``; ``clearance_interval_m`` and ``contact_interval``: the
+    same over the whole interval from the tick to the next (:func:`between_ticks`;
+    the clearance a certified lower bound). ``events``: ``(t_s, kind, text)``, kinds ``"replan"``,
     ``"wait"``, ``"evade"``, ``"goal"``, ``"timeout"``. ``flashes``: tick
     number -> ids of the edges that became blocked at that tick; ``freed``:
     likewise, those that became free (together they give the blocked set at
@@ -177,10 +152,25 @@ class Episode:
         return any(kind == "goal" for _, kind, _ in self.events)
 
     def summary(self) -> dict:
-        """A JSON-ready dict: the outcome, contacts, replans, waits and update-time percentiles [ms]."""
+        """A JSON-ready dict: the outcome, contacts, replans, waits and update-time percentiles [ms].
+
+        ``contacts`` counts the ticks in contact and the intervals between ticks with a contact that neither of
+        their ticks shows (``contacts_between_ticks``; ``contacts_moving`` and ``contacts_standing`` split both
+        the same way); ``min_clearance_m`` is the least at the ticks, ``min_clearance_between_ticks_m`` a
+        certified lower bound on the least over the whole motion (within :data:`CLEARANCE_TOL_M` of a sampled
+        one). ``speed_bound_exceeded_by`` names the moving obstacles faster than ``speed_bound_mps``, the speed
+        passive safety assumes (``obstacle_top_speed_mps``: the fastest); ``warnings`` says so in words.
+        """
         log = self.log
         contact = log["contact"].to_numpy()
         moving = log["moving"].to_numpy()
+        # A contact inside an interval between ticks that neither tick shows (the arm moves during the interval
+        # if it moves at either end).
+        interval = log["contact_interval"].to_numpy()
+        missed = interval & ~contact & ~np.r_[contact[1:], False]
+        missed_moving = missed & (moving | np.r_[moving[1:], False])
+        top_speed = max((m.max_speed_mps for m in self.scenario.moving), default=0.0)
+        outrun = [f"moving{i}" for i, m in enumerate(self.scenario.moving) if m.max_speed_mps > self.speed_bound_mps]
         waiting = (log["state"] == "waiting").to_numpy()
         dt = 1.0 / self.settings.rate_hz
         upd = log["update_ms"].to_numpy()
@@ -190,10 +180,17 @@ class Episode:
             "space": self.space,
             "reached_goal": self.reached_goal,
             "time_to_goal_s": goal_t[0] if goal_t else None,
-            "contacts": int(np.count_nonzero(contact)),
-            "contacts_moving": int(np.count_nonzero(contact & moving)),
-            "contacts_standing": int(np.count_nonzero(contact & ~moving)),
+            "contacts": int(np.count_nonzero(contact) + np.count_nonzero(missed)),
+            "contacts_moving": int(np.count_nonzero(contact & moving) + np.count_nonzero(missed_moving)),
+            "contacts_standing": int(np.count_nonzero(contact & ~moving) + np.count_nonzero(missed & ~missed_moving)),
+            "contacts_between_ticks": int(np.count_nonzero(missed)),
             "min_clearance_m": float(log["clearance_m"].min()),
+            "min_clearance_between_ticks_m": float(log["clearance_interval_m"].min()),
+            "obstacle_top_speed_mps": top_speed,
+            "speed_bound_exceeded_by": outrun,
+            "warnings": ([f"{', '.join(outrun)} moves faster than the speed bound of {self.speed_bound_mps:g} m/s "
+                          f"(up to {top_speed:g} m/s) that passive safety rests on: the arm is not safe from it"]
+                         if outrun else []),
             "replans": int(log["replanned"].sum()),
             "waited": bool(waiting.any()),
             "wait_time_s": float(np.count_nonzero(waiting) * dt),
@@ -269,6 +266,7 @@ def build_online(scenario, space: str = DEFAULT_SPACE, n: int = DEFAULT_N, k: in
         raise SettingsError("planner", f"the online update re-checks every roadmap edge, which the {planner} "
                                        f"planner leaves unchecked; choose an eager planner (prm, prm*)")
     problem = make_problem(scenario, space, metric=metric, edge_check=edge_check, step=step, elbow=elbow)
+    check_motionless(problem.scenario, type(problem.space))
     problem.check_ends()
     static = make_planner(problem, settings, seed).solve()
     return static, DynamicRoadmap(static)
@@ -282,7 +280,29 @@ def run_episode(scenario, dyn: DynamicRoadmap, static, settings: OnlineSettings 
     scenario = dyn.space.placed(scenario)  # where the roadmap's space stands the arm
     if (scenario.obstacles, scenario.arm, scenario.link_radius_m) != (built.obstacles, built.arm, built.link_radius_m):
         raise ValueError("the scenario's fixed obstacles or arm differ from those the roadmap was built on")
+    check_motionless(scenario, type(dyn.space))  # again: the scenario may differ from the one built on
     return _run(scenario, settings or OnlineSettings(), static, dyn)
+
+
+class MotionlessObstacleError(ValueError):
+    """A ``[[moving]]`` obstacle that never moves stands where the space refuses a fixed obstacle (the command
+    line gives exit 2)."""
+
+
+def check_motionless(scenario, space_class) -> None:
+    """A ``[[moving]]`` obstacle that never moves (top speed 0) is a fixed obstacle: :class:`MotionlessObstacleError`
+    at once, with the error the space gives that obstacle when fixed (the joint space: one over the base, as
+    :class:`~scara.planning.joint.validity.BaseInObstacleError` says), naming it ``moving[i]``, instead of an
+    episode that cannot end well."""
+    for j, m in enumerate(scenario.moving):
+        if m.max_speed_mps > 0.0:
+            continue
+        fixed = dataclasses.replace(scenario, obstacles=scenario.obstacles + (m.obstacle,), moving=())
+        try:
+            space_class(fixed)
+        except ValueError as exc:
+            text = str(exc).replace(f"obstacles[{len(scenario.obstacles)}]", f"moving[{j}] (which never moves)")
+            raise MotionlessObstacleError(text) from None
 
 
 def _run(scenario, settings: OnlineSettings, static, dyn: DynamicRoadmap) -> Episode:
@@ -297,7 +317,9 @@ def _run(scenario, settings: OnlineSettings, static, dyn: DynamicRoadmap) -> Epi
     dt = 1.0 / settings.rate_hz
     n_ticks = int(math.floor(settings.max_time_s * settings.rate_hz + 1e-9)) + 1
     margin = v_bound * settings.horizon_s
-    goals = set(dyn.goal_nodes)
+    # The arm is at the goal at any node in the goal's place (start = goal: an episode of zero length).
+    goals = set(dyn.goal_nodes) | {a for a in dyn.start_nodes for g in dyn.goal_nodes
+                                   if not np.any(_displacement(dyn, dyn.states[a], dyn.states[g][None]))}
     names = [f"fixed{i}" for i in range(len(scenario.obstacles))] + [f"moving{i}" for i in range(len(moving))]
 
     if static.found:
@@ -443,6 +465,7 @@ def _run(scenario, settings: OnlineSettings, static, dyn: DynamicRoadmap) -> Epi
     qs = np.array(qs)
     t_s = np.array(cols["t_s"])
     clear, contact = tick_check(space, scenario, qs, t_s)
+    between = between_ticks(space, scenario, qs, t_s, moves, clear, contact)
     hand = space.hand_path(qs)
     joints = space.joint_angles(qs, static.problem.elbow)
     log = pd.DataFrame(cols)
@@ -454,6 +477,8 @@ def _run(scenario, settings: OnlineSettings, static, dyn: DynamicRoadmap) -> Epi
     log["contact"] = contact
     for name, col in zip(names, clear.T):
         log[f"clearance_{name}_m"] = col
+    log["clearance_interval_m"] = between.least_bound_m
+    log["contact_interval"] = between.contact
     return Episode(scenario, space.name, settings, log, events, flashes, dyn, static, v_bound, moves, freed_at, routes)
 
 
@@ -477,6 +502,113 @@ def tick_check(space, scenario, states: np.ndarray, t_s: np.ndarray) -> tuple[np
         columns.append(c)
         contact |= _contacts(space, shifted, (m.obstacle,), c)
     return np.hstack(columns), contact
+
+
+#: How close the least clearance over the intervals between ticks is bracketed [m] (:func:`between_ticks`): the
+#: certified lower bound on the least clearance over the whole episode is within this of a sampled clearance.
+CLEARANCE_TOL_M = 1e-4
+#: The deepest bisection of one interval between ticks (:func:`between_ticks`): 2^-40 of a tick; and the most
+#: sub-intervals checked at once (memory). At either limit a contact not ruled out is counted.
+MAX_BISECTIONS = 40
+MAX_LIVE_INTERVALS = 200_000
+
+
+@dataclasses.dataclass(frozen=True)
+class BetweenTicks:
+    """The arm against the obstacles over each interval ``[t_k, t_k+1]`` between ticks (the last row: its tick).
+
+    ``least_bound_m`` (N,): a certified lower bound on the least clearance over the interval [m]; ``least_m``
+    (N,): the least clearance sampled in it (ticks and bisection points), so the truth lies between the two;
+    ``contact`` (N,) bool: a contact (an obstacle's interior meets the arm) at some instant of the interval,
+    ticks included.
+    """
+
+    least_bound_m: np.ndarray
+    least_m: np.ndarray
+    contact: np.ndarray
+
+
+def between_ticks(space, scenario, states: np.ndarray, t_s: np.ndarray, moves, clear: np.ndarray,
+                  contact: np.ndarray) -> BetweenTicks:
+    """The arm against every obstacle over the whole of each interval between ticks (:class:`BetweenTicks`).
+
+    ``states``, ``t_s`` (N,): the arm at each tick; ``moves``: the episode's :class:`Move` list, which gives
+    the arm's motion between ticks (a move starts at a tick, so each interval is on at most one, along a
+    straight line in the space's coordinates); ``clear`` (N, M) and ``contact`` (N,): :func:`tick_check`.
+
+    **The bound.** Over ``[a, b]`` every point of the arm's body moves at most ``l_arm`` (the space's
+    ``speed_bound`` of the state's change: the sub-path is straight and monotone) and an obstacle at most
+    ``l_ob = v_top (b - a)`` (its top speed), so the clearance ``f`` (1-Lipschitz in every body point and in
+    the obstacle's place) has ``min f >= (f(a) + f(b) - l_arm - l_ob) / 2`` on ``[a, b]``. An interval whose
+    bound allows a contact deeper than the contact tolerance, or lies more than :data:`CLEARANCE_TOL_M` below
+    the least clearance sampled so far (branch and bound on the least clearance), is bisected, the midpoint
+    checked exactly (clearance and, where it is at most the tolerance, the exact contact test), until the
+    bound clears it or a contact is found; at :data:`MAX_BISECTIONS` or :data:`MAX_LIVE_INTERVALS` the bound
+    stands, and an interval whose bound still allows a contact counts as one (conservative). So a contact at
+    any instant is in the record, whatever the obstacle's speed, down to the tolerance.
+    """
+    n = len(t_s)
+    least_bound = clear.min(axis=1) if clear.shape[1] else np.full(n, np.inf)
+    least = least_bound.copy()
+    hit = contact.copy()
+    if n < 2 or not clear.shape[1]:
+        return BetweenTicks(least_bound, least, hit)
+    # The arm's motion on each interval: q(t) = q0 + s((t - t0) / T) d (a move), or q0 at rest (T = 0).
+    k = np.arange(n - 1)
+    q0, d = states[:-1].copy(), np.zeros((n - 1, 2))
+    t0, dur = t_s[:-1].copy(), np.zeros(n - 1)
+    if moves:
+        starts = np.array([m.t0_s for m in moves])
+        which = np.searchsorted(starts, t_s[:-1] + 1e-12, side="right") - 1
+        for i in np.flatnonzero(which >= 0):
+            m = moves[which[i]]
+            if t_s[i] < m.end_s - 1e-12:
+                q0[i], d[i], t0[i], dur[i] = m.qa, m.delta, m.t0_s, m.duration_s
+
+    def state(rows, t):
+        s, _, _ = quintic(_fraction(t - t0[rows], dur[rows]))
+        return q0[rows] + s[:, None] * d[rows]
+
+    tracks = [(ob, None, 0.0) for ob in scenario.obstacles] + [(m.obstacle, m, m.max_speed_mps)
+                                                               for m in scenario.moving]
+    hit_between = hit[:-1] | hit[1:]
+    best = float(np.min(least))
+    for j, (ob, motion, v_top) in enumerate(tracks):
+        def clearance(rows, t):
+            points = space.body_points(state(rows, t))
+            if motion is not None:
+                offset = motion.anchor_at(t) - ob.anchor
+                points = tuple(p - offset for p in points)
+            c = space.body_clearance(points, (ob,))[:, 0]
+            touch = np.zeros(len(rows), dtype=bool)
+            near = np.flatnonzero(c <= CONTACT_TOL_M)
+            if len(near):
+                touch[near] = space.body_contact(tuple(p[near] for p in points), (ob,))
+            return c, touch
+
+        rows, a, b = k, t_s[:-1], t_s[1:]
+        fa, fb = clear[:-1, j], clear[1:, j]
+        for depth in range(MAX_BISECTIONS + 1):
+            path = space.speed_bound(state(rows, b) - state(rows, a)) + v_top * (b - a)
+            bound = (fa + fb - path) / 2.0
+            possible = (bound < -CONTACT_TOL_M) & ~hit_between[rows]
+            split = possible | (bound < best - CLEARANCE_TOL_M)
+            if depth == MAX_BISECTIONS or 2 * np.count_nonzero(split) > MAX_LIVE_INTERVALS:
+                hit_between[rows[possible]] = True  # undecided at the limit: counted as a contact, never missed
+                split[:] = False
+            done = ~split
+            np.minimum.at(least_bound, rows[done], bound[done])
+            if not np.any(split):
+                break
+            rows, a, b, fa, fb = rows[split], a[split], b[split], fa[split], fb[split]
+            mid = (a + b) / 2.0
+            fm, touch = clearance(rows, mid)
+            hit_between[rows[touch]] = True
+            np.minimum.at(least, rows, fm)
+            best = min(best, float(np.min(fm)))
+            rows, a, b, fa, fb = (np.r_[rows, rows], np.r_[a, mid], np.r_[mid, b], np.r_[fa, fm], np.r_[fm, fb])
+    hit[:-1] |= hit_between
+    return BetweenTicks(np.minimum(least_bound, least), least, hit)
 
 
 def _contacts(space, points, obstacles, clear) -> np.ndarray:
@@ -543,7 +675,7 @@ def _timed_clear(dyn, here, targets, durations_s, obstacle, v_bound) -> np.ndarr
     states = here + s[None, :, None] * delta[:, None, :]  # (N, K+1, 2)
     c = space.body_clearance(space.body_points(states.reshape(-1, 2)), (obstacle,))[:, 0]
     f = c.reshape(len(targets), -1) - v_bound * T[:, None] * tau[None]
-    lipschitz = v_bound + 1.875 * space.speed_bound(delta) / T
+    lipschitz = v_bound + 1.875 * space.speed_bound(delta) / np.where(T > 0.0, T, math.inf)  # T = 0: no motion
     slack = lipschitz * (T / SAFE_SAMPLES) / 2.0
     return np.all((f[:, :-1] + f[:, 1:]) / 2.0 > slack[:, None], axis=1) & np.all(f > 0, axis=1)
 
@@ -624,6 +756,16 @@ def _evasion(dyn, node, now, velocity, v_bound, threat_s, durations, arm_clearan
                    f"they do, stay {score[best]:.3f} m away over {horizon:g} s (staying: {max(stay, 0.0):.3f} m)")
 
 
+def _fraction(elapsed_s, duration_s) -> np.ndarray:
+    """How far through a move of ``duration_s`` [s] the arm is ``elapsed_s`` [s] after its start, in [0, 1]
+    (broadcast); a move of duration 0 (no displacement) is done from its start."""
+    elapsed_s, duration_s = np.broadcast_arrays(np.asarray(elapsed_s, dtype=float), np.asarray(duration_s, dtype=float))
+    done = np.where(elapsed_s >= 0.0, 1.0, 0.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(duration_s > 0.0, np.clip(elapsed_s / np.where(duration_s > 0.0, duration_s, 1.0), 0.0, 1.0),
+                        done)
+
+
 def _displacement(dyn, here: np.ndarray, targets: np.ndarray) -> np.ndarray:
     """(N, 2) the straight moves from ``here`` to each of ``targets`` (N, 2), the space's ``displacement``: the
     difference in the hand space, the short way round the torus in the joint space."""
@@ -638,7 +780,7 @@ def _move_outlook(dyn, here, targets, durations_s, now, velocity, times_s) -> np
     space = dyn.space
     times = np.asarray(times_s, dtype=float)  # (K,)
     delta = _displacement(dyn, here, dyn.states[targets])
-    s, _, _ = quintic(np.clip(times[None] / np.asarray(durations_s)[:, None], 0.0, 1.0))  # (N, K)
+    s, _, _ = quintic(_fraction(times[None], np.asarray(durations_s, dtype=float)[:, None]))  # (N, K)
     points = space.body_points((here + s[..., None] * delta[:, None, :]).reshape(-1, 2))
     least = np.full((len(targets), len(times)), np.inf)
     for ob, v in zip(now, velocity):

@@ -32,6 +32,7 @@ from .interfaces import EdgeChecker, Metric, Optimum, StateSpace, ValidityChecke
 from .metrics import check_metric
 from .settings import SettingsError
 from .spaces import SPACES, space_class
+from ..world.scenario import as_scenario
 
 ELBOWS = ("down", "up")
 #: :meth:`Problem.path_collision` measures depth on states this many times finer than the default discrete step.
@@ -193,6 +194,15 @@ def _exact(value):
     return value
 
 
+def check_problem(problem, name: str = "problem") -> "Problem":
+    """``problem`` itself, or a ``TypeError`` naming ``name`` unless it is a :class:`Problem` (from
+    :func:`make_problem`; a scenario is not one)."""
+    if not isinstance(problem, Problem):
+        raise TypeError(f"{name} must be a scara.Problem (scara.make_problem(scenario, space)), got "
+                        f"{type(problem).__name__} {problem!r}")
+    return problem
+
+
 def make_problem(scenario, space: str = "hand", *, metric: str = "euclidean", edge_check: str | None = None,
                  step: float | None = None, elbow: str = "down") -> Problem:
     """The planning problem of ``scenario`` in the registered ``space`` (module docstring).
@@ -205,6 +215,7 @@ def make_problem(scenario, space: str = "hand", *, metric: str = "euclidean", ed
     a space that cannot stand in the scenario raises its own ``ValueError``
     (the joint space: a base inside an obstacle).
     """
+    scenario = as_scenario(scenario)
     try:
         cls = space_class(space)
     except ValueError as exc:
