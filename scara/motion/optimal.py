@@ -16,7 +16,7 @@ joint geometry ``q(s)``, ``dq/ds``, ``d2q/ds2`` is evaluated exactly at
 each grid point (the path's own
 :func:`~scara.motion.path.joint_geometry`: inverse kinematics
 and its rates for a hand path, the straight joint edge for a joint path). No spline is fitted through the waypoints (a cubic spline
-overshoots the checked edges, toppra issues 9 and 13). With
+overshoots the checked edges). With
 ``q' = q_s s'`` and ``q'' = q_s s'' + q_ss s'^2``, eq. (3) becomes
 ``tau = a(s) s'' + b(s) s'^2 + c(s)`` with ``a = M q_s``,
 ``b = M q_ss + C(q, q_s) q_s`` and ``c = G`` (toppra's

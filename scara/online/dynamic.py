@@ -37,8 +37,8 @@ doi:10.1177/0278364902021012001.
   and consistent heuristic for the blocked graph (it is exact where the
   blockage does not matter), and A* expands little beyond the path it
   returns. D* Lite
-  (Koenig and Likhachev 2002) would reuse more between searches; it was not
-  built, and the measurements in ``make bench`` say whether it is needed.
+  (Koenig and Likhachev 2002) would reuse more between searches; it is not
+  implemented, and the measurements in ``make bench`` say whether it is needed.
 """
 
 from __future__ import annotations
