@@ -29,20 +29,6 @@ def run(*args):
     return p.returncode, p.stdout, p.stderr
 
 
-def walled_scenario(tmp_path):
-    walled = tmp_path / "walled.toml"
-    walled.write_text(
-        'name = "walled"\ndescription = "goal enclosed"\nstart = [0.2, 0.5]\ngoal = [0.5, 0.5]\n'
-        '[bounds]\nx = [0.0, 1.0]\ny = [0.0, 1.0]\n[base]\nposition = [0.5, 0.0]\nreason = "test"\n'
-        + "".join(
-            f'[[obstacles]]\ntype = "rectangle"\ncenter = [{cx}, {cy}]\nsize = [{w}, {h}]\n'
-            for cx, cy, w, h in [(0.5, 0.62, 0.26, 0.02), (0.5, 0.38, 0.26, 0.02), (0.38, 0.5, 0.02, 0.26),
-                                 (0.62, 0.5, 0.02, 0.26)]
-        )
-    )
-    return walled
-
-
 def test_json_output_parses_and_has_the_fields(capsys):
     code, out, err = cli(capsys, "plan", "circles", "--n", "200", "--seed", "3", "--json")
     assert code == 0, err
@@ -73,20 +59,20 @@ def test_same_seed_same_json_path(capsys):
     assert a["path"] == b["path"]
 
 
-def test_scenario_file_path_and_no_path_exit_code(capsys, tmp_path):
-    code, out, err = cli(capsys, "plan", str(walled_scenario(tmp_path)), "--n", "300", "--json")
+def test_scenario_file_path_and_no_path_exit_code(capsys, walled_file):
+    code, out, err = cli(capsys, "plan", walled_file, "--n", "300", "--json")
     assert code == 1, err
     s = json.loads(out)
     assert s["found"] is False and s["path"] == [] and s["length"] is None and s["optimal_length"] is None
     assert s["ratio_to_optimal"] is None
 
 
-def test_the_entry_point_and_its_exit_codes_through_the_shell(tmp_path):
+def test_the_entry_point_and_its_exit_codes_through_the_shell(walled_file):
     # The one place where `python -m scara` itself runs: 0 found, 1 no path, 2 bad arguments.
     code, out, err = run("plan", "circles", "--json")
     assert code == 0 and err == "", err
     assert json.loads(out)["found"] is True
-    code, out, err = run("plan", str(walled_scenario(tmp_path)), "--n", "300")
+    code, out, err = run("plan", walled_file, "--n", "300")
     assert (code, err) == (1, ""), err
     assert "no path found; no collision-free path exists" in out
     code, out, err = run("plan", "circles", "--n", "0")

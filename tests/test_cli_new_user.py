@@ -19,7 +19,6 @@ import scara
 import scara.cli
 import scara.planning.hand.space
 from scara.cli import main
-from scara.paths import SCENARIOS
 
 PREFIX = "python -m scara: error: "
 
@@ -56,19 +55,10 @@ def one_error_line(code, out, err) -> str:
     return err[len(PREFIX):-1]
 
 
-CIRCLES = (SCENARIOS / "circles.toml").read_text()
-
-
-def variant(tmp_path, name, text):
-    path = tmp_path / name
-    path.write_text(text)
-    return str(path)
-
-
 @pytest.fixture
-def same(tmp_path):
+def same(scenario_file, circles_toml):
     """The circles map with the goal moved onto the start."""
-    return variant(tmp_path, "same.toml", CIRCLES.replace("goal = [0.4, 0.1]", "goal = [0.4, 0.7]"))
+    return scenario_file(circles_toml.replace("goal = [0.4, 0.1]", "goal = [0.4, 0.7]"), "same.toml")
 
 
 FULL = """\
@@ -87,10 +77,6 @@ type = "rectangle"
 center = [0.5, 0.5]
 size = [1.0, 1.0]
 """
-
-EMPTY_MAP = CIRCLES[: CIRCLES.index("[[obstacles]]")].replace("start = [0.4, 0.7]",
-                                                             "obstacles = []\nstart = [0.4, 0.7]")
-
 
 # ---- 1. --no-optimum -------------------------------------------------------------------
 
@@ -319,8 +305,9 @@ def test_no_free_space_is_one_json_object_with_the_reason(full_runs, command):
 # ---- 5. strict JSON ------------------------------------------------------------------------------------
 
 
-def test_no_obstacles_gives_null_clearance_not_infinity(capsys, tmp_path):
-    path = variant(tmp_path, "empty.toml", EMPTY_MAP)
+def test_no_obstacles_gives_null_clearance_not_infinity(capsys, scenario_file, circles_toml):
+    without = circles_toml[: circles_toml.index("[[obstacles]]")]
+    path = scenario_file(without.replace("start = [0.4, 0.7]", "obstacles = []\nstart = [0.4, 0.7]"), "empty.toml")
     code, out, err = cli(capsys, "trajectory", path, "--rate", "200", "--json")
     assert (code, err) == (0, "")
     with pytest.raises(ValueError, match="Infinity"):  # the strict parser itself refuses what came out before
@@ -400,9 +387,9 @@ def test_a_full_disk_under_the_csv_is_one_line_and_exit_1(capsys):
 # ---- 7. a base inside an obstacle -----------------------------------------------------------------
 
 
-def test_a_base_inside_an_obstacle_is_planned_with_a_warning(capsys, tmp_path):
-    text = CIRCLES + '\n[[obstacles]]\ntype = "circle"\ncenter = [-0.05, 0.4]\nradius = 0.03\n'
-    path = variant(tmp_path, "base_inside.toml", text)
+def test_a_base_inside_an_obstacle_is_planned_with_a_warning(capsys, scenario_file, circles_toml):
+    text = circles_toml + '\n[[obstacles]]\ntype = "circle"\ncenter = [-0.05, 0.4]\nradius = 0.03\n'
+    path = scenario_file(text, "base_inside.toml")
     assert scara.load_scenario(path).base_obstacle == 2
     code, out, err = cli(capsys, "plan", path, "--json")
     assert code == 0
@@ -435,21 +422,21 @@ def test_dev_null_as_scenario(capsys, no_work):
         "/dev/null: is not a regular file (a scenario is a .toml text file)")
 
 
-def test_an_empty_scenario_file(capsys, tmp_path, no_work):
-    path = variant(tmp_path, "empty.toml", "")
+def test_an_empty_scenario_file(capsys, scenario_file, no_work):
+    path = scenario_file("", "empty.toml")
     assert one_error_line(*cli(capsys, "plan", path)).startswith(f"{path}: the file is empty")
 
 
-def test_obstacles_after_the_base_table(capsys, tmp_path, no_work):
-    path = variant(tmp_path, "after.toml", CIRCLES[: CIRCLES.index("[[obstacles]]")] + "obstacles = []\n")
+def test_obstacles_after_the_base_table(capsys, scenario_file, circles_toml, no_work):
+    path = scenario_file(circles_toml[: circles_toml.index("[[obstacles]]")] + "obstacles = []\n", "after.toml")
     assert one_error_line(*cli(capsys, "plan", path)) == (
         f"{path}: base.whole_arm.obstacles: unknown field (expected one of: position, reason); 'obstacles' is a top-level "
         f"field, but in TOML a key written after a [base.whole_arm] header belongs to that table: write obstacles before the "
         f"first [table] header")
 
 
-def test_a_scenario_that_is_not_utf8(capsys, tmp_path, no_work):
-    data = CIRCLES.encode().replace(b"Two circles", b"Deux cercles \xe0 l'\xe9cart")
+def test_a_scenario_that_is_not_utf8(capsys, tmp_path, circles_toml, no_work):
+    data = circles_toml.encode().replace(b"Two circles", b"Deux cercles \xe0 l'\xe9cart")
     path = tmp_path / "latin1.toml"
     path.write_bytes(data)
     offset = data.index(b"\xe0")
@@ -457,9 +444,9 @@ def test_a_scenario_that_is_not_utf8(capsys, tmp_path, no_work):
     assert msg.startswith(f"{path}: not UTF-8 text: byte 0xe0 at byte offset {offset} (line 6)"), msg
 
 
-def test_a_scenario_with_a_byte_order_mark(capsys, tmp_path):
+def test_a_scenario_with_a_byte_order_mark(capsys, tmp_path, circles_toml):
     path = tmp_path / "bom.toml"
-    path.write_bytes(b"\xef\xbb\xbf" + CIRCLES.encode())
+    path.write_bytes(b"\xef\xbb\xbf" + circles_toml.encode())
     code, out, err = cli(capsys, "plan", str(path), "--json")
     assert (code, err) == (0, "")
     assert strict(out)["optimal_length"] == pytest.approx(0.8924858515, abs=1e-9)

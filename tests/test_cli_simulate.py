@@ -8,7 +8,6 @@ and one line with exit code 2 for every bad input.
 import dataclasses
 import json
 import math
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -20,7 +19,6 @@ from scara.cli import main
 from scara.online.simulate import OnlineSettings
 from cli_errors import assert_one_line_error
 
-CIRCLES_TEXT = (Path(scara.paths.SCENARIOS) / "circles.toml").read_text(encoding="utf-8")
 CIRCLE = '[[moving]]\ntype = "circle"\ncenter = [0.9, 0.1]\nradius = 0.1\n'
 
 
@@ -37,12 +35,6 @@ def strict(text: str) -> dict:
 
     assert text.endswith("\n") and text.count("\n") == 1
     return json.loads(text, parse_constant=refuse)
-
-
-def with_moving(tmp_path, block: str, name="moving.toml") -> str:
-    path = tmp_path / name
-    path.write_text(CIRCLES_TEXT + "\n" + block, encoding="utf-8")
-    return str(path)
 
 
 @pytest.mark.parametrize("scenario, space", [("circles_crossing", "hand"), ("circles_parked", "hand"),
@@ -126,14 +118,12 @@ def test_a_scenario_without_moving_obstacles_follows_its_plan(capsys):
     assert s["replans"] == 1  # the first search only
 
 
-def test_no_path_on_the_fixed_map_gives_exit_1(capsys, tmp_path):
-    from tests.test_cli import walled_scenario
-
-    code, out, err = run(capsys, str(walled_scenario(tmp_path)), "--n", "300", "--max-time", "1")
+def test_no_path_on_the_fixed_map_gives_exit_1(capsys, walled_file):
+    code, out, err = run(capsys, walled_file, "--n", "300", "--max-time", "1")
     assert code == 1 and err == ""
     assert "the roadmap has no path from start to goal even on the fixed obstacles alone" in out
     assert "did not reach the goal within 1 s" in out
-    s = strict(run(capsys, str(walled_scenario(tmp_path)), "--n", "300", "--max-time", "1", "--json")[1])
+    s = strict(run(capsys, walled_file, "--n", "300", "--max-time", "1", "--json")[1])
     assert s["reached_goal"] is False and s["time_to_goal_s"] is None and s["ticks"] == 101
     assert s["static_path_found"] is False
 
@@ -172,20 +162,19 @@ radius = 0.18
 """
 
 
-def bad_files(tmp_path) -> dict:
-    files = {
-        "times": with_moving(tmp_path, CIRCLE + "waypoints = [[0, 0.9, 0.1], [2, 0.4, 0.1], [2, 0.4, 0.2]]\n",
-                             "times.toml"),
-        "backwards": with_moving(tmp_path, CIRCLE + "waypoints = [[0, 0.9, 0.1], [-1, 0.4, 0.1]]\n", "back.toml"),
-        "nan": with_moving(tmp_path, CIRCLE + "velocity = [nan, 0.0]\n", "nan.toml"),
-        "start_covered": with_moving(tmp_path, '[[moving]]\ntype = "circle"\ncenter = [0.4, 0.7]\nradius = 0.05\n'
-                                               'velocity = [0.1, 0]\n', "covered.toml"),
-        "goal_inside": str(tmp_path / "goal.toml"),
-        "blocked": str(tmp_path / "blocked.toml"),
+def bad_files(scenario_file, circles_toml) -> dict:
+    def moving(block, name):
+        return scenario_file(circles_toml + "\n" + block, name)
+
+    return {
+        "times": moving(CIRCLE + "waypoints = [[0, 0.9, 0.1], [2, 0.4, 0.1], [2, 0.4, 0.2]]\n", "times.toml"),
+        "backwards": moving(CIRCLE + "waypoints = [[0, 0.9, 0.1], [-1, 0.4, 0.1]]\n", "back.toml"),
+        "nan": moving(CIRCLE + "velocity = [nan, 0.0]\n", "nan.toml"),
+        "start_covered": moving('[[moving]]\ntype = "circle"\ncenter = [0.4, 0.7]\nradius = 0.05\nvelocity = [0.1, 0]\n',
+                                "covered.toml"),
+        "goal_inside": scenario_file(circles_toml.replace("goal = [0.4, 0.1]", "goal = [0.3, 0.4]"), "goal.toml"),
+        "blocked": scenario_file(BLOCKED, "blocked.toml"),
     }
-    Path(files["goal_inside"]).write_text(CIRCLES_TEXT.replace("goal = [0.4, 0.1]", "goal = [0.3, 0.4]"))
-    Path(files["blocked"]).write_text(BLOCKED)
-    return files
 
 
 @pytest.mark.parametrize("args, fragment", [
@@ -216,8 +205,8 @@ def bad_files(tmp_path) -> dict:
     (["circles", "--csv", "{tmp}/a.gif", "--gif", "{tmp}/a.gif"], "--gif: names the same file as --csv"),
     ([], "the following arguments are required: scenario"),
 ])
-def test_bad_input_gives_one_line_and_exit_code_2(capsys, tmp_path, args, fragment):
-    files = bad_files(tmp_path)
+def test_bad_input_gives_one_line_and_exit_code_2(capsys, tmp_path, scenario_file, circles_toml, args, fragment):
+    files = bad_files(scenario_file, circles_toml)
     args = [a.format(tmp=tmp_path, **files) for a in args]
     code, out, err = run(capsys, *args)
     assert code == 2

@@ -6,7 +6,6 @@ message that names the field.
 """
 
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -19,13 +18,6 @@ import scara
 from scara.geometry.obstacles import Circle, Polygon, Rectangle
 from scara.world.moving import MovingObstacle
 
-CIRCLES_TEXT = (Path(scara.paths.SCENARIOS) / "circles.toml").read_text(encoding="utf-8")
-
-
-def with_moving(tmp_path, block: str) -> Path:
-    path = tmp_path / "moving.toml"
-    path.write_text(CIRCLES_TEXT + "\n" + block, encoding="utf-8")
-    return path
 
 
 def test_the_crossing_circle_moves_down_at_0_3_mps():
@@ -132,33 +124,30 @@ CIRCLE = 'type = "circle"\ncenter = [0.9, 0.1]\nradius = 0.1\n'
     ('type = "circle"\ncenter = [0.4, 0.7]\nradius = 0.05\nvelocity = [0.1, 0]\n',
      r"start: \(0\.4, 0\.7\) lies inside moving\[0\] \(circle\) at t = 0"),
 ])
-def test_bad_motions_are_refused_naming_the_field(tmp_path, block, match):
+def test_bad_motions_are_refused_naming_the_field(scenario_file, circles_toml, block, match):
     with pytest.raises(scara.ScenarioError, match=match):
-        scara.load_scenario(with_moving(tmp_path, "[[moving]]\n" + block))
+        scara.load_scenario(scenario_file(circles_toml + "\n[[moving]]\n" + block))
 
 
-def test_moving_must_be_an_array_of_tables(tmp_path):
-    text = CIRCLES_TEXT.replace('start = [0.4, 0.7]', 'moving = 3\nstart = [0.4, 0.7]')
-    path = tmp_path / "m.toml"
-    path.write_text(text, encoding="utf-8")
+def test_moving_must_be_an_array_of_tables(scenario_file, circles_toml):
+    path = scenario_file(circles_toml.replace('start = [0.4, 0.7]', 'moving = 3\nstart = [0.4, 0.7]'))
     with pytest.raises(scara.ScenarioError, match=r"moving: must be an array of tables"):
         scara.load_scenario(path)
 
 
-def test_a_top_level_key_after_a_moving_header_is_named_as_misplaced(tmp_path):
-    text = CIRCLES_TEXT.replace('start = [0.4, 0.7]\n', '') + "\n[[moving]]\n" + CIRCLE + \
+def test_a_top_level_key_after_a_moving_header_is_named_as_misplaced(scenario_file, circles_toml):
+    text = circles_toml.replace('start = [0.4, 0.7]\n', '') + "\n[[moving]]\n" + CIRCLE + \
         "velocity = [0.1, 0]\nstart = [0.4, 0.7]\n"
-    path = tmp_path / "m.toml"
-    path.write_text(text, encoding="utf-8")
+    path = scenario_file(text)
     with pytest.raises(scara.ScenarioError, match=r"moving\[0\]\.start: unknown field.*after a \[\[moving\]\] header"):
         scara.load_scenario(path)
 
 
-def test_a_rectangle_and_a_polygon_move_too(tmp_path):
+def test_a_rectangle_and_a_polygon_move_too(scenario_file, circles_toml):
     block = ('[[moving]]\ntype = "rectangle"\ncenter = [0.9, 0.1]\nsize = [0.1, 0.05]\nrotation_deg = 30\n'
              'velocity = [-0.1, 0.0]\n[[moving]]\ntype = "polygon"\nvertices = [[0.9, 0.0], [1.0, 0.0], [1.0, 0.3]]\n'
              'waypoints = [[0, 0.9666666666666667, 0.1], [2, 0.5666666666666667, 0.1]]\n')
-    sc = scara.load_scenario(with_moving(tmp_path, block))
+    sc = scara.load_scenario(scenario_file(circles_toml + "\n" + block))
     rect, tri = (m.at(1.0) for m in sc.moving)
     assert rect == Rectangle((0.8, 0.1), (0.1, 0.05), 30.0)
     np.testing.assert_allclose(tri.vertices, [[0.7, 0.0], [0.8, 0.0], [0.8, 0.3]], atol=1e-12)

@@ -40,14 +40,8 @@ vertices = [[0.1, 0.6], [0.2, 0.6], [0.2, 0.65]]
 """
 
 
-def write(tmp_path: Path, text: str) -> Path:
-    path = tmp_path / "map.toml"
-    path.write_text(text)
-    return path
-
-
-def test_the_valid_template_loads(tmp_path):
-    sc = scara.load_scenario(write(tmp_path, VALID))
+def test_the_valid_template_loads(scenario_file):
+    sc = scara.load_scenario(scenario_file(VALID))
     assert [type(o).__name__ for o in sc.obstacles] == ["Circle", "Rectangle", "Polygon"]
     assert sc.obstacles[1].rotation_deg == 30.0
 
@@ -134,9 +128,9 @@ BAD = [
 
 
 @pytest.mark.parametrize("old, new, fragment", BAD, ids=[c[2][:40] for c in BAD])
-def test_bad_input_gets_a_clear_error_naming_file_and_field(tmp_path, old, new, fragment):
+def test_bad_input_gets_a_clear_error_naming_file_and_field(scenario_file, old, new, fragment):
     assert old in VALID
-    path = write(tmp_path, VALID.replace(old, new, 1))
+    path = scenario_file(VALID.replace(old, new, 1))
     with pytest.raises(scara.ScenarioError) as info:
         scara.load_scenario(path)
     msg = str(info.value)
@@ -145,15 +139,15 @@ def test_bad_input_gets_a_clear_error_naming_file_and_field(tmp_path, old, new, 
     assert fragment in msg, msg
 
 
-def test_obstacles_must_be_an_array_of_tables(tmp_path):
+def test_obstacles_must_be_an_array_of_tables(scenario_file):
     text = VALID[: VALID.index("[[obstacles]]")].replace('name = "test"', 'name = "test"\nobstacles = 3')
     with pytest.raises(scara.ScenarioError, match=r"map.toml: obstacles: must be an array of tables"):
-        scara.load_scenario(write(tmp_path, text))
+        scara.load_scenario(scenario_file(text))
 
 
-def test_an_empty_map_is_allowed(tmp_path):
+def test_an_empty_map_is_allowed(scenario_file):
     text = VALID[: VALID.index("[[obstacles]]")].replace('name = "test"', 'name = "test"\nobstacles = []')
-    assert scara.load_scenario(write(tmp_path, text)).obstacles == ()
+    assert scara.load_scenario(scenario_file(text)).obstacles == ()
 
 
 def test_unknown_bundled_name_lists_the_bundled_ones():
@@ -169,9 +163,9 @@ def test_missing_file_is_named(tmp_path):
         scara.load_scenario(str(missing))
 
 
-def test_start_on_an_obstacle_boundary_is_allowed(tmp_path):
+def test_start_on_an_obstacle_boundary_is_allowed(scenario_file):
     # Obstacles are open sets: touching is not a collision.
-    sc = scara.load_scenario(write(tmp_path, VALID.replace("start = [0.4, 0.7]", "start = [0.3, 0.6]")))
+    sc = scara.load_scenario(scenario_file(VALID.replace("start = [0.4, 0.7]", "start = [0.3, 0.6]")))
     assert not sc.in_collision(np.array(sc.start))
     assert abs(float(sc.clearance(np.array(sc.start)))) < 1e-15
 
@@ -185,8 +179,8 @@ def test_is_free_combines_bounds_reach_and_obstacles():
 # ---- crashes and misleading messages found by trying it as a new user would -----------------
 
 
-def test_start_equal_to_goal_loads(tmp_path):
-    sc = scara.load_scenario(write(tmp_path, VALID.replace("goal = [0.4, 0.1]", "goal = [0.4, 0.7]")))
+def test_start_equal_to_goal_loads(scenario_file):
+    sc = scara.load_scenario(scenario_file(VALID.replace("goal = [0.4, 0.1]", "goal = [0.4, 0.7]")))
     assert sc.start == sc.goal == (0.4, 0.7)
 
 
@@ -223,7 +217,7 @@ def test_a_parent_that_is_a_file_is_a_missing_file(tmp_path):
 
 @pytest.mark.parametrize("table", ["base", "bounds"])
 @pytest.mark.parametrize("key, value", [("obstacles", "[]"), ("start", "[0.4, 0.7]"), ("name", '"x"')])
-def test_a_top_level_key_after_a_table_header_is_explained(tmp_path, table, key, value):
+def test_a_top_level_key_after_a_table_header_is_explained(scenario_file, table, key, value):
     # Remove the key from the top and write it at the end of [table]: TOML puts it in that table.
     text = VALID[: VALID.index("[[obstacles]]")]
     if key != "obstacles":
@@ -233,24 +227,24 @@ def test_a_top_level_key_after_a_table_header_is_explained(tmp_path, table, key,
     if key != "obstacles":
         text = text.replace("[bounds]", "obstacles = []\n[bounds]")
     with pytest.raises(scara.ScenarioError) as info:
-        scara.load_scenario(write(tmp_path, text))
+        scara.load_scenario(scenario_file(text))
     msg = str(info.value)
     assert f"{table}.{key}: unknown field" in msg, msg
     assert (f"{key!r} is a top-level field, but in TOML a key written after a [{table}] header belongs to that "
             f"table: write {key} before the first [table] header") in msg, msg
 
 
-def test_a_top_level_key_after_an_obstacle_header_is_explained(tmp_path):
+def test_a_top_level_key_after_an_obstacle_header_is_explained(scenario_file):
     text = VALID.replace('goal = [0.4, 0.1]\n', "") + "goal = [0.4, 0.1]\n"
     with pytest.raises(scara.ScenarioError) as info:
-        scara.load_scenario(write(tmp_path, text))
+        scara.load_scenario(scenario_file(text))
     msg = str(info.value)
     assert "obstacles[2].goal: unknown field" in msg
     assert "a key written after a [[obstacles]] header belongs to that table" in msg
 
 
-def test_a_field_unknown_everywhere_gets_no_hint(tmp_path):
-    path = write(tmp_path, VALID.replace("position = [-0.05, 0.4]", "position = [-0.05, 0.4]\nheight = 1.0"))
+def test_a_field_unknown_everywhere_gets_no_hint(scenario_file):
+    path = scenario_file(VALID.replace("position = [-0.05, 0.4]", "position = [-0.05, 0.4]\nheight = 1.0"))
     with pytest.raises(scara.ScenarioError) as info:
         scara.load_scenario(path)
     assert str(info.value) == f"{path}: base.height: unknown field (expected one of: position, reason, whole_arm)"
@@ -313,15 +307,15 @@ def test_another_arm_keeps_its_links_and_takes_the_files_base():
     assert (sc.arm.l1_m, sc.arm.l2_m, sc.arm.base_xy_m) == (0.4, 0.3, (-0.05, 0.4))
 
 
-def test_base_obstacle_tells_where_the_base_stands(tmp_path):
+def test_base_obstacle_tells_where_the_base_stands(scenario_file):
     assert scara.load_scenario("circles").base_obstacle is None
     assert scara.load_scenario("squares").base_obstacle is None
     # The base inside the rectangle (obstacles[1], centre (0.5, 0.4)): allowed for the hand alone.
-    inside = scara.load_scenario(write(tmp_path, VALID.replace("position = [-0.05, 0.4]", "position = [0.5, 0.4]")
+    inside = scara.load_scenario(scenario_file(VALID.replace("position = [-0.05, 0.4]", "position = [0.5, 0.4]")
                                        .replace("goal = [0.4, 0.1]", "goal = [0.75, 0.1]")))
     assert inside.base_obstacle == 1
     # On a boundary is not inside (obstacles are open sets).
-    edge = scara.load_scenario(write(tmp_path, VALID.replace("position = [-0.05, 0.4]", "position = [0.3, 0.6]")
+    edge = scara.load_scenario(scenario_file(VALID.replace("position = [-0.05, 0.4]", "position = [0.3, 0.6]")
                                      .replace("start = [0.4, 0.7]", "start = [0.7, 0.75]")))
     assert edge.base_obstacle is None
 
@@ -412,12 +406,12 @@ def with_passage(text: str) -> str:
     return VALID.replace("\n[[obstacles]]", text + "\n[[obstacles]]", 1)
 
 
-def test_a_passage_table_loads(tmp_path):
-    sc = scara.load_scenario(write(tmp_path, with_passage(PASSAGE)))
+def test_a_passage_table_loads(scenario_file):
+    sc = scara.load_scenario(scenario_file(with_passage(PASSAGE)))
     from scara.world.passage import Passage
 
     assert sc.passage == Passage((0.6, 0.7), (0.7, 0.7), "p")
-    sc = scara.load_scenario(write(tmp_path, with_passage(PASSAGE.replace('name = "p"\n', ""))))
+    sc = scara.load_scenario(scenario_file(with_passage(PASSAGE.replace('name = "p"\n', ""))))
     assert sc.passage.name == ""
 
 
@@ -433,14 +427,14 @@ def test_a_passage_table_loads(tmp_path):
     ('name = "p"', 'name = "p"\nwidth = 1', "passage.width: unknown field"),
     ('[passage]\nname = "p"\nfrom = [0.6, 0.7]\nto = [0.7, 0.7]', "passage = 3", "passage: must be a table"),
 ])
-def test_a_bad_passage_is_named(tmp_path, old, new, fragment):
+def test_a_bad_passage_is_named(scenario_file, old, new, fragment):
     text = PASSAGE.replace(old, new, 1)
     assert text != PASSAGE
     if text.startswith("\npassage"):  # a top-level key must come before the first table
         full = VALID.replace('name = "test"', 'name = "test"\npassage = 3', 1)
     else:
         full = with_passage(text)
-    path = write(tmp_path, full)
+    path = scenario_file(full)
     with pytest.raises(scara.ScenarioError) as info:
         scara.load_scenario(path)
     assert str(info.value).startswith(str(path)) and fragment in str(info.value), str(info.value)
