@@ -1,7 +1,5 @@
 """The benchmark: its floor pipeline, an independent search that must agree with the planner, and its target check."""
 
-import math
-
 import pandas as pd
 import pytest
 
@@ -13,17 +11,12 @@ from benchmarks.bench import check_targets, floor_plan, run
 def test_floor_pipeline_finds_the_same_shortest_roadmap_path(name):
     """scipy's Dijkstra on a CSR matrix vs networkx's A*: same roadmap, same optimum."""
     sc = scara.load_scenario(name)
-    agreed = 0
     for seed in range(10):
         r = scara.plan(sc, 400, seed=seed)
         length, seconds = floor_plan(sc, 400, seed=seed)
         assert set(seconds) == {"sample", "neighbours", "edge_check", "search", "total"}
-        if r.found:
-            assert length == pytest.approx(r.length_m, rel=1e-12)
-            agreed += 1
-        else:
-            assert length == math.inf
-    assert agreed >= 5
+        assert r.found  # 400 samples find a path on both paper maps, for every one of these seeds
+        assert length == pytest.approx(r.length_m, rel=1e-12)
 
 
 def test_run_reports_every_column():
@@ -35,8 +28,7 @@ def test_run_reports_every_column():
     ]
     row = table.iloc[0]
     assert row["n"] == 150 and row["median_ms"] > 0 and row["peak_mb"] > 0
-    if row["found"] != "0/2":
-        assert row["ratio_to_optimum"] >= 1.0
+    assert row["found"] == "2/2" and row["ratio_to_optimum"] >= 1.0
 
 
 def test_check_targets_compares_each_covered_target_with_its_limit():

@@ -62,7 +62,14 @@ def test_box_space_does_not_wrap(tmp_path):
     assert np.allclose(space.displacement(a, b), [[-5.8, 0.0]])  # the long way: the limits forbid the short one
     m = space.metric("euclidean")
     assert np.isclose(m.distance(m.embed(a), m.embed(b))[0], 5.8)
-    r = plan(sc, 300, seed=1, space="joint")
-    if r.found:
-        lo, hi = np.array(sc.joint_limits_rad).T
-        assert np.all((r.path >= lo) & (r.path <= hi))
+    # A plan between q1 = 2.9 and -2.9 rad (q2 = 0.6, the elbow-down branch only: q2 >= 0.1), on an open map: the
+    # short way round crosses q1 = pi, outside the limits; the box plans the long way, 5.8 rad, inside them.
+    ends = [tuple(float(v) for v in scara.forward_kinematics((q1, 0.6), sc.arm)) for q1 in (2.9, -2.9)]
+    across = dataclasses.replace(sc, obstacles=(), bounds=scara.world.scenario.Bounds(-1.0, 1.0, -1.0, 1.5),
+                                 start=ends[0], goal=ends[1], joint_limits_rad=((-3.0, 3.0), (0.1, 2.5)))
+    r = plan(across, 300, seed=1, space="joint")
+    assert r.found and r.cost == pytest.approx(5.8, rel=1e-12)
+    lo, hi = np.array(across.joint_limits_rad).T
+    assert np.all((r.path >= lo) & (r.path <= hi))
+    wrapped = plan(dataclasses.replace(across, joint_limits_rad=None), 300, seed=1, space="joint")
+    assert wrapped.found and wrapped.cost < 1.0  # on the torus, the short way round

@@ -84,9 +84,7 @@ def test_lazy_returns_its_eager_twins_path(space, twin):
         for seed in range(3):
             e = plan(sc, 600, seed=seed, planner=eager, space=space, try_direct=False)
             z = plan(sc, 600, seed=seed, planner=lazy, space=space, try_direct=False)
-            assert e.found == z.found
-            if not e.found:
-                continue
+            assert e.found and z.found  # 600 samples find a path on both paper maps, in both spaces
             assert abs(z.cost - e.cost) <= 1e-12 * e.cost
             assert abs(z.length_m - e.length_m) <= 1e-12 * e.length_m
             if z.node_path != e.node_path:  # only a tie may differ: the eager path is one of the lazy graph's too

@@ -38,18 +38,59 @@ def open_map(**changes) -> Scenario:
     return dataclasses.replace(CIRCLES, **({"name": "open", "obstacles": ()} | changes))
 
 
-def test_the_hand_space_and_its_parts_fit_the_protocols():
-    space = CartesianSpace(SQUARES)
-    assert isinstance(space, interfaces.StateSpace)
-    assert isinstance(space.validity(), interfaces.ValidityChecker)
-    for kind in ("exact", "discrete", "nodes-only"):
+@pytest.mark.parametrize("name", ["hand", "joint"])
+def test_each_space_and_its_parts_do_what_the_protocols_say(name):
+    """Every member of the protocols of scara.planning.interfaces called, on both spaces: the shapes, ranges and
+    agreements each promises (an isinstance check of a runtime-checkable protocol only sees the method names)."""
+    space = make_problem(SQUARES, name).space
+    rng = np.random.default_rng(0)
+    # StateSpace: draws in the box, the unit cube onto it, straight edges from end to end.
+    states = space.sample_uniform(rng, 400)
+    assert states.shape == (400, space.dim) and np.all((states >= space.lower) & (states <= space.upper))
+    u = rng.random((50, space.dim))
+    assert np.allclose(space.from_unit(u), space.lower + u * (space.upper - space.lower), rtol=0, atol=1e-12)
+    a, b = states[:200], states[200:]
+    d = space.displacement(a, b)
+    assert np.allclose(space.edge_length(a, b), np.linalg.norm(d, axis=1), rtol=1e-12)
+    assert np.allclose(space.interpolate(a, b, np.zeros(200)), a, rtol=0, atol=1e-12)
+    half = space.interpolate(a, b, np.full(200, 0.5))
+    assert np.allclose(space.displacement(a, half), d / 2, rtol=0, atol=1e-12)
+    assert np.allclose(space.displacement(half, space.interpolate(a, b, np.ones(200))), d / 2, rtol=0, atol=1e-12)
+    # ValidityChecker: valid exactly where nothing blocks, with a reason for each invalid state and none otherwise;
+    # the hand of a valid state is in no obstacle.
+    validity = space.validity()
+    ok, blocked = validity.valid(states), validity.blocked_by(states)
+    assert ok.dtype == bool and ok.shape == (400,) and blocked.dtype == np.int16
+    assert np.array_equal(ok, blocked == FREE) and 0 < ok.sum() < 400
+    assert validity.why_invalid(states[ok][0]) is None and validity.why_invalid(states[~ok][0])
+    free = states[ok]
+    assert not space.scenario.in_collision(space.hand_path(free)).any()
+    # EdgeChecker: each kind as labelled; the indexed check is the check of the indexed edges; FREE where accepted.
+    ia, ib = rng.integers(0, len(free), (2, 300))
+    verdicts = {}
+    for kind in space.edge_checks:
         checker = space.edge_checker(kind)
-        assert isinstance(checker, interfaces.EdgeChecker) and checker.kind == kind
-    for name in space.metrics:
-        assert isinstance(space.metric(name), interfaces.Metric)
-    assert isinstance(FixedK(10), interfaces.NeighbourRule)
-    for name in SAMPLERS:
-        assert isinstance(SAMPLERS[name](space, space.validity(), np.random.default_rng(0)), interfaces.Sampler)
+        assert checker.kind == kind and checker.label
+        v, w = checker.check(free[ia], free[ib]), checker.check_indexed(free, ia, ib)
+        assert np.array_equal(v.ok, w.ok) and np.array_equal(v.blocked_by, w.blocked_by)
+        assert np.array_equal(v.ok, v.blocked_by == FREE)
+        verdicts[kind] = v.ok
+    assert verdicts["nodes-only"].all() and not verdicts[space.edge_checks[0]].all()  # the certified check rejects
+    # Metric: the k nearest under the metric's own distance, by brute force.
+    for metric_name in space.metrics:
+        m = space.metric(metric_name)
+        emb = m.embed(free)
+        dist, idx = m.knn(m.tree(emb), emb[:20], 5)
+        brute = m.distance(emb[:20, None], emb[None])
+        assert np.allclose(dist, np.sort(brute, axis=1)[:, :5], rtol=1e-12, atol=1e-15)
+        assert np.allclose(np.take_along_axis(brute, idx, axis=1), dist, rtol=1e-12, atol=1e-15)
+    # NeighbourRule: the paper's fixed k whatever the size.
+    assert FixedK(10).k_for(50) == FixedK(10).k_for(50_000) == 10
+    # Sampler: n valid states, each with the index of its candidate in the stream, ascending.
+    for sampler in SAMPLERS:
+        got, index = SAMPLERS[sampler](space, validity, np.random.default_rng(0)).sample(50)
+        assert got.shape == (50, space.dim) and validity.valid(got).all()
+        assert index.shape == (50,) and index[0] >= 0 and np.all(np.diff(index) > 0)
 
 
 def test_edge_checkers_own_their_labels_and_default_step():

@@ -147,10 +147,9 @@ def test_joint_space_rows_compare_cost_with_the_grid_reference(tmp_path):
     assert (joint["optimum_unit"], joint["optimum_kind"]) == ("rad", "grid upper bound")
     scenario = load_scenario("circles").for_whole_arm()
     result = plan(scenario, 60, 10, seed=int(joint["seed"]), space="joint")
-    assert result.found == joint["found"]
-    if result.found:
-        assert result.cost == joint["cost"] and result.length_m == joint["length_m"]
-        assert joint["ratio"] == joint["cost"] / joint["optimum"]
+    assert result.found and joint["found"]  # 60 samples find a whole-arm path with this seed
+    assert result.cost == joint["cost"] and result.length_m == joint["length_m"]
+    assert joint["ratio"] == joint["cost"] / joint["optimum"]
 
 
 def test_uses_passage_asks_the_scenario_passage_about_the_hand_path():

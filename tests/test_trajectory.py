@@ -193,8 +193,7 @@ def test_shortcut_is_free_no_longer_and_keeps_the_ends():
     for sc in (CIRCLES, SQUARES):
         for seed in range(5):
             r = scara.plan(sc, 300, seed=seed)
-            if not r.found:
-                continue
+            assert r.found  # 300 samples find a path on both paper maps, for every one of these seeds
             short = shortcut(r.path, sc)
             assert np.array_equal(short[0], r.path[0]) and np.array_equal(short[-1], r.path[-1])
             assert np.all(scara.geometry.segments.segments_free(short[:-1], short[1:], sc.obstacles, sc.arm))

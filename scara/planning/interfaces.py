@@ -249,5 +249,6 @@ class Sampler(Protocol):
 
     name: str
 
-    def sample(self, n: int) -> tuple[np.ndarray, int]:
-        """``n`` valid states (n, d), and the number of candidates drawn up to the n-th valid one."""
+    def sample(self, n: int) -> tuple[np.ndarray, np.ndarray]:
+        """``n`` valid states (n, d), and the index (n,) of the candidate that gave each in the sampler's stream,
+        ascending (the number of candidates drawn up to the n-th valid one is the last index plus one)."""
