@@ -45,8 +45,14 @@
 # --out results/convergence_full_runs.parquet` (or `--scheduler tcp://HOST:8786`
 # for a Dask cluster), then this notebook with
 # `SCARA_SWEEP_SPEC=data/sweeps/convergence_full.toml`. The runs are kept in
-# `results/<spec>_runs.parquet` (and `.csv`); a rerun resumes and skips the
-# runs already there. Seeds: each run's seed is spawned from one
+# `results/<spec>_runs.parquet` (and `.csv`), committed; a rerun resumes and
+# skips the runs already there, so `make reproduce` runs only the runs that
+# file lacks (none: delete it to run the whole sweep anew), and `make test`,
+# which writes into a scratch folder, starts from a copy of it
+# (`scara.replication.convergence.resume_path`). Rows that are not runs of
+# the spec (another seed, another grid) are dropped and run again.
+# `tests/test_convergence.py` replans a random sample of the committed runs
+# and checks that they are the same bits, the timings aside. Seeds: each run's seed is spawned from one
 # `numpy.random.SeedSequence` by its position in the grid; every planner of a
 # cell gets the same seed, so the three planners are compared on the same
 # samples. Timings depend on the machine: the cells that show them are
@@ -56,13 +62,13 @@
 import pandas as pd
 
 from scara.plots.convergence import convergence_figure, passage_figure, time_figure
-from scara.replication.convergence import (first_within, lazy_twins, paper_claim, passage_table, runs_path, slopes,
+from scara.replication.convergence import (first_within, lazy_twins, paper_claim, passage_table, resume_path, slopes,
                                            spec_path, summary)
 from scara.replication.experiments import save_figure, save_table
 from scara.study.sweep import load_spec, run_sweep
 
 SPEC = spec_path()
-runs = run_sweep(load_spec(SPEC), jobs=2, out=runs_path(SPEC), progress=False)
+runs = run_sweep(load_spec(SPEC), jobs=2, out=resume_path(SPEC), progress=False)
 table = summary(runs)
 print(f"{SPEC.name}: {len(runs)} runs, {int(runs['found'].sum())} found a path; {len(table)} cells")
 print(runs.groupby(["space", "map"]).size().to_string())

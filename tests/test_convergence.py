@@ -5,8 +5,12 @@ import math
 
 import numpy as np
 import pandas as pd
+import pytest
 
-from scara.replication.convergence import first_within, paper_claim, passage_table, slopes, summary
+from scara.paths import RESULTS
+from scara.replication.convergence import (DEFAULT_SPEC, first_within, paper_claim, passage_table, resume_path, runs_path,
+                                           slopes, summary)
+from scara.study.sweep import KEY_COLUMNS, load_spec, make_table, optimum, read_table, run_one
 
 
 def synthetic_runs(seed=0):
@@ -78,3 +82,55 @@ def test_passage_table_counts_found_paths_only():
     assert row["success_pct"] == 90.0
     found = [r for r in range(3, 30)]
     assert math.isclose(row["through_passage_pct"], 100 * sum(r % 2 for r in found) / len(found))
+
+
+# ---- the committed runs of notebook 08 ------------------------------------------------------------------
+
+#: Rows of the committed sweep replanned: at least 30, drawn at random (this seed) among the cheap ones, n <= 300.
+SAMPLE_ROWS, SAMPLE_SEED, SAMPLE_MAX_N = 32, 20260, 300
+
+
+@pytest.fixture(scope="module")
+def committed_sweep():
+    """The spec notebook 08 runs and its committed runs, ``results/convergence_runs.parquet``."""
+    spec = load_spec(DEFAULT_SPEC)
+    table = read_table(RESULTS / runs_path(DEFAULT_SPEC).name)
+    assert table is not None, "results/convergence_runs.parquet is missing: run make reproduce"
+    return spec, table
+
+
+def test_the_committed_runs_are_the_whole_sweep_of_the_spec(committed_sweep):
+    spec, table = committed_sweep
+    keys = [run.key for run in spec.runs()]
+    assert list(zip(*(table[c].tolist() for c in KEY_COLUMNS))) == keys  # every run once, in grid order
+
+
+def test_a_random_sample_of_the_committed_runs_replans_to_the_same_bits(committed_sweep):
+    """Notebook 08 reads these runs instead of planning them: each sampled row, planned again, is the same bits
+    (but for the timings). If this fails the code has changed what a run gives: delete
+    results/convergence_runs.parquet and run make reproduce."""
+    spec, table = committed_sweep
+    runs = {run.key: run for run in spec.runs()}
+    cheap = table[table["n"] <= SAMPLE_MAX_N]
+    sample = cheap.iloc[np.sort(np.random.default_rng(SAMPLE_SEED).choice(len(cheap), SAMPLE_ROWS, replace=False))]
+    picked = [runs[key] for key in zip(*(sample[c].tolist() for c in KEY_COLUMNS))]
+    assert {r.space for r in picked} == {"hand", "joint"}  # both spaces, hence both optimum oracles, are checked
+    # One optimum per map and space (the grid reference takes seconds; the sweep computes it once per grid).
+    bests = {(r.map, r.space): optimum(spec.scenarios[r.map_index], r.space) for r in picked}
+    again = make_table([run_one(r, spec.scenarios[r.map_index], bests[r.map, r.space]) for r in picked])
+    timings = [c for c in table.columns if c.startswith("seconds")]
+    pd.testing.assert_frame_equal(again.drop(columns=timings), sample.drop(columns=timings).reset_index(drop=True),
+                                  check_exact=True)
+
+
+def test_the_notebook_resumes_from_a_copy_of_the_committed_runs(tmp_path, monkeypatch):
+    committed = tmp_path / "committed"
+    committed.mkdir()
+    (committed / "convergence_runs.parquet").write_bytes(b"the committed runs")
+    monkeypatch.setenv("SCARA_RESULTS_DIR", str(tmp_path / "scratch"))
+    out = resume_path(DEFAULT_SPEC, committed)
+    assert out == tmp_path / "scratch" / "convergence_runs.parquet" and out.read_bytes() == b"the committed runs"
+    out.write_bytes(b"runs of this folder")
+    assert resume_path(DEFAULT_SPEC, committed).read_bytes() == b"runs of this folder"  # what is there is kept
+    monkeypatch.setenv("SCARA_RESULTS_DIR", str(committed))
+    assert resume_path(DEFAULT_SPEC, committed) == committed / "convergence_runs.parquet"  # make reproduce's case

@@ -24,12 +24,13 @@ optimum, so a ratio there may fall a little below 1), ``seconds``,
 from __future__ import annotations
 
 import os
+import shutil
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from ..paths import ROOT, results_dir
+from ..paths import RESULTS, ROOT, results_dir
 from ..planning.spaces import space_class
 
 #: The spec notebook 08 runs: ``make reproduce``'s size; ``SCARA_SWEEP_SPEC`` names another (the full study).
@@ -45,6 +46,27 @@ def spec_path() -> Path:
 def runs_path(spec: Path) -> Path:
     """Where notebook 08 keeps a spec's runs: ``results/<spec stem>_runs.parquet`` (and ``.csv``)."""
     return results_dir() / f"{Path(spec).stem}_runs.parquet"
+
+
+def resume_path(spec: Path, committed: Path = RESULTS) -> Path:
+    """:func:`runs_path`, the file notebook 08's sweep resumes from and writes, started from the committed runs.
+
+    ``make reproduce`` writes into ``results/``, where the committed runs
+    are: the sweep resumes from them and runs only what they lack (none if
+    they are the spec's whole sweep; delete the file to run it anew).
+    ``make test`` writes into a scratch folder (``SCARA_RESULTS_DIR``): if
+    that holds no runs of the spec yet, the committed file of the same name
+    in ``committed`` is copied there first, so that the notebook resumes from
+    the same runs. Either way :func:`scara.study.sweep.run_sweep` keeps only
+    the rows whose key columns (the seed included) are runs of the spec, and
+    runs the rest. That the committed rows are what the code gives is tested
+    on a random sample of them (``tests/test_convergence.py``).
+    """
+    out = runs_path(spec)
+    source = Path(committed) / out.name
+    if not out.exists() and source.is_file():
+        shutil.copyfile(source, out)
+    return out
 
 CELL = ["map", "space", "planner", "sampler", "n"]
 LINE = ["map", "space", "planner", "sampler"]
