@@ -99,7 +99,7 @@
 
 # %%
 from scara.online.simulate import ONLINE_LIMITS, OnlineSettings
-from scara.online.study import episode_table, share_table
+from scara.online.study import share_table
 from scara.plots.online import clearance_figure, motion_time_figure, update_histogram
 from scara.replication import online
 from scara.replication.experiments import save_figure, save_table
@@ -256,11 +256,18 @@ summary[["case", "online_s", "frozen_s", "delay_s", "wait_s", "evasions"]].round
 # roadmap per map; the planner assumes each episode's fastest circle's
 # speed. The whole table (Parquet and CSV, one row per episode) is
 # `results/online_episodes.*`; the shares per set, `results/online_shares.*`.
-# The episodes take a few minutes on two cores.
+#
+# **The episode tables are committed.** They take a few minutes on two
+# cores, so `online.episode_runs` reads each committed table
+# (`results/<table>.parquet`) when it was made with the same arguments,
+# which the Parquet file records, and runs it otherwise: `make reproduce`
+# runs a table again only when its arguments change or its file is deleted,
+# and `make test` reads the committed ones (writing its copies into a
+# scratch folder). `tests/test_online.py` replans a random sample of the
+# committed rows and checks that they are the same bits, the timings aside.
 
 # %% tags=["nbval-ignore-output"]
-episodes = episode_table(episodes=online.EPISODES, jobs=2, progress=True)
-online.save_episodes(episodes, "online_episodes")
+episodes = online.episode_runs("online_episodes", episodes=online.EPISODES, jobs=2, progress=True)
 shares = share_table(episodes)
 save_table(shares, "online_shares")
 
@@ -324,14 +331,16 @@ online.timing_summary(episodes).round(3)
 # ## A slower arm cannot always get out of the way
 #
 # The same random episodes, 20 per map at 0.3 m/s, with the hand limited to
-# the offline timing's 0.25 m/s and 1 m/s² (notebooks 3-4) instead of the
+# the offline timing's 0.25 m/s and 1 m/s² (notebook 3) instead of the
 # online 1 m/s and 4 m/s². A rest-to-rest quintic averages at most
 # 1/1.875 of its peak speed, so this arm covers ground at 0.13 m/s at best,
 # less than half the circles' top speed: it cannot outrun them, only wait
-# for them to pass. `results/online_slow_arm.*`.
+# for them to pass. `results/online_slow_arm.*` (the shares) and
+# `results/online_slow_arm_episodes.*`.
 
 # %% tags=["nbval-ignore-output"]
-slow = episode_table(speeds_mps=(0.3,), episodes=online.SLOW_EPISODES, settings=online.SLOW_ARM, jobs=2)
+slow = online.episode_runs("online_slow_arm_episodes", speeds_mps=(0.3,), episodes=online.SLOW_EPISODES,
+                          settings=online.SLOW_ARM, jobs=2)
 slow_shares = share_table(slow)
 save_table(slow_shares, "online_slow_arm")
 
@@ -369,8 +378,8 @@ online.standing_contacts(slow).round(3)
 # `results/online_joint.*` (the shares) and `results/online_joint_episodes.*`.
 
 # %% tags=["nbval-ignore-output"]
-joint = episode_table(speeds_mps=(0.3,), episodes=online.JOINT_EPISODES, space="joint", jobs=2)
-online.save_episodes(joint, "online_joint_episodes")
+joint = online.episode_runs("online_joint_episodes", speeds_mps=(0.3,), episodes=online.JOINT_EPISODES, space="joint",
+                           jobs=2)
 joint_shares = share_table(joint)
 save_table(joint_shares, "online_joint")
 

@@ -14,8 +14,10 @@ from __future__ import annotations
 import dataclasses
 import math
 
+import joblib
 import networkx as nx
 import numpy as np
+import pandas as pd
 import pytest
 import shapely
 from hypothesis import given, settings, strategies as st
@@ -29,7 +31,9 @@ from scara.motion.scaling import quintic, quintic_durations, quintic_durations_p
 from scara.online.simulate import ONLINE_LIMITS, OnlineSettings, build_online, passive_safe, run_episode, simulate
 from scara.world.moving import MovingObstacle
 from scara.online.study import TIMING_COLUMNS, episode_table
+from scara.paths import RESULTS
 from scara.planning.prm import plan
+from scara.replication import online
 from scara.world.scenario import load_scenario
 from shapely_oracle import obstacle_shape
 
@@ -492,6 +496,59 @@ def test_episode_table_does_not_depend_on_workers():
     # another set of seeds: episodes 2 and 3 again, the same rows
     later = episode_table(jobs=1, first=2, **(kw | {"episodes": 2})).drop(columns=list(TIMING_COLUMNS))
     assert later["episode"].tolist() == [2, 3] and later.equals(one.iloc[2:].reset_index(drop=True))
+
+
+# ---- the committed episode tables of notebook 10 -------------------------------------------------------------------
+
+#: The committed tables notebook 10 reads (scara.replication.online.episode_runs) and the arguments it asks for.
+COMMITTED_TABLES = {
+    "online_episodes": dict(episodes=online.EPISODES),
+    "online_slow_arm_episodes": dict(speeds_mps=(0.3,), episodes=online.SLOW_EPISODES, settings=online.SLOW_ARM),
+    "online_joint_episodes": dict(speeds_mps=(0.3,), episodes=online.JOINT_EPISODES, space="joint"),
+}
+#: The rows replanned from each table (30 in the hand space; an episode of the whole arm takes seconds), drawn at random
+#: (this seed) among the table's episodes of at most its median number of ticks.
+SAMPLE = {"online_episodes": 26, "online_slow_arm_episodes": 4, "online_joint_episodes": 2}
+SAMPLE_SEED = 20261
+
+
+@pytest.fixture(scope="module")
+def committed_episodes():
+    return {stem: pd.read_parquet(RESULTS / f"{stem}.parquet") for stem in COMMITTED_TABLES}
+
+
+def test_the_committed_episode_tables_are_the_ones_the_notebook_asks_for(committed_episodes):
+    for stem, table in committed_episodes.items():
+        args = online.recorded_arguments(table)
+        assert args == online.table_arguments(**COMMITTED_TABLES[stem]), stem
+        rows = [(m, v, e) for m in args["maps"] for v in args["speeds_mps"]
+                for e in range(args["first"], args["first"] + args["episodes"])]
+        assert list(zip(table["map"], table["speed_max_mps"], table["episode"])) == rows, stem
+        assert (table["space"] == args["space"]).all()
+
+
+def _replanned(row, args) -> pd.DataFrame:
+    """The row's episode run again: :func:`episode_table` of its table's recorded arguments, for that episode only."""
+    return episode_table(maps=(row["map"],), speeds_mps=(row["speed_max_mps"],), episodes=1, first=int(row["episode"]),
+                         space=args["space"], settings=OnlineSettings(**args["settings"]), n=args["n"],
+                         seed=args["seed"])
+
+
+def test_a_random_sample_of_the_committed_episodes_replans_to_the_same_bits(committed_episodes):
+    """Notebook 10 reads these tables instead of running them: each sampled row, run again, is the same bits (but for
+    the timings). If this fails the code has changed what an episode gives: delete results/online_*episodes.parquet
+    and run make reproduce."""
+    rng = np.random.default_rng(SAMPLE_SEED)
+    picked = []
+    for stem, table in committed_episodes.items():
+        pool = table[table["ticks"] <= table["ticks"].median()]
+        picked.append(pool.iloc[np.sort(rng.choice(len(pool), SAMPLE[stem], replace=False))].assign(stem=stem))
+    sample = pd.concat(picked)
+    args = {stem: online.recorded_arguments(t) for stem, t in committed_episodes.items()}
+    again = joblib.Parallel(n_jobs=2)(joblib.delayed(_replanned)(row, args[row["stem"]]) for _, row in sample.iterrows())
+    timings = list(TIMING_COLUMNS)
+    pd.testing.assert_frame_equal(pd.concat(again, ignore_index=True).drop(columns=timings),
+                                  sample.drop(columns=timings + ["stem"]).reset_index(drop=True), check_exact=True)
 
 
 # ---- random episodes and settings ----------------------------------------------------------------------------------

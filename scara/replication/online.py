@@ -4,13 +4,16 @@ The loop itself is :mod:`scara.online` (:func:`scara.online.simulate.simulate`,
 the episode table of :mod:`scara.online.study`). Here: the bundled moving
 scenarios run once each, beside the same scenario with its moving obstacles
 frozen where they are at ``t = 0`` (:func:`scara.online.episodes.frozen`);
-what the notebook tabulates about them; the GIFs; the episode tables saved
-and summed up in words.
+what the notebook tabulates about them; the GIFs; the episode tables, read
+from the committed ones where they are the tables asked for
+(:func:`episode_runs`), saved and summed up in words.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import inspect
+import json
 from pathlib import Path
 
 import numpy as np
@@ -18,8 +21,8 @@ import pandas as pd
 
 from ..online.episodes import frozen
 from ..online.simulate import DEFAULT_SPACE, OnlineSettings, simulate
-from ..online.study import TIMING_COLUMNS, holds_base
-from ..paths import results_dir
+from ..online.study import TIMING_COLUMNS, episode_table, holds_base
+from ..paths import RESULTS, results_dir
 from ..world.scenario import load_scenario
 
 #: The bundled scenarios with moving obstacles, and the spaces each is run in.
@@ -29,7 +32,7 @@ ROADMAP_N, ROADMAP_SEED = 1000, 0
 #: The episode tables: episodes per map and speed set (hand space); the slow arm's; the joint space's (a glimpse:
 #: a joint episode takes about 6 s, and the notebook's budget is a few minutes).
 EPISODES, SLOW_EPISODES, JOINT_EPISODES = 100, 20, 10
-#: The offline timing's hand limits (notebooks 3-4: 0.25 m/s, 1 m/s^2), slower than the obstacles.
+#: The offline timing's hand limits (notebook 3: 0.25 m/s, 1 m/s^2), slower than the obstacles.
 SLOW_ARM = OnlineSettings(speed_max=0.25, accel_max=1.0)
 #: The columns of :func:`case_table` that hold timings (they differ from run to run).
 CASE_TIMING_COLUMNS = ("update_p50_ms", "update_p99_ms", "update_max_ms", "lookup_p50_ms", "recheck_p50_ms",
@@ -142,11 +145,60 @@ def write_gifs(cases, out_dir=None, **options) -> pd.DataFrame:
 
 
 def save_episodes(table: pd.DataFrame, stem: str) -> str:
-    """Write ``results/<stem>.parquet`` and ``results/<stem>.csv``; return the stem."""
+    """Write ``results/<stem>.parquet`` and ``results/<stem>.csv``; return the stem.
+
+    The Parquet file keeps ``table.attrs`` (:func:`episode_runs` records there the arguments the table was made with).
+    """
     out = results_dir()
     table.to_parquet(out / f"{stem}.parquet", index=False)
     table.to_csv(out / f"{stem}.csv", index=False)
     return stem
+
+
+#: The key of ``DataFrame.attrs`` (kept in the Parquet file) under which :func:`episode_runs` records the arguments.
+ARGUMENTS_KEY = "episode_table"
+
+
+def table_arguments(**arguments) -> dict:
+    """The arguments of :func:`scara.online.study.episode_table` that decide its rows, defaults filled in, as JSON
+    values: ``settings`` as its fields (the defaults' where None); without ``jobs`` and ``progress``, which change
+    only how the rows are run (the same bits for any number of workers)."""
+    bound = inspect.signature(episode_table).bind(**arguments)
+    bound.apply_defaults()
+    args = {k: v for k, v in bound.arguments.items() if k not in ("jobs", "progress")}
+    args["settings"] = dataclasses.asdict(args["settings"] or OnlineSettings())
+    return json.loads(json.dumps(args))  # tuples become lists, as the file gives them back
+
+
+def recorded_arguments(table: pd.DataFrame) -> dict | None:
+    """The arguments an episode table was made with (:func:`table_arguments`), as recorded in it; None if not."""
+    text = table.attrs.get(ARGUMENTS_KEY)
+    return None if text is None else json.loads(text)
+
+
+def episode_runs(stem: str, committed: Path = RESULTS, **arguments) -> pd.DataFrame:
+    """:func:`scara.online.study.episode_table` of ``arguments``, read from the committed table if it is that one.
+
+    ``committed/<stem>.parquet`` (the repository's ``results/``) is read if
+    it records the same :func:`table_arguments`; else the table is run. Either
+    way it is saved as ``results/<stem>.*`` (:func:`save_episodes`; under
+    ``make test`` a scratch folder), with its arguments recorded in the
+    Parquet file. So ``make reproduce`` runs a table only when its arguments
+    change or its file is deleted. That the committed rows are what the code
+    gives is tested on a random sample of them (``tests/test_online.py``).
+    """
+    wanted = table_arguments(**arguments)
+    source = Path(committed) / f"{stem}.parquet"
+    if source.is_file():
+        table = pd.read_parquet(source)
+        if recorded_arguments(table) == wanted:
+            if results_dir().resolve() != Path(committed).resolve():
+                save_episodes(table, stem)
+            return table
+    table = episode_table(**arguments)
+    table.attrs[ARGUMENTS_KEY] = json.dumps(wanted, sort_keys=True)
+    save_episodes(table, stem)
+    return table
 
 
 def without_timings(table: pd.DataFrame) -> pd.DataFrame:
