@@ -258,7 +258,9 @@ def test_sweeps_base_agrees_with_dense_sampling_of_the_motion():
     """An obstacle over the base (grown by the link radius) at some instant in [0, t_max], sampled densely (shapely:
     the base moved back by the obstacle's displacement, against its shape at t = 0), against the closed form: both
     motion kinds, waypoints that start late or end after t_max, circles and rotated rectangles, a link radius.
-    Cases within 2 mm of the boundary are left out; both verdicts must occur."""
+    Cases within 2 mm of the boundary are left out; both verdicts must occur. The samples lie at most 0.5 mm of the
+    obstacle's travel apart (its top speed over the time step), so the sampled least distance is within 0.25 mm of the
+    true one, well inside the 2 mm left out."""
     whole = load_scenario("circles").for_whole_arm()
     base = np.array(whole.arm.base_xy_m)
     rng = np.random.default_rng(17)
@@ -277,7 +279,7 @@ def test_sweeps_base_agrees_with_dense_sampling_of_the_motion():
             times = times - times[0] + float(rng.uniform(0.0, 3.0))
             pts = centre + np.vstack([[0.0, 0.0], rng.uniform(-0.6, 0.6, (len(times) - 1, 2))])
             m = MovingObstacle(ob, "waypoints", times_s=tuple(times), anchors_m=tuple(map(tuple, pts)))
-        t = np.linspace(0.0, t_max, 40001)
+        t = np.linspace(0.0, t_max, max(2, math.ceil(m.max_speed_mps * t_max / 5e-4)) + 1)
         back = shapely.points(base - (m.anchor_at(t) - m.anchor_at(0.0)))
         shape = obstacle_shape(ob)
         d = np.where(shapely.contains(shape, back), -1.0, shapely.distance(back, shape))

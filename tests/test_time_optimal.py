@@ -330,8 +330,8 @@ def test_forward_dynamics_under_the_torques_reproduces_the_motion(gravity):
     """As for the quintic (tests/test_trajectory.py): integrate ``q'' = M^-1 (tau(t) - C q' - G)`` edge by edge from
     the planned state at rest at each corner. ``q''`` jumps at TOPP-RA's grid points, so the integration restarts at
     each of them too (from the integrated state, not the planned one). One edge: one integration of about 200
-    evaluations per grid interval."""
-    traj = time_path([[0.25, 0.55], [0.42, 0.62]], ARM, gravity=gravity, timing="optimal")
+    evaluations per grid interval; a short edge (5 cm), so that its grid has few intervals."""
+    traj = time_path([[0.25, 0.55], [0.30, 0.57]], ARM, gravity=gravity, timing="optimal")
     sc = traj.scaling
 
     def rhs(t, x):
