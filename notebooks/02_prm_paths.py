@@ -105,6 +105,7 @@ exact = rates.query("edge_check == 'exact'")
 assert (exact["colliding"] == 0).all() and (exact["shorter_than_optimum"] == 0).all()
 unchecked = rates.query("edge_check == 'nodes-only'")
 assert (unchecked["colliding"] > 0).all()  # at both sample counts, on both maps
+assert (rates.query("edge_check == 'discrete 5 cm'")["colliding"] > 0).all()  # the 5 cm check misses some too
 print(f"over {len(RATE_SEEDS)} seeds: exact edges never collide; nodes-only edges collide in "
       f"{unchecked['colliding_%'].min():.0f}% to {unchecked['colliding_%'].max():.0f}% of the runs")
 
