@@ -12,12 +12,12 @@
 # ---
 
 # %% [markdown]
-# # 3. Joint motion and torques, circles map (paper Figs. 8-11)
+# # 3. Joint motion and torques, circles and squares maps (paper Figs. 8-15)
 #
-# From the collision-free 100-point path of Fig. 4 (the figure run of
-# notebook 2: exact edges, seed `FIGURE_SEED`, the direct start-goal edge
-# tried first as by default and blocked by the obstacles), as in the paper. The paper
-# does not say how it times the path; our choice (`scara.motion`):
+# From the collision-free 100-point paths of Figs. 4 and 6 (the figure runs
+# of notebook 2: exact edges, seed `FIGURE_SEED`, the direct start-goal edge
+# tried first as by default and blocked by the obstacles), as in the paper.
+# The paper does not say how it times the path; our choice (`scara.motion`):
 #
 # * the hand follows the planned polyline exactly, by inverse kinematics at
 #   every instant (elbow branch "down", `q2 >= 0`, the arccos branch of
@@ -33,6 +33,11 @@
 # from the point-mass model of eqs. (4)-(5) (m1 at the elbow, m2 at the hand)
 # under the published vertical gravity and, beside it, a real SCARA's
 # horizontal plane.
+#
+# One back-end call per map, `motion_page(scenario)`
+# (`scara.replication.experiments`): the figure run, its motion, the checks
+# it reports about itself and its torque peaks. The circles map first
+# (Figs. 8-11), then the squares map (Figs. 12-15).
 
 # %%
 import matplotlib.pyplot as plt
@@ -42,15 +47,19 @@ from scara.motion.trajectory import HAND_ACCEL_MAX_MPS2, HAND_SPEED_MAX_MPS
 from scara.plots.maps import motion_figures
 from scara.replication.experiments import FIGURE_SEED, max_end_rate, motion_page, save_figure, save_table
 
-page = motion_page(scara.load_scenario("circles"), n=100, seed=FIGURE_SEED)  # figure run, motion, report, peaks
-print(f"path: {len(page.result.path)} waypoints, {page.result.length_m:.5f} m; timed for "
-      f"{page.trajectory.duration_s:.4f} s with the hand limited to {HAND_SPEED_MAX_MPS} m/s and "
-      f"{HAND_ACCEL_MAX_MPS2} m/s^2")
+pages = {name: motion_page(scara.load_scenario(name), n=100, seed=FIGURE_SEED) for name in ("circles", "squares")}
+for name, page in pages.items():
+    print(f"{name}: path {len(page.result.path)} waypoints, {page.result.length_m:.5f} m; timed for "
+          f"{page.trajectory.duration_s:.4f} s with the hand limited to {HAND_SPEED_MAX_MPS} m/s and "
+          f"{HAND_ACCEL_MAX_MPS2} m/s^2")
 
 # %% [markdown]
-# ## Checks the trajectory reports about itself
+# ## Circles map
+#
+# ### Checks the trajectory reports about itself
 
 # %%
+page = pages["circles"]
 page.report.rounded()
 
 # %%
@@ -62,7 +71,7 @@ assert max_end_rate(page.tables) < 1e-9  # at rest at both ends, under both grav
 assert all(t.notna().all().all() for t in page.tables.values())
 
 # %% [markdown]
-# ## Figures 8-11
+# ### Figures 8-11
 
 # %%
 for name, fig in motion_figures(page.scenario.name, page.tables, first_figure=8).items():
@@ -70,10 +79,58 @@ for name, fig in motion_figures(page.scenario.name, page.tables, first_figure=8)
     plt.show()
 
 # %% [markdown]
-# ## Peaks, under both gravity choices
+# ### Peaks, under both gravity choices
 
 # %%
 save_table(page.peaks.reset_index(names="quantity"), "torque_peaks_circles")
+page.peaks
+
+# %%
+assert (page.peaks.loc["peak |tau1| [N m]", "vertical"] > page.peaks.loc["peak |tau1| [N m]", "horizontal"])
+print(f"gravity accounts for {page.gravity_share_rms_tau1_pct:.1f}% of the RMS torque at joint 1 "
+      f"in the published model")
+
+# %% [markdown]
+# ## Squares map
+#
+# ### Checks the trajectory reports about itself
+
+# %%
+page = pages["squares"]
+page.report.rounded()
+
+# %%
+assert page.report.max_path_deviation_m < 1e-9  # the hand stays on the checked path
+assert page.report.min_obstacle_clearance_m >= 0 and page.report.min_reach_margin_m >= 0
+assert page.report.link_inside_fraction_of_time > 0.3 and page.report.link_inside_max_length_m > 0.2
+assert max_end_rate(page.tables) < 1e-9  # at rest at both ends, under both gravity choices
+assert all(t.notna().all().all() for t in page.tables.values())
+
+# %% [markdown]
+# ### Figures 12-15
+#
+# This figure run's path passes 2.7 mm outside the inner reach circle, where
+# the arm is almost fully folded (q2 near 3.09 rad): the hand moves slowly,
+# but joint 1 must turn fast to follow it, hence the spike near t = 4.2 s in
+# the speeds (6 rad/s), accelerations (54 rad/s^2) and torques. Nothing in
+# the PRM keeps paths away from the reach limits; the exact check only keeps
+# them inside.
+
+# %%
+print(f"closest approach to a reach limit: {1e3 * page.report.min_reach_margin_m:.2f} mm; "
+      f"peak joint 1 speed {page.report.peak_qd_radps[0]:.2f} rad/s")
+assert 0 < page.report.min_reach_margin_m < 0.003 and page.report.peak_qd_radps[0] > 5.0
+
+# %%
+for name, fig in motion_figures(page.scenario.name, page.tables, first_figure=12).items():
+    print("wrote", save_figure(fig, name))
+    plt.show()
+
+# %% [markdown]
+# ### Peaks, under both gravity choices
+
+# %%
+save_table(page.peaks.reset_index(names="quantity"), "torque_peaks_squares")
 page.peaks
 
 # %%

@@ -14,7 +14,7 @@ LOADED = ("import builtins, pathlib, runpy, sys; builtins.display = print; runpy
           "if n.split('.')[0] == 'scara' and getattr(m, '__file__', None))))")
 
 
-@pytest.mark.parametrize("stem", ["01_scenarios", "03_motion_circles"])
+@pytest.mark.parametrize("stem", ["01_scenarios", "03_motion"])
 def test_the_modules_a_notebook_loads_are_among_its_parsed_dependencies(stem, tmp_path):
     """Run the notebook's text as a script (its cells in order) and compare what it loaded with what parsing found."""
     env = dict(os.environ, MPLBACKEND="Agg", SCARA_RESULTS_DIR=str(tmp_path))

@@ -17,20 +17,20 @@ FIGURES = [
     ("Fig. 5", "PRM path, circles, 1000 points", "fig05_prm_circles_n1000.png", "02_prm_paths"),
     ("Fig. 6", "PRM path, squares, 100 points", "fig06_prm_squares_n100.png", "02_prm_paths"),
     ("Fig. 7", "PRM path, squares, 1000 points", "fig07_prm_squares_n1000.png", "02_prm_paths"),
-    ("Fig. 8", "joint trajectories, circles", "fig08_joint_angles_circles.png", "03_motion_circles"),
-    ("Fig. 9", "joint speeds, circles", "fig09_joint_speeds_circles.png", "03_motion_circles"),
-    ("Fig. 10", "joint accelerations, circles", "fig10_joint_accelerations_circles.png", "03_motion_circles"),
-    ("Fig. 11", "joint torques, circles", "fig11_torques_circles.png", "03_motion_circles"),
-    ("Fig. 12", "joint trajectories, squares", "fig12_joint_angles_squares.png", "04_motion_squares"),
-    ("Fig. 13", "joint speeds, squares", "fig13_joint_speeds_squares.png", "04_motion_squares"),
-    ("Fig. 14", "joint accelerations, squares", "fig14_joint_accelerations_squares.png", "04_motion_squares"),
-    ("Fig. 15", "joint torques, squares", "fig15_torques_squares.png", "04_motion_squares"),
+    ("Fig. 8", "joint trajectories, circles", "fig08_joint_angles_circles.png", "03_motion"),
+    ("Fig. 9", "joint speeds, circles", "fig09_joint_speeds_circles.png", "03_motion"),
+    ("Fig. 10", "joint accelerations, circles", "fig10_joint_accelerations_circles.png", "03_motion"),
+    ("Fig. 11", "joint torques, circles", "fig11_torques_circles.png", "03_motion"),
+    ("Fig. 12", "joint trajectories, squares", "fig12_joint_angles_squares.png", "03_motion"),
+    ("Fig. 13", "joint speeds, squares", "fig13_joint_speeds_squares.png", "03_motion"),
+    ("Fig. 14", "joint accelerations, squares", "fig14_joint_accelerations_squares.png", "03_motion"),
+    ("Fig. 15", "joint torques, squares", "fig15_torques_squares.png", "03_motion"),
 ]
 EXTRA = [
     ("edge checks side by side (exact, discrete 5 cm, nodes-only)", "edge_checks_*.png", "02_prm_paths"),
     ("collision rate of each edge check over 100 seeds", "collision_rates.csv / .md", "02_prm_paths"),
     ("the four figure runs against the paper", "figs04-07_runs.csv / .md", "02_prm_paths"),
-    ("peak and RMS torques, vertical and horizontal gravity", "torque_peaks_*.csv / .md", "03, 04"),
+    ("peak and RMS torques, vertical and horizontal gravity", "torque_peaks_*.csv / .md", "03_motion"),
     ("the discussion's figures and tables", "discussion_*", "06_discussion"),
     ("beyond the paper, the whole arm: links inside obstacles along the hand-only plans, the C-space, the "
      "joint-space plans and motions, the grid reference, the base study", "whole_arm_*", "07_whole_arm"),
@@ -51,7 +51,7 @@ EXTRA = [
     ("online episode tables: 100 random crossing episodes per map and speed set, one row each (Parquet and CSV), "
      "and the shares that reach the goal, wait and are run into", "online_episodes.*, online_shares.*", "10_online"),
     ("online episodes with the offline timing's slower hand limits (0.25 m/s, 1 m/s^2): the arm cannot always "
-     "evade", "online_slow_arm.*", "10_online"),
+     "evade", "online_slow_arm.*, online_slow_arm_episodes.*", "10_online"),
     ("a few online episodes of the whole arm in the joint space", "online_joint.*, online_joint_episodes.*",
      "10_online"),
 ]

@@ -301,12 +301,12 @@ def edge_check_panels(scenario, n: int, seed: int = FIGURE_SEED, exact=None) -> 
     return panels
 
 
-# ---- notebooks 3-4: joint motion and torques (Figs. 8-15) ----------------------------------------
+# ---- notebook 3: joint motion and torques (Figs. 8-15) -------------------------------------------
 
 
 @dataclasses.dataclass(frozen=True)
 class MotionPage:
-    """What notebooks 3 and 4 show for one map: the figure run, its motion, its checks and its peaks.
+    """What notebook 3 shows for each map: the figure run, its motion, its checks and its peaks.
 
     ``tables`` maps each gravity choice to the 1 kHz trajectory table;
     ``report`` is :func:`scara.motion.report` of the vertical-gravity
