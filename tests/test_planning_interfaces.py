@@ -41,7 +41,8 @@ def open_map(**changes) -> Scenario:
 @pytest.mark.parametrize("name", ["hand", "joint"])
 def test_each_space_and_its_parts_do_what_the_protocols_say(name):
     """Every member of the protocols of scara.planning.interfaces called, on both spaces: the shapes, ranges and
-    agreements each promises (an isinstance check of a runtime-checkable protocol only sees the method names)."""
+    agreements each promises (an isinstance check of a runtime-checkable protocol only sees the method names). The
+    Sampler protocol's ``sample`` is tested for every sampler and space in tests/test_samplers.py."""
     space = make_problem(SQUARES, name).space
     rng = np.random.default_rng(0)
     # StateSpace: draws in the box, the unit cube onto it, straight edges from end to end.
@@ -86,11 +87,6 @@ def test_each_space_and_its_parts_do_what_the_protocols_say(name):
         assert np.allclose(np.take_along_axis(brute, idx, axis=1), dist, rtol=1e-12, atol=1e-15)
     # NeighbourRule: the paper's fixed k whatever the size.
     assert FixedK(10).k_for(50) == FixedK(10).k_for(50_000) == 10
-    # Sampler: n valid states, each with the index of its candidate in the stream, ascending.
-    for sampler in SAMPLERS:
-        got, index = SAMPLERS[sampler](space, validity, np.random.default_rng(0)).sample(50)
-        assert got.shape == (50, space.dim) and validity.valid(got).all()
-        assert index.shape == (50,) and index[0] >= 0 and np.all(np.diff(index) > 0)
 
 
 def test_edge_checkers_own_their_labels_and_default_step():

@@ -49,16 +49,6 @@ def test_generator_and_seed_give_the_same_result():
     assert np.array_equal(a.path, b.path) and a.seed == 3 and b.seed is None
 
 
-@pytest.mark.parametrize("sampler", ["uniform", "halton"])
-def test_samples_are_valid_and_exactly_n(sampler):
-    space = CartesianSpace(SQUARES)
-    pts, drawn = sample_free(space, 500, np.random.default_rng(0), sampler)
-    assert pts.shape == (500, 2) and drawn >= 500
-    assert np.all(SQUARES.is_free(pts))
-    again, _ = sample_free(space, 500, np.random.default_rng(0), sampler)
-    assert np.array_equal(pts, again)
-
-
 def test_batched_sampling_equals_one_at_a_time_rejection():
     """Pseudo-code lines 4-8: the kept points are the valid ones of the stream, in order."""
     space = CartesianSpace(CIRCLES)
