@@ -60,7 +60,7 @@ for c in comparisons:
 # ## (a) The hand-only plan, drawn as an arm
 #
 # The paper's plans (n = 1000, exact hand edges, seed `FIGURE_SEED`), timed
-# as in notebooks 3-4 (the hand on the checked polyline, rest at every
+# as in notebook 3 (the hand on the checked polyline, rest at every
 # corner), with the joints by inverse kinematics on either elbow branch.
 # Sampled at 1 kHz: the share of the motion time during which a link meets
 # an obstacle's interior, for each link, and the largest length of link
