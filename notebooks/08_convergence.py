@@ -51,7 +51,7 @@
 # which writes into a scratch folder, starts from a copy of it
 # (`scara.replication.convergence.resume_path`). Rows that are not runs of
 # the spec (another seed, another grid) are dropped and run again.
-# `tests/test_convergence.py` replans a random sample of the committed runs
+# `tests/replication/test_convergence.py` replans a random sample of the committed runs
 # and checks that they are the same bits, the timings aside. Seeds: each run's seed is spawned from one
 # `numpy.random.SeedSequence` by its position in the grid; every planner of a
 # cell gets the same seed, so the three planners are compared on the same

@@ -263,7 +263,7 @@ summary[["case", "online_s", "frozen_s", "delay_s", "wait_s", "evasions"]].round
 # which the Parquet file records, and runs it otherwise: `make reproduce`
 # runs a table again only when its arguments change or its file is deleted,
 # and `make test` reads the committed ones (writing its copies into a
-# scratch folder). `tests/test_online.py` replans a random sample of the
+# scratch folder). `tests/online/test_online.py` replans a random sample of the
 # committed rows and checks that they are the same bits, the timings aside.
 
 # %% tags=["nbval-ignore-output"]

@@ -130,3 +130,12 @@ def test_import_scara_loads_none_of_the_heavy_libraries(name):
     code = f"import sys, scara; print({name!r} in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "False"
+
+
+def test_the_tests_mirror_the_package():
+    """Each folder of tests/ is named for a subpackage of scara (or the benchmark), and the house rules stay at the
+    top: a reader finds a module's tests where the module is."""
+    folders = sorted(p.name for p in (ROOT / "tests").iterdir() if p.is_dir() and not p.name.startswith((".", "_")))
+    packages = {p.name for p in (ROOT / "scara").iterdir() if (p / "__init__.py").is_file()} | {"benchmarks"}
+    assert folders and set(folders) <= packages, sorted(set(folders) - packages)
+    assert not any((ROOT / "tests" / f / "__init__.py").exists() for f in folders)

@@ -17,7 +17,7 @@ root, ``t^(3/2)``, so ``q2'`` goes like ``t^(1/2)`` (finite, zero at the
 start) and ``q2''`` like ``t^(-1/2)``: **unbounded as t -> 0**, and the
 torques with it (an integrable singularity; ``q'`` stays finite). A table
 shows it as a spike at its second sample that grows with the rate (27 rad/s^2
-at 1 kHz, 86 at 10 kHz for the move in ``tests/test_motion_singular.py``,
+at 1 kHz, 86 at 10 kHz for the move in ``tests/motion/test_motion_singular.py``,
 against 3.2 for the same move started 1 mm inside). In the first tens of
 microseconds, where ``|sin q2| < SINGULAR_SIN_Q2``, the hand's distance from
 the circle is below the rounding of its coordinates; there only the

@@ -60,7 +60,7 @@ def resume_path(spec: Path, committed: Path = RESULTS) -> Path:
     the same runs. Either way :func:`scara.study.sweep.run_sweep` keeps only
     the rows whose key columns (the seed included) are runs of the spec, and
     runs the rest. That the committed rows are what the code gives is tested
-    on a random sample of them (``tests/test_convergence.py``).
+    on a random sample of them (``tests/replication/test_convergence.py``).
     """
     out = runs_path(spec)
     source = Path(committed) / out.name

@@ -185,7 +185,7 @@ def episode_runs(stem: str, committed: Path = RESULTS, **arguments) -> pd.DataFr
     ``make test`` a scratch folder), with its arguments recorded in the
     Parquet file. So ``make reproduce`` runs a table only when its arguments
     change or its file is deleted. That the committed rows are what the code
-    gives is tested on a random sample of them (``tests/test_online.py``).
+    gives is tested on a random sample of them (``tests/online/test_online.py``).
     """
     wanted = table_arguments(**arguments)
     source = Path(committed) / f"{stem}.parquet"

@@ -43,7 +43,7 @@ made exact:
   path around the left circle and the one around the right; such a base and
   its mirror image then need not tie (7 pairs of 122 clear candidates). All
   of them have margins below half the winner's, so the choice changes
-  neither the winner nor the runners-up (``tests/test_base_placement.py``).
+  neither the winner nor the runners-up (``tests/planning/test_base_placement.py``).
 * **Ties.** Margins within ``TIE_TOL_M = 1e-9`` m of the largest tie; among
   them the smallest x wins, then the smallest y. (The circles map is
   symmetric about x = 0.4 m: (-0.05, 0.4) and (0.85, 0.4) tie, and the
@@ -51,7 +51,7 @@ made exact:
   candidate by applying the same rule again to those not yet ranked.
 
 The rule is ours, not the paper's; it is applied as written, and its result
-is compared with the scenario files by ``tests/test_base_placement.py``.
+is compared with the scenario files by ``tests/planning/test_base_placement.py``.
 """
 
 from __future__ import annotations

@@ -64,7 +64,7 @@ needed: not from a point to another point's tangent point, not between two
 tangent points of different lines. Every path of the graph is free, so none
 is shorter than the optimum; the graph still contains a shortest path; so
 Dijkstra returns exactly the length it returned when every pair of nodes was
-joined (``tests/test_reference.py`` checks this against that all-pairs
+joined (``tests/planning/test_reference.py`` checks this against that all-pairs
 graph on random maps). What changes is the size: ``n`` discs have up to
 ``4 n^2`` tangent points and all pairs of them up to ``8 n^4`` segments,
 while the candidates above number at most ``P^2 / 2 + 2 P n + 2 n^2``

@@ -4,7 +4,7 @@
   on every edge, the arm is on the straight joint-space edges (the short way
   on the torus, across q1 = +-pi and q2 = +-pi), the torques reproduce the
   motion under the forward dynamics (the approach of
-  ``tests/test_trajectory.py``), and bad input is refused by name.
+  ``tests/motion/test_trajectory.py``), and bad input is refused by name.
 * ``link_intrusion`` / ``link_contacts``: against shapely (GEOS) per sample on
   the papers' hand-space plans, against a closed-form sweep of one link
   through a disc, and a motion clear of every obstacle.
@@ -119,7 +119,7 @@ def test_table_has_the_columns_the_hand_by_forward_kinematics_and_check_limits_r
 
 
 def _integrate(traj, gravity, t0, t1, ts):
-    """Forward dynamics under the trajectory's torques from its state at ``t0`` (as tests/test_trajectory.py)."""
+    """Forward dynamics under the trajectory's torques from its state at ``t0`` (as tests/motion/test_trajectory.py)."""
 
     def rhs(t, x):
         tau = traj.torques(np.array([t]))[0]

@@ -228,7 +228,7 @@ def test_horizontal_gravity_needs_no_torque_at_rest():
     [
         (np.empty((0, 2)), {}, ValueError, "at least two points"),
         ([[0.3, 0.4]], {}, ValueError, "at least two points"),
-        # Start equal to goal is a motion of zero duration (tests/test_motion_crashes.py); a duration cannot be met.
+        # Start equal to goal is a motion of zero duration (tests/motion/test_motion_crashes.py); a duration cannot be met.
         ([[0.3, 0.4], [0.3, 0.4]], {"duration_s": 2.0}, ValueError, "duration_s=2.0 cannot be met"),
         ([[0.3, 0.4], [np.nan, 0.4]], {}, ValueError, "non-finite"),
         ([0.3, 0.4, 0.5], {}, ValueError, "shape"),

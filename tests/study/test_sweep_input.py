@@ -22,7 +22,7 @@ from scara.study.runner import Runner, cap_jobs
 from scara.study.sweep import MAX_RUNS, load_spec, run_sweep
 from scara.world.scenario import load_scenario
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 GOOD = {"maps": '["circles"]', "n": "[50]", "seeds": "1"}
 
 

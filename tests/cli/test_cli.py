@@ -3,7 +3,7 @@
 Every case runs in process (``scara.cli.main`` with ``capsys``); a subprocess
 only where it proves something more: the ``python -m scara`` entry point and
 its exit code as the shell sees it (here), a closed pipe and a full disk
-(tests/test_cli_new_user.py).
+(tests/cli/test_cli_new_user.py).
 """
 
 import json

@@ -15,7 +15,7 @@ Each claim against a reference of its own:
   agrees with toppra's own ``ParametrizeConstAccel``, and the vectorised
   torque constraint with toppra's ``JointTorqueConstraint``;
 * the torques reproduce the motion under the forward dynamics (the approach
-  of ``tests/test_trajectory.py``);
+  of ``tests/motion/test_trajectory.py``);
 * where gravity alone needs more torque than the limit, the error names the
   joint, the limit and the place; bad limits are refused by name;
 * random joint and hand paths under random limits (hypothesis) keep every
@@ -327,7 +327,7 @@ def test_the_vectorised_torque_constraint_equals_toppras():
 
 @pytest.mark.parametrize("gravity", GRAVITIES)
 def test_forward_dynamics_under_the_torques_reproduces_the_motion(gravity):
-    """As for the quintic (tests/test_trajectory.py): integrate ``q'' = M^-1 (tau(t) - C q' - G)`` edge by edge from
+    """As for the quintic (tests/motion/test_trajectory.py): integrate ``q'' = M^-1 (tau(t) - C q' - G)`` edge by edge from
     the planned state at rest at each corner. ``q''`` jumps at TOPP-RA's grid points, so the integration restarts at
     each of them too (from the integrated state, not the planned one). One edge: one integration of about 200
     evaluations per grid interval; a short edge (5 cm), so that its grid has few intervals."""

@@ -1,6 +1,6 @@
 """The command line's online episode: ``python -m scara simulate SCENARIO`` (scara.online.simulate).
 
-In process (``scara.cli.main`` with ``capsys``), as tests/test_cli.py. Roadmaps of 300 samples keep it short;
+In process (``scara.cli.main`` with ``capsys``), as tests/cli/test_cli.py. Roadmaps of 300 samples keep it short;
 the properties checked are the episode's own: no contact while the arm moves, one CSV row per tick at 1 / rate,
 and one line with exit code 2 for every bad input.
 """

@@ -10,25 +10,11 @@ from scara.cli import main
 from scara.cli.schema import ANIMATE_KEYS, MOTION_KEYS, PLAN_KEYS, SCHEMAS, SIMULATE_KEYS, SWEEP_KEYS, TRAJECTORY_KEYS
 from scara.paths import ROOT
 
-WALLED = ('name = "walled"\ndescription = "goal enclosed"\nstart = [0.2, 0.5]\ngoal = [0.5, 0.5]\n'
-          '[bounds]\nx = [0.0, 1.0]\ny = [0.0, 1.0]\n[base]\nposition = [0.5, 0.0]\nreason = "test"\n'
-          + "".join(f'[[obstacles]]\ntype = "rectangle"\ncenter = [{cx}, {cy}]\nsize = [{w}, {h}]\n'
-                    for cx, cy, w, h in [(0.5, 0.62, 0.26, 0.02), (0.5, 0.38, 0.26, 0.02), (0.38, 0.5, 0.02, 0.26),
-                                         (0.62, 0.5, 0.02, 0.26)]))
-
-
 def answer(capsys, *args):
     code = main(list(args))
     out, err = capsys.readouterr()
     assert out.count("\n") == 1, (out, err)
     return code, json.loads(out)
-
-
-@pytest.fixture(scope="module")
-def walled(tmp_path_factory):
-    path = tmp_path_factory.mktemp("walled") / "walled.toml"
-    path.write_text(WALLED)
-    return str(path)
 
 
 @pytest.mark.parametrize("command, keys", [("plan", PLAN_KEYS), ("trajectory", TRAJECTORY_KEYS)])
@@ -44,8 +30,8 @@ def test_plan_and_trajectory_keys_with_a_path(capsys, command, keys, space):
 
 
 @pytest.mark.parametrize("command, keys", [("plan", PLAN_KEYS), ("trajectory", TRAJECTORY_KEYS)])
-def test_no_path_has_the_same_keys_with_nulls(capsys, walled, command, keys):
-    code, s = answer(capsys, command, walled, "--n", "200", "--json")
+def test_no_path_has_the_same_keys_with_nulls(capsys, walled_file, command, keys):
+    code, s = answer(capsys, command, walled_file, "--n", "200", "--json")
     assert code == 1 and s["found"] is False
     assert tuple(s) == keys
     for key in ("path", "path_length_m", "cost", "ratio_to_optimal", "configurations_rad", "collides"):

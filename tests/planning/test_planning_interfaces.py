@@ -42,7 +42,7 @@ def open_map(**changes) -> Scenario:
 def test_each_space_and_its_parts_do_what_the_protocols_say(name):
     """Every member of the protocols of scara.planning.interfaces called, on both spaces: the shapes, ranges and
     agreements each promises (an isinstance check of a runtime-checkable protocol only sees the method names). The
-    Sampler protocol's ``sample`` is tested for every sampler and space in tests/test_samplers.py."""
+    Sampler protocol's ``sample`` is tested for every sampler and space in tests/planning/test_samplers.py."""
     space = make_problem(SQUARES, name).space
     rng = np.random.default_rng(0)
     # StateSpace: draws in the box, the unit cube onto it, straight edges from end to end.
