@@ -44,7 +44,7 @@ import pandas as pd
 
 import scara
 from scara.paths import results_dir
-from scara.replication.experiments import FIGURE_SEED, save_figure, save_table
+from scara.replication.experiments import FIGURE_SEED, save_figure, save_figures, save_table
 from scara.plots.whole_arm import (bases_figure, comparison_gifs, cspace_figures, hand_only_figure,
                                    joint_path_figure, motions_figure)
 from scara.replication.whole_arm import (FIGURE_N, compare_spaces, intrusion_table, motion_table, reference_ratios,
@@ -95,7 +95,7 @@ for c in comparisons:
 
 # %%
 for c in comparisons:
-    names = [save_figure(fig, name) for name, fig in cspace_figures(c).items()]
+    names = save_figures(cspace_figures(c))
     plt.show()
     print(f"{c.name}: {', '.join(names)}; the hand-only joint curve lies in C-obstacle cells for "
           f"{100 * c.curve_inside_share():.1f} % of its samples")

@@ -184,6 +184,11 @@ def save_figure(fig, name: str) -> str:
     return name
 
 
+def save_figures(figures: dict) -> list[str]:
+    """Write each ``{name: figure}`` of ``figures`` with :func:`save_figure`; return the names."""
+    return [save_figure(fig, name) for name, fig in figures.items()]
+
+
 def save_table(table: pd.DataFrame, stem: str, floatfmt: str = ".6g") -> str:
     """Write ``results/<stem>.csv`` and ``results/<stem>.md``; return the stem."""
     out = results_dir()

@@ -240,7 +240,8 @@ def test_a_plot_name_ending_in_upper_case_png_is_written_as_png(capsys, tmp_path
 
 def test_too_few_samples_per_edge_is_exit_2(capsys, tmp_path):
     csv = tmp_path / "t.csv"
-    msg = one_error_line(*cli(capsys, "trajectory", "circles", "--rate", "1e-9", "--csv", str(csv)))
+    msg = one_error_line(*cli(capsys, "trajectory", "circles", "--n", "100", "--rate", "1e-9", "--csv",
+                              str(csv)))
     assert msg.startswith("--rate: rate_hz=1e-09 Hz puts 4.23e-10 samples on the shortest edge, which lasts ")
     assert msg.endswith(" s; at least 4 are needed for meaningful peaks, so rate_hz must be at least 9.462 Hz")
     assert not csv.exists()

@@ -80,7 +80,8 @@ def test_units_are_in_the_key_names():
                 "share_none_active", "active_share", "columns", "frames", "motions", "static_path_found",
                 "moving_obstacles", "reached_goal", "contacts", "contacts_moving", "contacts_standing", "replans",
                 "waited", "evasions", "ticks", "events", "index_entries", "runs", "new_runs", "read_runs",
-                "link_inside_fraction_of_time", "fps"}
+                "link_inside_fraction_of_time", "fps", "speed_bound_exceeded_by", "warnings",
+                "contacts_between_ticks"}
     units = ("_m", "_s", "_rad", "_hz", "_nm", "_mps", "_ms", "_radps", "_radps2", "_file")
     for key in {key for keys in SCHEMAS.values() for key in keys} - unitless:
         assert key.endswith(units) or any(f"{u}_" in key for u in units), key

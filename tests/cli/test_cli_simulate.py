@@ -94,7 +94,7 @@ def test_human_output(capsys):
     lines = out.splitlines()
     assert lines[0] == "scenario circles_crossing, hand space: 1 moving obstacle, speed bound 0.3 m/s"
     assert any(line.startswith("reached the goal at t = ") for line in lines)
-    assert "contacts while moving: 0 ticks (must be 0, and is: " in out
+    assert "contacts while moving: 0 (must be 0, and is: " in out
     assert "contacts while standing: " in out
     assert "replans: " in out and "waited " in out and "s in all, first at t = " in out and "evasions: " in out
     update = next(line for line in lines if line.startswith("update time per tick: p50 "))

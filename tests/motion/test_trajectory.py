@@ -258,7 +258,7 @@ def test_cli_trajectory_json_and_csv(tmp_path):
     assert csv.read_text().splitlines()[0] == ",".join(COLUMNS)
 
 
-@pytest.mark.parametrize("args, fragment", [(["--duration", "0"], "--duration: must be a positive number"),
+@pytest.mark.parametrize("args, fragment", [(["--duration", "0"], "--duration: must be a positive finite number"),
                                             (["--gravity", "up"], "--gravity: invalid choice")])
 def test_cli_trajectory_bad_arguments(args, fragment):
     p = subprocess.run([sys.executable, "-m", "scara", "trajectory", "circles", *args], capture_output=True, text=True)

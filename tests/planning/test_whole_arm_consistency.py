@@ -113,7 +113,7 @@ def test_cli_no_whole_arm_path_is_exit_1_and_the_hand_path_exit_0(tmp_path, caps
     path.write_text(WALLED_TOML)
     code = main(["plan", str(path), "--space", "joint", "--n", "1000", "--json"])
     s = json.loads(capsys.readouterr().out)
-    assert code == 1 and not s["found"] and s["optimal_length"] is None and s["optimal_unit"] == "rad"
+    assert code == 1 and not s["found"] and s["optimum"] is None and s["optimum_unit"] == "rad"
     code = main(["plan", str(path), "--n", "2000", "--json"])
     s = json.loads(capsys.readouterr().out)
-    assert code == 0 and s["found"] and s["optimal_length"] is not None
+    assert code == 0 and s["found"] and s["optimum"] is not None
