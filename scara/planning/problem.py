@@ -132,7 +132,7 @@ class Problem:
         A roadmap built with an unchecked (``nodes-only``) or coarse
         (``discrete``) edge check can return a path that crosses an obstacle
         between its states; this is the check that says so. The depth [m] is
-        the largest penetration of the body (:meth:`StateSpace.body_penetration`)
+        the largest penetration of the body (the space's ``body_penetration``)
         over states at most :data:`PATH_CHECK_SUBSTEPS`
         times finer than the space's default discrete step along each edge:
         a measure for reports, the verdict being the certified check's.

@@ -160,7 +160,7 @@ ARGUMENTS_KEY = "episode_table"
 
 
 def table_arguments(**arguments) -> dict:
-    """The arguments of :func:`scara.online.study.episode_table` that decide its rows, defaults filled in, as JSON
+    """The arguments of :func:`scara.study.episodes.episode_table` that decide its rows, defaults filled in, as JSON
     values: ``settings`` as its fields (the defaults' where None); without ``jobs`` and ``progress``, which change
     only how the rows are run (the same bits for any number of workers)."""
     bound = inspect.signature(episode_table).bind(**arguments)
@@ -177,7 +177,7 @@ def recorded_arguments(table: pd.DataFrame) -> dict | None:
 
 
 def episode_runs(stem: str, committed: Path = RESULTS, **arguments) -> pd.DataFrame:
-    """:func:`scara.online.study.episode_table` of ``arguments``, read from the committed table if it is that one.
+    """:func:`scara.study.episodes.episode_table` of ``arguments``, read from the committed table if it is that one.
 
     ``committed/<stem>.parquet`` (the repository's ``results/``) is read if
     it records the same :func:`table_arguments`; else the table is run. Either

@@ -251,7 +251,7 @@ def k_in_effect(n: int, k: int, planner: str, space: str) -> int:
     unstarred planners, :meth:`scara.planning.settings.PRMSettings.k_for`), at most ``n``.
 
     The k-nearest queries are clipped to the nodes there
-    (:meth:`scara.planning.metrics.Metric.knn`): a node tries its
+    (:meth:`scara.planning.metrics.MetricSpace.knn`): a node tries its
     ``min(k, n - 1)`` nearest other nodes, the start and the goal their
     ``min(k, n)`` nearest nodes. So ``min(k, n)`` is the least k that plans
     the same as ``k``: a plan with the column's k is the plan of the row.
