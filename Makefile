@@ -30,13 +30,12 @@ RUNS      := $(patsubst notebooks/%.py,$(MADE)/%.done,$(NOTEBOOKS))
 PACKAGE   := $(shell find scara -name '*.py' -not -path '*/__pycache__/*')
 DATA      := $(wildcard data/scenarios/*.toml)
 # Tests run on every core (pytest-xdist); --dist loadfile keeps a file's tests, and a notebook's cells, on one worker.
-# The notebooks go first, the longest jobs, so that the short test files fill in around them.
 WORKERS   := -n auto --dist loadfile
 NBVAL     := --nbval --nbval-sanitize-with notebooks/sanitize.cfg --nbval-current-env
 
 test: $(STAMP)  ## Run the unit and property tests, and strict nbval over the notebooks
 	@tmp=$$(mktemp -d); trap 'rm -rf "$$tmp"' EXIT; \
-	SCARA_RESULTS_DIR=$$tmp $(PY) -m pytest $(WORKERS) $(if $(NOTEBOOKS),$(NBVAL) $(NOTEBOOKS:.py=.ipynb)) tests
+	SCARA_RESULTS_DIR=$$tmp $(PY) -m pytest $(WORKERS) tests $(if $(NOTEBOOKS),$(NBVAL) $(NOTEBOOKS:.py=.ipynb))
 
 reproduce: $(MADE)/results-index.done  ## Run the notebooks whose sources changed (all, the first time), regenerating results/
 	@echo "results/ regenerated: see results/README.md"
