@@ -1,4 +1,4 @@
-"""Input checks that every layer uses (arrays of pairs, positive integers and numbers, seeds), and one index expansion."""
+"""Input checks that every layer uses (arrays of pairs, positive integers, seeds), and one index expansion."""
 
 from __future__ import annotations
 
@@ -101,15 +101,6 @@ def check_positive_int(value, name: str) -> int:
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
         raise ValueError(f"{name} must be a positive integer, got {value!r}")
     return int(value)
-
-
-def check_positive_float(value, name: str) -> float:
-    """``value`` as a float, or a ``ValueError`` naming ``name`` unless it is a finite number > 0 (not a bool)."""
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise TypeError(f"{name} must be a number, got {value!r}")
-    if not (np.isfinite(value) and value > 0):
-        raise ValueError(f"{name} must be a positive finite number, got {value!r}")
-    return float(value)
 
 
 def check_seed(seed, name: str = "seed") -> None:

@@ -17,11 +17,12 @@ from __future__ import annotations
 
 import argparse
 import errno
+import inspect
 import os
 import sys
 from pathlib import Path
 
-from .._arrays import check_positive_float, check_positive_int, check_seed
+from .._arrays import check_positive_int, check_seed, positive_number
 from ..planning.metrics import METRICS
 from ..planning.problem import ELBOWS, make_problem
 from ..planning.prm import PLANNERS
@@ -34,8 +35,10 @@ from .output import Done, UsageError, emit, warning, EXIT_WRITE_FAILED
 #: The planning options' defaults: the library's (:class:`~scara.planning.settings.PRMSettings`,
 #: :func:`~scara.planning.problem.make_problem`). The flags default to None, so that a flag given can be told from
 #: one left out; these fill them in.
+_PROBLEM = inspect.signature(make_problem).parameters
 DEFAULTS = {"n": DEFAULT_N, "k": DEFAULT_K, "seed": 0, "sampler": PRMSettings.sampler, "planner": PRMSettings.planner,
-            "metric": "euclidean", "space": "hand", "elbow": ELBOWS[0]}
+            "metric": _PROBLEM["metric"].default, "space": _PROBLEM["space"].default,
+            "elbow": _PROBLEM["elbow"].default}
 #: The command-line flag of each setting (``SettingsError.field``).
 SETTING_FLAGS = {"n": "--n", "k": "--k", "planner": "--planner", "metric": "--metric", "sampler": "--sampler",
                  "edge_check": "--edge-check", "step": "--step", "elbow": "--elbow", "space": "--space",
@@ -82,7 +85,7 @@ def _typed(parse, check, what: str):
 
 positive_int = _typed(int, check_positive_int, "a positive integer")
 seed_int = _typed(int, check_seed, "an integer >= 0")
-positive_float = _typed(float, check_positive_float, "a positive finite number")
+positive_float = _typed(float, lambda value, name: positive_number(name, value), "a positive finite number")
 
 
 def scenario_help() -> str:
