@@ -23,6 +23,7 @@ stdout and of Ctrl-C.
 from __future__ import annotations
 
 import os
+import signal
 import sys
 
 from ..world.scenario import ScenarioError
@@ -68,9 +69,14 @@ def run() -> int:
     failed write (``/dev/full``) has been reported by :func:`main` in one line
     on stderr. In both cases stdout is pointed at ``/dev/null`` so that the
     interpreter's final flush of what is still buffered cannot fail again
-    ("Exception ignored ..." at shutdown). Ctrl-C gives one line and 130.
+    ("Exception ignored ..." at shutdown). Ctrl-C gives one line and 130: the
+    process ends at once, from the signal handler, without unwinding a
+    computation that compiled code (the KD-tree's threads) may still be
+    using; ``sweep``, which saves what it has done, takes Ctrl-C back as
+    ``KeyboardInterrupt`` (:func:`scara.cli.sweep.run`).
     """
     try:
+        signal.signal(signal.SIGINT, _end_at_once)
         code = main()
         try:
             sys.stdout.flush()
@@ -88,6 +94,11 @@ def run() -> int:
         error("interrupted")
         return EXIT_INTERRUPTED
     return code
+
+
+def _end_at_once(signum, frame) -> None:
+    os.write(sys.stderr.fileno(), f"{PROG}: error: interrupted\n".encode())
+    os._exit(EXIT_INTERRUPTED)
 
 
 def _drop_stdout() -> None:

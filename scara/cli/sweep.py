@@ -10,6 +10,7 @@ how many were new and how many were read back.
 from __future__ import annotations
 
 import os
+import signal
 import time
 from pathlib import Path
 
@@ -43,6 +44,7 @@ def run(args) -> int:
     ``--force``); 3 the table could not be written; 130 interrupted, in one
     line that says what the file holds (run the same command again to resume).
     """
+    signal.signal(signal.SIGINT, signal.default_int_handler)  # Ctrl-C as KeyboardInterrupt: the runs done are saved
     started = False  # has the sweep begun writing --out?
     if args.out is None:
         spec_path = Path(args.spec)
