@@ -62,6 +62,9 @@ class Limits:
     qdd_max: tuple[float, ...] | None = None
     #: Joint torque limit |tau| [N m], joints 1 and 2.
     tau_max: tuple[float, float] | None = None
+    #: Joint jerk limit |q'''| [rad/s^3; m/s^3 for a length axis]: the jerk-limited timing's
+    #: (:mod:`scara.motion.jerk`); the other timings do not take it.
+    qddd_max: tuple[float, ...] | None = None
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):

@@ -211,7 +211,7 @@ def optimal_scaling(path, arm: Arm, elbow: Elbow, gravity: Gravity, limits: Limi
     if limits.qdd_max is None and limits.tau_max is None:
         raise ValueError("limits must include qdd_max or tau_max: with neither, nothing bounds how fast the motion "
                          "can start")
-    _check_axes(path, limits)
+    check_axes(path, limits)
     t_start = time.perf_counter()
     n_pieces = len(path.lengths)
     if n_pieces == 0:
@@ -230,7 +230,7 @@ def optimal_scaling(path, arm: Arm, elbow: Elbow, gravity: Gravity, limits: Limi
     tau_rows = limits.tau_max is not None
     coefficients = torque_coefficients(q, q_s, q_ss, arm, gravity) if tau_rows else None
     if tau_rows:
-        _check_static_torque(coefficients[2], q, pieces, u, arm, limits, path)
+        check_static_torque(coefficients[2], q, pieces, u, arm, limits, path)
     time_units = piece_time_units(q_s * length, coefficients[0] * length if tau_rows else None, limits, pieces,
                                   n_pieces)
 
@@ -262,7 +262,7 @@ def optimal_scaling(path, arm: Arm, elbow: Elbow, gravity: Gravity, limits: Limi
         if ud_n is None or not np.all(np.isfinite(ud_n)):
             raise InfeasibleLimitsError(
                 f"TOPP-RA found no timing of piece {i} of {n_pieces} (return code "
-                f"{problem.problem_data.return_code}) under {_limits_text(limits)}")
+                f"{problem.problem_data.return_code}) under {limits_text(limits)}")
         ud_n = np.array(ud_n, dtype=float)  # toppra's sqrt of the squared speeds: >= 0, or NaN (refused above)
         ud_n[0] = ud_n[-1] = 0.0  # rest at both corners, as asked
         du = np.diff(grid_u)
@@ -271,7 +271,7 @@ def optimal_scaling(path, arm: Arm, elbow: Elbow, gravity: Gravity, limits: Limi
             k = int(np.flatnonzero(moving <= 0.0)[0])
             raise InfeasibleLimitsError(f"the limits allow no motion on piece {i} of {n_pieces} near s = "
                                         f"{grid_u[k] * L:.6g} of {L:.6g} (the path speed is zero there) under "
-                                        f"{_limits_text(limits)}")
+                                        f"{limits_text(limits)}")
         dt = T * (2.0 * du / moving)
         udd_n = (ud_n[1:] ** 2 - ud_n[:-1] ** 2) / (2.0 * du)
         ud, udd = ud_n / T, udd_n / T**2
@@ -330,7 +330,7 @@ def piece_time_units(q_u, a_u, limits: Limits, pieces, n_pieces: int) -> np.ndar
     if len(T) != n_pieces or np.any(bad):
         i = int(np.flatnonzero(bad)[0]) if np.any(bad) else 0
         raise InfeasibleLimitsError(f"no time scale can be set for piece {i} of {n_pieces} under "
-                                    f"{_limits_text(limits)} (its least duration is {T[i]:.3g} s): the limits are "
+                                    f"{limits_text(limits)} (its least duration is {T[i]:.3g} s): the limits are "
                                     f"beyond what double precision can time (a least duration from "
                                     f"{MIN_TIME_UNIT_S:g} s to {1 / MIN_TIME_UNIT_S:g} s)")
     return T
@@ -362,7 +362,7 @@ def _check_grid_limits(ud_n, udd_n, q_u, q_uu, torque, limits: Limits, T: float,
             raise InfeasibleLimitsError(
                 f"the time-optimal timing of piece {piece} of {n_pieces} breaks {name} for joint {j + 1} near "
                 f"s = {grid_s[k]:.6g} of {length:.6g} ({value[k, j] * to_si:.6g} {unit} against "
-                f"{limit[j] * to_si:.6g}): TOPP-RA did not converge under {_limits_text(limits)}, "
+                f"{limit[j] * to_si:.6g}): TOPP-RA did not converge under {limits_text(limits)}, "
                 f"so no timing is returned")
 
 
@@ -394,7 +394,7 @@ def torque_coefficients(q, q_s, q_ss, arm: Arm, gravity: Gravity) -> tuple[np.nd
     return a, b, c
 
 
-def _check_static_torque(static, q, pieces, u, arm, limits, path) -> None:
+def check_static_torque(static, q, pieces, u, arm, limits, path) -> None:
     """``InfeasibleLimitsError`` where holding the arm still (``static`` torque, (N, 2) [N m]) takes more torque than
     the limit: no timing passes there."""
     if limits.tau_max is None:
@@ -413,7 +413,7 @@ def _check_static_torque(static, q, pieces, u, arm, limits, path) -> None:
         f"{abs(static[row, joint]):.4g} N m against gravity: no timing can pass there")
 
 
-def _check_axes(path, limits: Limits) -> None:
+def check_axes(path, limits: Limits) -> None:
     """``ValueError`` unless every limit has one value per axis of ``path``, and a torque limit is asked of the
     planar arm's two axes only (module docstring, "Further axes")."""
     dim = path.vertices.shape[1]
@@ -421,14 +421,14 @@ def _check_axes(path, limits: Limits) -> None:
         raise ValueError(f"limits.tau_max applies to the planar arm's paths (q1, q2) only: the torques are the "
                          f"two-link dynamics', and this path has {dim} axes ({path.unit}); give qd_max and qdd_max "
                          f"only")
-    for name in ("qd_max", "qdd_max"):
+    for name in ("qd_max", "qdd_max", "qddd_max"):
         value = getattr(limits, name)
         if value is not None and len(value) != dim:
             raise ValueError(f"limits.{name} has {len(value)} values for a path of {dim} axes ({path.unit}): give "
                              f"one per axis")
 
 
-def _limits_text(limits: Limits) -> str:
+def limits_text(limits: Limits) -> str:
     return ", ".join(f"{f.name} = {getattr(limits, f.name)}" for f in dataclasses.fields(limits)
                      if getattr(limits, f.name) is not None)
 

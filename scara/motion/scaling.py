@@ -33,10 +33,11 @@ JOINT_SPEED_MAX_RADPS = 1.0
 #: Default limit on each joint's acceleration for a joint-space path [rad/s^2] (likewise).
 JOINT_ACCEL_MAX_RADPS2 = 5.0
 
-#: The timings :func:`scara.motion.trajectory.time_path` offers: this module's quintic, and the
-#: time-optimal one under joint limits (:mod:`scara.motion.optimal`).
-Timing = Literal["quintic", "optimal"]
-TIMINGS = ("quintic", "optimal")
+#: The timings :func:`scara.motion.trajectory.time_path` offers: this module's quintic, the
+#: time-optimal one under joint limits (:mod:`scara.motion.optimal`), and the jerk-limited one
+#: (:mod:`scara.motion.jerk`).
+Timing = Literal["quintic", "optimal", "jerk"]
+TIMINGS = ("quintic", "optimal", "jerk")
 
 #: Peak of ds/dtau and of |d2s/dtau2| for the quintic s(tau) [-].
 _S1_PEAK = 1.875

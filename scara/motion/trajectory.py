@@ -82,6 +82,11 @@ joint speed, acceleration and torque limits allow, by TOPP-RA on the edge's
 exact joint geometry (:mod:`scara.motion.optimal`, which gives the default
 limits and the reasons for them).
 
+**Jerk-limited timing** (``timing="jerk"``): the same rest at every corner and
+the same limits, and a joint jerk limit too, by ruckig's profile of each edge's
+path parameter under bounds that keep every joint within its limits
+(:mod:`scara.motion.jerk`, which proves that they do).
+
 The pieces: a :class:`Trajectory` is a path geometry (:mod:`scara.motion.path`,
 where the hand or the joints go, by arc length) and a time scaling
 (:mod:`scara.motion.scaling`, when it is where) on an arm. A start or goal on
@@ -101,6 +106,7 @@ from ..model.arm import Arm, Elbow
 from ..model.dynamics import GRAVITY_CHOICES, Gravity, inverse_dynamics
 from ._checks import points, positive_number
 from .limits import Limits, check_limits  # noqa: F401  (check_limits: the discussion table names it here)
+from .jerk import DEFAULT_JERK_LIMITS, jerk_scaling
 from .optimal import DEFAULT_LIMITS, optimal_scaling
 from .path import HandPath, PathGeometry, knots
 from .scaling import (HAND_ACCEL_MAX_MPS2, HAND_SPEED_MAX_MPS, JOINT_ACCEL_MAX_RADPS2, JOINT_SPEED_MAX_RADPS,
@@ -316,9 +322,15 @@ def time_path(path, arm: Arm, *, elbow: Elbow = "down", gravity: Gravity = "vert
     20 rad/s^2, 60 and 20 N m), by TOPP-RA (:mod:`scara.motion.optimal`);
     ``duration_s``, ``v_max_mps``, ``a_max_mps2``, ``qd_max_radps`` and
     ``qdd_max_radps2`` are not used (``duration_s`` must be left unset), and
-    ``limits`` is used by this timing only. It raises
+    ``limits`` is used by this timing and the next only. It raises
     :class:`~scara.motion.optimal.InfeasibleLimitsError` (a ``ValueError``)
     where holding the arm still takes more torque than ``tau_max``.
+
+    ``timing="jerk"`` (either kind of path): the same, with the joint jerk
+    limited too (``limits.qddd_max``, default
+    :data:`scara.motion.jerk.DEFAULT_JERK_LIMITS`: the optimal timing's and
+    400 rad/s^3), by ruckig's profile of each edge's path parameter
+    (:mod:`scara.motion.jerk`).
 
     Raises ``ValueError`` naming the argument for fewer than two points,
     non-finite points or a wrong shape, a non-positive, non-finite or boolean
@@ -327,7 +339,7 @@ def time_path(path, arm: Arm, *, elbow: Elbow = "down", gravity: Gravity = "vert
     path (not only a waypoint) is out of the arm's reach.
     """
     _check_timing(timing)
-    limits = _optimal_limits(timing, limits, duration_s)
+    limits = _joint_limits(timing, limits, duration_s)
     geometry = path if isinstance(path, PathGeometry) else HandPath.through(points("path", path))
     _check_model(arm, elbow, gravity)
     quintic_limits = geometry.quintic_limits(v_max_mps=v_max_mps, a_max_mps2=a_max_mps2, qd_max_radps=qd_max_radps,
@@ -340,6 +352,8 @@ def time_path(path, arm: Arm, *, elbow: Elbow = "down", gravity: Gravity = "vert
                          f"coincide), so its trajectory has zero duration; leave duration_s unset")
     if timing == "optimal":
         return Trajectory(geometry, optimal_scaling(geometry, arm, elbow, gravity, limits), arm, elbow, gravity)
+    if timing == "jerk":
+        return Trajectory(geometry, jerk_scaling(geometry, arm, elbow, gravity, limits), arm, elbow, gravity)
     times = geometry.quintic_knot_times(quintic_limits, duration_s)
     if not (np.all(np.isfinite(times)) and np.all(np.diff(times) > 0)):
         given = ", ".join(f"{name}={value!r}" for name, value in quintic_limits.items())
@@ -353,20 +367,24 @@ def _check_timing(timing) -> None:
         raise ValueError(f"timing must be one of {TIMINGS}, got {timing!r}")
 
 
-def _optimal_limits(timing, limits, duration_s) -> Limits | None:
-    """The optimal timing's limits (``DEFAULT_LIMITS`` unless given); ``ValueError`` for what does not apply."""
-    if timing != "optimal":
+def _joint_limits(timing, limits, duration_s) -> Limits | None:
+    """The joint limits of the optimal or the jerk-limited timing (:data:`DEFAULT_LIMITS`,
+    :data:`~scara.motion.jerk.DEFAULT_JERK_LIMITS` unless given); ``ValueError`` for what does not apply."""
+    if timing == "quintic":
         if limits is not None:
-            raise ValueError("limits apply to timing='optimal' only; the quintic timing takes v_max_mps and "
-                             "a_max_mps2 (hand) or qd_max_radps and qdd_max_radps2 (joint space)")
+            raise ValueError("limits apply to timing='optimal' or 'jerk' only; the quintic timing takes v_max_mps "
+                             "and a_max_mps2 (hand) or qd_max_radps and qdd_max_radps2 (joint space)")
         return None
     if duration_s is not None:
-        raise ValueError(f"duration_s={duration_s!r} cannot be combined with timing='optimal', whose duration is "
+        raise ValueError(f"duration_s={duration_s!r} cannot be combined with timing={timing!r}, whose duration is "
                          f"the shortest the limits allow; leave duration_s unset")
     if limits is None:
-        return DEFAULT_LIMITS
+        return DEFAULT_LIMITS if timing == "optimal" else DEFAULT_JERK_LIMITS
     if not isinstance(limits, Limits):
         raise ValueError(f"limits must be a scara.motion.Limits, got {type(limits).__name__}")
+    if timing == "optimal" and limits.qddd_max is not None:
+        raise ValueError("limits.qddd_max (a jerk limit) applies to timing='jerk' only: the time-optimal timing "
+                         "leaves the jerk unbounded")
     return limits
 
 
