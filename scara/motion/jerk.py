@@ -16,45 +16,48 @@ target states*, RSS 2021): the time-optimal such motion, made of at most seven
 phases of constant ``u'''``, which this module keeps exactly
 (:class:`JerkScaling`; nothing is sampled or fitted).
 
-**The bounds, and why they are conservative.** With ``Q1_j``, ``Q2_j``,
-``Q3_j`` the largest ``|dq_j/du|``, ``|d2q_j/du2|``, ``|d3q_j/du3|`` on the
-piece, the chain rule
+**The bounds, and why they are conservative.** The chain rule gives, at
+every point ``u`` of the piece,
 
 * ``q' = q_u u'``,
 * ``q'' = q_u u'' + q_uu u'^2``,
-* ``q''' = q_u u''' + 3 q_uu u' u'' + q_uuu u'^3``
+* ``q''' = q_u u''' + 3 q_uu u' u'' + q_uuu u'^3``,
 
-and the triangle inequality give, wherever ``|u'| <= V``, ``|u''| <= A`` and
+so by the triangle inequality, wherever ``|u'| <= V``, ``|u''| <= A`` and
 ``|u'''| <= J``: ``|q_j'| <= Q1_j V``, ``|q_j''| <= Q1_j A + Q2_j V^2`` and
-``|q_j'''| <= Q1_j J + 3 Q2_j V A + Q3_j V^3``. So every joint limit holds
-if, for every ``j``,
+``|q_j'''| <= Q1_j J + 3 Q2_j V A + Q3_j V^3``, with ``Q1_j``, ``Q2_j``,
+``Q3_j`` the values of ``|dq_j/du|``, ``|d2q_j/du2|``, ``|d3q_j/du3|`` at that
+point. So every joint limit holds if, at every point and for every ``j``,
 
 * (1) ``Q1_j V <= v_j``, (2) ``Q1_j A + Q2_j V^2 <= a_j``,
 * (3) ``Q1_j J + 3 Q2_j V A + Q3_j V^3 <= j_j``.
 
-:func:`piece_bounds` chooses, for every ``j`` at once (the minimum over
-``j``): ``V = min(v/Q1, sqrt(a / (2 Q2)), cbrt(j / (3 Q3)))``, so that
-``Q2 V^2 <= a/2`` and ``Q3 V^3 <= j/3``; then ``A = min((a - Q2 V^2) / Q1,
+:func:`piece_bounds` takes the least over the points and the joints of:
+``V = min(v/Q1, sqrt(a / (2 Q2)), cbrt(j / (3 Q3)))``, so that ``Q2 V^2 <=
+a/2`` and ``Q3 V^3 <= j/3`` everywhere; then ``A = min((a - Q2 V^2) / Q1,
 j / (9 Q2 V))``, positive by the first and making ``3 Q2 V A <= j/3``; then
-``J = (j - 3 Q2 V A - Q3 V^3) / Q1 >= j / (3 Q1) > 0``. Each of (1)-(3)
-then holds by construction. On a **straight joint edge** (a joint-space or
-cell path) ``q_uu = q_uuu = 0`` and ``Q1_j = |q_j(1) - q_j(0)|``, so ``V =
-min_j v_j / Q1_j`` and likewise ``A`` and ``J``: exactly the bounds under
-which every joint moves on the one profile, the straight line kept
-(ruckig's phase synchronisation; a test checks that ruckig's own
-multi-axis phase-synchronised profile is the same motion, where ruckig
-can phase-synchronise) and nothing conservative. On a **hand-space edge**,
-a curve in joint space, the bounds are below what the joints allow by
-the curvature terms.
+``J = min (j - 3 Q2 V A - Q3 V^3) / Q1``, at least ``min j / (3 Q1) > 0``.
+Each of (1)-(3) then holds at every point by construction. On a **straight
+joint edge** (a joint-space or cell path) ``q_uu = q_uuu = 0`` and ``Q1_j =
+|q_j(1) - q_j(0)|``, so ``V = min_j v_j / Q1_j`` and likewise ``A`` and
+``J``: exactly the bounds under which every joint moves on the one profile,
+the straight line kept (ruckig's phase synchronisation; a test checks that
+ruckig's own multi-axis phase-synchronised profile is the same motion, where
+ruckig can phase-synchronise), and nothing is given away. On a **hand-space
+edge**, a curve in joint space, the bounds are constant along the edge while
+what the joints allow varies along it, which costs time: on the paper's
+circles map (n = 1000, seed 0) with a jerk limit of 1e7 rad/s^3 and no
+torque limit the hand path takes 6.05 s against TOPP-RA's 5.08 s, the joint
+path 3.94 s against 3.94 s.
 
-``Q1`` and ``Q2`` are the exact geometry's largest values on the time-optimal
-timing's grid of the piece (:func:`scara.motion.optimal.grid_sizes`, at
-least 20 intervals, 0.005 rad apart), ``Q3`` the largest difference
-quotient of the exact ``q_uu`` there. A grid can miss a peak between its
-points, so the timing is then **checked**: every piece at
+The points are the time-optimal timing's grid of the piece
+(:func:`scara.motion.optimal.grid_sizes`, at least 20 intervals, 0.005 rad
+apart), with ``q_u`` and ``q_uu`` exact and ``|q_uuu|`` the larger
+difference quotient of the exact ``q_uu`` beside each point. A grid can miss
+a peak between its points, so the timing is then **checked**: every piece at
 :data:`CHECK_RATE_HZ` and at :data:`CHECK_POINTS_PER_PIECE` points at least,
 with ``q'`` and ``q''`` exact and ``q'''`` by a central difference of the
-exact ``q''`` (:func:`joint_jerk`), and where the planar arm has torque
+exact ``q''`` (:func:`joint_jerk`), and, where the planar arm has torque
 limits, ``tau`` from the inverse dynamics (eqs. (3)-(5)).
 
 **Torques, and why the repair terminates.** Slowing a piece's profile down by
