@@ -16,8 +16,9 @@
   first station's branch). The plan's cost may therefore be a little above the order's cost in the matrix.
 * **Timing.** Each leg is timed on its own, rest to rest (:func:`scara.motion.trajectory.time_path` of the
   leg's :class:`~scara.motion.path.JointPath` in ``(q1, q2, d3)``) at the robot's ``speed_max`` and
-  ``accel_max`` (joints 1-3), by the quintic and by the time-optimal timing (speed and acceleration limits
-  only: the torques are the planar arm's model). The task's duration is the sum of its legs'. The roll J4 is
+  ``accel_max`` (joints 1-3), by the quintic, the time-optimal and the jerk-limited timing (speed and
+  acceleration limits, and a jerk limit for the last: :func:`robot_limits`; no torque limits: the torques are
+  the planar arm's model). The task's duration is the sum of its legs'. The roll J4 is
   not timed: a round tool does not change the body, and the roll moves during a transfer.
 """
 
@@ -179,9 +180,19 @@ def _legs(task, planner, stations, visit, costs) -> list[Leg]:
     return out
 
 
-def robot_limits(robot) -> tuple[tuple[float, ...], tuple[float, ...]]:
-    """The robot's speed [rad/s, rad/s, m/s] and acceleration [rad/s^2, rad/s^2, m/s^2] limits of J1-J3."""
-    return tuple(robot.speed_max[:3]), tuple(robot.accel_max[:3])
+def robot_limits(robot, timing: str = "optimal") -> dict:
+    """The keyword arguments of :func:`scara.motion.trajectory.time_path` that time a cell path of ``robot``
+    under ``timing`` at its limits of J1-J3: speed ``speed_max`` [rad/s, rad/s, m/s] and acceleration ``accel_max``
+    [rad/s^2, rad/s^2, m/s^2] (the quintic's per-axis limits, or the optimal timing's :class:`Limits`), and for
+    the jerk-limited timing a jerk limit of ``accel_max / ACCEL_RAMP_S`` (:data:`scara.motion.jerk.ACCEL_RAMP_S`,
+    the acceleration built up in 50 ms; the robot files give no jerk)."""
+    from ..motion.jerk import ACCEL_RAMP_S
+
+    speed, accel = tuple(robot.speed_max[:3]), tuple(robot.accel_max[:3])
+    if timing == "quintic":
+        return {"qd_max_radps": speed, "qdd_max_radps2": accel}
+    jerk = tuple(a / ACCEL_RAMP_S for a in accel) if timing == "jerk" else None
+    return {"timing": timing, "limits": Limits(qd_max=speed, qdd_max=accel, qddd_max=jerk)}
 
 
 def _timed(leg: Leg, problem, timings) -> Leg:
@@ -189,18 +200,11 @@ def _timed(leg: Leg, problem, timings) -> Leg:
     from ..motion.trajectory import time_path
 
     robot = problem.scenario.cell.robot
-    speed, accel = robot_limits(robot)
     geometry = problem.geometric_path(leg.path)
     durations = {}
     for timing in timings:
-        if len(geometry.lengths) == 0:
-            durations[timing] = 0.0
-        elif timing == "optimal":
-            durations[timing] = time_path(geometry, problem.scenario.arm, timing="optimal",
-                                          limits=Limits(qd_max=speed, qdd_max=accel)).duration_s
-        else:
-            durations[timing] = time_path(geometry, problem.scenario.arm, qd_max_radps=speed,
-                                          qdd_max_radps2=accel).duration_s
+        durations[timing] = (0.0 if len(geometry.lengths) == 0 else
+                             time_path(geometry, problem.scenario.arm, **robot_limits(robot, timing)).duration_s)
     return dataclasses.replace(leg, durations_s=durations)
 
 
@@ -210,13 +214,13 @@ def task_motion(plan: TaskPlan, problem, rate_hz: float = 100.0) -> tuple[np.nda
     first and last instants included), for drawings and animations."""
     from ..motion.trajectory import time_path
 
-    speed, accel = robot_limits(problem.scenario.cell.robot)
+    timing = robot_limits(problem.scenario.cell.robot, "optimal")
     states, times, start = [], [], 0.0
     for leg in plan.legs:
         geometry = problem.geometric_path(leg.path)
         if len(geometry.lengths) == 0:
             continue
-        traj = time_path(geometry, problem.scenario.arm, timing="optimal", limits=Limits(qd_max=speed, qdd_max=accel))
+        traj = time_path(geometry, problem.scenario.arm, **timing)
         t = np.linspace(0.0, traj.duration_s, max(2, int(traj.duration_s * rate_hz) + 1))
         states.append(traj.joints(t)[0])
         times.append(start + t)

@@ -381,10 +381,12 @@ def test_bad_limits_are_refused_by_name(limits, match):
 
 @pytest.mark.parametrize("kwargs, match", [
     (dict(timing="optimal", duration_s=3.0), r"duration_s=3.0 cannot be combined with timing='optimal'"),
-    (dict(limits=DEFAULT_LIMITS), r"limits apply to timing='optimal' only"),
+    (dict(limits=DEFAULT_LIMITS), r"limits apply to timing='optimal' or 'jerk' only"),
+    (dict(timing="optimal", limits=Limits(qd_max=3.0, qdd_max=20.0, qddd_max=400.0)),
+     r"qddd_max \(a jerk limit\) applies to timing='jerk' only"),
     (dict(timing="optimal", limits=(3.0, 20.0, 60.0)), r"limits must be a scara.motion.Limits"),
     (dict(timing="optimal", limits=Limits(qd_max=3.0)), r"limits must include qdd_max or tau_max"),
-    (dict(timing="fastest"), r"timing must be one of \('quintic', 'optimal'\)"),
+    (dict(timing="fastest"), r"timing must be one of \('quintic', 'optimal', 'jerk'\)"),
 ])
 def test_time_path_refuses_what_does_not_apply(kwargs, match):
     path = np.array([[0.25, 0.55], [0.42, 0.62]])
