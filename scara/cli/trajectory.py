@@ -3,7 +3,8 @@
 ``--timing quintic`` (the default) times each edge rest to rest with a
 minimum-jerk quintic under the hand (or joint) limits; ``--timing optimal``
 gives the shortest motion within joint speed, acceleration and torque limits
-(TOPP-RA). The answer (text, or JSON with
+(TOPP-RA); ``--timing jerk`` the shortest ruckig profile within those and a
+joint jerk limit (``--jerk-max``). The answer (text, or JSON with
 :data:`~scara.cli.schema.TRAJECTORY_KEYS`) holds the plan's keys, the
 motion's figures (:class:`scara.motion.report.MotionReport`) and, in JSON,
 the sampled table's columns.
@@ -15,7 +16,8 @@ import math
 
 from ..model.dynamics import GRAVITY_CHOICES
 from ..motion.limits import Limits
-from ..motion.optimal import DEFAULT_LIMITS
+from ..motion.jerk import DEFAULT_JERK_LIMITS
+from ..motion.scaling import TIMINGS
 from ..motion.trajectory import SAMPLE_RATE_HZ
 from ..planning.samplers import NoFreeSpaceError
 from . import options
@@ -24,11 +26,15 @@ from .options import positive_float
 from .output import EXIT_DONE, EXIT_NO_PATH, EXIT_USAGE, UsageError, as_json, error, finish, save, save_figure
 from .schema import TRAJECTORY_KEYS, filled
 
-#: ``--timing optimal``'s limit flags, what they limit, and their field of :class:`scara.motion.limits.Limits`
-#: (the defaults are :data:`scara.motion.optimal.DEFAULT_LIMITS`).
+#: The joint limit flags of ``--timing optimal`` and ``--timing jerk``, what they limit, and their field of
+#: :class:`scara.motion.limits.Limits` (the defaults are :data:`scara.motion.jerk.DEFAULT_JERK_LIMITS`, whose
+#: first three are :data:`scara.motion.optimal.DEFAULT_LIMITS`); the jerk limit is the jerk timing's only.
 LIMIT_FLAGS = (("--qd-max", "speed limits [rad/s]", "qd_max"),
                ("--qdd-max", "acceleration limits [rad/s^2]", "qdd_max"),
-               ("--tau-max", "torque limits [N m]", "tau_max"))
+               ("--tau-max", "torque limits [N m]", "tau_max"),
+               ("--jerk-max", "jerk limits [rad/s^3]", "qddd_max"))
+#: The timings that take joint limits, and which of LIMIT_FLAGS' fields each takes.
+LIMITED_TIMINGS = {"optimal": ("qd_max", "qdd_max", "tau_max"), "jerk": ("qd_max", "qdd_max", "tau_max", "qddd_max")}
 
 
 def add_parser(sub) -> None:
@@ -36,14 +42,7 @@ def add_parser(sub) -> None:
     planning.add_roadmap_options(t)
     t.add_argument("--duration", type=positive_float, default=None,
                    help="total duration [s] (default: from the hand limits 0.25 m/s and 1 m/s^2; quintic only)")
-    t.add_argument("--timing", choices=("quintic", "optimal"), default="quintic",
-                   help="quintic: minimum jerk per edge under the hand (or joint) limits, the paper replication's "
-                        "(default); optimal: the shortest motion within joint speed, acceleration and torque "
-                        "limits (TOPP-RA), at rest at every corner")
-    for flag, what, field in LIMIT_FLAGS:
-        default = getattr(DEFAULT_LIMITS, field)
-        t.add_argument(flag, nargs=2, type=float, metavar=("J1", "J2"), default=None,
-                       help=f"--timing optimal: {what} of joints 1 and 2 (default {default[0]:g} {default[1]:g})")
+    add_timing_options(t)
     t.add_argument("--gravity", choices=GRAVITY_CHOICES, default="vertical",
                    help="vertical: as published (default); horizontal: a real SCARA")
     t.add_argument("--shortcut", action="store_true", help="shortcut the path (exactly checked) before timing")
@@ -52,20 +51,40 @@ def add_parser(sub) -> None:
     t.add_argument("--csv", metavar="FILE", help="write the table (t, x, y, q, q', q'', tau) to this CSV file")
 
 
+def add_timing_options(p) -> None:
+    """``--timing`` and the joint limit flags (:data:`LIMIT_FLAGS`), for every subcommand that times a path."""
+    p.add_argument("--timing", choices=TIMINGS, default="quintic",
+                   help="quintic: minimum jerk per edge under the hand (or joint) limits, the paper replication's "
+                        "(default); optimal: the shortest motion within joint speed, acceleration and torque "
+                        "limits (TOPP-RA); jerk: the shortest within those and a jerk limit (ruckig); each at rest "
+                        "at every corner")
+    for flag, what, field in LIMIT_FLAGS:
+        default = getattr(DEFAULT_JERK_LIMITS, field)
+        timings = " and ".join(f"--timing {t}" for t, fields in LIMITED_TIMINGS.items() if field in fields)
+        p.add_argument(flag, nargs=2, type=float, metavar=("J1", "J2"), default=None, dest=field,
+                       help=f"{timings}: {what} of joints 1 and 2 (default {default[0]:g} {default[1]:g})")
+
+
 def limits(args):
-    """``--timing optimal``'s joint limits (a ``Limits``), or None for the quintic timing. A bad value names its
-    flag, as does a limit given with ``--timing quintic`` or ``--duration`` with ``--timing optimal``."""
-    given = [flag for flag, _, field in LIMIT_FLAGS if getattr(args, field) is not None]
-    if args.timing != "optimal":
-        if given:
-            raise UsageError(f"{given[0]}: applies to --timing optimal only (the quintic timing limits the hand)")
+    """The joint limits (a ``Limits``) of ``--timing optimal`` or ``--timing jerk``, or None for the quintic
+    timing. A bad value names its flag, as does a limit the timing does not take or ``--duration`` with a timing
+    whose duration is the shortest the limits allow."""
+    taken = LIMITED_TIMINGS.get(args.timing, ())
+    given = [flag for flag, _, field in LIMIT_FLAGS if getattr(args, field) is not None and field not in taken]
+    if given:
+        takers = [f"--timing {t}" for t, fields in LIMITED_TIMINGS.items() if _field(given[0]) in fields]
+        raise UsageError(f"{given[0]}: applies to {' or '.join(takers)} only"
+                         + (" (the quintic timing limits the hand)" if args.timing == "quintic" else ""))
+    if not taken:
         return None
     if args.duration is not None:
-        raise UsageError("--duration: applies to --timing quintic only; the optimal timing's duration is the "
-                         "shortest the joint limits allow")
+        raise UsageError(f"--duration: applies to --timing quintic only; the {args.timing} timing's duration is "
+                         f"the shortest the joint limits allow")
     values = {}
     for flag, what, field in LIMIT_FLAGS:
-        pair = tuple(getattr(args, field) or getattr(DEFAULT_LIMITS, field))
+        if field not in taken:
+            continue
+        pair = tuple(getattr(args, field) or getattr(DEFAULT_JERK_LIMITS, field))
         try:
             Limits(**{field: pair})  # the library's rule
         except ValueError:
@@ -73,6 +92,10 @@ def limits(args):
                              f"{' '.join(f'{v:g}' for v in pair)}") from None
         values[field] = pair
     return Limits(**values)
+
+
+def _field(flag: str) -> str:
+    return next(field for f, _, field in LIMIT_FLAGS if f == flag)
 
 
 def check_against_problem(args, problem) -> None:
@@ -87,26 +110,26 @@ def check_against_problem(args, problem) -> None:
                          f"length and its trajectory lasts zero seconds; leave --duration unset")
 
 
-def timing_fields(traj, table) -> dict:
-    """The timing, and for the optimal one its limits, its solve time, which limit is active at each sample of
-    the table (``""``: none within 2 %), the share of the samples at which each is, and the share of the time
-    at which none is."""
-    from ..motion.optimal import OptimalScaling
-
-    if not isinstance(traj.scaling, OptimalScaling):
-        return {"timing": "quintic"}
+def timing_fields(traj, table, timing: str) -> dict:
+    """The timing, and for one under joint limits (optimal, jerk) its limits, its solve time, which limit is active
+    at each sample of the table (``""``: none within 2 %; the jerk from :func:`scara.motion.jerk.joint_jerk`), the
+    share of the samples at which each is, and the share of the time at which none is."""
+    if timing not in LIMITED_TIMINGS:
+        return {"timing": timing}
     import numpy as np
 
-    from ..motion.limits import active_limits, share_none_active
+    from ..motion.jerk import limit_ratios
+    from ..motion.limits import active_from_ratios, share_of_time
 
     lim = traj.scaling.limits
-    active = active_limits(table, lim)
+    t = table["t"].to_numpy()
+    active = active_from_ratios(limit_ratios(traj, lim, t), len(t))
     names, counts = np.unique(active, return_counts=True)
-    return {"timing": "optimal",
-            "limits": {"qd_max_radps": list(lim.qd_max), "qdd_max_radps2": list(lim.qdd_max),
-                       "tau_max_nm": list(lim.tau_max)},
-            "solve_time_s": traj.scaling.solve_time_s, "active_limit": active.tolist(),
-            "share_none_active": share_none_active(table, lim),
+    limits = {"qd_max_radps": list(lim.qd_max), "qdd_max_radps2": list(lim.qdd_max), "tau_max_nm": list(lim.tau_max)}
+    if lim.qddd_max is not None:
+        limits["qddd_max_radps3"] = list(lim.qddd_max)
+    return {"timing": timing, "limits": limits, "solve_time_s": traj.scaling.solve_time_s,
+            "active_limit": active.tolist(), "share_none_active": share_of_time(t, active == ""),
             "active_share": {str(k): int(c) / len(active) for k, c in zip(names, counts) if k}}
 
 
@@ -142,7 +165,7 @@ def run(args) -> int:
     except ValueError as exc:  # too few samples on the shortest edge, or too many rows
         error(f"--rate: {exc}")
         return EXIT_USAGE
-    s = {**plan, **base, **report(traj, table, sc).as_dict(), **timing_fields(traj, table),
+    s = {**plan, **base, **report(traj, table, sc).as_dict(), **timing_fields(traj, table, args.timing),
          "planned_length_m": result.length_m, "planned_points": len(result.path), "points": len(path),
          "samples": len(table), "elbow": args.elbow if problem.space.uses_elbow else None}
     if args.shortcut:  # what the shortcut saved: time the planned path the same way
@@ -174,14 +197,17 @@ def text(s: dict, problem) -> str:
     lines = [f"scenario {s['scenario']}, {s['space']} space: path {s['path_length_m']:.4f} m, {s['points']} points, "
              f"{s['duration_s']:.3f} s, {samples} at {s['rate_hz']:g} Hz, gravity {s['gravity']}, "
              f"timing {s['timing']}"]
-    if s["timing"] == "optimal":
+    if s["timing"] in LIMITED_TIMINGS:
         lim = s["limits"]
         shares = ", ".join(f"{k} {100 * v:.1f} %" for k, v in sorted(s["active_share"].items(), key=lambda kv: -kv[1]))
-        lines.append(f"time-optimal (TOPP-RA, {1000 * s['solve_time_s']:.0f} ms) within |q'| <= "
+        jerk = ("" if "qddd_max_radps3" not in lim else
+                f", |q'''| <= {lim['qddd_max_radps3'][0]:g}, {lim['qddd_max_radps3'][1]:g} rad/s^3")
+        what = "time-optimal (TOPP-RA" if s["timing"] == "optimal" else "jerk-limited (ruckig"
+        lines.append(f"{what}, {1000 * s['solve_time_s']:.0f} ms) within |q'| <= "
                      f"{lim['qd_max_radps'][0]:g}, {lim['qd_max_radps'][1]:g} rad/s, |q''| <= "
                      f"{lim['qdd_max_radps2'][0]:g}, {lim['qdd_max_radps2'][1]:g} rad/s^2, |tau| <= "
-                     f"{lim['tau_max_nm'][0]:g}, {lim['tau_max_nm'][1]:g} N m; active: {shares or 'none'}; none "
-                     f"within 2 % for {100 * s['share_none_active']:.1f} % of the time")
+                     f"{lim['tau_max_nm'][0]:g}, {lim['tau_max_nm'][1]:g} N m{jerk}; active: {shares or 'none'}; "
+                     f"none within 2 % for {100 * s['share_none_active']:.1f} % of the time")
     if s["shortcut"]:
         planned = "" if s["planned_duration_s"] is None else f", {s['planned_duration_s']:.3f} s"
         lines.append(f"shortcut from {s['planned_length_m']:.4f} m, {s['planned_points']} points{planned} as planned")

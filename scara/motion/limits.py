@@ -140,37 +140,56 @@ ACTIVE_TOLERANCE = 0.02
 
 
 def active_limits(table, limits: Limits, tolerance: float = ACTIVE_TOLERANCE) -> np.ndarray:
-    """Which limit is active at each row of ``table``: ``"qd1"``, ``"qdd2"``, ``"tau1"``, ... or ``""`` for none.
+    """Which limit is active at each row of ``table``: ``"qd1"``, ``"qdd2"``, ``"tau1"``, ... or ``""`` for none
+    (:func:`active_from_ratios` of the table's columns; a jerk limit has no column and is not looked at).
 
-    A limit is active where ``|value| >= (1 - tolerance) * limit``; where
-    several are, the one nearest to (or furthest over) its limit is named.
     Returns a string array, one entry per row. A bad ``limits`` or table
     raises ``ValueError``.
     """
     if not isinstance(limits, Limits):
         raise ValueError(f"limits must be a scara.motion.Limits, got {type(limits).__name__}")
-    if not (is_real(tolerance) and 0 <= tolerance < 1):
-        raise ValueError(f"tolerance must be a number in [0, 1), got {tolerance!r}")
     each = _each_limit(limits)
     data = table_columns(table, ["t", *(col for _, _, col, _ in each)])
-    if not each:
-        return np.full(len(data["t"]), "", dtype="<U4")
-    names = [f"{quantity}{j}" for quantity, j, _, _ in each]
-    ratios = np.array([np.abs(data[col]) / lim for _, _, col, lim in each])
-    best = np.argmax(ratios, axis=0)
+    ratios = {}
+    for quantity, j, col, lim in each:
+        ratios.setdefault(quantity, []).append(np.abs(data[col]) / lim)
+    return active_from_ratios({k: np.column_stack(v) for k, v in ratios.items()}, len(data["t"]), tolerance)
+
+
+def active_from_ratios(ratios: dict, n: int, tolerance: float = ACTIVE_TOLERANCE) -> np.ndarray:
+    """Which limit is active at each of ``n`` samples, from each limit's ratio ``|value| / limit``: ``ratios`` maps
+    a quantity (``"qd"``, ``"qdd"``, ``"qddd"``, ``"tau"``) to an (n, d) array, joint ``j`` in column ``j - 1``.
+
+    A limit is active where its ratio is at least ``1 - tolerance``; where
+    several are, the one nearest to (or furthest over) its limit is named
+    (``"qdd2"``: joint 2's acceleration), ``""`` where none is.
+    """
+    if not (is_real(tolerance) and 0 <= tolerance < 1):
+        raise ValueError(f"tolerance must be a number in [0, 1), got {tolerance!r}")
+    if not ratios:
+        return np.full(n, "", dtype="<U5")
+    names = [f"{quantity}{j}" for quantity, r in ratios.items() for j in range(1, r.shape[1] + 1)]
+    stacked = np.column_stack(list(ratios.values())).T
+    best = np.argmax(stacked, axis=0)
     label = np.array(names)[best]
-    return np.where(ratios[best, np.arange(ratios.shape[1])] >= 1.0 - tolerance, label, "")
+    return np.where(stacked[best, np.arange(stacked.shape[1])] >= 1.0 - tolerance, label, "")
 
 
 def share_none_active(table, limits: Limits, tolerance: float = ACTIVE_TOLERANCE) -> float:
     """The share of the motion's time during which no limit is active (:func:`active_limits`), from the
-    table's samples weighted by the time each stands for (half the gap to each neighbour)."""
+    table's samples weighted by the time each stands for (:func:`share_of_time`)."""
     t = table_columns(table, ["t"])["t"]
+    return share_of_time(t, active_limits(table, limits, tolerance) == "")
+
+
+def share_of_time(t, mask) -> float:
+    """The share of the time spanned by the samples at ``t`` (increasing) [s] during which ``mask`` holds, each
+    sample standing for half the gap to each neighbour (0 for fewer than two samples)."""
+    t = np.asarray(t, dtype=float)
     if len(t) < 2:
         return 0.0
     weight = np.zeros(len(t))
     gaps = np.diff(t)
     weight[:-1] += gaps / 2
     weight[1:] += gaps / 2
-    none = active_limits(table, limits, tolerance) == ""
-    return float(np.sum(weight[none]) / np.sum(weight))
+    return float(np.sum(weight[np.asarray(mask)]) / np.sum(weight))

@@ -57,11 +57,12 @@ def test_text_output_names_the_timing_and_the_active_limits(capsys):
 
 def test_the_optimal_motion_is_faster_than_the_quintic_one(capsys):
     durations = {}
-    for timing in ("quintic", "optimal"):
+    for timing in ("quintic", "optimal", "jerk"):
         code, out, err = cli(capsys, "trajectory", "circles", "--n", "300", "--timing", timing, "--json")
         assert code == 0, err
         durations[timing] = json.loads(out)["duration_s"]
     assert durations["optimal"] < durations["quintic"]
+    assert durations["optimal"] < durations["jerk"]  # the jerk limit costs time
 
 
 @pytest.mark.parametrize("args, match", [
@@ -72,7 +73,13 @@ def test_the_optimal_motion_is_faster_than_the_quintic_one(capsys):
     (["--timing", "optimal", "--tau-max", "60"], r"--tau-max: expected 2 arguments"),
     (["--timing", "optimal", "--qd-max", "3", "3", "3"], r"unrecognized arguments: 3"),
     (["--timing", "optimal", "--qd-max", "fast", "3"], r"--qd-max: invalid float value: 'fast'"),
-    (["--tau-max", "60", "20"], r"--tau-max: applies to --timing optimal only"),
+    (["--tau-max", "60", "20"], r"--tau-max: applies to --timing optimal or --timing jerk only"),
+    (["--timing", "optimal", "--jerk-max", "400", "400"], r"--jerk-max: applies to --timing jerk only"),
+    (["--timing", "jerk", "--jerk-max", "0", "400"], r"--jerk-max: jerk limits \[rad/s\^3\] must be positive finite"),
+    (["--timing", "jerk", "--jerk-max", "-400", "400"], r"--jerk-max: .*got -400 400"),
+    (["--timing", "jerk", "--jerk-max", "nan", "400"], r"--jerk-max: .*got nan 400"),
+    (["--timing", "jerk", "--jerk-max", "400", "inf"], r"--jerk-max: .*got 400 inf"),
+    (["--timing", "jerk", "--duration", "4"], r"--duration: applies to --timing quintic only"),
     (["--timing", "optimal", "--duration", "4"], r"--duration: applies to --timing quintic only"),
     (["--timing", "fastest"], r"--timing: invalid choice: 'fastest'"),
 ])
@@ -96,3 +103,19 @@ def test_gravity_beyond_the_torque_limit_gives_exit_2_naming_the_limit_and_the_p
     assert code == 0, err
     table = pd.DataFrame(json.loads(out)["columns"])
     assert Limits(tau_max=(30.3, 20.2)).violations(table) == []
+
+
+def test_the_jerk_timing_keeps_its_jerk_limit_in_the_table_it_prints(capsys):
+    """``--timing jerk --jerk-max``: the JSON names the limits, and the table's accelerations change no faster
+    than the jerk limit (their difference quotients at 1 kHz)."""
+    import numpy as np
+
+    code, out, err = cli(capsys, "trajectory", "squares", "--n", "300", "--timing", "jerk", "--jerk-max", "150",
+                         "250", "--json")
+    assert code == 0, err
+    s = json.loads(out)
+    assert s["timing"] == "jerk" and s["limits"]["qddd_max_radps3"] == [150.0, 250.0]
+    t = np.array(s["columns"]["t"])
+    for j, limit in ((1, 150.0), (2, 250.0)):
+        qdd = np.array(s["columns"][f"q{j}dd"])
+        assert np.max(np.abs(np.diff(qdd) / np.diff(t))) <= 1.01 * limit
