@@ -421,6 +421,10 @@ TIMING_N = 1000
 TIMING_SPACES = ("hand", "joint")
 TIMING_TARGET_MS = 100.0
 TIMING_TARGET_SPACES = ("hand",)
+#: The jerk-limited timing of the same plans: at most this long [ms] (median), and at most this many times the
+#: time-optimal timing's own solve time on the same plan.
+JERK_TARGET_MS = 100.0
+JERK_OVER_OPTIMAL_TARGET = 2.0
 
 
 #: The same-run reference of the timing: toppra alone on this many straight joint edges of this many grid points.
@@ -454,15 +458,20 @@ def toppra_floor_ms(edges: int = FLOOR_EDGES, points: int = FLOOR_POINTS, reps: 
 
 
 def timing_run(n: int = TIMING_N, reps: int = REPS, maps=("circles", "squares")) -> pd.DataFrame:
-    """Time-optimal timing (TOPP-RA) of ``reps`` plans per map and space, both gravity choices.
+    """Time-optimal (TOPP-RA) and jerk-limited (ruckig) timing of ``reps`` plans per map and space, both gravity
+    choices.
 
     Per (map, space, gravity): the median number of edges, the median wall
     time of ``time_path(..., timing="optimal")`` [ms] and of the plan itself
     (hand space: interleaved in the same run), the median and largest ratio
     of the quintic duration to the optimal one, the median and largest share
     of time with no limit within 2 %, and the largest excess over a limit on
-    a 1 kHz resampling.
+    a 1 kHz resampling; for ``timing="jerk"`` (default limits), the median wall
+    time [ms], its median ratio to the optimal timing's on the same plan, the
+    median ratio of the durations, and the largest excess over a limit
+    (jerk included) at 1 kHz.
     """
+    from scara.motion.jerk import DEFAULT_JERK_LIMITS, limit_ratios
     from scara.motion.limits import share_none_active
     from scara.motion.optimal import DEFAULT_LIMITS
 
@@ -473,7 +482,9 @@ def timing_run(n: int = TIMING_N, reps: int = REPS, maps=("circles", "squares"))
             sc = load_scenario(name)
             warm = plan(sc, n, seed=reps, space=space)  # warm-up (imports: toppra, caches), not timed
             warm.trajectory(timing="optimal")
-            stats = {g: {"ms": [], "plan_ms": [], "ratio": [], "none": [], "excess": [], "edges": []}
+            warm.trajectory(timing="jerk")
+            stats = {g: {"ms": [], "plan_ms": [], "ratio": [], "none": [], "excess": [], "edges": [], "jerk_ms": [],
+                         "jerk_over_optimal": [], "jerk_duration": [], "jerk_excess": []}
                      for g in ("vertical", "horizontal")}
             for seed in range(reps):
                 r = plan(sc, n, seed=seed, space=space)
@@ -490,6 +501,13 @@ def timing_run(n: int = TIMING_N, reps: int = REPS, maps=("circles", "squares"))
                     st["none"].append(share_none_active(table, limits))
                     over = [v.peak / v.limit - 1 for v in limits.violations(table)]
                     st["excess"].append(max(over, default=0.0))
+                    t0 = time.perf_counter()
+                    jerk = r.trajectory(gravity=gravity, timing="jerk")
+                    st["jerk_ms"].append(1e3 * (time.perf_counter() - t0))
+                    st["jerk_over_optimal"].append(st["jerk_ms"][-1] / st["ms"][-1])
+                    st["jerk_duration"].append(jerk.duration_s / optimal.duration_s)
+                    ratios = limit_ratios(jerk, DEFAULT_JERK_LIMITS, jerk.sample_times(1000.0))
+                    st["jerk_excess"].append(max(float(np.max(v)) for v in ratios.values()) - 1.0)
             for gravity, st in stats.items():
                 rows.append({"map": name, "space": space, "gravity": gravity, "plans": len(st["ms"]),
                              "edges": float(np.median(st["edges"])), "optimal_ms": float(np.median(st["ms"])),
@@ -498,7 +516,11 @@ def timing_run(n: int = TIMING_N, reps: int = REPS, maps=("circles", "squares"))
                              "quintic_over_optimal": float(np.median(st["ratio"])),
                              "ratio_min": float(np.min(st["ratio"])), "ratio_max": float(np.max(st["ratio"])),
                              "none_active": float(np.median(st["none"])), "none_active_max": float(np.max(st["none"])),
-                             "largest_excess": float(np.max(st["excess"]))})
+                             "largest_excess": float(np.max(st["excess"])),
+                             "jerk_ms": float(np.median(st["jerk_ms"])),
+                             "jerk_over_optimal_ms": float(np.median(st["jerk_over_optimal"])),
+                             "jerk_over_optimal_duration": float(np.median(st["jerk_duration"])),
+                             "jerk_largest_excess": float(np.max(st["jerk_excess"]))})
     return pd.DataFrame(rows)
 
 
@@ -513,9 +535,12 @@ def _timing_section(reps: int) -> bool:
     print(f"toppra floor (toppra alone, stock constraints, {FLOOR_EDGES} straight joint edges of {FLOOR_POINTS} grid "
           f"points, before and after): {floor_before:.1f} and {2 * floor - floor_before:.1f} ms")
     paper = table[table["space"].isin(TIMING_TARGET_SPACES)]
-    targets = pd.DataFrame([{"target": "timing one paper path [ms]", "map": r["map"], "gravity": r["gravity"],
-                             "measured": r["optimal_ms"], "limit": f"<= {TIMING_TARGET_MS:g}",
-                             "met": bool(r["optimal_ms"] <= TIMING_TARGET_MS)} for _, r in paper.iterrows()])
+    each = (("timing one paper path [ms]", "optimal_ms", TIMING_TARGET_MS),
+            ("jerk-limited timing of it [ms]", "jerk_ms", JERK_TARGET_MS),
+            ("jerk-limited / time-optimal solve", "jerk_over_optimal_ms", JERK_OVER_OPTIMAL_TARGET))
+    targets = pd.DataFrame([{"target": what, "map": r["map"], "gravity": r["gravity"], "edges": r["edges"],
+                             "measured": r[column], "limit": f"<= {limit:g}", "met": bool(r[column] <= limit)}
+                            for what, column, limit in each for _, r in paper.iterrows()])
     _print_targets(targets)
     return bool(targets["met"].all())
 
@@ -758,7 +783,7 @@ def main(argv=None) -> int:
     parser.add_argument("--planners-only", action="store_true",
                         help="only PRM, PRM* and lazy PRM* at n = 10 000, and the sweep's speed-up")
     parser.add_argument("--timing-only", action="store_true",
-                        help="only the time-optimal timing of plans at n = 1000")
+                        help="only the time-optimal and the jerk-limited timing of plans at n = 1000")
     parser.add_argument("--online-only", action="store_true",
                         help="only the online replanning's update over random crossing episodes")
     parser.add_argument("--cell-only", action="store_true",
