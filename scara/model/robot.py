@@ -67,8 +67,9 @@ class Robot:
     """A four-axis SCARA (module docstring). Joint ranges in radians and metres, speeds in rad/s and m/s.
 
     ``limits`` is ``((q1_lo, q1_hi), (q2_lo, q2_hi), (0, stroke_m), (q4_lo, q4_hi))``;
-    ``speed_max`` and ``accel_max`` are per joint in the same order (rad/s,
-    m/s; rad/s^2, m/s^2). ``shaft_mass_kg`` is the mass J3 moves (the shaft
+    ``speed_max``, ``accel_max`` and ``torque_max`` are per joint in the same
+    order (rad/s, m/s; rad/s^2, m/s^2; N m, N: the largest force or torque each
+    motor gives, where a simulated controller saturates). ``shaft_mass_kg`` is the mass J3 moves (the shaft
     and the flange), ``roll_inertia_kgm2`` the inertia J4 turns about the
     shaft (without the tool and the payload). ``cycle_time_s`` is the maker's
     published standard cycle (None where there is none), with the payload it
@@ -100,6 +101,7 @@ class Robot:
     limits: tuple[tuple[float, float], ...]
     speed_max: tuple[float, ...]
     accel_max: tuple[float, ...]
+    torque_max: tuple[float, ...]
     cycle_time_s: float | None = None
     cycle_payload_kg: float | None = None
     estimates: tuple[str, ...] = ()
@@ -154,6 +156,8 @@ _PAPER_ESTIMATES = (
     ("limits", "J1 and J2 a full turn (the paper's arm has no limits), J4 two turns"),
     ("speed_max", "3 rad/s for J1 and J2, 1 m/s for J3, 6 rad/s for J4: round figures"),
     ("accel_max", "20 rad/s^2 for J1 and J2, 10 m/s^2 for J3, 40 rad/s^2 for J4: round figures"),
+    ("torque_max", "60 and 20 N m for J1 and J2 (the time-optimal timing's default torque limits), 120 N for J3 "
+                   "(1.5 times what accel_max and gravity take with the largest payload), 1 N m for J4"),
 )
 
 #: The paper's arm (section 2.3) made a four-axis SCARA: J1 and J2 as the paper gives them (link lengths, and the
@@ -176,6 +180,7 @@ PAPER_ROBOT = Robot(
     limits=((-math.pi, math.pi), (-math.pi, math.pi), (0.0, 0.20), (-2 * math.pi, 2 * math.pi)),
     speed_max=(3.0, 3.0, 1.0, 6.0),
     accel_max=(20.0, 20.0, 10.0, 40.0),
+    torque_max=(60.0, 20.0, 120.0, 1.0),
     estimates=tuple(field for field, _ in _PAPER_ESTIMATES),
     estimate_notes=tuple(note for _, note in _PAPER_ESTIMATES),
 )

@@ -55,12 +55,18 @@ the fields of :class:`Robot`::
     d3_mps2 = 10.0                    # [m/s^2]
     q4_dps2 = 2291.831180523293
 
+    [torque_max]                      # the largest motor torques (forces for J3)
+    q1_nm = 60.0                      # [N m]
+    q2_nm = 20.0
+    d3_n = 120.0                      # [N]
+    q4_nm = 1.0
+
     [estimates]                       # the figures that are not the maker's, each with how it was estimated
     "link1.radius_m" = "..."          # a key ("stroke_m"), a table's key ("link1.mass_kg") or a table ("tool")
 
 Every field is required but the optional ones marked above. The checks, each
 error naming the file and the field (:class:`RobotError`): every number
-finite; lengths, radii, masses, speeds, accelerations and payloads positive
+finite; lengths, radii, masses, speeds, accelerations, torques and payloads positive
 (the inertias and ``com_m`` at least 0); each slab ``z_bottom_m < z_top_m``
 above the mounting face; the column not above link 1's slab; the flange
 below link 2's slab; each limit ``lo < hi`` (J1 and J2 within +-360 deg, J4
@@ -128,7 +134,7 @@ _TOP_FIELDS = {"name": True, "description": True, "source": True,
                "cycle_time_s": False, "cycle_payload_kg": False, "cycle_conditions": False,
                "repeatability_m": False, "robot_mass_kg": False,
                "link1": True, "link2": True, "tool": True, "limits": True, "speed_max": True, "accel_max": True,
-               "estimates": False}
+               "torque_max": True, "estimates": False}
 _LINK_FIELDS = {name: True for name in ("length_m", "radius_m", "z_bottom_m", "z_top_m", "mass_kg", "com_m",
                                         "inertia_kgm2")}
 _TOOL_FIELDS = {"radius_m": True, "length_m": True, "mass_kg": True}
@@ -137,8 +143,9 @@ _LIMIT_FIELDS = {"q1_deg": True, "q2_deg": True, "q4_deg": True}
 _LIMIT_SPAN_DEG = {"q1_deg": 360.0, "q2_deg": 360.0, "q4_deg": 720.0}
 _SPEED_FIELDS = {"q1_dps": True, "q2_dps": True, "d3_mps": True, "q4_dps": True}
 _ACCEL_FIELDS = {"q1_dps2": True, "q2_dps2": True, "d3_mps2": True, "q4_dps2": True}
+_TORQUE_FIELDS = {"q1_nm": True, "q2_nm": True, "d3_n": True, "q4_nm": True}
 _TABLES = {"link1": _LINK_FIELDS, "link2": _LINK_FIELDS, "tool": _TOOL_FIELDS, "limits": _LIMIT_FIELDS,
-           "speed_max": _SPEED_FIELDS, "accel_max": _ACCEL_FIELDS}
+           "speed_max": _SPEED_FIELDS, "accel_max": _ACCEL_FIELDS, "torque_max": _TORQUE_FIELDS}
 #: What ``[estimates]`` may name: a field, a table's field or a whole table.
 _ESTIMABLE = ({k for k, _ in _TOP_FIELDS.items() if k not in ("name", "description", "source", "estimates")}
               | {f"{table}.{k}" for table, spec in _TABLES.items() for k in spec})
@@ -196,6 +203,7 @@ def _parse(doc: dict, path: Path) -> Robot:
     accel = tuple((math.radians if key.endswith("_dps2") else float)(ctx.positive(doc["accel_max"][key],
                                                                                   f"accel_max.{key}"))
                   for key in _ACCEL_FIELDS)
+    torque = tuple(ctx.positive(doc["torque_max"][key], f"torque_max.{key}") for key in _TORQUE_FIELDS)
 
     optional = {k: ctx.positive(doc[k], k) if k in doc else None
                 for k in ("cycle_time_s", "cycle_payload_kg", "repeatability_m", "robot_mass_kg")}
@@ -215,7 +223,7 @@ def _parse(doc: dict, path: Path) -> Robot:
                  shaft_length_m=top["shaft_length_m"], shaft_mass_kg=top["shaft_mass_kg"],
                  roll_inertia_kgm2=top["roll_inertia_kgm2"], tool=tool,
                  payload_rated_kg=top["payload_rated_kg"], payload_max_kg=top["payload_max_kg"],
-                 limits=tuple(limits), speed_max=speed, accel_max=accel,
+                 limits=tuple(limits), speed_max=speed, accel_max=accel, torque_max=torque,
                  cycle_time_s=optional["cycle_time_s"], cycle_payload_kg=optional["cycle_payload_kg"],
                  estimates=estimates, estimate_notes=notes, cycle_conditions=conditions,
                  repeatability_m=optional["repeatability_m"], robot_mass_kg=optional["robot_mass_kg"])

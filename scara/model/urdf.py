@@ -14,9 +14,9 @@ values are exactly ours (:mod:`scara.model.robot`):
   positive ``d3`` moves the shaft down; limits ``[0, stroke_m]``;
 * ``j4`` revolute about ``+z`` at the flange: the tool roll ``q4``.
 
-Limits and velocity limits are the robot's ``limits`` and ``speed_max``.
-Robot files give no torque limits; URDF requires an ``effort`` attribute, so
-it is written as 0, meaning "not given" (this module ignores it on reading).
+Limits, velocity and effort limits are the robot's ``limits``, ``speed_max``
+and ``torque_max`` (N m; N for J3). On reading, a missing or non-positive
+``effort`` takes the paper robot's figure, named in ``estimates``.
 
 **Inertials** are the rigid bodies of :mod:`scara.model.rrpr`: link ``i``'s
 mass at ``com_m`` along the link, mid-slab, with ``izz = inertia_kgm2``; the
@@ -104,18 +104,18 @@ def _link_shapes(link: LinkBody) -> str:
             + _shape((link.length_m, 0.0, 0.5 * h), _cylinder(link.radius_m, h)))
 
 
-def _joint(name: str, kind: str, parent: str, child: str, xyz, axis, limits, speed) -> str:
+def _joint(name: str, kind: str, parent: str, child: str, xyz, axis, limits, speed, effort) -> str:
     return (f'  <joint name="{name}" type="{kind}">\n    <parent link="{parent}"/>\n    <child link="{child}"/>\n'
             f'    <origin xyz="{" ".join(_f(c) for c in xyz)}" rpy="0 0 0"/>\n'
             f'    <axis xyz="{axis}"/>\n'
-            f'    <limit lower="{_f(limits[0])}" upper="{_f(limits[1])}" velocity="{_f(speed)}" effort="0"/>\n'
+            f'    <limit lower="{_f(limits[0])}" upper="{_f(limits[1])}" velocity="{_f(speed)}" effort="{_f(effort)}"/>\n'
             f'  </joint>\n')
 
 
 #: The fields of a :class:`Robot` that the URDF's own elements give; every other field goes in ``<scara>``.
 _URDF_FIELDS = frozenset({"name", "link1", "link2", "column_radius_m", "column_top_m", "stroke_m", "flange_z_m",
                           "shaft_radius_m", "shaft_length_m", "shaft_mass_kg", "roll_inertia_kgm2", "tool", "limits",
-                          "speed_max"})
+                          "speed_max", "torque_max"})
 
 #: The figures a URDF without ``<scara>`` lacks, taken from :data:`PAPER_ROBOT` and named in ``estimates``.
 _DEFAULTED = ("payload_rated_kg", "payload_max_kg", "accel_max")
@@ -150,19 +150,20 @@ def urdf_text(robot: Robot, payload_kg: float = 0.0) -> str:
         _shape((0.0, 0.0, 0.5 * robot.column_top_m), _cylinder(robot.column_radius_m, robot.column_top_m)),
         "  </link>\n",
         _joint("j1", "revolute", "base", "link1", (0.0, 0.0, l1.z_bottom_m), "0 0 1", robot.limits[0],
-               robot.speed_max[0]),
+               robot.speed_max[0], robot.torque_max[0]),
         '  <link name="link1">\n', _inertial(l1.mass_kg, (l1.com_m, 0.0, 0.5 * h1), l1.inertia_kgm2),
         _link_shapes(l1), "  </link>\n",
         _joint("j2", "revolute", "link1", "link2", (l1.length_m, 0.0, l2.z_bottom_m - l1.z_bottom_m), "0 0 1",
-               robot.limits[1], robot.speed_max[1]),
+               robot.limits[1], robot.speed_max[1], robot.torque_max[1]),
         '  <link name="link2">\n', _inertial(l2.mass_kg, (l2.com_m, 0.0, 0.5 * h2), l2.inertia_kgm2),
         _link_shapes(l2), "  </link>\n",
         _joint("j3", "prismatic", "link2", "shaft", (l2.length_m, 0.0, robot.flange_z_m - l2.z_bottom_m), "0 0 -1",
-               robot.limits[2], robot.speed_max[2]),
+               robot.limits[2], robot.speed_max[2], robot.torque_max[2]),
         '  <link name="shaft">\n', _inertial(robot.shaft_mass_kg, (0.0, 0.0, 0.5 * robot.shaft_length_m), 0.0),
         _shape((0.0, 0.0, 0.5 * robot.shaft_length_m), _cylinder(robot.shaft_radius_m, robot.shaft_length_m)),
         "  </link>\n",
-        _joint("j4", "revolute", "shaft", "tool", (0.0, 0.0, 0.0), "0 0 1", robot.limits[3], robot.speed_max[3]),
+        _joint("j4", "revolute", "shaft", "tool", (0.0, 0.0, 0.0), "0 0 1", robot.limits[3], robot.speed_max[3],
+               robot.torque_max[3]),
         '  <link name="tool">\n', _inertial(tool_mass, (0.0, 0.0, tool_com_z), roll_body_inertia_kgm2(robot)),
         _shape((0.0, 0.0, -0.5 * tool.length_m), _cylinder(tool.radius_m, tool.length_m)),
         "  </link>\n",
@@ -344,7 +345,7 @@ def _check_axis(path, k: int, joint, pose) -> float:
 
 
 def _limits(path, k: int, joint, estimates: list):
-    """Joint ``k``'s (lower, upper) [rad or m] and velocity limit, defaults named in ``estimates``."""
+    """Joint ``k``'s (lower, upper) [rad or m], velocity and effort limits, defaults named in ``estimates``."""
     limit = joint.limit
     lower = None if limit is None else limit.lower
     upper = None if limit is None else limit.upper
@@ -359,7 +360,11 @@ def _limits(path, k: int, joint, estimates: list):
     if speed is None or not speed > 0:
         speed = PAPER_ROBOT.speed_max[k]
         estimates.add("speed_max")
-    return (float(lower), float(upper)), float(speed)
+    effort = None if limit is None else limit.effort
+    if effort is None or not effort > 0:
+        effort = PAPER_ROBOT.torque_max[k]
+        estimates.add("torque_max")
+    return (float(lower), float(upper)), float(speed), float(effort)
 
 
 def _link_body(path, k: int, body: _Body, start, end, default: LinkBody, estimates: set, field: str,
@@ -439,12 +444,13 @@ def robot_from_urdf(path) -> Robot:
     urdf, element = _load(path)
     bodies, chain = _bodies(path, urdf)
     estimates: set = set()
-    signs, limits, speeds = [], [], []
+    signs, limits, speeds, efforts = [], [], [], []
     for k, (joint, pose) in enumerate(chain):
         signs.append(_check_axis(path, k, joint, pose))
-        lim, speed = _limits(path, k, joint, estimates)
+        lim, speed, effort = _limits(path, k, joint, estimates)
         limits.append(lim)
         speeds.append(speed)
+        efforts.append(effort)
     p1, p2, p3, p4 = (pose[:3, 3] for _, pose in chain)
     for k, (a, b) in enumerate(((p1, p2), (p2, p3)), start=1):
         d = b[:2] - a[:2]
@@ -498,7 +504,7 @@ def robot_from_urdf(path) -> Robot:
             stroke_m=limits[2][1], flange_z_m=flange_z, shaft_radius_m=shaft_radius, shaft_length_m=shaft_length,
             shaft_mass_kg=shaft_mass, roll_inertia_kgm2=float(roll_inertia),
             tool=Tool(radius_m=tool_radius, length_m=tool_length, mass_kg=tool_mass),
-            limits=tuple(limits), speed_max=tuple(speeds),
+            limits=tuple(limits), speed_max=tuple(speeds), torque_max=tuple(efforts),
             estimates=named, estimate_notes=notes, **extras,
         )
     except TypeError as exc:

@@ -105,6 +105,8 @@ CASES = {
     "limit element a string": (edited("q4_deg = [-360, 360]", 'q4_deg = [-360, "a"]'), "limits.q4_deg[1]",
                                "must be a number"),
     "zero speed": (edited("q4_dps = 343.77467707849394", "q4_dps = 0"), "speed_max.q4_dps", "must be positive"),
+    "zero torque": (edited("d3_n = 120.0", "d3_n = 0"), "torque_max.d3_n", "must be positive"),
+    "missing torque table": (edited("[torque_max]", "[torque_limits]"), "torque_limits", "unknown"),
     "negative acceleration": (edited("d3_mps2 = 10.0", "d3_mps2 = -10.0"), "accel_max.d3_mps2", "must be positive"),
     "rated above max": (edited("payload_rated_kg = 1.0", "payload_rated_kg = 4.0"), "payload_rated_kg",
                         "above payload_max_kg"),
@@ -174,7 +176,8 @@ def test_a_byte_order_mark_is_accepted(tmp_path):
 def test_every_field_of_the_robot_is_a_field_of_the_file():
     """The file and the dataclass list the same figures: dropping any required key is refused by its name."""
     optional = {"cycle_time_s", "cycle_payload_kg", "cycle_conditions", "repeatability_m", "robot_mass_kg",
-                "estimates", "estimate_notes", "limits", "speed_max", "accel_max", "link1", "link2", "tool"}
+                "estimates", "estimate_notes", "limits", "speed_max", "accel_max", "torque_max", "link1", "link2",
+                "tool"}
     for field in dataclasses.fields(Robot):
         if field.name in optional:
             continue
