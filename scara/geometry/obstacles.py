@@ -39,7 +39,7 @@ from .links import (point_segment_distance, segments_distance_circle, segments_d
 from .projection import project_onto_segment
 from .segments import segments_hit_circle, segments_hit_convex_polygon, segments_hit_polygon, segments_hit_rectangle
 
-__all__ = ["CONTACT_TOL_M", "SHAPELY_QUAD_SEGS", "Obstacle", "Circle", "Rectangle", "Polygon"]
+__all__ = ["CONTACT_TOL_M", "SHAPELY_QUAD_SEGS", "ConvexParts", "Obstacle", "Circle", "Rectangle", "Polygon"]
 
 #: Segments per quarter circle when a circle or a round corner becomes a polygon (:meth:`Obstacle.to_shapely`).
 SHAPELY_QUAD_SEGS = 256
@@ -125,6 +125,14 @@ class Obstacle(abc.ABC):
     def corners(self) -> np.ndarray:
         """(V, 2) [m]: the points where the boundary bends (a shortest path turns there)."""
 
+    # ---- solids
+
+    @property
+    @abc.abstractmethod
+    def convex_parts(self) -> "ConvexParts":
+        """The obstacle as an exact union of convex pieces, each of the simplest kind that is exact
+        (:class:`ConvexParts`): what a solid modeller or a physics engine builds it from."""
+
     # ---- motion
 
     @property
@@ -160,6 +168,47 @@ class Obstacle(abc.ABC):
         ``circumscribed``, its radius scaled by ``1 / cos(pi / (4 quad_segs))``
         (edges outside the arc: the polygon holds the exact region).
         """
+
+
+@dataclasses.dataclass(frozen=True)
+class ConvexParts:
+    """A plane shape as the union of convex pieces [m]: ``discs`` ``((center, radius), ...)``, ``boxes``
+    ``((center, (half_width, half_height), rotation_rad), ...)`` (counter-clockwise rotation of the width's axis from
+    ``+x``) and ``polygons`` (each a (V, 2) array of a convex polygon's vertices, counter-clockwise)."""
+
+    discs: tuple = ()
+    boxes: tuple = ()
+    polygons: tuple = ()
+
+
+def _ear_triangles(v: np.ndarray) -> list[tuple[int, int, int]]:
+    """The triangles (vertex indices) of a simple counter-clockwise polygon ``v`` (V, 2) by ear clipping (Meisters,
+    "Polygons have ears", Amer. Math. Monthly 82, 1975): repeatedly cut off a convex vertex whose triangle holds no
+    other vertex. Their union is the polygon exactly; V - 2 triangles."""
+    idx = list(range(len(v)))
+
+    def cross(o, a, b):
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    out = []
+    while len(idx) > 3:
+        n = len(idx)
+        for k in range(n):
+            i, j, m = idx[k - 1], idx[k], idx[(k + 1) % n]
+            p, q, r = v[i], v[j], v[m]
+            if cross(p, q, r) <= 0:
+                continue  # reflex or straight: not an ear
+            if any(cross(p, q, v[o]) >= 0 and cross(q, r, v[o]) >= 0 and cross(r, p, v[o]) >= 0
+                   for o in idx if o not in (i, j, m)):
+                continue  # another vertex lies in the triangle
+            out.append((i, j, m))
+            del idx[k]
+            break
+        else:  # rounding left no ear (nearly straight vertices): drop the flattest vertex
+            k = min(range(n), key=lambda k: abs(cross(v[idx[k - 1]], v[idx[k]], v[idx[(k + 1) % n]])))
+            del idx[k]
+    out.append(tuple(idx))
+    return out
 
 
 def _finite_pair(value, what: str) -> tuple[float, float]:
@@ -235,6 +284,11 @@ class Circle(Obstacle):
     def corners(self) -> np.ndarray:
         """None: a circle's boundary never bends."""
         return np.empty((0, 2))
+
+    @property
+    def convex_parts(self) -> "ConvexParts":
+        """Its own disc."""
+        return ConvexParts(discs=self.discs)
 
     @property
     def anchor(self) -> np.ndarray:
@@ -375,6 +429,13 @@ class Polygon(_Polygonal):
         turn = e[:, 0] * np.roll(e[:, 1], -1) - e[:, 1] * np.roll(e[:, 0], -1)
         return bool(np.all(turn >= 0))
 
+    @property
+    def convex_parts(self) -> "ConvexParts":
+        """Convex: itself; else the triangles of an ear-clipping triangulation (:func:`_ear_triangles`)."""
+        if self.is_convex:
+            return ConvexParts(polygons=(self.array,))
+        return ConvexParts(polygons=tuple(self.array[list(t)] for t in _ear_triangles(self.array)))
+
     @functools.cached_property
     def halfplanes(self) -> tuple[np.ndarray, np.ndarray]:
         """Outward unit normals ``n`` (V, 2) and offsets ``c`` (V,) [m] of the edge lines.
@@ -491,6 +552,12 @@ class Rectangle(_Polygonal):
         th = math.radians(self.rotation_deg)
         c, s = (round(math.cos(th)), round(math.sin(th))) if self.rotation_deg % 90 == 0 else (math.cos(th), math.sin(th))
         return (float(c), float(s)), (float(-s), float(c))
+
+    @property
+    def convex_parts(self) -> "ConvexParts":
+        """One box: its centre, half sizes and rotation."""
+        half = (0.5 * self.size[0], 0.5 * self.size[1])
+        return ConvexParts(boxes=((self.center, half, math.radians(self.rotation_deg)),))
 
     def as_polygon(self) -> Polygon:
         """The corners as a :class:`Polygon` (same as :attr:`polygon`)."""
