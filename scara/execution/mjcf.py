@@ -260,3 +260,40 @@ def model(robot: Robot, scenario=None, *, gravity_mps2, payload_kg: float = 0.0,
 
     return mujoco.MjModel.from_xml_string(mjcf_text(robot, scenario, gravity_mps2=gravity_mps2,
                                                     payload_kg=payload_kg, plane=plane))
+
+
+@dataclasses.dataclass(frozen=True)
+class Plant:
+    """A compiled model and what a simulation needs to read it: the robot, gravity [m/s^2] and payload [kg] it was
+    built with, its base [m], and per geom (model order) the robot part (:data:`PART_NAMES` index, -1 for none) and
+    the obstacle (``scenario.obstacles`` index, -1 for none)."""
+
+    model: object
+    robot: Robot
+    gravity_mps2: tuple[float, float, float]
+    payload_kg: float
+    plane: bool
+    base_xy_m: tuple[float, float]
+    geom_part: np.ndarray
+    geom_obstacle: np.ndarray
+
+    @property
+    def part_names(self) -> tuple[str, ...]:
+        return PART_NAMES
+
+
+def plant(robot: Robot, scenario=None, *, gravity_mps2, payload_kg: float = 0.0, plane: bool = False) -> Plant:
+    """The :class:`Plant` of :func:`build`'s model (the arguments as :func:`build` has them)."""
+    import mujoco
+
+    text, geoms = build(robot, scenario, gravity_mps2=gravity_mps2, payload_kg=payload_kg, plane=plane)
+    m = mujoco.MjModel.from_xml_string(text)
+    part = np.full(m.ngeom, -1, dtype=np.int64)
+    obstacle = np.full(m.ngeom, -1, dtype=np.int64)
+    for info in geoms:
+        gid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, info.name)
+        part[gid], obstacle[gid] = info.part, info.obstacle
+    base = (0.0, 0.0) if scenario is None else tuple(float(v) for v in scenario.arm.base_xy_m)
+    return Plant(model=m, robot=robot, gravity_mps2=tuple(float(v) for v in gravity_mps2),
+                 payload_kg=float(payload_kg), plane=bool(plane), base_xy_m=base, geom_part=part,
+                 geom_obstacle=obstacle)
