@@ -184,8 +184,10 @@ class ConvexParts:
 def _ear_triangles(v: np.ndarray) -> list[tuple[int, int, int]]:
     """The triangles (vertex indices) of a simple counter-clockwise polygon ``v`` (V, 2) by ear clipping (Meisters,
     "Polygons have ears", Amer. Math. Monthly 82, 1975): repeatedly cut off a convex vertex whose triangle holds no
-    other vertex. Their union is the polygon exactly; V - 2 triangles."""
+    other vertex (or on its edges). Their union is the polygon exactly; at most V - 2 triangles, none flat."""
     idx = list(range(len(v)))
+    span = np.ptp(v, axis=0)
+    eps = 1e-12 * float(span[0] * span[1])  # a cross product this small is rounding: the point is on the line
 
     def cross(o, a, b):
         return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
@@ -196,9 +198,9 @@ def _ear_triangles(v: np.ndarray) -> list[tuple[int, int, int]]:
         for k in range(n):
             i, j, m = idx[k - 1], idx[k], idx[(k + 1) % n]
             p, q, r = v[i], v[j], v[m]
-            if cross(p, q, r) <= 0:
+            if cross(p, q, r) <= eps:
                 continue  # reflex or straight: not an ear
-            if any(cross(p, q, v[o]) >= 0 and cross(q, r, v[o]) >= 0 and cross(r, p, v[o]) >= 0
+            if any(cross(p, q, v[o]) >= -eps and cross(q, r, v[o]) >= -eps and cross(r, p, v[o]) >= -eps
                    for o in idx if o not in (i, j, m)):
                 continue  # another vertex lies in the triangle
             out.append((i, j, m))
@@ -208,7 +210,7 @@ def _ear_triangles(v: np.ndarray) -> list[tuple[int, int, int]]:
             k = min(range(n), key=lambda k: abs(cross(v[idx[k - 1]], v[idx[k]], v[idx[(k + 1) % n]])))
             del idx[k]
     out.append(tuple(idx))
-    return out
+    return [t for t in out if cross(v[t[0]], v[t[1]], v[t[2]]) > eps]  # a flat triangle covers nothing
 
 
 def _finite_pair(value, what: str) -> tuple[float, float]:
