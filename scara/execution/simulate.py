@@ -23,10 +23,15 @@ home pose ``q = 0`` (the arm stretched: J1's largest inertia) with the planned p
 ``dist < -tol``) counts; shallower ones are rounding of MuJoCo's convex collision (its ``ccd_tolerance`` is 1e-6).
 Obstacles are physical: their contacts act on the arm.
 
-**Divergence** (:class:`SimulationDivergedError`): a non-finite state, a MuJoCo warning of a bad position,
-velocity or acceleration (MuJoCo then resets the state), or a joint error beyond :data:`DIVERGED_ERROR`
-(rad, rad, m, rad): no controller that tracks lets the arm lag that far. Checked every :data:`CHECK_EVERY`
-samples and at the end; the run stops at the first failed check.
+**Divergence** (:class:`SimulationDivergedError`): a non-finite state, a joint error beyond
+:data:`DIVERGED_ERROR` (rad, rad, m, rad; no controller that tracks lets the arm lag that far), both checked at
+every sample before its control is applied (so that MuJoCo never sees a huge control and never warns), or a MuJoCo
+warning of a bad position, velocity, acceleration or control (MuJoCo then resets the state), checked every
+:data:`CHECK_EVERY` samples and at the end. The run stops there; the message says when, why, the gains, and
+whether the motors were saturated or the arm in contact before (a lost reference, not unstable gains).
+
+**Speed**: the loop allocates nothing per step (the feed-forward and the gains' reference terms are precomputed,
+the control written into ``data.ctrl`` in place); a 10 s run (10 000 steps) takes about 0.25 s on a slow machine.
 """
 
 from __future__ import annotations
@@ -242,11 +247,13 @@ def simulate(plant: Plant, t_s, q_ref, qd_ref, qdd_ref, *, planned_payload_kg: f
             xpos[k] = body_xpos
         if d.ncon:
             _contacts(d, k, geom_part, geom_obstacle, depth, part, obstacle)
-        # The error scaled by its divergence bound: its squared norm above 1 (or NaN) is a divergence.
+        # The error scaled by its divergence bound: a component beyond 1 (or NaN) is a divergence; the squared
+        # norm, one call, screens (a norm <= 1 has every component <= 1).
         subtract(q_ref[k], qpos, out=e)
         multiply(e, inv_bound, out=e)
-        if not dot(e, e) <= 1.0 or (k % CHECK_EVERY == 0 and any(d.warning[w].number for w in warnings)):
-            _diverged(k, t, q_ref, q_out, qd_out, bound, kp, kd, depth)
+        if (not dot(e, e) <= 1.0 and not (np.abs(e) <= 1.0).all()) or \
+                (k % CHECK_EVERY == 0 and any(d.warning[w].number for w in warnings)):
+            _diverged(k, t, q_ref, q_out, qd_out, bound, kp, kd, depth, raw, tmax)
         multiply(kp, qpos, out=a)
         multiply(kd, qvel, out=b)
         add(a, b, out=a)
@@ -255,7 +262,7 @@ def simulate(plant: Plant, t_s, q_ref, qd_ref, qdd_ref, *, planned_payload_kg: f
         clip(row, lo, hi, out=ctrl)
         step2(m, d)
     if any(d.warning[w].number for w in warnings):
-        _diverged(n - 1, t, q_ref, q_out, qd_out, bound, kp, kd, depth)
+        _diverged(n - 1, t, q_ref, q_out, qd_out, bound, kp, kd, depth, raw, tmax)
 
     return SimulationResult(
         t_s=t, q_ref=q_ref, qd_ref=qd_ref, q=q_out, qd=qd_out, tau=np.clip(raw, lo, hi), tau_demand=raw,
@@ -281,16 +288,22 @@ def _fmt(v) -> str:
     return "(" + ", ".join(f"{x:.4g}" for x in v) + ")"
 
 
-def _diverged(k, t, q_ref, q, qd, bound, kp, kd, depth) -> None:
+def _diverged(k, t, q_ref, q, qd, bound, kp, kd, depth, demand, tmax) -> None:
     """Raise :class:`SimulationDivergedError` for a divergence found at sample ``k`` (module docstring)."""
     if not (np.isfinite(q[k]).all() and np.isfinite(qd[k]).all()):
         why = "the state is not finite"
-    elif np.any(np.abs(q_ref[k] - q[k]) > bound) or np.sum(((q_ref[k] - q[k]) / bound) ** 2) > 1.0:
+    elif np.any(np.abs(q_ref[k] - q[k]) > bound):
         j = int(np.argmax(np.abs(q_ref[k] - q[k]) / bound))
         unit = "m" if j == 2 else "rad"
-        why = f"joint {j + 1} error {abs(q_ref[k, j] - q[k, j]):.3g} {unit} (bound {bound[j]:.3g} {unit})"
+        why = f"joint {j + 1} error {abs(q_ref[k, j] - q[k, j]):.3g} {unit} > {bound[j]:.3g} {unit}"
     else:
         why = "MuJoCo warned of a bad state (it resets the simulation then)"
-    touch = " (the arm was in contact with an obstacle)" if np.any(depth[:k + 1] > 0) else ""
-    raise SimulationDivergedError(f"the simulation diverged at t = {t[k]:.4g} s: {why}{touch}, with kp = {_fmt(kp)}, "
+    notes = []
+    if np.any(depth[:k + 1] > 0):
+        notes.append("the arm was in contact with an obstacle")
+    saturated = np.count_nonzero(np.any(np.abs(demand[:k]) > tmax, axis=1))
+    if saturated:
+        notes.append(f"the motors were saturated for {saturated * (t[1] - t[0]):.4g} s")
+    note = f" ({'; '.join(notes)})" if notes else ""
+    raise SimulationDivergedError(f"the simulation diverged at t = {t[k]:.4g} s: {why}{note}, with kp = {_fmt(kp)}, "
                                   f"kd = {_fmt(kd)}")
