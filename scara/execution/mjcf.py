@@ -255,11 +255,8 @@ def mjcf_text(robot: Robot, scenario=None, *, gravity_mps2, payload_kg: float = 
 
 
 def model(robot: Robot, scenario=None, *, gravity_mps2, payload_kg: float = 0.0, plane: bool = False):
-    """The compiled :class:`mujoco.MjModel` of :func:`mjcf_text`."""
-    import mujoco
-
-    return mujoco.MjModel.from_xml_string(mjcf_text(robot, scenario, gravity_mps2=gravity_mps2,
-                                                    payload_kg=payload_kg, plane=plane))
+    """The compiled :class:`mujoco.MjModel` of :func:`mjcf_text` (:func:`plant`'s model)."""
+    return plant(robot, scenario, gravity_mps2=gravity_mps2, payload_kg=payload_kg, plane=plane).model
 
 
 @dataclasses.dataclass(frozen=True)

@@ -21,7 +21,10 @@ home pose ``q = 0`` (the arm stretched: J1's largest inertia) with the planned p
 
 **Contacts**: a contact of an arm geom with an obstacle geom deeper than :data:`CONTACT_DEPTH_TOL_M` (MuJoCo's
 ``dist < -tol``) counts; shallower ones are rounding of MuJoCo's convex collision (its ``ccd_tolerance`` is 1e-6).
-Obstacles are physical: their contacts act on the arm.
+Obstacles are physical: their contacts act on the arm. A contact's depth is MuJoCo's, that of the deepest pair of
+convex pieces (a link is a box and two cylinders, an obstacle its :attr:`~scara.geometry.obstacles.Obstacle.convex_parts`):
+never deeper than the exact penetration of the prisms (:mod:`scara.planning.cell.validity`), and equal to it
+(to 1e-5 m, tested) except where the union's shortest way out differs from every piece's.
 
 **Divergence** (:class:`SimulationDivergedError`): a non-finite state, a joint error beyond
 :data:`DIVERGED_ERROR` (rad, rad, m, rad; no controller that tracks lets the arm lag that far), both checked at
