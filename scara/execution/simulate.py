@@ -22,8 +22,8 @@ home pose ``q = 0`` (the arm stretched: J1's largest inertia) with the planned p
 **Contacts**: a contact of an arm geom with an obstacle geom deeper than :data:`CONTACT_DEPTH_TOL_M` (MuJoCo's
 ``dist < -tol``) counts; shallower ones are rounding of MuJoCo's convex collision (its ``ccd_tolerance`` is 1e-6).
 Obstacles are physical: their contacts act on the arm. A contact's depth is MuJoCo's, that of the deepest pair of
-convex pieces (a link is a box and two cylinders, an obstacle its :attr:`~scara.geometry.obstacles.Obstacle.convex_parts`):
-never deeper than the exact penetration of the prisms (:mod:`scara.planning.cell.validity`), and equal to it
+convex pieces (a link is a box and two cylinders, an obstacle its
+:attr:`~scara.geometry.obstacles.Obstacle.convex_parts`): never deeper than the exact penetration of the prisms (:mod:`scara.planning.cell.validity`), and equal to it
 (to 1e-5 m, tested) except where the union's shortest way out differs from every piece's.
 
 **Divergence** (:class:`SimulationDivergedError`): a non-finite state, a joint error beyond
@@ -44,7 +44,7 @@ import dataclasses
 import numpy as np
 
 from ..model import rrpr
-from .mjcf import TIMESTEP_S, Plant
+from .mjcf import Plant
 
 #: The default loop bandwidth [Hz] and damping ratio (module docstring).
 DEFAULT_BANDWIDTH_HZ = 10.0
