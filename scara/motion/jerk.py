@@ -182,8 +182,12 @@ class JerkScaling:
         return self.phase_uddd[self._phase(t)[0]]
 
 
-def jerk_scaling(path, arm: Arm, elbow: Elbow, gravity: Gravity, limits: Limits) -> JerkScaling:
+def jerk_scaling(path, arm: Arm, elbow: Elbow, gravity: Gravity, limits: Limits, motion) -> JerkScaling:
     """The jerk-limited rest-to-rest timing of each piece of ``path`` under ``limits`` (module docstring).
+
+    ``motion(scaling)`` gives the motion of ``path`` under a scaling, which the
+    check samples (:func:`scara.motion.trajectory.time_path` passes
+    :class:`~scara.motion.trajectory.Trajectory` on the arm).
 
     ``limits`` must have ``qd_max``, ``qdd_max`` and ``qddd_max`` (one per
     axis); ``tau_max`` is optional (the planar arm's two joints). Raises
@@ -210,7 +214,7 @@ def jerk_scaling(path, arm: Arm, elbow: Elbow, gravity: Gravity, limits: Limits)
     rounds = 0
     while True:
         scaling = _assemble(profiles, path, limits, bounds)
-        slow = repair_factors(path, scaling, arm, elbow, gravity, limits)
+        slow = repair_factors(motion(scaling), limits)
         if not np.any(slow > 1.0):
             break
         rounds += 1
@@ -339,13 +343,12 @@ def limit_ratios(trajectory, limits: Limits, t) -> dict[str, np.ndarray]:
     return out
 
 
-def repair_factors(path, scaling: JerkScaling, arm: Arm, elbow: Elbow, gravity: Gravity,
-                   limits: Limits) -> np.ndarray:
-    """(n,): per piece, 1 where the check passes, else the factor ``c > 1`` to slow it down by (module docstring)."""
-    from .trajectory import Trajectory
-
-    trajectory = Trajectory(path, scaling, arm, elbow, gravity)
-    t, piece = check_times(scaling.knot_times_s)
+def repair_factors(trajectory, limits: Limits) -> np.ndarray:
+    """(n,): per piece of ``trajectory`` (a :class:`~scara.motion.trajectory.Trajectory` under a
+    :class:`JerkScaling`), 1 where the check passes, else the factor ``c > 1`` to slow it down by (module
+    docstring)."""
+    arm, gravity = trajectory.arm, trajectory.gravity
+    t, piece = check_times(trajectory.scaling.knot_times_s)
     q, qd, qdd = trajectory.joints(t)
     need = [np.abs(qd) / np.array(limits.qd_max), np.sqrt(np.abs(qdd) / np.array(limits.qdd_max)),
             np.cbrt(np.abs(joint_jerk(trajectory, t)) / np.array(limits.qddd_max))]
@@ -357,6 +360,6 @@ def repair_factors(path, scaling: JerkScaling, arm: Arm, elbow: Elbow, gravity: 
         over = np.abs(inertial + g) > np.array(limits.tau_max) * (1.0 + CHECK_TOLERANCE)
         need[-1] = np.where(over, need[-1], 0.0)
     worst = np.max(np.column_stack([np.max(x, axis=1) for x in need]), axis=1)
-    per_piece = np.zeros(len(path.lengths))
+    per_piece = np.zeros(len(trajectory.path.lengths))
     np.maximum.at(per_piece, piece, worst)
     return np.where(per_piece > 1.0 + CHECK_TOLERANCE, np.maximum(per_piece, 1.0) * REPAIR_MARGIN, 1.0)

@@ -353,7 +353,9 @@ def time_path(path, arm: Arm, *, elbow: Elbow = "down", gravity: Gravity = "vert
     if timing == "optimal":
         return Trajectory(geometry, optimal_scaling(geometry, arm, elbow, gravity, limits), arm, elbow, gravity)
     if timing == "jerk":
-        return Trajectory(geometry, jerk_scaling(geometry, arm, elbow, gravity, limits), arm, elbow, gravity)
+        scaling = jerk_scaling(geometry, arm, elbow, gravity, limits,
+                               lambda timing: Trajectory(geometry, timing, arm, elbow, gravity))
+        return Trajectory(geometry, scaling, arm, elbow, gravity)
     times = geometry.quintic_knot_times(quintic_limits, duration_s)
     if not (np.all(np.isfinite(times)) and np.all(np.diff(times) > 0)):
         given = ", ".join(f"{name}={value!r}" for name, value in quintic_limits.items())
