@@ -48,8 +48,17 @@ bodies and their dynamics are those of the cell.
 ``contype = 0, conaffinity = 1``, the column ``0, 0``: an arm geom collides
 with obstacle geoms only, never with another arm geom or the column (the
 parts are stacked and nested along the vertical, :mod:`scara.planning.cell.body`).
-Obstacles are physical: their contacts push back (MuJoCo's default soft
-contact).
+**Obstacles are ghosts** in a simulation: the plant's ``physics`` model is the
+same model with MuJoCo's contacts disabled (and its joint limits: the planners
+keep the joints within the robot's, and a plane map's joint space is a torus,
+whose paths may wrap past +-180 deg where the paper's arm has no limit), and its
+``model`` (contacts on)
+only finds them, at the simulated state of every step
+(:func:`scara.execution.simulate.simulate`). The judge then measures where and
+how deep the motion, as tracked, touches an obstacle, without the touch
+changing the motion: a hand-space plan, whose links the planner never
+checked, is reported for each contact along its whole run instead of being
+stopped at the first.
 """
 
 from __future__ import annotations
@@ -263,9 +272,11 @@ def model(robot: Robot, scenario=None, *, gravity_mps2, payload_kg: float = 0.0,
 class Plant:
     """A compiled model and what a simulation needs to read it: the robot, gravity [m/s^2] and payload [kg] it was
     built with, its base [m], and per geom (model order) the robot part (:data:`PART_NAMES` index, -1 for none) and
-    the obstacle (``scenario.obstacles`` index, -1 for none)."""
+    the obstacle (``scenario.obstacles`` index, -1 for none). ``physics`` is ``model`` with contacts disabled
+    (module docstring, "Obstacles are ghosts")."""
 
     model: object
+    physics: object
     robot: Robot
     gravity_mps2: tuple[float, float, float]
     payload_kg: float
@@ -291,6 +302,8 @@ def plant(robot: Robot, scenario=None, *, gravity_mps2, payload_kg: float = 0.0,
         gid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, info.name)
         part[gid], obstacle[gid] = info.part, info.obstacle
     base = (0.0, 0.0) if scenario is None else tuple(float(v) for v in scenario.arm.base_xy_m)
-    return Plant(model=m, robot=robot, gravity_mps2=tuple(float(v) for v in gravity_mps2),
+    physics = mujoco.MjModel.from_xml_string(text)
+    physics.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT) | int(mujoco.mjtDisableBit.mjDSBL_LIMIT)
+    return Plant(model=m, physics=physics, robot=robot, gravity_mps2=tuple(float(v) for v in gravity_mps2),
                  payload_kg=float(payload_kg), plane=bool(plane), base_xy_m=base, geom_part=part,
                  geom_obstacle=obstacle)

@@ -21,7 +21,8 @@ home pose ``q = 0`` (the arm stretched: J1's largest inertia) with the planned p
 
 **Contacts**: a contact of an arm geom with an obstacle geom deeper than :data:`CONTACT_DEPTH_TOL_M` (MuJoCo's
 ``dist < -tol``) counts; shallower ones are rounding of MuJoCo's convex collision (its ``ccd_tolerance`` is 1e-6).
-Obstacles are physical: their contacts act on the arm. A contact's depth is MuJoCo's, that of the deepest pair of
+Obstacles are ghosts (:mod:`scara.execution.mjcf`): at every step the plant's model (contacts on) finds the
+contacts at the simulated state, and its physics (contacts off) moves on as if there were none. A contact's depth is MuJoCo's, that of the deepest pair of
 convex pieces (a link is a box and two cylinders, an obstacle its
 :attr:`~scara.geometry.obstacles.Obstacle.convex_parts`): never deeper than the exact penetration of the prisms (:mod:`scara.planning.cell.validity`), and equal to it
 (to 1e-5 m, tested) except where the union's shortest way out differs from every piece's.
@@ -205,7 +206,7 @@ def simulate(plant: Plant, t_s, q_ref, qd_ref, qdd_ref, *, planned_payload_kg: f
 
     if not isinstance(plant, Plant):
         raise TypeError(f"plant must be a scara.execution.mjcf.Plant, got {type(plant).__name__}")
-    m, robot = plant.model, plant.robot
+    m, judge, robot = plant.physics, plant.model, plant.robot
     dt = float(m.opt.timestep)
     t, q_ref, qd_ref, qdd_ref = _reference(t_s, q_ref, qd_ref, qdd_ref, dt)
     planned = plant.payload_kg if planned_payload_kg is None else float(planned_payload_kg)
@@ -227,7 +228,8 @@ def simulate(plant: Plant, t_s, q_ref, qd_ref, qdd_ref, *, planned_payload_kg: f
     obstacle = np.full(n, -1, dtype=np.int64)
     xpos = np.empty((n, m.nbody, 3)) if record_bodies else None
 
-    d = mujoco.MjData(m)
+    d, dj = mujoco.MjData(m), mujoco.MjData(judge)
+    judge_qpos, kinematics, collision = dj.qpos, mujoco.mj_kinematics, mujoco.mj_collision
     d.qpos[:] = q_ref[0]
     d.qvel[:] = 0.0
     qpos, qvel, ctrl = d.qpos, d.qvel, d.ctrl
@@ -248,8 +250,11 @@ def simulate(plant: Plant, t_s, q_ref, qd_ref, qdd_ref, *, planned_payload_kg: f
         tip[k] = site_xpos[site]
         if record_bodies:
             xpos[k] = body_xpos
-        if d.ncon:
-            _contacts(d, k, geom_part, geom_obstacle, depth, part, obstacle)
+        judge_qpos[:] = qpos  # the ghost obstacles' contacts at this state (module docstring)
+        kinematics(judge, dj)
+        collision(judge, dj)
+        if dj.ncon:
+            _contacts(dj, k, geom_part, geom_obstacle, depth, part, obstacle)
         # The error scaled by its divergence bound: a component beyond 1 (or NaN) is a divergence; the squared
         # norm, one call, screens (a norm <= 1 has every component <= 1).
         subtract(q_ref[k], qpos, out=e)

@@ -198,6 +198,11 @@ class Trajectory:
             pdd = pdd + p_uu * (ud * ud)[..., None]
         return p, pd, pdd
 
+    def path_states(self, t) -> np.ndarray:
+        """Where the motion is at times ``t`` [s], in the path's own coordinates (the hand [m] for a hand path, the
+        joints for a joint path): the planning space's states, shape ``t.shape + (d,)``."""
+        return self._path_motion(t)[0]
+
     def hand(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Hand position [m], velocity [m/s] and acceleration [m/s^2] at times ``t`` [s]
         (:meth:`~scara.motion.path.PathGeometry.hand_motion`: forward kinematics for a joint path)."""

@@ -113,7 +113,7 @@ def test_same_inputs_same_bits(free_plant, reference):
 def test_contacts_in_a_run_are_the_exact_penetrations_of_the_simulated_states():
     """A joint motion that ends with link 2 4 mm into the cell's tall circle (by the exact separation): the run's
     contacts (first instant, depth, part, obstacle) are those the exact separation finds at the simulated states, and
-    the obstacle acts: it holds the arm back to a fraction of the planned depth."""
+    the obstacle does not act (a ghost): the arm reaches the planned depth, tracking as in free space."""
     sc = load_scenario("circles_cell").for_whole_arm()
     robot = sc.cell.robot
     lo, hi = np.array(robot.limits[:3]).T
@@ -130,7 +130,8 @@ def test_contacts_in_a_run_are_the_exact_penetrations_of_the_simulated_states():
     res = simulate(mjcf.plant(robot, sc, gravity_mps2=rrpr.GRAVITY_DOWN_MPS2), t, q, qd, qdd)
     pen = depths(res.q)
     exact = pen.max(axis=(1, 2))
-    assert res.in_contact and 2e-4 < res.max_contact_depth_m < 0.5 * depths(end[None]).max()
+    assert res.in_contact and res.max_contact_depth_m == pytest.approx(depths(end[None]).max(), abs=2e-4)
+    assert np.max(res.max_joint_error[:2]) < 1e-3
     np.testing.assert_allclose(res.contact_depth_m, np.where(exact > 1e-5, exact, 0.0), rtol=0, atol=1e-6)
     first = np.flatnonzero(exact > 1e-5)[0]
     assert res.first_contact_s == pytest.approx(t[first], abs=1.5 * DT)
