@@ -1,14 +1,16 @@
 """The command line: ``python -m scara plan|trajectory|animate|simulate SCENARIO [options]``, ``... sweep SPEC.toml``,
-``... robot show|export ROBOT``.
+``... robot show|export ROBOT``, ``... task FILE``, ``... execute SCENARIO_OR_TASK``.
 
 One module per subcommand (:mod:`~scara.cli.plan`,
 :mod:`~scara.cli.trajectory`, :mod:`~scara.cli.animate`,
-:mod:`~scara.cli.simulate`, :mod:`~scara.cli.sweep`, :mod:`~scara.cli.robot`), the options they share
+:mod:`~scara.cli.simulate`, :mod:`~scara.cli.sweep`, :mod:`~scara.cli.robot`, :mod:`~scara.cli.task`,
+:mod:`~scara.cli.execute`), the options they share
 declared once (:mod:`~scara.cli.options`), the JSON keys of each written once
 (:mod:`~scara.cli.schema`), and the exit codes and the writing of outputs
 (:mod:`~scara.cli.output`):
 
-* 0 done; 1 no path (``simulate``: the goal not reached, or a contact while moving);
+* 0 done; 1 no path (``simulate``: the goal not reached, or a contact while moving; ``execute``: the simulated
+  arm touched an obstacle);
 * 2 bad input: one line on stderr, ``python -m scara: error: ...``, naming
   the flag, file or field; nothing on stdout, never a traceback. Everything
   that can be checked before the work starts is checked then;
@@ -28,7 +30,7 @@ import signal
 import sys
 
 from ..world.scenario import ScenarioError
-from . import animate, plan, robot, simulate, sweep, task, trajectory
+from . import animate, execute, plan, robot, simulate, sweep, task, trajectory
 from .options import Parser, scenario_help
 from .output import (EXIT_BROKEN_PIPE, EXIT_DONE, EXIT_INTERRUPTED, EXIT_NO_PATH, EXIT_USAGE, EXIT_WRITE_FAILED,
                      PROG, Done, UsageError, error)
@@ -38,7 +40,7 @@ __all__ = ["main", "run", "EXIT_DONE", "EXIT_NO_PATH", "EXIT_USAGE", "EXIT_WRITE
 
 #: The subcommands, in the order ``--help`` lists them.
 COMMANDS = {"plan": plan, "trajectory": trajectory, "animate": animate, "simulate": simulate, "sweep": sweep,
-            "robot": robot, "task": task}
+            "robot": robot, "task": task, "execute": execute}
 
 
 def parser() -> Parser:

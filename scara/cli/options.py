@@ -104,10 +104,12 @@ def _spaces_help(what) -> str:
     return "; ".join(f"{name}: {what(cls)}" for name, cls in SPACES.items())
 
 
-def add_planning_options(p: argparse.ArgumentParser, *, many_spaces: bool = False) -> None:
+def add_planning_options(p: argparse.ArgumentParser, *, many_spaces: bool = False, target: str | None = None,
+                         target_help: str | None = None) -> None:
     """The planning options (module docstring). ``many_spaces``: ``--space`` takes one or more spaces (default
-    every one drawn in the plane, :func:`planar_spaces`), for the subcommand that draws them side by side."""
-    p.add_argument("scenario", help=scenario_help())
+    every one drawn in the plane, :func:`planar_spaces`), for the subcommand that draws them side by side;
+    ``target`` and ``target_help``: the positional argument's name and help where it is more than a scenario."""
+    p.add_argument("scenario", metavar=target, help=target_help or scenario_help())
     p.add_argument("--n", type=positive_int, default=None, help=f"roadmap samples (default {DEFAULTS['n']})")
     p.add_argument("--k", type=positive_int, default=None,
                    help=f"neighbours per sample, for the planners with a fixed k (default {DEFAULTS['k']})")

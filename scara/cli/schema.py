@@ -60,9 +60,19 @@ TASK_KEYS = ("command", "task", "task_file", "scenario", "robot", "found", "reas
              "duration_optimal_s", "published_cycle_time_s", "legs", "n", "k", "planner", "sampler", "seed",
              "edge_check", "plan_time_s", "csv_file", "gif_file")
 
+#: What ``execute`` reports: what was run, the simulated run's figures (:meth:`scara.execution.run.Execution.summary`)
+#: and what was written (:mod:`scara.cli.execute`).
+EXECUTE_KEYS = ("command", "target", "kind", "scenario", "task", "space", "robot", "timing", "gravity", "found",
+                "reason", "legs", "duration_s", "tracked_duration_s", "settle_time_s", "settle_tolerance_m",
+                "max_tip_error_m", "rms_tip_error_m", "max_joint_error", "rms_joint_error", "joint_unit",
+                "saturation_time_s", "in_contact", "first_contact_s", "max_contact_depth_m", "deepest_contact_s",
+                "deepest_contact_part", "deepest_contact_obstacle", "planned_clearance_m", "planned_payload_kg",
+                "payload_kg", "kp", "kd", "gain_unit", "torque_max", "torque_unit", "sim_time_s", "csv_file",
+                "gif_file")
+
 #: The keys of each subcommand's JSON object.
 SCHEMAS = {"plan": PLAN_KEYS, "trajectory": TRAJECTORY_KEYS, "animate": ANIMATE_KEYS, "simulate": SIMULATE_KEYS,
-           "sweep": SWEEP_KEYS, "task": TASK_KEYS}
+           "sweep": SWEEP_KEYS, "task": TASK_KEYS, "execute": EXECUTE_KEYS}
 
 
 def blank(keys) -> dict:

@@ -31,7 +31,9 @@ def add_parser(sub) -> None:
     p.add_argument("--gif", metavar="FILE.gif", default=None, help="write an animation of the task to this file")
 
 
-def _task(args):
+def load(args):
+    """The task the positional argument names (a bundled name, a file or ``standard-cycle``), with ``--robot``
+    standing in its cell where given; a bad one is one line."""
     from ..model.robot import PAPER_ROBOT
     from ..tasks.cycle import standard_cycle
     from ..tasks.file import TaskError, load_task
@@ -64,7 +66,7 @@ def run(args) -> int:
         args.metric = "time"
     settings = options.settings(args)
     options.check_outputs([("--csv", args.csv, ".csv"), ("--gif", args.gif, ".gif")])
-    task = _task(args)
+    task = load(args)
     where = task.source or task.name
     try:
         problem = make_problem(task.scenario, "cell", metric=args.metric, edge_check=args.edge_check,

@@ -77,7 +77,7 @@ def limits(args):
                          + (" (the quintic timing limits the hand)" if args.timing == "quintic" else ""))
     if not taken:
         return None
-    if args.duration is not None:
+    if getattr(args, "duration", None) is not None:
         raise UsageError(f"--duration: applies to --timing quintic only; the {args.timing} timing's duration is "
                          f"the shortest the joint limits allow")
     values = {}

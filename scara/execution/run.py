@@ -185,3 +185,20 @@ def execute(space, trajectories, *, payload_kg: float = 0.0, planned_payload_kg:
                       record_bodies=record_bodies)
     duration = float(t[-1] - int(round(hold_s / TIMESTEP_S)) * TIMESTEP_S)
     return Execution(result, robot, duration, planned_clearance_m(space, trajectories), planned, payload)
+
+
+#: The columns of :meth:`Execution.table`: time, the reference and the simulated joints (rad, rad, m, rad), the
+#: applied control (N m, N m, N, N m), MuJoCo's tool tip and its distance from the reference's [m], the deepest
+#: contact [m].
+TABLE_COLUMNS = ("t_s", *(f"q{j}_ref" for j in range(1, 5)), *(f"q{j}" for j in range(1, 5)),
+                 *(f"tau{j}" for j in range(1, 5)), "tip_x_m", "tip_y_m", "tip_z_m", "tip_error_m",
+                 "contact_depth_m")
+
+
+def execution_table(execution: Execution):
+    """The run sample by sample (:data:`TABLE_COLUMNS`), a pandas DataFrame."""
+    import pandas as pd
+
+    r = execution.result
+    data = np.column_stack([r.t_s, r.q_ref, r.q, r.tau, r.tip_xyz_m, r.tip_error_m, r.contact_depth_m])
+    return pd.DataFrame(data, columns=list(TABLE_COLUMNS))

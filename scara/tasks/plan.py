@@ -208,22 +208,28 @@ def _timed(leg: Leg, problem, timings) -> Leg:
     return dataclasses.replace(leg, durations_s=durations)
 
 
-def task_motion(plan: TaskPlan, problem, rate_hz: float = 100.0) -> tuple[np.ndarray, np.ndarray]:
-    """The task's whole motion, leg after leg, each timed time-optimally at the robot's limits (as :func:`_timed`
-    times it): ``(states (T, 3) [rad, rad, m], times_s (T,))``, sampled at ``rate_hz`` [Hz] within each leg (its
-    first and last instants included), for drawings and animations."""
+def leg_trajectories(plan: TaskPlan, problem, timing: str = "optimal") -> list:
+    """The task's legs that move, each timed under ``timing`` at the robot's limits (:func:`robot_limits`), in order:
+    :class:`~scara.motion.trajectory.Trajectory` objects, each from rest to rest."""
     from ..motion.trajectory import time_path
 
-    timing = robot_limits(problem.scenario.cell.robot, "optimal")
-    states, times, start = [], [], 0.0
+    options = robot_limits(problem.scenario.cell.robot, timing)
+    out = []
     for leg in plan.legs:
         geometry = problem.geometric_path(leg.path)
-        if len(geometry.lengths) == 0:
-            continue
-        traj = time_path(geometry, problem.scenario.arm, **timing)
+        if len(geometry.lengths):
+            out.append(time_path(geometry, problem.scenario.arm, **options))
+    return out
+
+
+def task_motion(plan: TaskPlan, problem, rate_hz: float = 100.0) -> tuple[np.ndarray, np.ndarray]:
+    """The task's whole motion, leg after leg, each timed time-optimally at the robot's limits
+    (:func:`leg_trajectories`): ``(states (T, 3) [rad, rad, m], times_s (T,))``, sampled at ``rate_hz`` [Hz] within
+    each leg (its first and last instants included), for drawings and animations."""
+    states, times, start = [], [], 0.0
+    for traj in leg_trajectories(plan, problem, "optimal"):
         t = np.linspace(0.0, traj.duration_s, max(2, int(traj.duration_s * rate_hz) + 1))
         states.append(traj.joints(t)[0])
         times.append(start + t)
         start += traj.duration_s
     return np.vstack(states), np.concatenate(times)
-
