@@ -121,7 +121,7 @@ def _scenario_motion(args):
     except NoFreeSpaceError as exc:
         return space, None, {"found": False, "reason": str(exc)}
     if not result.found:
-        return space, None, {"found": False, "reason": result.reason}
+        return space, None, {"found": False, "reason": "the roadmap holds no path from start to goal"}
     geometry = problem.geometric_path(result.path)
     try:
         if space.planar_motion:

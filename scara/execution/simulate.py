@@ -31,7 +31,8 @@ convex pieces (a link is a box and two cylinders, an obstacle its
 :data:`DIVERGED_ERROR` (rad, rad, m, rad; no controller that tracks lets the arm lag that far), both checked at
 every sample before its control is applied (so that MuJoCo never sees a huge control and never warns), or a MuJoCo
 warning of a bad position, velocity, acceleration or control (MuJoCo then resets the state), checked every
-:data:`CHECK_EVERY` samples and at the end. The run stops there; the message says when, why, the gains, and
+:data:`CHECK_EVERY` samples and at the end, or, under saturation, which keeps an unstable loop bounded, a motor's
+saturated control flipping sign at every sample for :data:`CHATTER_SAMPLES` samples (checked after the run). The run stops there; the message says when, why, the gains, and
 whether the motors were saturated or the arm in contact before (a lost reference, not unstable gains).
 
 **Speed**: the loop allocates nothing per step (the feed-forward and the gains' reference terms are precomputed,
@@ -56,6 +57,9 @@ CONTACT_DEPTH_TOL_M = 1e-5
 DIVERGED_ERROR = (1.0, 1.0, 0.1, 1.0)
 #: How often [samples] the divergence checks run.
 CHECK_EVERY = 100
+#: A saturated control that flips sign at every one of this many samples in a row is a diverged loop (module
+#: docstring): a stable loop's control crosses zero at the motion's own frequencies, far below the sample rate.
+CHATTER_SAMPLES = 20
 
 
 class SimulationDivergedError(ValueError):
@@ -271,12 +275,29 @@ def simulate(plant: Plant, t_s, q_ref, qd_ref, qdd_ref, *, planned_payload_kg: f
         step2(m, d)
     if any(d.warning[w].number for w in warnings):
         _diverged(n - 1, t, q_ref, q_out, qd_out, bound, kp, kd, depth, raw, tmax)
+    _check_chatter(t, raw, tmax, kp, kd)
 
     return SimulationResult(
         t_s=t, q_ref=q_ref, qd_ref=qd_ref, q=q_out, qd=qd_out, tau=np.clip(raw, lo, hi), tau_demand=raw,
         tip_xyz_m=tip, tip_ref_xyz_m=rrpr.tip_pose(robot, q_ref, plant.base_xy_m)[:, :3],
         contact_depth_m=depth, contact_part=part, contact_obstacle=obstacle, kp=kp, kd=kd, torque_max=tmax,
         body_xpos_m=xpos)
+
+
+def _check_chatter(t, demand, tmax, kp, kd) -> None:
+    """:class:`SimulationDivergedError` where a motor's demanded control is saturated and flips sign at every
+    sample for :data:`CHATTER_SAMPLES` samples in a row: the discrete loop oscillates at the sample rate (gains too
+    high for the step), which saturation keeps bounded (module docstring, "Divergence")."""
+    flips = (np.sign(demand[1:]) * np.sign(demand[:-1]) < 0) & (np.abs(demand[1:]) > tmax)
+    for j in range(demand.shape[1]):
+        run = np.convolve(flips[:, j].astype(int), np.ones(CHATTER_SAMPLES, dtype=int), mode="valid")
+        hit = np.flatnonzero(run == CHATTER_SAMPLES)
+        if len(hit):
+            k = int(hit[0]) + 1
+            raise SimulationDivergedError(
+                f"the simulation diverged at t = {t[k]:.4g} s: joint {j + 1}'s saturated control flips sign at every "
+                f"step for {CHATTER_SAMPLES} steps (the loop oscillates at the sample rate), with kp = {_fmt(kp)}, "
+                f"kd = {_fmt(kd)}")
 
 
 def _contacts(d, k, geom_part, geom_obstacle, depth, part, obstacle) -> None:

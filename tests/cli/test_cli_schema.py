@@ -82,7 +82,9 @@ def test_units_are_in_the_key_names():
                 "waited", "evasions", "ticks", "events", "index_entries", "runs", "new_runs", "read_runs",
                 "link_inside_fraction_of_time", "fps", "speed_bound_exceeded_by", "warnings",
                 "contacts_between_ticks", "task", "robot", "stations", "order_rule", "order", "cycle", "order_cost",
-                "legs"}
-    units = ("_m", "_s", "_rad", "_hz", "_nm", "_mps", "_ms", "_radps", "_radps2", "_file")
+                "legs", "target", "kind", "max_joint_error", "rms_joint_error", "joint_unit", "in_contact",
+                "deepest_contact_part", "deepest_contact_obstacle", "kp", "kd", "gain_unit", "torque_max",
+                "torque_unit"}
+    units = ("_m", "_s", "_rad", "_hz", "_nm", "_mps", "_ms", "_radps", "_radps2", "_kg", "_file")
     for key in {key for keys in SCHEMAS.values() for key in keys} - unitless:
         assert key.endswith(units) or any(f"{u}_" in key for u in units), key
