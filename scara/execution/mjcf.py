@@ -307,3 +307,21 @@ def plant(robot: Robot, scenario=None, *, gravity_mps2, payload_kg: float = 0.0,
     return Plant(model=m, physics=physics, robot=robot, gravity_mps2=tuple(float(v) for v in gravity_mps2),
                  payload_kg=float(payload_kg), plane=bool(plane), base_xy_m=base, geom_part=part,
                  geom_obstacle=obstacle)
+
+
+def mujoco_inverse_dynamics(robot: Robot, q, qd, qdd, *, gravity_mps2, payload_kg: float = 0.0) -> np.ndarray:
+    """MuJoCo's own inverse dynamics (``mj_inverse``) of :func:`model` at the states ``q``, ``qd``, ``qdd``
+    (N, 4) [rad, rad, m, rad and their rates], constraints disabled: (N, 4) [N m, N m, N, N m], to set beside
+    :func:`scara.model.rrpr.inverse_dynamics`."""
+    import mujoco
+
+    m = model(robot, gravity_mps2=gravity_mps2, payload_kg=payload_kg)
+    m.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONSTRAINT)
+    d = mujoco.MjData(m)
+    q, qd, qdd = (np.atleast_2d(np.asarray(x, dtype=float)) for x in (q, qd, qdd))
+    out = np.empty_like(q)
+    for i in range(len(q)):
+        d.qpos[:], d.qvel[:], d.qacc[:] = q[i], qd[i], qdd[i]
+        mujoco.mj_inverse(m, d)
+        out[i] = d.qfrc_inverse
+    return out

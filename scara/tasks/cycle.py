@@ -71,7 +71,8 @@ def standard_cycle(robot: Robot = PAPER_ROBOT, *, chord_m: float = CHORD_M, lift
 
 
 def plan_cycle(robot: Robot = PAPER_ROBOT, *, seed: int = 0, **kwargs) -> TaskPlan:
-    """The standard cycle of ``robot`` planned and timed (``kwargs``: :func:`standard_cycle`'s)."""
+    """The standard cycle of ``robot`` planned and timed (``kwargs``: :func:`standard_cycle`'s); its problem is
+    the plan's ``problem``."""
     task = standard_cycle(robot, **kwargs)
     problem = make_problem(task.scenario, "cell", metric="time")
     planner = make_planner(problem, PRMSettings(n=CYCLE_SAMPLES), seed)

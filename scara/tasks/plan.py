@@ -58,7 +58,7 @@ class Leg:
 @dataclasses.dataclass(frozen=True)
 class TaskPlan:
     """A planned task: its legs in order, the stations' visiting order (indices into ``task.stations``), the
-    cost matrix the order was chosen on, and the times spent [s]."""
+    cost matrix the order was chosen on, the times spent [s], and the cell problem it was planned on."""
 
     task: Task
     legs: tuple[Leg, ...]
@@ -66,6 +66,7 @@ class TaskPlan:
     costs: np.ndarray
     order_rule: str
     seconds: dict
+    problem: object = None
 
     @property
     def cost(self) -> float:
@@ -141,7 +142,7 @@ def plan_task(task: Task, planner, *, order: str | None = None, timings=TIMINGS,
     legs = tuple(_timed(leg, problem, timings) for leg in legs)
     t4 = time.perf_counter()
     seconds = {"stations": t1 - t0, "order": t2 - t1, "transfers": t3 - t2, "timing": t4 - t3, "total": t4 - t0}
-    return TaskPlan(task, legs, tuple(visit), costs, rule, seconds)
+    return TaskPlan(task, legs, tuple(visit), costs, rule, seconds, problem)
 
 
 def _legs(task, planner, stations, visit, costs) -> list[Leg]:
