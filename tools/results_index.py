@@ -63,6 +63,16 @@ EXTRA = [
     ("a pick-and-place task: its legs, its optimized order against the best (brute force), its motion as a GIF "
      "and as a self-contained interactive 3-D page", "cell_pick_place_legs.*, cell_pick_place_order.*, "
      "fig_cell_pick_place.gif, cell_pick_place.html", "11_cell"),
+    ("beyond the paper, jerk-limited timing (ruckig): one path under the quintic, time-optimal and jerk-limited "
+     "timings (q and its first three derivatives), every limit at 1 kHz on every bundled plan, the price of "
+     "smoothness", "fig_exec_timings.png, exec_jerk_limits.*, exec_smoothness.*, exec_smoothness_scan.*",
+     "12_execution"),
+    ("MuJoCo as the judge: its inverse dynamics against ours, every bundled plan run at 1 kHz (tracking, "
+     "saturation, contacts beside the planned clearance), an unplanned payload, the tool tip's error over time",
+     "exec_inverse_dynamics.*, exec_runs.*, exec_payload.*, fig_exec_tracking.png", "12_execution"),
+    ("the standard cycle time-optimal, jerk-limited and as tracked in MuJoCo with the rated payload, with the "
+     "limit that binds (no published figure read); a pick-and-place task drawn from the simulated state",
+     "exec_standard_cycle.*, fig_exec_pick_place.gif", "12_execution"),
 ]
 
 

@@ -183,7 +183,7 @@ def execute(space, trajectories, *, payload_kg: float = 0.0, planned_payload_kg:
     t, q, qd, qdd = reference(trajectories, hold_s)
     result = simulate(model, t, q, qd, qdd, planned_payload_kg=planned, torque_max=robot.torque_max, kp=kp, kd=kd,
                       record_bodies=record_bodies)
-    duration = float(t[-1] - int(round(hold_s / TIMESTEP_S)) * TIMESTEP_S)
+    duration = round(float(t[-1]) - int(round(hold_s / TIMESTEP_S)) * TIMESTEP_S, 9)  # on the 1 ms grid
     return Execution(result, robot, duration, planned_clearance_m(space, trajectories), planned, payload)
 
 
