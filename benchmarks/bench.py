@@ -789,6 +789,8 @@ def main(argv=None) -> int:
     parser.add_argument("--cell-only", action="store_true",
                         help="only the four-axis cell's targets: its plan against the joint plan with every obstacle "
                              "tall, its peak memory at n = 10 000, and a ten-station task with an optimized order")
+    parser.add_argument("--execution-only", action="store_true",
+                        help="only the execution's target: a 10 s motion simulated at 1 kHz in MuJoCo")
     parser.add_argument("--core-only", action="store_true",
                         help="only the planning core's targets: the hand plan against the floor at n = 1000, 10 000 "
                              "and 100 000, its peak memory, the joint plan against the hand plan, the import, and a "
@@ -803,6 +805,8 @@ def main(argv=None) -> int:
         return 1 if not _online_section() and args.check else 0
     if args.cell_only:
         return 1 if not _cell_section(args.reps) and args.check else 0
+    if args.execution_only:
+        return 1 if not _execution_section(args.reps) and args.check else 0
     timing_met = _timing_section(args.reps)
     planners_met = _planners_section(args.reps)
     if args.planners_only:
@@ -812,6 +816,7 @@ def main(argv=None) -> int:
         return 1 if args.check and not joint_met else 0
     online_met = _online_section()
     cell_met = _cell_section(args.reps)
+    execution_met = _execution_section(args.reps)
     table = run(args.n, args.reps)
     core_met = _core_section(args.reps, table[table["n"] >= 1000], joint)  # the joint section's n = 1000 rows
     print(f"\n{info['cpu']} ({info['cores']} cores); Python {info['python']}, numpy {info['numpy']}, "
@@ -834,7 +839,7 @@ def main(argv=None) -> int:
     reference_met = all(big[column] <= limit for column, limit in REFERENCE_LIMITS.items())
     print(f"reference targets met: {'yes' if reference_met else 'NO'}")
     return 1 if args.check and not (targets["met"].all() and reference_met and joint_met and planners_met
-                                    and timing_met and online_met and core_met and cell_met) else 0
+                                    and timing_met and online_met and core_met and cell_met and execution_met) else 0
 
 
 def _core_section(reps: int, plans: pd.DataFrame | None = None, joint: pd.DataFrame | None = None) -> bool:
@@ -893,6 +898,18 @@ def _cell_section(reps: int) -> bool:
     tasks = task_run(reps)
     _print_section(f"a ten-station task with an optimized order, medians of {reps} seeds:", tasks, ".4g")
     targets = pd.concat([check_cell_targets(cells), check_task_targets(tasks)], ignore_index=True)
+    _print_targets(targets)
+    return bool(targets["met"].all())
+
+
+def _execution_section(reps: int) -> bool:
+    """Run, print and check the execution's target (:mod:`benchmarks.execution`); True if it was met."""
+    from .execution import SIM_DURATION_S, check_sim_targets, sim_run
+
+    table = sim_run(min(reps, 5))
+    _print_section(f"a {SIM_DURATION_S:g} s motion simulated at 1 kHz in MuJoCo (physics, controller, contact "
+                   f"check), medians, against the bare physics in the same run:", table, ".4g")
+    targets = check_sim_targets(table)
     _print_targets(targets)
     return bool(targets["met"].all())
 
