@@ -4,7 +4,7 @@
 legs) moves the planar arm's ``(q1, q2)`` or the cell's ``(q1, q2, d3)``; the robot has four joints. A plane map's
 motion keeps the tool raised (``d3 = 0``) and every motion keeps the roll still (``q4 = 0``). The reference is
 sampled every physics step (1 ms, :data:`scara.execution.mjcf.TIMESTEP_S`) with the trajectory's exact ``q``,
-``q'`` and ``q''``, and held at its last state for :data:`HOLD_S` after the end, so that the arm is seen settling.
+``q'`` and ``q''``, each trajectory's last sample its end (at rest, the step after its duration), and held at its last state for :data:`HOLD_S` after the end, so that the arm is seen settling.
 
 **The model.** The robot is the scenario's cell's (:class:`scara.world.scenario.Cell`; a plane map gets the paper
 robot, whose J1 and J2 are the paper's arm, :data:`scara.model.robot.PAPER_ROBOT`); a motion of two axes is run in
@@ -69,8 +69,8 @@ def reference(trajectories, hold_s: float = HOLD_S) -> tuple[np.ndarray, np.ndar
     the last ended."""
     parts, start = [], 0.0
     for traj in trajectories:
-        t = np.arange(int(math.floor(traj.duration_s / TIMESTEP_S)) + 1) * TIMESTEP_S
-        q, qd, qdd = traj.joints(t)
+        t = np.arange(int(math.ceil(traj.duration_s / TIMESTEP_S - 1e-9)) + 1) * TIMESTEP_S
+        q, qd, qdd = traj.joints(np.minimum(t, traj.duration_s))  # the last sample: the end, at rest
         parts.append((start + t, q, qd, qdd))
         start += t[-1] + TIMESTEP_S
     t = np.concatenate([p[0] for p in parts])
