@@ -33,12 +33,13 @@
 
 # %%
 import numpy as np
+import pandas as pd
 
 from scara.motion.jerk import DEFAULT_JERK_LIMITS
 from scara.plots.execution import timing_panels_figure, tracking_figure
 from scara.replication.execution import (cycle_table, execution_runs, execution_table, inverse_dynamics_table,
-                                         jerk_limits_table, payload_runs, plan_of, smoothness_scan,
-                                         smoothness_table, task_run, timed, write_simulated_gif)
+                                         jerk_limits_table, payload_runs, plan_of, runs_by_timing, smoothness_scan,
+                                         smoothness_table, task_run, three_timings, write_simulated_gif)
 from scara.replication.experiments import save_figure, save_table
 
 # %% [markdown]
@@ -51,8 +52,7 @@ from scara.replication.experiments import save_figure, save_table
 
 # %%
 result = plan_of("circles", "joint")
-timings = {name: timed(result, name, DEFAULT_JERK_LIMITS if name == "jerk" else None)
-           for name in ("quintic", "optimal", "jerk")}
+timings = three_timings(result)
 save_figure(timing_panels_figure(timings, DEFAULT_JERK_LIMITS, title="circles, joint space: three timings"),
             "fig_exec_timings.png")
 
@@ -67,7 +67,7 @@ save_table(limits, "exec_jerk_limits")
 limits.round(4)
 
 # %%
-over = limits[[c for c in limits.columns if c.endswith("_over_limit")]]
+over = limits.filter(like="_over_limit")
 assert (over.fillna(0.0) <= 1.01).all().all()  # every limit within 1 % at 1 kHz
 assert (over["qddd_over_limit"] <= 1.01).all()
 
@@ -129,11 +129,11 @@ save_table(table, "exec_runs")
 table.round(4)
 
 # %%
-certified = table[table["space"] != "hand"]
+certified = table.query("space != 'hand'")
 assert not certified["contact"].any()  # no plan of a certified whole-arm space touches an obstacle in MuJoCo
-jerk = certified[certified["timing"] == "jerk"]
+jerk = certified.query("timing == 'jerk'")
 assert (jerk["max_tip_error_mm"] < jerk["planned_clearance_mm"]).all()  # jerk-limited: tracked inside the clearance
-hand = table[table["space"] == "hand"]
+hand = table.query("space == 'hand'")
 assert hand["contact"].all() and set(hand["contact_part"]) <= {"link 1", "link 2"}
 
 # %% [markdown]
@@ -154,16 +154,18 @@ assert hand["contact"].all() and set(hand["contact_part"]) <= {"link 1", "link 2
 # time on the circles map's whole-arm plan:
 
 # %%
-joint_runs = {timing: runs[("circles", "joint", timing)] for timing in ("quintic", "optimal", "jerk")}
+joint_runs = runs_by_timing(runs, "circles", "joint")
 save_figure(tracking_figure(joint_runs, title="circles, joint space: tool tip error in MuJoCo"),
             "fig_exec_tracking.png")
 
 # %%
 rows = table.set_index(["scenario", "space", "timing"])
-for name in ("circles", "squares"):
-    assert rows.loc[(name, "joint", "jerk"), "max_tip_error_mm"] < rows.loc[(name, "joint", "optimal"),
-                                                                           "max_tip_error_mm"]
-    assert rows.loc[(name, "joint", "quintic"), "saturation_s"] > 0.5  # the quintic ignores the torque limits
+assert rows.loc[("circles", "joint", "jerk"), "max_tip_error_mm"] < rows.loc[("circles", "joint", "optimal"),
+                                                                             "max_tip_error_mm"]
+assert rows.loc[("squares", "joint", "jerk"), "max_tip_error_mm"] < rows.loc[("squares", "joint", "optimal"),
+                                                                             "max_tip_error_mm"]
+assert rows.loc[("circles", "joint", "quintic"), "saturation_s"] > 0.5  # the quintic ignores the torque limits
+assert rows.loc[("squares", "joint", "quintic"), "saturation_s"] > 0.5
 
 # %% [markdown]
 # ## A payload the plan does not know of
@@ -227,5 +229,5 @@ gif
 # %%
 assert not summary["in_contact"] and summary["max_tip_error_m"] < 1e-3
 assert gif["frames"].iloc[0] > 50
-{key: summary[key] for key in ("duration_s", "tracked_duration_s", "max_tip_error_m", "saturation_time_s",
-                               "planned_clearance_m")}
+pd.Series(summary)[["duration_s", "tracked_duration_s", "max_tip_error_m", "saturation_time_s",
+                    "planned_clearance_m"]]

@@ -233,3 +233,14 @@ def jerk_limits_table(maps=MAPS, spaces=PLANE_SPACES, cells=CELLS, rate_hz: floa
                      **{f"{k}_over_limit": float(np.max(v)) for k, v in ratios.items()},
                      "repair_rounds": traj.scaling.rounds, "solve_ms": 1e3 * traj.scaling.solve_time_s})
     return pd.DataFrame(rows)
+
+
+def three_timings(result) -> dict:
+    """``result``'s path under the quintic, the time-optimal and the jerk-limited timing (default limits):
+    ``name -> Trajectory``."""
+    return {name: timed(result, name, DEFAULT_JERK_LIMITS if name == "jerk" else None) for name in TIMINGS}
+
+
+def runs_by_timing(runs: dict, name: str, space: str) -> dict:
+    """The runs of :func:`execution_runs` of one plan: ``timing -> Execution``."""
+    return {timing: run for (n, s, timing), run in runs.items() if (n, s) == (name, space)}
