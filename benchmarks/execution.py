@@ -3,8 +3,8 @@
 A smooth 10 s reference of all four joints (each a sum of two sines within its range, from rest) run through the
 ``circles_cell`` plant (:func:`scara.execution.simulate.simulate`: the physics, the controller, the judge's
 contact check at every step) with the paper robot's torque limits: at most :data:`SIM_TARGET_S` seconds of
-wall time (median of the repetitions), and, for how fast the machine ran, its ratio to the bare physics, 10 000
-``mj_step`` calls of the same model with a constant control, in the same run.
+wall time (median of the repetitions), and at most :data:`SIM_OVER_PHYSICS_TARGET` times the bare physics,
+10 000 ``mj_step`` calls of the same model with a constant control, in the same run.
 """
 
 from __future__ import annotations
@@ -22,6 +22,9 @@ from scara.world.scenario import load_scenario
 
 SIM_DURATION_S = 10.0
 SIM_TARGET_S = 2.0
+#: ... and at most this many times the bare physics of the same steps (the controller and the judge's contact check
+#: on top of MuJoCo's step).
+SIM_OVER_PHYSICS_TARGET = 15.0
 SIM_SCENARIO = "circles_cell"
 
 
@@ -65,4 +68,7 @@ def sim_run(reps: int = 5) -> pd.DataFrame:
 def check_sim_targets(table: pd.DataFrame) -> pd.DataFrame:
     row = table.iloc[0]
     return pd.DataFrame([{"target": "10 s simulated at 1 kHz [s]", "measured": row["sim_s"],
-                          "limit": f"<= {SIM_TARGET_S:g}", "met": bool(row["sim_s"] <= SIM_TARGET_S)}])
+                          "limit": f"<= {SIM_TARGET_S:g}", "met": bool(row["sim_s"] <= SIM_TARGET_S)},
+                         {"target": "simulation / bare physics", "measured": row["sim_over_physics"],
+                          "limit": f"<= {SIM_OVER_PHYSICS_TARGET:g}",
+                          "met": bool(row["sim_over_physics"] <= SIM_OVER_PHYSICS_TARGET)}])

@@ -199,8 +199,8 @@ assert heavy.tracked_duration_s is None
 # accelerations are themselves estimates (the paper robot's round figures for all three), so the cycle times
 # below say what the cycle costs under those estimates. Were ours compared with a datasheet, they would be
 # optimistic in at least these ways: no settling window beyond 0.05 mm, no controller latency or servo lag
-# beyond the 10 Hz loop, ideal motors up to a hard torque limit, and the jump's corners left square (a real
-# controller's arch blends them, which is faster).
+# beyond the 10 Hz loop, ideal motors up to a hard torque limit; and pessimistic in one: the jump's corners are
+# left square, where a real controller's arch motion blends them, which is faster.
 
 # %%
 cycle, cycle_runs = cycle_table()

@@ -11,6 +11,7 @@ including gains that make the simulation diverge and a payload above the robot's
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from pathlib import Path
@@ -98,6 +99,24 @@ def _check_payload(args, space) -> None:
         raise UsageError(f"--payload-kg: {exc}") from None
 
 
+def _plane_limits(args, space):
+    """A plane motion's joint limits (``trajectory``'s flags), their torque limits the simulated robot's
+    ``torque_max`` of J1 and J2 unless given, and refused above it (the motors saturate there)."""
+    from ..execution.run import robot_of
+
+    limits = trajectory.limits(args)
+    if limits is None:
+        return None
+    motors = tuple(robot_of(space.scenario).torque_max[:2])
+    if args.tau_max is None:
+        return dataclasses.replace(limits, tau_max=motors)
+    if any(given > motor for given, motor in zip(limits.tau_max, motors)):
+        raise UsageError(f"--tau-max: {' '.join(f'{v:g}' for v in limits.tau_max)} N m is above the simulated "
+                         f"robot's torque_max of J1 and J2 ({' '.join(f'{v:g}' for v in motors)} N m), where its "
+                         f"motors saturate")
+    return limits
+
+
 def _scenario_motion(args):
     """Plan and time a scenario (as ``trajectory`` does): ``(space, [trajectory], fields)`` or an exit code."""
     from ..motion.trajectory import time_path
@@ -108,14 +127,18 @@ def _scenario_motion(args):
     options.fill_defaults(args)
     settings = options.settings(args)
     options.check_outputs([("--csv", args.csv, ".csv"), ("--gif", args.gif, ".gif")])
-    problem = options.problem(args, options.scenario(args), args.space, settings)
+    scenario = options.scenario(args)
+    if scenario.moving:
+        raise UsageError(f"{args.scenario}: scenario {scenario.name!r} has moving obstacles; the simulator takes "
+                         f"fixed ones only (`python -m scara simulate` replans around moving ones)")
+    problem = options.problem(args, scenario, args.space, settings)
     options.warn_base(problem)
     space = problem.space
     _check_cell_flags(args, space)
     _check_payload(args, space)
     if args.order is not None:
         raise UsageError("--order: applies to a task; this is a scenario")
-    args.limits = trajectory.limits(args) if space.planar_motion else None
+    args.limits = _plane_limits(args, space) if space.planar_motion else None
     try:
         result = make_planner(problem, settings, args.seed).solve()
     except NoFreeSpaceError as exc:
@@ -136,30 +159,12 @@ def _scenario_motion(args):
 
 def _task_motion(args):
     """Plan a task (as ``task`` does) and time its legs: ``(space, [trajectory, ...], fields)``."""
-    from ..planning.problem import make_problem
     from ..planning.prm import make_planner
     from ..planning.samplers import NoFreeSpaceError
-    from ..planning.settings import SettingsError
     from ..tasks.file import TaskError
     from ..tasks.plan import NoTransferError, leg_trajectories, plan_task
 
-    options.fill_defaults(args)
-    if "space" in args.given:
-        raise UsageError(f"--space: a task is planned in the cell space, always; leave --space out (got "
-                         f"{args.space})")
-    if "metric" not in args.given:
-        args.metric = "time"
-    settings = options.settings(args)
-    options.check_outputs([("--csv", args.csv, ".csv"), ("--gif", args.gif, ".gif")])
-    task = tasks.load(args)
-    try:
-        problem = make_problem(task.scenario, "cell", metric=args.metric, edge_check=args.edge_check,
-                               step=args.step)
-        settings.check_size(problem.space.dim)
-    except SettingsError as exc:
-        raise UsageError(f"{options.SETTING_FLAGS.get(exc.field, exc.field)}: {exc}") from None
-    except ValueError as exc:
-        raise UsageError(f"{task.source or task.name}: {exc}") from None
+    task, problem, settings = tasks.prepare(args)
     _check_cell_flags(args, problem.space)
     _check_payload(args, problem.space)
     try:
@@ -191,7 +196,9 @@ def run(args) -> int:
         run_ = execute(space, trajectories, payload_kg=args.payload_kg, kp=kp, kd=kd,
                        record_bodies=False)
     except SimulationDivergedError as exc:
-        raise UsageError(f"{exc}: lower --kp or --kd") from None
+        hint = ("the motion asks more than the motors give (a lighter --payload-kg, or a slower timing)"
+                if exc.saturated else "lower --kp or --kd")
+        raise UsageError(f"{exc}: {hint}") from None
     except ValueError as exc:  # what the simulator cannot model (moving obstacles)
         raise UsageError(f"{args.scenario}: {exc}") from None
     summary = run_.summary()

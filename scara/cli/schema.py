@@ -57,7 +57,7 @@ SWEEP_KEYS = ("command", "spec_file", "out_file", "csv_file", "runs", "new_runs"
 #: What ``task`` reports: the task, its order, cost and durations, and each leg (:mod:`scara.cli.task`).
 TASK_KEYS = ("command", "task", "task_file", "scenario", "robot", "found", "reason", "stations", "order_rule",
              "order", "cycle", "metric", "state_unit", "cost", "order_cost", "duration_quintic_s",
-             "duration_optimal_s", "published_cycle_time_s", "legs", "n", "k", "planner", "sampler", "seed",
+             "duration_optimal_s", "duration_jerk_s", "published_cycle_time_s", "legs", "n", "k", "planner", "sampler", "seed",
              "edge_check", "plan_time_s", "csv_file", "gif_file")
 
 #: What ``execute`` reports: what was run, the simulated run's figures (:meth:`scara.execution.run.Execution.summary`)

@@ -11,6 +11,7 @@ from __future__ import annotations
 import dataclasses
 
 from . import options
+from ..motion.scaling import TIMINGS
 from .output import EXIT_DONE, EXIT_NO_PATH, UsageError, as_json, finish, save
 from .schema import TASK_KEYS, filled
 
@@ -50,24 +51,25 @@ def load(args):
     return task
 
 
-def run(args) -> int:
+def prepare(args):
+    """Everything checked before a task is planned, for ``task`` and ``execute``: the flags (``--space`` and
+    ``--elbow`` are the cell's and the stations' to choose), the settings, the output files, the task and its cell
+    problem. Returns ``(task, problem, settings)``."""
     from ..planning.problem import make_problem
-    from ..planning.prm import make_planner
-    from ..planning.samplers import NoFreeSpaceError
     from ..planning.settings import SettingsError
-    from ..tasks.file import TaskError
-    from ..tasks.plan import NoTransferError, plan_task
 
     options.fill_defaults(args)
     if "space" in args.given:
         raise UsageError(f"--space: a task is planned in the cell space, always; leave --space out (got "
                          f"{args.space})")
+    if "elbow" in args.given:
+        raise UsageError(f"--elbow: a task's stations choose their elbow branches (the cheapest); leave --elbow "
+                         f"out (got {args.elbow})")
     if "metric" not in args.given:
         args.metric = "time"
     settings = options.settings(args)
     options.check_outputs([("--csv", args.csv, ".csv"), ("--gif", args.gif, ".gif")])
     task = load(args)
-    where = task.source or task.name
     try:
         problem = make_problem(task.scenario, "cell", metric=args.metric, edge_check=args.edge_check,
                                step=args.step)
@@ -75,7 +77,17 @@ def run(args) -> int:
     except SettingsError as exc:
         raise UsageError(f"{options.SETTING_FLAGS.get(exc.field, exc.field)}: {exc}") from None
     except ValueError as exc:
-        raise UsageError(f"{where}: {exc}") from None
+        raise UsageError(f"{task.source or task.name}: {exc}") from None
+    return task, problem, settings
+
+
+def run(args) -> int:
+    from ..planning.prm import make_planner
+    from ..planning.samplers import NoFreeSpaceError
+    from ..tasks.file import TaskError
+    from ..tasks.plan import NoTransferError, plan_task
+
+    task, problem, settings = prepare(args)
     try:
         planner = make_planner(problem, settings, args.seed)
         plan = plan_task(task, planner, order=args.order, seed=args.seed)
@@ -97,7 +109,8 @@ def run(args) -> int:
              f"({' -> '.join(out['order'])}{' -> ' + out['order'][0] if task.cycle else ''}), robot {out['robot']}",
              table.to_string(index=False),
              f"cost {plan.cost:.6g} ({args.metric}); duration {out['duration_quintic_s']:.4g} s quintic, "
-             f"{out['duration_optimal_s']:.4g} s time-optimal (at the robot's speed_max and accel_max)"]
+             f"{out['duration_optimal_s']:.4g} s time-optimal, {out['duration_jerk_s']:.4g} s jerk-limited (at the "
+             f"robot's speed_max and accel_max, and a jerk of accel_max / 50 ms)"]
     if out["published_cycle_time_s"] is not None and args.scenario == STANDARD_CYCLE:
         lines.append(f"published standard cycle time: {out['published_cycle_time_s']:g} s")
     return finish("\n".join(lines) + "\n", EXIT_DONE)
@@ -113,13 +126,13 @@ def fields(plan, problem, args) -> dict:
     robot = problem.scenario.cell.robot
     legs = [{"kind": leg.kind, "start": leg.start, "end": leg.end, "branch": leg.branch,
              "states": leg.path.tolist(), "cost": leg.cost,
-             **{f"duration_{t}_s": leg.durations_s.get(t) for t in ("quintic", "optimal")}} for leg in plan.legs]
+             **{f"duration_{t}_s": leg.durations_s.get(t) for t in TIMINGS}} for leg in plan.legs]
     return filled(TASK_KEYS, {
         "command": "task", "task": task.name, "task_file": _text(task.source), "scenario": task.scenario.name,
         "robot": robot.name, "found": True, "reason": None, "stations": [s.name for s in task.stations],
         "order_rule": plan.order_rule, "order": [task.stations[i].name for i in plan.order], "cycle": task.cycle,
         "metric": args.metric, "state_unit": "(rad, rad, m)", "cost": plan.cost, "order_cost": plan.order_cost,
-        "duration_quintic_s": plan.duration_s("quintic"), "duration_optimal_s": plan.duration_s("optimal"),
+        **{f"duration_{t}_s": plan.duration_s(t) for t in TIMINGS},
         "published_cycle_time_s": robot.cycle_time_s, "legs": legs, "n": args.n, "k": args.k,
         "planner": args.planner, "sampler": args.sampler, "seed": args.seed, "edge_check": problem.edge_check,
         "plan_time_s": plan.seconds["total"], "csv_file": args.csv, "gif_file": args.gif})

@@ -15,8 +15,9 @@ every principal inertia is at least :data:`TINY_INERTIA_KGM2` (the paper
 robot's links are point masses, its shaft has none): it adds at most
 ``4 TINY_INERTIA_KGM2 |qdd|`` to a torque, 4e-10 N m at 100 rad/s^2. There is
 no joint damping, armature or friction. The joint ranges are the robot's
-limits, as end stops that act in a simulation (a constraint); an
-inverse-dynamics check disables constraints. A site ``tip`` marks the tool
+limits (the judge's model keeps them; the simulated physics has them off,
+"Obstacles are ghosts" below); an inverse-dynamics check disables
+constraints. A site ``tip`` marks the tool
 tip. One ``motor`` actuator per joint, gear 1, control unlimited: the
 controller (:mod:`scara.execution.simulate`) saturates. The integrator is
 MuJoCo's semi-implicit Euler at :data:`TIMESTEP_S`, so that one physics step
@@ -76,6 +77,8 @@ from ..planning.cell.body import PART_NAMES
 TIMESTEP_S = 1e-3
 #: The least principal inertia of a moving body [kg m^2] (module docstring): MuJoCo needs a positive one.
 TINY_INERTIA_KGM2 = 1e-12
+#: The least mass [kg] of the tool body (a tool of no mass, no payload): MuJoCo refuses a moving body without one.
+TINY_MASS_KG = 1e-12
 #: How far above the robot's highest part an obstacle as tall as the cell reaches [m].
 TALL_MARGIN_M = 0.1
 #: A plane map's slab: the links span ``|z| <= PLANE_SLAB_HALF_M`` [m], obstacles twice that.
@@ -239,7 +242,7 @@ def build(robot: Robot, scenario=None, *, gravity_mps2, payload_kg: float = 0.0,
     tool_com_z = 0.0 if tool_mass == 0.0 else -(0.5 * tool.mass_kg + payload) * tool.length_m / tool_mass
     lines.append('<body name="tool" pos="0 0 0">')
     lines.append(f'<joint name="j4" type="hinge" axis="0 0 1" range="{_v(lo4, hi4)}"/>')
-    lines.append(_inertial(max(tool_mass, TINY_INERTIA_KGM2), (0.0, 0.0, tool_com_z), roll_body_inertia_kgm2(robot)))
+    lines.append(_inertial(max(tool_mass, TINY_MASS_KG), (0.0, 0.0, tool_com_z), roll_body_inertia_kgm2(robot)))
     if not plane:
         w.geom("tool", PART_NAMES.index("tool"), -1, _ARM,
                f'type="cylinder" pos="{_v(0, 0, -0.5 * tool.length_m)}" '

@@ -67,27 +67,26 @@ def reference(trajectories, hold_s: float = HOLD_S) -> tuple[np.ndarray, np.ndar
     """``(t_s, q, qd, qdd)``: the trajectories one after the other, sampled every physics step, as the robot's four
     joints ``(q1, q2, d3, q4)``, then held for ``hold_s`` (module docstring). Each trajectory starts at rest where
     the last ended."""
-    parts, start = [], 0.0
+    parts = []
     for traj in trajectories:
         t = np.arange(int(math.ceil(traj.duration_s / TIMESTEP_S - 1e-9)) + 1) * TIMESTEP_S
         q, qd, qdd = traj.joints(np.minimum(t, traj.duration_s))  # the last sample: the end, at rest
-        parts.append((start + t, q, qd, qdd))
-        start += t[-1] + TIMESTEP_S
-    t = np.concatenate([p[0] for p in parts])
-    t = np.round(t / TIMESTEP_S) * TIMESTEP_S
+        parts.append((t, q, qd, qdd))
     q, qd, qdd = (np.vstack([p[k] for p in parts]) for k in (1, 2, 3))
     n_hold = int(round(hold_s / TIMESTEP_S))
-    t = np.concatenate([t, t[-1] + TIMESTEP_S * np.arange(1, n_hold + 1)])
     q = np.vstack([q, np.repeat(q[-1:], n_hold, axis=0)])
     qd, qdd = (np.vstack([x, np.zeros((n_hold, x.shape[1]))]) for x in (qd, qdd))
-    t = np.arange(len(t)) * TIMESTEP_S  # the plant's grid exactly
+    t = np.arange(len(q)) * TIMESTEP_S  # the plant's grid exactly
     four = lambda x: np.hstack([x, np.zeros((len(x), 4 - x.shape[1]))])  # noqa: E731  (d3 = 0 raised, q4 = 0)
     return t, four(q), four(qd), four(qdd)
 
 
 @dataclasses.dataclass(frozen=True)
 class Execution:
-    """A simulated run of a timed plan (module docstring): the simulation and what it is compared with."""
+    """A simulated run of a timed plan (module docstring): the simulation and what it is compared with.
+
+    ``reference_duration_s`` is the reference's on the physics grid: each motion's duration rounded up to a step,
+    one step after the other (a little above the motions' own sum, by at most a step per motion)."""
 
     result: SimulationResult
     robot: Robot

@@ -63,7 +63,13 @@ CHATTER_SAMPLES = 20
 
 
 class SimulationDivergedError(ValueError):
-    """The simulated arm ran away from the reference (module docstring): one line saying when, and the gains."""
+    """The simulated arm ran away from the reference (module docstring): one line saying when, and the gains;
+    ``saturated``: whether a motor was saturated before (the motion asks more than the motors give, rather than
+    gains too high for the step)."""
+
+    def __init__(self, message: str, saturated: bool = False):
+        super().__init__(message)
+        self.saturated = saturated
 
 
 def default_gains(robot, payload_kg: float = 0.0, bandwidth_hz: float = DEFAULT_BANDWIDTH_HZ,
@@ -335,4 +341,4 @@ def _diverged(k, t, q_ref, q, qd, bound, kp, kd, depth, demand, tmax) -> None:
         notes.append(f"the motors were saturated for {saturated * (t[1] - t[0]):.4g} s")
     note = f" ({'; '.join(notes)})" if notes else ""
     raise SimulationDivergedError(f"the simulation diverged at t = {t[k]:.4g} s: {why}{note}, with kp = {_fmt(kp)}, "
-                                  f"kd = {_fmt(kd)}")
+                                  f"kd = {_fmt(kd)}", saturated=bool(saturated))

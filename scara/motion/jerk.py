@@ -47,7 +47,7 @@ ruckig can phase-synchronise), and nothing is given away. On a **hand-space
 edge**, a curve in joint space, the bounds are constant along the edge while
 what the joints allow varies along it, which costs time: on the paper's
 circles map (n = 1000, seed 0) with a jerk limit of 1e7 rad/s^3 and no
-torque limit the hand path takes 6.05 s against TOPP-RA's 5.08 s, the joint
+torque limit the hand path takes 6.04 s against TOPP-RA's 5.08 s, the joint
 path 3.94 s against 3.94 s.
 
 The points are the time-optimal timing's grid of the piece
@@ -98,8 +98,8 @@ import numpy as np
 from ..model.arm import Arm, Elbow
 from ..model.dynamics import Gravity, gravity_torque, inverse_dynamics
 from .limits import Limits
-from .optimal import (DEFAULT_LIMITS, InfeasibleLimitsError, check_axes, check_static_torque, grid_sizes,
-                      limits_text)
+from .optimal import (DEFAULT_LIMITS, MIN_TIME_UNIT_S, InfeasibleLimitsError, check_axes, check_static_torque,
+                      grid_sizes, limits_text)
 from .path import joint_geometry
 
 #: The time the default jerk limit takes to build the acceleration from 0 to its limit [s] (module docstring).
@@ -114,9 +114,13 @@ DEFAULT_JERK_LIMITS = Limits(qd_max=DEFAULT_LIMITS.qd_max, qdd_max=DEFAULT_LIMIT
 CHECK_RATE_HZ = 1000.0
 #: ... and at least this many per piece.
 CHECK_POINTS_PER_PIECE = 64
-#: The step of the central difference that gives the jerk from the exact acceleration, as a share of the piece's
-#: time (and at most JERK_STEP_S) [s]: small against every phase of a profile, large against rounding.
+#: The step of the central difference that gives the jerk from the exact acceleration [s]: small against the
+#: phases of a profile at the limits timed here, large against rounding.
 JERK_STEP_S = 1e-5
+#: The largest path-parameter bound handed to ruckig in a piece's time unit (:func:`_profile`).
+MAX_SCALED_BOUND = 1e6
+#: The most samples the check takes (a motion longer than this at CHECK_RATE_HZ is refused, not checked less).
+MAX_CHECK_SAMPLES = 10_000_000
 #: The largest excess over a limit, relative, that the check accepts.
 CHECK_TOLERANCE = 1e-9
 #: Each repair round slows a failing piece by at least this factor (module docstring).
@@ -273,11 +277,22 @@ def _profile(ruckig, V: float, A: float, J: float, piece: int, n: int, limits: L
     ``T`` (the longest of the least durations each bound alone allows, so the numbers given to ruckig are of order
     one whatever the limits): ``(durations, jerks, u0, ud0, udd0)`` of its phases of non-zero duration [s, SI]."""
     T = max(1.0 / V, 2.0 * math.sqrt(1.0 / A), 2.0 * (1.0 / J) ** (1.0 / 3.0))
+    if not MIN_TIME_UNIT_S <= T <= 1.0 / MIN_TIME_UNIT_S:
+        raise InfeasibleLimitsError(f"no time scale can be set for piece {piece} of {n} under {limits_text(limits)} "
+                                    f"(its least duration is {T:.3g} s): the limits are beyond what double precision "
+                                    f"can time")
     inp = ruckig.InputParameter(1)
     inp.current_position, inp.target_position = [0.0], [1.0]
-    inp.max_velocity, inp.max_acceleration, inp.max_jerk = [V * T], [A * T * T], [J * T**3]
+    # In the time unit T the binding bound is of order one; a bound far above it never binds, and lowering it to
+    # MAX_SCALED_BOUND keeps ruckig's numbers in range and the motion within every limit (a lower bound is safe).
+    inp.max_velocity, inp.max_acceleration, inp.max_jerk = (
+        [min(x, MAX_SCALED_BOUND)] for x in (V * T, A * T * T, J * T**3))
     trajectory = ruckig.Trajectory(1)
-    result = ruckig.Ruckig(1).calculate(inp, trajectory)
+    try:
+        result = ruckig.Ruckig(1).calculate(inp, trajectory)
+    except ruckig.RuckigError as exc:
+        raise InfeasibleLimitsError(f"ruckig found no profile for piece {piece} of {n} ({exc}) under "
+                                    f"{limits_text(limits)}") from None
     if result != ruckig.Result.Working:
         raise InfeasibleLimitsError(f"ruckig found no profile for piece {piece} of {n} ({result}) under "
                                     f"{limits_text(limits)}")
@@ -308,7 +323,11 @@ def check_times(knot_times_s) -> tuple[np.ndarray, np.ndarray]:
     """The check's sample times [s] and the piece of each (module docstring): every piece at
     :data:`CHECK_RATE_HZ` and at :data:`CHECK_POINTS_PER_PIECE` points at least, both ends included."""
     spans = np.diff(knot_times_s)
-    counts = np.maximum(np.ceil(spans * CHECK_RATE_HZ).astype(int), CHECK_POINTS_PER_PIECE) + 1
+    samples = spans * CHECK_RATE_HZ
+    if not (np.all(np.isfinite(samples)) and np.sum(samples) <= MAX_CHECK_SAMPLES):
+        raise InfeasibleLimitsError(f"the jerk-limited motion lasts {float(np.sum(spans)):.6g} s, more than "
+                                    f"{MAX_CHECK_SAMPLES} samples at {CHECK_RATE_HZ:g} Hz: too slow to check")
+    counts = np.maximum(np.ceil(samples).astype(int), CHECK_POINTS_PER_PIECE) + 1
     piece = np.repeat(np.arange(len(spans)), counts)
     first = np.repeat(np.cumsum(counts) - counts, counts)
     share = (np.arange(len(piece)) - first) / (counts[piece] - 1)
@@ -355,11 +374,19 @@ def repair_factors(trajectory, limits: Limits) -> np.ndarray:
     if limits.tau_max is not None:
         g = gravity_torque(q, arm, gravity)
         inertial = inverse_dynamics(q, qd, qdd, arm, gravity) - g
-        room = np.array(limits.tau_max) - np.abs(g)  # > 0: check_static_torque ran first
-        need.append(np.sqrt(np.abs(inertial) / room))
+        room = np.array(limits.tau_max) - np.abs(g)
+        if np.any(room <= 0):  # between the bounds' grid points, holding the arm still breaks a limit
+            k, j = np.unravel_index(int(np.argmin(room)), room.shape)
+            raise InfeasibleLimitsError(f"tau_max for joint {j + 1} is {limits.tau_max[j]:g} N m, but holding the "
+                                        f"arm still at q = ({q[k, 0]:.4f}, {q[k, 1]:.4f}) rad on piece {piece[k]} "
+                                        f"takes {abs(g[k, j]):.4g} N m against gravity: no timing can pass there")
         over = np.abs(inertial + g) > np.array(limits.tau_max) * (1.0 + CHECK_TOLERANCE)
-        need[-1] = np.where(over, need[-1], 0.0)
-    worst = np.max(np.column_stack([np.max(x, axis=1) for x in need]), axis=1)
+        need.append(np.where(over, np.sqrt(np.abs(inertial) / room), 0.0))
+    stacked = np.column_stack([np.max(x, axis=1) for x in need])
+    worst = np.where(np.all(np.isfinite(stacked), axis=1), np.max(stacked, axis=1), np.inf)
     per_piece = np.zeros(len(trajectory.path.lengths))
     np.maximum.at(per_piece, piece, worst)
+    if not np.all(np.isfinite(per_piece)):
+        i = int(np.flatnonzero(~np.isfinite(per_piece))[0])
+        raise InfeasibleLimitsError(f"the jerk-limited timing of piece {i} is not finite at its check")
     return np.where(per_piece > 1.0 + CHECK_TOLERANCE, np.maximum(per_piece, 1.0) * REPAIR_MARGIN, 1.0)

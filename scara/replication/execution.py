@@ -223,7 +223,7 @@ def inverse_dynamics_table(robots=None, states: int = 500, seed: int = 0) -> pd.
 def jerk_limits_table(maps=MAPS, spaces=PLANE_SPACES, cells=CELLS, rate_hz: float = 1000.0) -> pd.DataFrame:
     """Per bundled plan under the jerk-limited timing: the largest ratio of each joint quantity to its limit
     (speed, acceleration, jerk, and torque on the plane maps) on a ``rate_hz`` resampling, and the repair
-    rounds the torques took (:mod:`scara.motion.jerk`)."""
+    rounds the torques took (:mod:`scara.motion.jerk`); its solve time is the benchmark's (``make bench``)."""
     rows = []
     cases = [(m, s) for m in maps for s in spaces] + [(c, "cell") for c in cells]
     for name, space in cases:
@@ -231,7 +231,7 @@ def jerk_limits_table(maps=MAPS, spaces=PLANE_SPACES, cells=CELLS, rate_hz: floa
         ratios = limit_ratios(traj, traj.scaling.limits, traj.sample_times(rate_hz))
         rows.append({"scenario": name, "space": space, "duration_s": traj.duration_s,
                      **{f"{k}_over_limit": float(np.max(v)) for k, v in ratios.items()},
-                     "repair_rounds": traj.scaling.rounds, "solve_ms": 1e3 * traj.scaling.solve_time_s})
+                     "repair_rounds": traj.scaling.rounds})
     return pd.DataFrame(rows)
 
 

@@ -80,6 +80,8 @@ def test_the_optimal_motion_is_faster_than_the_quintic_one(capsys):
     (["--timing", "jerk", "--jerk-max", "nan", "400"], r"--jerk-max: .*got nan 400"),
     (["--timing", "jerk", "--jerk-max", "400", "inf"], r"--jerk-max: .*got 400 inf"),
     (["--timing", "jerk", "--duration", "4"], r"--duration: applies to --timing quintic only"),
+    (["--timing", "jerk", "--jerk-max", "1e-300", "1e-300"], r"cannot time the path: no time scale can be set"),
+    (["--timing", "jerk", "--jerk-max", "1e-12", "1e-12"], r"cannot time the path: .*too slow to check"),
     (["--timing", "optimal", "--duration", "4"], r"--duration: applies to --timing quintic only"),
     (["--timing", "fastest"], r"--timing: invalid choice: 'fastest'"),
 ])

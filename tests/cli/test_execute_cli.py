@@ -84,6 +84,9 @@ def test_no_path_keeps_the_keys(capsys, walled_file):
     (["--timing", "jerk", "--jerk-max", "0", "400"], r"--jerk-max: .*positive finite"),
     (["--timing", "jerk", "--jerk-max", "nan", "400"], r"--jerk-max: .*got nan 400"),
     (["--order", "optimize"], r"--order: applies to a task"),
+    (["--timing", "optimal", "--tau-max", "100", "20"], r"--tau-max: 100 20 N m is above the simulated robot's"),
+    (["--space", "joint", "--timing", "optimal", "--payload-kg", "3"],
+     r"diverged .*saturated.*the motion asks more than the motors give"),
     (["--space", "joint", "--kp", "1e9", "--kd", "1e6"], r"the simulation diverged at t = .*lower --kp or --kd"),
     (["--space", "joint", "--kd", "1e4", "48", "125", "0.0176"], r"flips sign at every step .*lower --kp or --kd"),
 ])
@@ -104,6 +107,11 @@ def test_the_plane_flags_are_refused_for_a_cell_motion(capsys, args, match):
 
     code, s, err = answer(capsys, "circles_cell", "--space", "cell", "--n", "200", *args)
     assert code == 2 and re.search(match, err), err
+
+
+def test_a_task_refuses_the_elbow(capsys):
+    code, s, err = answer(capsys, "pick_place", "--elbow", "up")
+    assert code == 2 and "--elbow: a task's stations choose their elbow branches" in err
 
 
 def test_moving_obstacles_are_refused(capsys):

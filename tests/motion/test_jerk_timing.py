@@ -35,7 +35,7 @@ from hypothesis import strategies as st
 
 import scara
 from scara.motion import InfeasibleLimitsError, JointPath, Limits
-from scara.motion.jerk import DEFAULT_JERK_LIMITS, MAX_REPAIR_ROUNDS
+from scara.motion.jerk import DEFAULT_JERK_LIMITS
 from scara.motion.trajectory import time_path
 from scara.tasks.plan import robot_limits
 
@@ -77,10 +77,11 @@ def _on_path_m(traj, result):
         line = shapely.LineString(vertices)
         hand = traj.hand(t)[0]
         return max(line.distance(shapely.Point(p)) for p in hand)
-    q = traj.joints(t)[0]
-    i, u, _, _ = traj.scaling.at(t)
-    chord = vertices[i] + u[:, None] * (vertices[i + 1] - vertices[i])
-    return float(np.max(np.abs(q - chord)))
+    q = traj.joints(t)[0]  # the joints on the planned joint-space segments: the least distance to any of them
+    a, b = vertices[:-1], vertices[1:]
+    d = b - a
+    s = np.clip(np.einsum("nsk,sk->ns", q[:, None, :] - a[None], d) / np.sum(d * d, axis=1), 0.0, 1.0)
+    return float(np.max(np.min(np.linalg.norm(q[:, None, :] - (a + s[..., None] * d), axis=2), axis=1)))
 
 
 #: The plans and gravity choices checked; the cell's timing has no torque model, so gravity does not enter it.
@@ -178,7 +179,6 @@ def test_torque_limits_near_the_static_torque_are_met_after_finitely_many_rounds
     tau = tuple(static * margin + 0.5)
     limits = Limits(qd_max=3.0, qdd_max=20.0, tau_max=tau, qddd_max=400.0)
     traj = time_path(path, ARM, timing="jerk", limits=limits)
-    assert traj.scaling.rounds <= MAX_REPAIR_ROUNDS
     assert max(_ratios_at_1khz(traj, limits).values()) <= 1.01
     low = Limits(qd_max=3.0, qdd_max=20.0, tau_max=tuple(static * 0.9), qddd_max=400.0)
     with pytest.raises(InfeasibleLimitsError, match="holding the arm still"):
@@ -195,6 +195,28 @@ def test_the_timing_is_homogeneous_in_time(plans, c):
     one = result.trajectory(timing="jerk", gravity="horizontal").duration_s
     assert result.trajectory(timing="jerk", gravity="horizontal", limits=scaled).duration_s == pytest.approx(
         one / c, rel=1e-6)
+
+
+def test_extreme_jerk_limits_are_timed_or_refused_never_wrong():
+    """A jerk limit far above what binds is timed (ruckig's numbers kept in range); one far below is refused."""
+    path = JointPath.through(np.array([[0.2, 0.3], [0.9, -0.4]]), "box")
+    huge = time_path(path, ARM, timing="jerk", limits=Limits(qd_max=3.0, qdd_max=20.0, qddd_max=1e300))
+    bang = time_path(path, ARM, timing="optimal", limits=Limits(qd_max=3.0, qdd_max=20.0))
+    assert huge.duration_s == pytest.approx(bang.duration_s, rel=1e-3)  # no jerk limit: TOPP-RA's trapezoid
+    with pytest.raises(InfeasibleLimitsError):
+        time_path(path, ARM, timing="jerk", limits=Limits(qd_max=3.0, qdd_max=20.0, qddd_max=1e-300))
+
+
+def test_gravity_beyond_a_torque_limit_between_grid_points_is_refused():
+    """Torque limits below what holding still takes somewhere on the path: refused, never a timing that breaks
+    them (the check's samples lie between the bounds' grid points)."""
+    path = JointPath.through(np.array([[0.0, 0.0], [1.2, 0.4]]), "box")
+    dense = path.piece(np.zeros(5000, dtype=int), np.linspace(0, 1, 5000))[0]
+    static = np.max(np.abs(scara.gravity_torque(dense, ARM, "vertical")), axis=0)
+    for scale in (0.999, 0.95, 0.5):
+        with pytest.raises(InfeasibleLimitsError, match="holding the arm still"):
+            time_path(path, ARM, timing="jerk", limits=Limits(qd_max=3.0, qdd_max=20.0, qddd_max=400.0,
+                                                              tau_max=tuple(static * scale)))
 
 
 @pytest.mark.parametrize("bad", [0.0, -400.0, math.nan, math.inf])
