@@ -95,8 +95,8 @@ def test_bench_check_flag_sets_the_exit_code(monkeypatch, capsys):
     monkeypatch.setattr(bench, "sweep_speedup", lambda: pd.DataFrame(
         [{"runs": 2000, "jobs1_s": 40.0, "jobs2_s": 20.0, "speedup": 2.0, "same_table": True}]))
     # Likewise the time-optimal timing's section.
-    timing = pd.DataFrame([{"map": "circles", "space": "hand", "gravity": g, "optimal_ms": 60.0} for g in
-                           ("vertical", "horizontal")])
+    timing = pd.DataFrame([{"map": "circles", "space": "hand", "gravity": g, "edges": 36, "optimal_ms": 60.0,
+                            "jerk_ms": 30.0, "jerk_over_optimal_ms": 0.5} for g in ("vertical", "horizontal")])
     monkeypatch.setattr(bench, "timing_run", lambda reps: timing)
     # And the online section's (every target met), so that the full run's exit code is decided by the plan's table.
     online = pd.DataFrame([{"map": "circles", "space": s, "update_p50_ms": 1.0, "update_p99_ms": 3.0,
@@ -114,6 +114,12 @@ def test_bench_check_flag_sets_the_exit_code(monkeypatch, capsys):
     monkeypatch.setattr(cell, "cell_run", lambda reps: cells)
     monkeypatch.setattr(cell, "task_run", lambda reps: pd.DataFrame(
         [{"task": "t", "stations": 10, "seconds_median": 1.0, "ratio_median": 1.05}]))
+    # And the execution's (met).
+    import benchmarks.execution as execution
+
+    sim = pd.DataFrame([{"motion_s": 10.0, "steps": 10_001, "sim_s": 0.3, "bare_physics_s": 0.03,
+                         "sim_over_physics": 10.0, "max_tip_error_m": 1e-4, "contact": False}])
+    monkeypatch.setattr(execution, "sim_run", lambda reps: sim)
     assert bench.main(["--n", "1000"]) == 0
     assert len(joint_runs) == 1  # the joint section's; the core section takes its n = 1000 rows
     assert bench.main(["--n", "1000", "--check"]) == 1
@@ -127,6 +133,12 @@ def test_bench_check_flag_sets_the_exit_code(monkeypatch, capsys):
     assert bench.main(["--timing-only", "--check"]) == 0
     timing.loc[1, "optimal_ms"] = 120.0
     assert bench.main(["--timing-only", "--check"]) == 1
+    timing.loc[1, "optimal_ms"] = 60.0
+    timing.loc[0, "jerk_over_optimal_ms"] = 2.5  # the jerk-limited timing more than twice the optimal one's solve
+    assert bench.main(["--timing-only", "--check"]) == 1
+    assert bench.main(["--execution-only", "--check"]) == 0
+    sim.loc[0, "sim_s"] = 2.5
+    assert bench.main(["--execution-only", "--check"]) == 1
     assert bench.main(["--cell-only", "--check"]) == 0
     cells.loc[0, "ratio_to_joint"] = 3.5
     assert bench.main(["--cell-only", "--check"]) == 1
@@ -163,6 +175,8 @@ def test_timing_run_times_both_spaces_within_the_limits():
     assert (table["plans"] == 2).all() and (table["optimal_ms"] > 0).all()
     assert (table["ratio_min"] > 1).all()  # the optimal motion is shorter than the quintic one, every time
     assert (table["largest_excess"] < 0.01).all() and (table["none_active_max"] < 0.03).all()
+    assert (table["jerk_largest_excess"] < 0.01).all()  # every limit of the jerk-limited timing within 1 %
+    assert (table["jerk_over_optimal_duration"] > 1).all() and (table["jerk_ms"] > 0).all()
 
 
 def test_sweep_speedup_gives_the_same_table_with_one_and_two_workers():
