@@ -61,11 +61,16 @@ def _gains(flag: str, values):
 
 
 def _is_task(target: str) -> bool:
+    """Whether ``target`` names a task (module docstring); one line where it names neither a task nor a scenario."""
     from ..tasks.file import bundled_tasks
+    from ..world.scenario import bundled_scenarios
 
     if target == tasks.STANDARD_CYCLE or target in bundled_tasks():
         return True
     path = Path(target)
+    if path.suffix.lower() != ".toml" and target not in bundled_scenarios():
+        raise UsageError(f"unknown scenario or task {target!r}: bundled scenarios {', '.join(bundled_scenarios())}; "
+                         f"bundled tasks {', '.join(bundled_tasks())}, {tasks.STANDARD_CYCLE}; or a .toml file")
     if path.suffix.lower() != ".toml" or not path.is_file():
         return False
     import tomllib
@@ -196,9 +201,7 @@ def run(args) -> int:
         run_ = execute(space, trajectories, payload_kg=args.payload_kg, kp=kp, kd=kd,
                        record_bodies=False)
     except SimulationDivergedError as exc:
-        hint = ("the motion asks more than the motors give (a lighter --payload-kg, or a slower timing)"
-                if exc.saturated else "lower --kp or --kd")
-        raise UsageError(f"{exc}: {hint}") from None
+        raise UsageError(f"{exc}: {_divergence_hint(exc, space, kp, kd)}") from None
     except ValueError as exc:  # what the simulator cannot model (moving obstacles)
         raise UsageError(f"{args.scenario}: {exc}") from None
     summary = run_.summary()
@@ -212,6 +215,19 @@ def run(args) -> int:
         save("--gif", args.gif, lambda: _gif(space, run_, args.gif, s))
     code = EXIT_NO_PATH if summary["in_contact"] else EXIT_DONE
     return finish(as_json(s) if args.json else text(s), code)
+
+
+def _divergence_hint(exc, space, kp, kd) -> str:
+    """What to change after a diverged run: the motion (the motors were saturated), or the gains, lower where any is
+    above the default (too high for the 1 ms step) and higher where none is (too low to hold the reference)."""
+    from ..execution.run import robot_of
+    from ..execution.simulate import default_gains
+
+    if exc.saturated:
+        return "the motion asks more than the motors give (a lighter --payload-kg, or a slower timing)"
+    kp0, kd0 = default_gains(robot_of(space.scenario))
+    high = any(g is not None and any(v > d for v, d in zip(g, g0)) for g, g0 in ((kp, kp0), (kd, kd0)))
+    return "lower --kp or --kd" if high else "raise --kp or --kd (or leave them out: the defaults track)"
 
 
 def _gif(space, run_, path, s) -> None:

@@ -295,15 +295,18 @@ def _check_chatter(t, demand, tmax, kp, kd) -> None:
     sample for :data:`CHATTER_SAMPLES` samples in a row: the discrete loop oscillates at the sample rate (gains too
     high for the step), which saturation keeps bounded (module docstring, "Divergence")."""
     flips = (np.sign(demand[1:]) * np.sign(demand[:-1]) < 0) & (np.abs(demand[1:]) > tmax)
+    first = []
     for j in range(demand.shape[1]):
         run = np.convolve(flips[:, j].astype(int), np.ones(CHATTER_SAMPLES, dtype=int), mode="valid")
         hit = np.flatnonzero(run == CHATTER_SAMPLES)
         if len(hit):
-            k = int(hit[0]) + 1
-            raise SimulationDivergedError(
-                f"the simulation diverged at t = {t[k]:.4g} s: joint {j + 1}'s saturated control flips sign at every "
-                f"step for {CHATTER_SAMPLES} steps (the loop oscillates at the sample rate), with kp = {_fmt(kp)}, "
-                f"kd = {_fmt(kd)}")
+            first.append((int(hit[0]) + 1, j))
+    if first:  # the earliest joint to chatter
+        k, j = min(first)
+        raise SimulationDivergedError(
+            f"the simulation diverged at t = {t[k]:.4g} s: joint {j + 1}'s saturated control flips sign at every "
+            f"step for {CHATTER_SAMPLES} steps (the loop oscillates at the sample rate), with kp = {_fmt(kp)}, "
+            f"kd = {_fmt(kd)}")
 
 
 def _contacts(d, k, geom_part, geom_obstacle, depth, part, obstacle) -> None:

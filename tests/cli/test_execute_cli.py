@@ -89,6 +89,7 @@ def test_no_path_keeps_the_keys(capsys, walled_file):
      r"diverged .*saturated.*the motion asks more than the motors give"),
     (["--space", "joint", "--kp", "1e9", "--kd", "1e6"], r"the simulation diverged at t = .*lower --kp or --kd"),
     (["--space", "joint", "--kd", "1e4", "48", "125", "0.0176"], r"flips sign at every step .*lower --kp or --kd"),
+    (["--space", "joint", "--kp", "0", "--kd", "0"], r"the simulation diverged .*raise --kp or --kd"),
 ])
 def test_bad_input_gives_exit_2_and_one_line(capsys, args, match):
     import re
@@ -107,6 +108,11 @@ def test_the_plane_flags_are_refused_for_a_cell_motion(capsys, args, match):
 
     code, s, err = answer(capsys, "circles_cell", "--space", "cell", "--n", "200", *args)
     assert code == 2 and re.search(match, err), err
+
+
+def test_a_name_that_is_neither_a_scenario_nor_a_task_lists_both(capsys):
+    code, s, err = answer(capsys, "nonexistent")
+    assert code == 2 and "unknown scenario or task 'nonexistent'" in err and "circles_stations" in err
 
 
 def test_a_task_refuses_the_elbow(capsys):
