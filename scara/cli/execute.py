@@ -124,10 +124,9 @@ def _plane_limits(args, space):
 
 def _scenario_motion(args):
     """Plan and time a scenario (as ``trajectory`` does): ``(space, [trajectory], fields)`` or an exit code."""
-    from ..motion.trajectory import time_path
     from ..planning.prm import make_planner
     from ..planning.samplers import NoFreeSpaceError
-    from ..tasks.plan import robot_limits
+    from ..tasks.plan import time_plan
 
     options.fill_defaults(args)
     settings = options.settings(args)
@@ -150,13 +149,9 @@ def _scenario_motion(args):
         return space, None, {"found": False, "reason": str(exc)}
     if not result.found:
         return space, None, {"found": False, "reason": "the roadmap holds no path from start to goal"}
-    geometry = problem.geometric_path(result.path)
     try:
-        if space.planar_motion:
-            traj = time_path(geometry, problem.scenario.arm, elbow=args.elbow, gravity=args.gravity or "vertical",
-                             timing=args.timing, limits=args.limits)
-        else:
-            traj = time_path(geometry, problem.scenario.arm, **robot_limits(problem.scenario.cell.robot, args.timing))
+        traj = time_plan(problem, result.path, args.timing, limits=args.limits, elbow=args.elbow,
+                         gravity=args.gravity or "vertical")
     except ValueError as exc:
         raise UsageError(f"cannot time the path: {exc}") from None
     return space, [traj], {"found": True, "scenario": problem.scenario.name}
@@ -231,16 +226,10 @@ def _divergence_hint(exc, space, kp, kd) -> str:
 
 
 def _gif(space, run_, path, s) -> None:
-    """The simulated arm (MuJoCo's joint state) in its cell, in real time (:func:`scara.plots.cell.task_gif`)."""
-    from ..plots.cell import task_gif
+    """The simulated arm (MuJoCo's joint state) in its cell, in real time (:func:`scara.plots.execution.run_gif`)."""
+    from ..plots.execution import run_gif
 
-    scenario = space.scenario
-    if scenario.cell is None:
-        scenario = scenario.with_robot(run_.robot)
-    r = run_.result
-    step = max(1, int(round(1.0 / (GIF_FPS * 2 * r.dt_s))))
-    task_gif(scenario, r.q[::step, :3], r.t_s[::step], path, title=f"{s['target']}: simulated ({s['timing']})",
-             fps=GIF_FPS)
+    run_gif(space, run_, path, f"{s['target']}: simulated ({s['timing']})", rate_hz=2 * GIF_FPS, fps=GIF_FPS)
 
 
 def text(s: dict) -> str:

@@ -73,3 +73,15 @@ def tracking_figure(runs: dict, *, title: str | None = None, pyplot: bool = True
         ax.set_title(title)
     fig.tight_layout()
     return fig
+
+
+def run_gif(space, execution, gif_path, title: str, *, rate_hz: float = 50.0, fps: float = 10):
+    """The simulated arm of ``execution`` (:class:`scara.execution.run.Execution`: MuJoCo's joint state, taken every
+    ``1 / rate_hz`` s) moving in real time in ``space``'s cell (a plane map: the cell its robot stands in), written to
+    ``gif_path`` by :func:`scara.plots.cell.task_gif`; returns ``(path, number of frames)``."""
+    from .cell import task_gif
+
+    scenario = space.scenario if space.scenario.cell is not None else space.scenario.with_robot(execution.robot)
+    r = execution.result
+    step = max(1, int(round(1.0 / (rate_hz * r.dt_s))))
+    return task_gif(scenario, r.q[::step, :3], r.t_s[::step], gif_path, title=title, fps=fps)

@@ -23,10 +23,9 @@ import pandas as pd
 from ..execution.run import execute
 from ..motion.jerk import DEFAULT_JERK_LIMITS, limit_ratios
 from ..motion.limits import Limits, active_from_ratios
-from ..motion.trajectory import time_path
 from ..planning.prm import plan
 from ..tasks.cycle import cycle_robots, plan_cycle
-from ..tasks.plan import leg_trajectories, robot_limits
+from ..tasks.plan import leg_trajectories, robot_limits, time_plan
 from ..world.scenario import load_scenario
 
 #: The plans: the plane maps in these spaces, the cells in the cell space, at this size and seed.
@@ -51,12 +50,7 @@ def plan_of(name: str, space: str):
 def timed(result, timing: str, limits: Limits | None = None):
     """``result``'s path timed under ``timing``: a plane plan at the default limits (or ``limits``), vertical
     gravity; a cell plan at its robot's limits (:func:`scara.tasks.plan.robot_limits`)."""
-    problem = result.problem
-    geometry = problem.geometric_path(result.path)
-    if problem.space.planar_motion:
-        return time_path(geometry, problem.scenario.arm, timing=timing,
-                         limits=limits if timing != "quintic" else None)
-    return time_path(geometry, problem.scenario.arm, **robot_limits(problem.scenario.cell.robot, timing))
+    return time_plan(result.problem, result.path, timing, limits=limits)
 
 
 def _jerk_limits(jerk_radps3: float) -> Limits:
@@ -182,17 +176,14 @@ def task_run(name: str = "pick_place", timing: str = "jerk"):
 
 def write_simulated_gif(problem, run, stem: str, title: str, rate_hz: float = 50.0) -> pd.DataFrame:
     """The simulated arm (MuJoCo's joint state, every ``1 / rate_hz`` s) as a GIF in real time,
-    ``results/fig_<stem>.gif`` (:func:`scara.plots.cell.task_gif`); a table of the file, its size [MB] and its
+    ``results/fig_<stem>.gif`` (:func:`scara.plots.execution.run_gif`); a table of the file, its size [MB] and its
     frames."""
     from ..paths import results_dir
-    from ..plots.cell import task_gif
+    from ..plots.execution import run_gif
 
-    r = run.result
-    step = max(1, int(round(1.0 / (rate_hz * r.dt_s))))
-    gif, frames = task_gif(problem.scenario, r.q[::step, :3], r.t_s[::step], results_dir() / f"fig_{stem}.gif",
-                           title=title)
+    gif, frames = run_gif(problem.space, run, results_dir() / f"fig_{stem}.gif", title, rate_hz=rate_hz)
     return pd.DataFrame([{"file": gif.name, "size_mb": gif.stat().st_size / 1e6, "frames": frames,
-                          "motion_s": float(r.t_s[-1])}])
+                          "motion_s": float(run.result.t_s[-1])}])
 
 
 def inverse_dynamics_table(robots=None, states: int = 500, seed: int = 0) -> pd.DataFrame:

@@ -196,31 +196,33 @@ def robot_limits(robot, timing: str = "optimal") -> dict:
     return {"timing": timing, "limits": Limits(qd_max=speed, qdd_max=accel, qddd_max=jerk)}
 
 
-def _timed(leg: Leg, problem, timings) -> Leg:
-    """``leg`` with its duration under each of ``timings`` at the robot's limits (module docstring)."""
+def time_plan(problem, path, timing: str, *, limits: Limits | None = None, elbow: str = "down",
+              gravity: str = "vertical"):
+    """``path`` (states of ``problem``'s space) timed under ``timing``
+    (:func:`scara.motion.trajectory.time_path`): a motion in the plane with ``limits`` (None: the timing's
+    defaults; the quintic takes none), ``elbow`` and ``gravity``; a cell motion at its robot's limits
+    (:func:`robot_limits`), where those three do not apply."""
     from ..motion.trajectory import time_path
 
-    robot = problem.scenario.cell.robot
-    geometry = problem.geometric_path(leg.path)
-    durations = {}
-    for timing in timings:
-        durations[timing] = (0.0 if len(geometry.lengths) == 0 else
-                             time_path(geometry, problem.scenario.arm, **robot_limits(robot, timing)).duration_s)
+    geometry = problem.geometric_path(path)
+    if problem.space.planar_motion:
+        return time_path(geometry, problem.scenario.arm, timing=timing, elbow=elbow, gravity=gravity,
+                         limits=limits if timing != "quintic" else None)
+    return time_path(geometry, problem.scenario.arm, **robot_limits(problem.scenario.cell.robot, timing))
+
+
+def _timed(leg: Leg, problem, timings) -> Leg:
+    """``leg`` with its duration under each of ``timings`` at the robot's limits (module docstring)."""
+    moves = len(problem.geometric_path(leg.path).lengths) > 0
+    durations = {timing: time_plan(problem, leg.path, timing).duration_s if moves else 0.0 for timing in timings}
     return dataclasses.replace(leg, durations_s=durations)
 
 
 def leg_trajectories(plan: TaskPlan, problem, timing: str = "optimal") -> list:
     """The task's legs that move, each timed under ``timing`` at the robot's limits (:func:`robot_limits`), in order:
     :class:`~scara.motion.trajectory.Trajectory` objects, each from rest to rest."""
-    from ..motion.trajectory import time_path
-
-    options = robot_limits(problem.scenario.cell.robot, timing)
-    out = []
-    for leg in plan.legs:
-        geometry = problem.geometric_path(leg.path)
-        if len(geometry.lengths):
-            out.append(time_path(geometry, problem.scenario.arm, **options))
-    return out
+    return [time_plan(problem, leg.path, timing) for leg in plan.legs
+            if len(problem.geometric_path(leg.path).lengths)]
 
 
 def task_motion(plan: TaskPlan, problem, rate_hz: float = 100.0) -> tuple[np.ndarray, np.ndarray]:
