@@ -28,14 +28,14 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
 import scara
 from scara.motion import (DEFAULT_LIMITS, InfeasibleLimitsError, JointPath, Limits, active_limits, check_limits,
                           share_none_active)
-from scara.motion.optimal import GRID_INTERVALS_PER_EDGE, optimal_scaling
+from scara.motion.optimal import GRID_INTERVALS_PER_EDGE, GRID_LIMIT_TOLERANCE, optimal_scaling
 from scara.motion.path import HandPath, wrap_angle
 from scara.motion.trajectory import Trajectory, time_path
 
@@ -148,6 +148,8 @@ def test_straight_joint_edges_take_the_closed_form_optimal_time(qd_max, qdd_max)
 @given(q=st.lists(st.tuples(st.floats(-3.0, 3.0), st.floats(-3.0, 3.0)), min_size=2, max_size=3),
        qd=st.floats(0.5, 5.0), qdd=st.floats(2.0, 40.0), tau1=st.floats(30.0, 90.0), tau2=st.floats(8.0, 30.0),
        gravity=st.sampled_from(GRAVITIES))
+@example(q=[(0.0, -0.875), (-1.75, -0.5)], qd=3.0, qdd=15.0, tau1=50.0, tau2=10.0, gravity="vertical")
+@example(q=[(0.0, 0.0), (-2.0, 0.0)], qd=3.0, qdd=16.0, tau1=55.0, tau2=13.0, gravity="vertical")
 def test_random_joint_paths_keep_their_limits_or_are_refused(q, qd, qdd, tau1, tau2, gravity):
     """Any joint path, any limits: either gravity alone exceeds a torque limit somewhere (refused, and the static
     torque there really is over the limit), or the motion keeps every limit within 1 % at 2 kHz and takes at
@@ -169,7 +171,10 @@ def test_random_joint_paths_keep_their_limits_or_are_refused(q, qd, qdd, tau1, t
     assert check_limits(table, 1.01 * qd, 1.01 * qdd, (1.01 * tau1, 1.01 * tau2)) == []
     unbounded_torque = time_path(JointPath.through(q, "box"), ARM, gravity=gravity, timing="optimal",
                                  limits=Limits(qd_max=qd, qdd_max=qdd))
-    assert traj.duration_s >= unbounded_torque.duration_s * (1 - 1e-9)
+    # Torque limits can only slow the motion down, up to the solver's own resolution: where they do not bind, TOPP-RA
+    # with and without them differs by about 1e-8 (relative; 1.2e-8 and 1.3e-8 measured), inside the 1e-6 it accepts
+    # at its grid points (GRID_LIMIT_TOLERANCE).
+    assert traj.duration_s >= unbounded_torque.duration_s * (1 - GRID_LIMIT_TOLERANCE)
     for (a, b), t0, t1 in zip(zip(q[:-1], q[1:]), unbounded_torque.times_s[:-1], unbounded_torque.times_s[1:]):
         d = np.abs(b - a)
         length = float(np.hypot(*d))
